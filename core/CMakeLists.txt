@@ -1,0 +1,9 @@
+# hopslope_core: the paper's model, the shared hopper physics and the compensator.
+# Knows nothing of any engine SDK.
+add_library(hopslope_core
+  src/params.cpp
+  src/core_model.cpp
+  src/compensator.cpp
+)
+target_include_directories(hopslope_core PUBLIC include)
+target_link_libraries(hopslope_core PRIVATE hopslope_warnings)

@@ -1,0 +1,109 @@
+#pragma once
+// Definition structs for one hopslope run. Every field carries its unit in its
+// name; defaults are the paper's robot and the `slope30` scenario (SPEC §2, §4).
+// A Scenario is validated once, when it is created (validate()), never in a step.
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hopslope {
+
+// Raised for bad input: names the parameter and why. Tools map it to exit status 2.
+class ParamError : public std::runtime_error {
+ public:
+  ParamError(std::string key, const std::string& why)
+      : std::runtime_error(key + ": " + why), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+struct HopperDef {
+  double body_mass_kg = 0.095;
+  double foot_mass_kg = 0.005;
+  double body_radius_m = 0.01;     // collision sphere of the body in rigid-body engines; fall test
+  double foot_radius_m = 0.005;
+  double spring_k_n_per_m = 500.0;
+  double rest_length_m = 0.10;
+  double max_force_n = 2.0;        // actuator limit |P| <= max_force_n
+};
+
+struct GroundDef {
+  double slope_deg = 30.0;         // phi, surface z = x tan(phi), uphill is +x
+  double mu_static = 0.6;
+  double mu_kinetic = 0.42;
+  double restitution = 0.0;
+};
+
+struct InitialDef {
+  double drop_height_m = 0.60;     // foot centre, vertically above the surface point beneath it
+  double tilt_deg = 0.0;           // alpha0: leg angle from vertical, + = body uphill of foot
+  double foot_x_m = 0.0;
+};
+
+enum class Integrator { paper_eq1, semi_implicit_euler };
+
+struct SimDef {
+  double dt_s = 5e-6;              // 200 kHz
+  double duration_s = 3.0;
+  double gravity_m_s2 = 9.81;
+  double fall_tilt_deg = 60.0;     // |alpha + phi| beyond this (leg from slope normal) is a fall
+  Integrator integrator = Integrator::paper_eq1;
+  int trajectory_decimation = 100; // CSV keeps every Nth sample
+};
+
+enum class ControlMode { none, step1, damping, both };
+enum class ImpactModel { sticking, normal };
+
+// The compensator of paper section IV.B / SPEC §5. Defaults are the paper's values
+// where it gives one; docs/model.md says where each other default comes from.
+struct ControlDef {
+  ControlMode mode = ControlMode::none;
+  double gamma_kg_s = 7.0;             // eq. (14) reactivity
+  double stance_window_s = 0.02;       // t_s of eq. (13)
+  double touchdown_angle_deg = 0.0;    // alpha_d of eq. (6) as a world angle (0 = vertical leg)
+  double rate_hz = 0.0;                // 0: every sample; else zero-order hold at this rate
+  double servo_time_s = 0.005;         // time constant of the flight spin-rate servo (eq. 8)
+  double min_horizon_s = 0.005;        // eq. (8) horizon T is never taken below this
+  ImpactModel impact_model = ImpactModel::sticking;  // how A(phi), B(phi) are computed
+};
+
+struct Scenario {
+  std::string name = "slope30";
+  std::string description;
+  HopperDef hopper;
+  GroundDef ground;
+  InitialDef initial;
+  SimDef sim;
+  ControlDef control;
+  // Engine-specific settings, keyed "<engine>.<setting>" (for example "ode.erp").
+  // Each engine validates the keys with its own prefix when it is created.
+  std::map<std::string, double> engine_options;
+};
+
+// Throws ParamError naming the first invalid parameter.
+void validate(const Scenario& s);
+
+// ---- The flat parameter table: one row per key, shared by the file loader,
+// --set overrides, --help and the JSON echo of every run. ----
+struct ParamInfo {
+  const char* key;
+  const char* unit;
+  const char* doc;
+};
+const std::vector<ParamInfo>& param_table();
+
+// Sets one parameter from text. Throws ParamError for an unknown key or a value
+// that does not parse. Engine keys ("bullet.x") are stored in engine_options.
+void set_param(Scenario& s, const std::string& key, const std::string& value);
+// The parameter's current value as text (numbers with full round-trip precision).
+std::string get_param(const Scenario& s, const std::string& key);
+
+const char* to_string(ControlMode m);
+const char* to_string(ImpactModel m);
+const char* to_string(Integrator i);
+ControlMode parse_control_mode(const std::string& text);  // throws ParamError("control", ...)
+
+}  // namespace hopslope

@@ -1,0 +1,206 @@
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "hopslope/params.hpp"
+
+namespace hopslope {
+namespace {
+
+// One row of the flat parameter table. Numeric rows point at their field; the
+// enumerated ones (integrator, control, impact_model) are handled by name below.
+struct Row {
+  ParamInfo info;
+  double* (*field)(Scenario&);  // nullptr for enumerated / integer keys
+};
+
+#define HOPSLOPE_FIELD(expr) [](Scenario& s) -> double* { return &s.expr; }
+
+const std::vector<Row>& rows() {
+  static const std::vector<Row> table{
+      {{"body_mass_kg", "kg", "body point mass m_b"}, HOPSLOPE_FIELD(hopper.body_mass_kg)},
+      {{"foot_mass_kg", "kg", "foot mass m_f"}, HOPSLOPE_FIELD(hopper.foot_mass_kg)},
+      {{"body_radius_m", "m", "body collision sphere radius (rigid engines; fall test)"}, HOPSLOPE_FIELD(hopper.body_radius_m)},
+      {{"foot_radius_m", "m", "foot sphere radius rho"}, HOPSLOPE_FIELD(hopper.foot_radius_m)},
+      {{"spring_k_n_per_m", "N/m", "leg spring stiffness k"}, HOPSLOPE_FIELD(hopper.spring_k_n_per_m)},
+      {{"rest_length_m", "m", "leg spring rest length d0"}, HOPSLOPE_FIELD(hopper.rest_length_m)},
+      {{"max_force_n", "N", "actuator limit |P| <= max_force_n"}, HOPSLOPE_FIELD(hopper.max_force_n)},
+      {{"slope_deg", "deg", "slope angle phi, uphill is +x, in [0, 90)"}, HOPSLOPE_FIELD(ground.slope_deg)},
+      {{"mu_static", "1", "static friction coefficient (rigid engines' default Coulomb mu)"}, HOPSLOPE_FIELD(ground.mu_static)},
+      {{"mu_kinetic", "1", "kinetic friction coefficient, <= mu_static"}, HOPSLOPE_FIELD(ground.mu_kinetic)},
+      {{"restitution", "1", "coefficient of restitution e in [0, 1] (core: 0 only)"}, HOPSLOPE_FIELD(ground.restitution)},
+      {{"drop_height_m", "m", "initial foot centre height above the surface point beneath it"}, HOPSLOPE_FIELD(initial.drop_height_m)},
+      {{"tilt_deg", "deg", "initial leg tilt alpha0 from vertical, + = body uphill"}, HOPSLOPE_FIELD(initial.tilt_deg)},
+      {{"foot_x_m", "m", "initial foot x"}, HOPSLOPE_FIELD(initial.foot_x_m)},
+      {{"dt_s", "s", "sample time (5e-6 = 200 kHz)"}, HOPSLOPE_FIELD(sim.dt_s)},
+      {{"duration_s", "s", "simulated time"}, HOPSLOPE_FIELD(sim.duration_s)},
+      {{"gravity_m_s2", "m/s^2", "gravitational acceleration g"}, HOPSLOPE_FIELD(sim.gravity_m_s2)},
+      {{"fall_tilt_deg", "deg", "|alpha + phi| (leg from slope normal) beyond this is a fall"}, HOPSLOPE_FIELD(sim.fall_tilt_deg)},
+      {{"integrator", "-", "core integrator: paper_eq1 | semi_implicit_euler"}, nullptr},
+      {{"decimation", "samples", "trajectory CSV keeps every Nth sample (integer >= 1)"}, nullptr},
+      {{"control", "-", "compensator mode: none | step1 | damping | both"}, nullptr},
+      {{"gamma_kg_s", "kg/s", "eq. (14) reactivity gamma"}, HOPSLOPE_FIELD(control.gamma_kg_s)},
+      {{"stance_window_s", "s", "eq. (13) pre-takeoff window t_s"}, HOPSLOPE_FIELD(control.stance_window_s)},
+      {{"touchdown_angle_deg", "deg", "eq. (6) desired touchdown leg angle alpha_d (world; 0 = vertical)"}, HOPSLOPE_FIELD(control.touchdown_angle_deg)},
+      {{"control_rate_hz", "Hz", "compensator rate, zero-order hold (0 = every sample)"}, HOPSLOPE_FIELD(control.rate_hz)},
+      {{"servo_time_s", "s", "time constant of the flight spin-rate servo realising eq. (8)"}, HOPSLOPE_FIELD(control.servo_time_s)},
+      {{"min_horizon_s", "s", "eq. (8) flight-time horizon is never taken below this"}, HOPSLOPE_FIELD(control.min_horizon_s)},
+      {{"impact_model", "-", "A(phi), B(phi) from: sticking (eq. 4, default) | normal (eq. 10)"}, nullptr},
+  };
+  return table;
+}
+
+#undef HOPSLOPE_FIELD
+
+double parse_number(const std::string& key, const std::string& text) {
+  double v = 0.0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (!text.empty() && *first == '+') ++first;
+  const auto res = std::from_chars(first, last, v);
+  if (res.ec != std::errc() || res.ptr != last)
+    throw ParamError(key, "not a number: '" + text + "'");
+  return v;
+}
+
+std::string fmt(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+void require_finite(const char* key, double v) {
+  if (!std::isfinite(v)) throw ParamError(key, "must be a finite number (got " + fmt(v) + ")");
+}
+void require_positive(const char* key, double v) {
+  require_finite(key, v);
+  if (!(v > 0.0)) throw ParamError(key, "must be > 0 (got " + fmt(v) + ")");
+}
+void require_non_negative(const char* key, double v) {
+  require_finite(key, v);
+  if (!(v >= 0.0)) throw ParamError(key, "must be >= 0 (got " + fmt(v) + ")");
+}
+
+}  // namespace
+
+const std::vector<ParamInfo>& param_table() {
+  static const std::vector<ParamInfo> infos = [] {
+    std::vector<ParamInfo> v;
+    for (const Row& r : rows()) v.push_back(r.info);
+    return v;
+  }();
+  return infos;
+}
+
+const char* to_string(ControlMode m) {
+  switch (m) {
+    case ControlMode::none: return "none";
+    case ControlMode::step1: return "step1";
+    case ControlMode::damping: return "damping";
+    case ControlMode::both: return "both";
+  }
+  return "?";
+}
+const char* to_string(ImpactModel m) { return m == ImpactModel::sticking ? "sticking" : "normal"; }
+const char* to_string(Integrator i) { return i == Integrator::paper_eq1 ? "paper_eq1" : "semi_implicit_euler"; }
+
+ControlMode parse_control_mode(const std::string& text) {
+  if (text == "none") return ControlMode::none;
+  if (text == "step1") return ControlMode::step1;
+  if (text == "damping") return ControlMode::damping;
+  if (text == "both") return ControlMode::both;
+  throw ParamError("control", "unknown mode '" + text + "' (none | step1 | damping | both)");
+}
+
+void set_param(Scenario& s, const std::string& key, const std::string& value) {
+  if (key.find('.') != std::string::npos) {
+    s.engine_options[key] = parse_number(key, value);
+    return;
+  }
+  if (key == "integrator") {
+    if (value == "paper_eq1") s.sim.integrator = Integrator::paper_eq1;
+    else if (value == "semi_implicit_euler") s.sim.integrator = Integrator::semi_implicit_euler;
+    else throw ParamError(key, "unknown integrator '" + value + "' (paper_eq1 | semi_implicit_euler)");
+    return;
+  }
+  if (key == "control") { s.control.mode = parse_control_mode(value); return; }
+  if (key == "impact_model") {
+    if (value == "sticking") s.control.impact_model = ImpactModel::sticking;
+    else if (value == "normal") s.control.impact_model = ImpactModel::normal;
+    else throw ParamError(key, "unknown impact model '" + value + "' (sticking | normal)");
+    return;
+  }
+  if (key == "decimation") {
+    const double v = parse_number(key, value);
+    if (!(v >= 1.0) || v != std::floor(v) || v > 1e9) throw ParamError(key, "must be an integer >= 1 (got " + value + ")");
+    s.sim.trajectory_decimation = static_cast<int>(v);
+    return;
+  }
+  for (const Row& r : rows()) {
+    if (key == r.info.key && r.field != nullptr) {
+      *r.field(s) = parse_number(key, value);
+      return;
+    }
+  }
+  throw ParamError(key, "unknown parameter (see 'hopslope params')");
+}
+
+std::string get_param(const Scenario& s, const std::string& key) {
+  if (key == "integrator") return to_string(s.sim.integrator);
+  if (key == "control") return to_string(s.control.mode);
+  if (key == "impact_model") return to_string(s.control.impact_model);
+  if (key == "decimation") return std::to_string(s.sim.trajectory_decimation);
+  for (const Row& r : rows())
+    if (key == r.info.key && r.field != nullptr) return fmt(*r.field(const_cast<Scenario&>(s)));
+  const auto it = s.engine_options.find(key);
+  if (it != s.engine_options.end()) return fmt(it->second);
+  throw ParamError(key, "unknown parameter");
+}
+
+void validate(const Scenario& s) {
+  const HopperDef& h = s.hopper;
+  require_positive("body_mass_kg", h.body_mass_kg);
+  require_positive("foot_mass_kg", h.foot_mass_kg);
+  require_positive("body_radius_m", h.body_radius_m);
+  require_positive("foot_radius_m", h.foot_radius_m);
+  require_non_negative("spring_k_n_per_m", h.spring_k_n_per_m);
+  require_positive("rest_length_m", h.rest_length_m);
+  if (h.rest_length_m <= h.body_radius_m + h.foot_radius_m)
+    throw ParamError("rest_length_m", "must exceed body_radius_m + foot_radius_m so the spheres do not overlap");
+  require_non_negative("max_force_n", h.max_force_n);
+  const GroundDef& g = s.ground;
+  require_finite("slope_deg", g.slope_deg);
+  if (!(g.slope_deg >= 0.0 && g.slope_deg < 90.0))
+    throw ParamError("slope_deg", "must be in [0, 90) degrees (got " + fmt(g.slope_deg) + ")");
+  require_non_negative("mu_static", g.mu_static);
+  require_non_negative("mu_kinetic", g.mu_kinetic);
+  if (g.mu_kinetic > g.mu_static)
+    throw ParamError("mu_kinetic", "must not exceed mu_static (" + fmt(g.mu_kinetic) + " > " + fmt(g.mu_static) + ")");
+  require_non_negative("restitution", g.restitution);
+  if (g.restitution > 1.0) throw ParamError("restitution", "must be in [0, 1] (got " + fmt(g.restitution) + ")");
+  require_finite("drop_height_m", s.initial.drop_height_m);
+  if (s.initial.drop_height_m < h.foot_radius_m)
+    throw ParamError("drop_height_m", "must be >= foot_radius_m so the foot starts on or above the slope");
+  require_finite("tilt_deg", s.initial.tilt_deg);
+  if (std::abs(s.initial.tilt_deg) >= 90.0) throw ParamError("tilt_deg", "must be in (-90, 90) degrees");
+  require_finite("foot_x_m", s.initial.foot_x_m);
+  require_positive("dt_s", s.sim.dt_s);
+  require_positive("duration_s", s.sim.duration_s);
+  if (s.sim.duration_s / s.sim.dt_s > 1e10) throw ParamError("duration_s", "more than 1e10 samples");
+  require_positive("gravity_m_s2", s.sim.gravity_m_s2);
+  require_positive("fall_tilt_deg", s.sim.fall_tilt_deg);
+  if (s.sim.fall_tilt_deg > 90.0) throw ParamError("fall_tilt_deg", "must be in (0, 90] degrees");
+  const ControlDef& c = s.control;
+  require_non_negative("gamma_kg_s", c.gamma_kg_s);
+  require_positive("stance_window_s", c.stance_window_s);
+  require_finite("touchdown_angle_deg", c.touchdown_angle_deg);
+  if (std::abs(c.touchdown_angle_deg) >= 90.0) throw ParamError("touchdown_angle_deg", "must be in (-90, 90) degrees");
+  require_non_negative("control_rate_hz", c.rate_hz);
+  require_positive("servo_time_s", c.servo_time_s);
+  require_positive("min_horizon_s", c.min_horizon_s);
+  for (const auto& [key, value] : s.engine_options) {
+    if (!std::isfinite(value)) throw ParamError(key, "must be a finite number");
+  }
+}
+
+}  // namespace hopslope

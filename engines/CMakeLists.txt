@@ -1,0 +1,80 @@
+# Engines. Each adapter lives in its own folder with its own target and option; the
+# registry is generated from the hopslope_engine() lines below, so adding an engine
+# is: a new folder, one hopslope_engine() line here.
+#
+# hopslope_engine(<name> <option-default> <description>)
+#   - option HOPSLOPE_ENGINE_<NAME> (ON/OFF, default as given)
+#   - add_subdirectory(<name>), which must define target hopslope_engine_<name> and
+#     a factory `std::unique_ptr<hopslope::Engine> hopslope::make_<name>_engine(const Scenario&)`
+#     and may call hopslope_conformance_test(<name> <source>) for its conformance test.
+#   - If the folder's CMakeLists sets HOPSLOPE_ENGINE_<NAME>_AVAILABLE to FALSE in the
+#     parent scope (SDK not found), the engine is skipped with a message.
+
+# The interface every adapter links: engine.hpp and its option helpers.
+add_library(hopslope_engine_iface src/engine_options.cpp)
+target_include_directories(hopslope_engine_iface PUBLIC include)
+target_link_libraries(hopslope_engine_iface PUBLIC hopslope_core PRIVATE hopslope_warnings)
+
+# The registry, the runner and the metrics: links every enabled adapter.
+add_library(hopslope_engine_api
+  src/engine_registry.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp
+  src/runner.cpp
+  src/metrics.cpp
+)
+target_link_libraries(hopslope_engine_api PUBLIC hopslope_engine_iface PRIVATE hopslope_warnings)
+
+set(HOPSLOPE_REGISTERED_ENGINES "")
+set(HOPSLOPE_ENGINE_DESCRIPTIONS "")
+macro(hopslope_engine name default description)
+  string(TOUPPER ${name} _upper)
+  option(HOPSLOPE_ENGINE_${_upper} "Build the ${name} engine adapter" ${default})
+  if(HOPSLOPE_ENGINE_${_upper})
+    set(HOPSLOPE_ENGINE_${_upper}_AVAILABLE TRUE)
+    add_subdirectory(${name})
+    if(HOPSLOPE_ENGINE_${_upper}_AVAILABLE)
+      list(APPEND HOPSLOPE_REGISTERED_ENGINES ${name})
+      list(APPEND HOPSLOPE_ENGINE_DESCRIPTIONS "${description}")
+      target_link_libraries(hopslope_engine_api PUBLIC hopslope_engine_${name})
+      message(STATUS "hopslope: engine '${name}' enabled")
+    else()
+      message(WARNING "hopslope: engine '${name}' skipped: its SDK was not found")
+    endif()
+  endif()
+endmacro()
+
+# The conformance suite source, shared by every engine's conformance test.
+set(HOPSLOPE_CONFORMANCE_SUITE ${PROJECT_SOURCE_DIR}/tests/conformance/conformance_suite.cpp)
+function(hopslope_conformance_test name source)
+  if(HOPSLOPE_BUILD_TESTS)
+    add_executable(conformance_${name} ${HOPSLOPE_CONFORMANCE_SUITE} ${source})
+    target_include_directories(conformance_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/conformance)
+    target_link_libraries(conformance_${name} PRIVATE hopslope_engine_api hopslope_scenarios
+      GTest::gtest GTest::gtest_main hopslope_warnings)
+    gtest_discover_tests(conformance_${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+if(HOPSLOPE_BUILD_TESTS)
+  include(GoogleTest)
+endif()
+
+# ---- The registry: one line per engine. ----
+hopslope_engine(core   ON "the paper's discrete-time two-mass model (SPEC section 3)")
+hopslope_engine(bullet ON "Bullet Physics 3, double precision (rigid spheres on a static plane)")
+hopslope_engine(ode    ON "Open Dynamics Engine 0.16, double precision")
+
+# Generate the registry table from the list above.
+set(_decls "")
+set(_rows "")
+list(LENGTH HOPSLOPE_REGISTERED_ENGINES _n)
+if(_n GREATER 0)
+  math(EXPR _last "${_n} - 1")
+  foreach(_i RANGE ${_last})
+    list(GET HOPSLOPE_REGISTERED_ENGINES ${_i} _name)
+    list(GET HOPSLOPE_ENGINE_DESCRIPTIONS ${_i} _desc)
+    string(APPEND _decls "std::unique_ptr<Engine> make_${_name}_engine(const Scenario& sc);\n")
+    string(APPEND _rows "      {\"${_name}\", \"${_desc}\", &make_${_name}_engine},\n")
+  endforeach()
+endif()
+configure_file(src/engine_registry_generated.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp @ONLY)
+set(HOPSLOPE_REGISTERED_ENGINES ${HOPSLOPE_REGISTERED_ENGINES} PARENT_SCOPE)

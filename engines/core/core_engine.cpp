@@ -1,0 +1,73 @@
+// The core model (SPEC §3) behind the Engine interface: a thin adapter over
+// hopslope_core's core_step(), the same shape as every other engine.
+#include <memory>
+
+#include "hopslope/core_model.hpp"
+#include "hopslope/engine.hpp"
+
+namespace hopslope {
+namespace {
+
+class CoreEngine final : public Engine {
+ public:
+  explicit CoreEngine(const Scenario& sc) : model_(make_core_model(sc)), state_(make_core_state(model_, sc)) {
+    check_engine_options(sc, "core", {});
+  }
+
+  std::string_view name() const override { return "core"; }
+
+  void step(const Actuation& act) override { core_step(model_, state_, act); }
+
+  Observation observe() const override {
+    return {state_.time_s, state_.s, state_.phase, model_.slope.phi_rad};
+  }
+
+  ContactReport contact() const override {
+    ContactReport r;
+    r.foot_in_contact = state_.phase == ContactPhase::stance;
+    r.normal_force_N = state_.normal_force_N;
+    const double c = model_.slope.clearance(state_.s.foot_pos_m, model_.hopper.foot_radius_m);
+    r.penetration_m = c < 0.0 ? -c : 0.0;
+    // The body is a point mass here; it "touches" when its sphere would.
+    r.body_touched_ground = model_.slope.clearance(state_.s.body_pos_m, model_.hopper.body_radius_m) <= 0.0;
+    return r;
+  }
+
+  EngineSnapshot save() const override {
+    const HopperState& s = state_.s;
+    return {state_.time_s,
+            {s.body_pos_m.x, s.body_pos_m.z, s.body_vel_m_s.x, s.body_vel_m_s.z, s.foot_pos_m.x, s.foot_pos_m.z,
+             s.foot_vel_m_s.x, s.foot_vel_m_s.z, state_.phase == ContactPhase::stance ? 1.0 : 0.0,
+             static_cast<double>(state_.sample), state_.normal_force_N}};
+  }
+
+  void restore(const EngineSnapshot& snap) override {
+    const auto& d = snap.data;
+    HopperState& s = state_.s;
+    s.body_pos_m = {d[0], d[1]};
+    s.body_vel_m_s = {d[2], d[3]};
+    s.foot_pos_m = {d[4], d[5]};
+    s.foot_vel_m_s = {d[6], d[7]};
+    state_.phase = d[8] != 0.0 ? ContactPhase::stance : ContactPhase::flight;
+    state_.sample = static_cast<long long>(d[9]);
+    state_.normal_force_N = d[10];
+    state_.time_s = snap.time_s;
+  }
+
+  std::vector<EngineSetting> settings() const override {
+    return {{"core.integrator", to_string(model_.integrator), "paper_eq1 = paper eq. (1)"},
+            {"core.impact", "plastic (paper eq. 4: a_f = -v_f/dt)", "restitution must be 0"},
+            {"core.friction", "Coulomb, mu_static to hold, mu_kinetic to slide", "SPEC section 3"},
+            {"core.contact", "unilateral: liftoff when N = -n.F <= 0; no position correction", ""}};
+  }
+
+ private:
+  CoreModel model_;
+  CoreState state_;
+};
+
+}  // namespace
+
+std::unique_ptr<Engine> make_core_engine(const Scenario& sc) { return std::make_unique<CoreEngine>(sc); }
+
+}  // namespace hopslope

@@ -1,0 +1,88 @@
+#pragma once
+// The Engine interface: one hopper on one slope, stepped one sample at a time.
+// Every backend (core, bullet, ode, mujoco, ...) implements it; nothing here names
+// an engine SDK, and no adapter's headers are included by anything outside its folder.
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hopslope/hopper.hpp"
+#include "hopslope/params.hpp"
+
+namespace hopslope {
+
+// What the compensator may see (SPEC §5). No engine details.
+struct Observation {
+  double time_s = 0.0;
+  HopperState state;
+  ContactPhase phase = ContactPhase::flight;
+  double slope_rad = 0.0;
+};
+
+// Contact diagnostics for metrics and reports; not shown to the compensator.
+struct ContactReport {
+  bool foot_in_contact = false;
+  double normal_force_N = 0.0;     // ground on foot over the last sample (impulse / dt)
+  double penetration_m = 0.0;      // max(0, −clearance) of the foot
+  bool body_touched_ground = false;  // rigid engines: the body sphere hit the slope
+};
+
+// One engine setting that can change a result, written into every run's output.
+struct EngineSetting {
+  std::string key;    // e.g. "ode.erp"
+  std::string value;  // as text, full precision
+  std::string note;   // why / unit
+};
+
+// An opaque copy of everything the engine needs to resume bit-for-bit (as far as the
+// engine allows: documented per adapter).
+struct EngineSnapshot {
+  double time_s = 0.0;
+  std::vector<double> data;
+};
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual std::string_view name() const = 0;
+
+  // Advance one sample of scenario.sim.dt_s, with the actuator pair held constant.
+  // Spring and actuator forces come from hopslope::internal_forces() on the state at
+  // the start of the sample. Must not allocate.
+  virtual void step(const Actuation& act) = 0;
+
+  virtual Observation observe() const = 0;
+  virtual ContactReport contact() const = 0;
+
+  virtual EngineSnapshot save() const = 0;
+  virtual void restore(const EngineSnapshot& snap) = 0;
+
+  // Every setting that changes a result (contact model, solver, margins, ...).
+  virtual std::vector<EngineSetting> settings() const = 0;
+};
+
+// ---- Registry: every engine built into this binary. ----
+struct EngineInfo {
+  const char* name;
+  const char* description;
+  // Creates the engine for a validated scenario; throws ParamError for a bad
+  // "<name>.<key>" engine option.
+  std::unique_ptr<Engine> (*create)(const Scenario& sc);
+};
+
+// The engines compiled in, in registration order (core first).
+const std::vector<EngineInfo>& engine_registry();
+// nullptr if not built.
+const EngineInfo* find_engine(std::string_view name);
+// Throws ParamError("engine", ...) listing the built engines if `name` is unknown.
+std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc);
+
+// Helper for adapters: reads "<prefix>.<key>" from sc.engine_options or returns the
+// default; check_engine_options() rejects keys with this prefix that are not in `known`.
+double engine_option(const Scenario& sc, std::string_view prefix, std::string_view key, double fallback);
+void check_engine_options(const Scenario& sc, std::string_view prefix,
+                          const std::vector<std::string_view>& known);
+std::string format_double(double v);  // shortest round-trip text
+
+}  // namespace hopslope

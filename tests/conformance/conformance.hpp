@@ -1,0 +1,48 @@
+#pragma once
+// The engine conformance suite (SPEC §7), run against every built engine.
+// Each engine's folder instantiates it once with that engine's own tolerances:
+//
+//   #include "conformance.hpp"
+//   INSTANTIATE_TEST_SUITE_P(Bullet, Conformance,
+//       ::testing::Values(hopslope::testing::ConformanceCase{"bullet", {/* tolerances */}}),
+//       hopslope::testing::CaseName);
+//
+// Every tolerance is absolute in the unit named by its field, or relative where it says
+// "_rel". Write down, beside each value, why the engine needs it (docs/engines.md too).
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace hopslope::testing {
+
+struct ConformanceTolerances {
+  // Free flight (no contact): centre of mass against the exact parabola over 0.2 s.
+  double flight_com_m = 1e-9;
+  // Internal spring oscillation frequency vs omega = sqrt(k (m_b+m_f)/(m_b m_f)).
+  double spring_omega_rel = 1e-3;
+  // Free-flight mechanical energy drift, relative, over 0.2 s.
+  double flight_energy_rel = 1e-6;
+  // Flat ground (phi = 0) drop: first touchdown time against sqrt(2 (h - rho)/g).
+  double touchdown_time_s = 2e-5;
+  // Flat ground: body stance duration (touchdown to liftoff) against the analytic value.
+  double stance_duration_rel = 0.02;
+  // Foot alone on the slope, mu below tan(phi): sliding acceleration g (sin phi - mu cos phi).
+  double slide_accel_rel = 0.01;
+  // Foot alone on the slope, mu above tan(phi): slip over 0.1 s of holding.
+  double hold_slip_m = 1e-6;
+  // slope30: every engine matches core before the first touchdown.
+  double pre_touchdown_vs_core_m = 1e-6;
+};
+
+struct ConformanceCase {
+  std::string engine;
+  ConformanceTolerances tol;
+};
+
+class Conformance : public ::testing::TestWithParam<ConformanceCase> {};
+
+inline std::string CaseName(const ::testing::TestParamInfo<ConformanceCase>& info) {
+  return info.param.engine;
+}
+
+}  // namespace hopslope::testing
