@@ -62,6 +62,7 @@ endif()
 hopslope_engine(core   ON "the paper's discrete-time two-mass model (SPEC section 3)")
 hopslope_engine(bullet ON "Bullet Physics 3, double precision (rigid spheres on a static plane)")
 hopslope_engine(ode    ON "Open Dynamics Engine 0.16, double precision")
+hopslope_engine(mujoco ON "MuJoCo 2.2.2 (Debian libmujoco-dev)")
 
 # Generate the registry table from the list above.
 set(_decls "")

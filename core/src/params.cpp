@@ -45,6 +45,9 @@ const std::vector<Row>& rows() {
       {{"control_rate_hz", "Hz", "compensator rate, zero-order hold (0 = every sample)"}, HOPSLOPE_FIELD(control.rate_hz)},
       {{"servo_time_s", "s", "time constant of the flight spin-rate servo realising eq. (8)"}, HOPSLOPE_FIELD(control.servo_time_s)},
       {{"min_horizon_s", "s", "eq. (8) flight-time horizon is never taken below this"}, HOPSLOPE_FIELD(control.min_horizon_s)},
+      {{"arrive_early_s", "s", "step 1 reaches alpha_d* this long before the predicted touchdown, then holds it"}, HOPSLOPE_FIELD(control.arrive_early_s)},
+      {{"assumed_mu", "1", "friction coefficient the compensator assumes when limiting its stance force"}, HOPSLOPE_FIELD(control.assumed_mu)},
+      {{"friction_use", "1", "fraction of the assumed friction cone the stance command may use, (0, 1]"}, HOPSLOPE_FIELD(control.friction_use)},
       {{"impact_model", "-", "A(phi), B(phi) from: sticking (eq. 4, default) | normal (eq. 10)"}, nullptr},
   };
   return table;
@@ -198,6 +201,10 @@ void validate(const Scenario& s) {
   require_non_negative("control_rate_hz", c.rate_hz);
   require_positive("servo_time_s", c.servo_time_s);
   require_positive("min_horizon_s", c.min_horizon_s);
+  require_non_negative("arrive_early_s", c.arrive_early_s);
+  require_non_negative("assumed_mu", c.assumed_mu);
+  require_positive("friction_use", c.friction_use);
+  if (c.friction_use > 1.0) throw ParamError("friction_use", "must be in (0, 1] (got " + fmt(c.friction_use) + ")");
   for (const auto& [key, value] : s.engine_options) {
     if (!std::isfinite(value)) throw ParamError(key, "must be a finite number");
   }

@@ -24,6 +24,14 @@ struct HopperState {
   Vec2 foot_vel_m_s;
 };
 
+// What every engine reports and the compensator sees (SPEC §5): no engine details.
+struct Observation {
+  double time_s = 0.0;
+  HopperState state;
+  ContactPhase phase = ContactPhase::flight;
+  double slope_rad = 0.0;
+};
+
 // The slope plane through the origin, rising at phi toward +x.
 struct Slope {
   double phi_rad = 0.0;

@@ -66,8 +66,15 @@ struct ControlDef {
   double touchdown_angle_deg = 0.0;    // alpha_d of eq. (6) as a world angle (0 = vertical leg)
   double rate_hz = 0.0;                // 0: every sample; else zero-order hold at this rate
   double servo_time_s = 0.005;         // time constant of the flight spin-rate servo (eq. 8)
-  double min_horizon_s = 0.005;        // eq. (8) horizon T is never taken below this
+  double min_horizon_s = 0.01;         // eq. (8) horizon T is never taken below this
+  double arrive_early_s = 0.05;        // eq. (8) aims to reach alpha_d* this long before touchdown, then holds
   ImpactModel impact_model = ImpactModel::sticking;  // how A(phi), B(phi) are computed
+  // In stance the actuator's reaction goes through the foot into the ground. The
+  // compensator scales its stance command down so that the foot's force stays inside
+  // friction_use x the friction cone of the coefficient it assumes (assumed_mu); its
+  // estimate of the foot's force comes from its own model of the hopper.
+  double assumed_mu = 0.6;
+  double friction_use = 0.99;
 };
 
 struct Scenario {

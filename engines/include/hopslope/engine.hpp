@@ -12,14 +12,6 @@
 
 namespace hopslope {
 
-// What the compensator may see (SPEC §5). No engine details.
-struct Observation {
-  double time_s = 0.0;
-  HopperState state;
-  ContactPhase phase = ContactPhase::flight;
-  double slope_rad = 0.0;
-};
-
 // Contact diagnostics for metrics and reports; not shown to the compensator.
 struct ContactReport {
   bool foot_in_contact = false;

@@ -1,0 +1,82 @@
+#pragma once
+// The slope compensator of paper section IV.B (SPEC §5). It sees only an
+// Observation and returns the actuator pair; it never knows which engine runs it.
+// docs/model.md maps every paper equation (6)–(14) to the functions here.
+#include "hopslope/hopper.hpp"
+#include "hopslope/params.hpp"
+
+namespace hopslope {
+
+// The linearised impact model behind eq. (11): the spin change an impact gives,
+// Δω(α) = ΔL_impact(α)/I ≈ A + B·(α − α_d), I = mu·d0² the leg's inertia about the
+// centre of mass. A in rad/s, B in 1/s.
+struct ImpactCoefficients {
+  double a_rad_s = 0.0;
+  double b_per_s = 0.0;
+};
+
+// ΔL_impact/I and its derivative at leg angle alpha for an impact of the foot moving
+// at `foot_vel` (foot and body moving together, leg at rest length), eqs. (9)–(10).
+//  - sticking (paper eq. 4, the core's rule): the ground removes all foot momentum,
+//    J = −m_f·v_f;
+//  - normal (paper eq. 10): J = m_f(1+e)·v_n along the slope normal only.
+ImpactCoefficients impact_coefficients(ImpactModel model, double alpha_rad, Vec2 foot_vel, Slope slope,
+                                       double restitution, double rest_length_m);
+
+// Eq. (11): the touchdown angle minimising (A + B(α−α_d))²/(2B) + (α−α0)²/(2T).
+double touchdown_angle_eq11(double alpha_d, double alpha0, double flight_time_s, ImpactCoefficients ab);
+
+// Time until the foot reaches the slope on a ballistic arc at the centre of mass's
+// velocity (leg held); 0 if that arc does not leave the surface.
+double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2, Slope slope);
+
+// What the compensator decided at its last tick, for telemetry and tests.
+struct CompensatorTelemetry {
+  double alpha_target_rad = 0.0;   // alpha_d* of eq. (11) for the current flight
+  double alpha0_rad = 0.0;         // takeoff angle of the current flight
+  double flight_time_s = 0.0;      // T of eqs. (7)–(8), predicted at takeoff
+  ImpactCoefficients ab;           // A(phi), B(phi) used for the current flight
+  double pre_couple_nm = 0.0;      // eq. (13) torque held in the current stance window
+  double friction_scale = 1.0;     // last stance command's scale from the friction-cone limit
+  int flights = 0;
+};
+
+class Compensator {
+ public:
+  explicit Compensator(const Scenario& sc);
+
+  // Call once per sample, before the engine steps. Runs the control law at
+  // control.rate_hz (every sample when 0) and holds the command in between.
+  Actuation update(const Observation& obs);
+
+  const CompensatorTelemetry& telemetry() const { return tele_; }
+
+ private:
+  Actuation control_tick(const Observation& obs);
+  void begin_flight(const Observation& obs);
+  Actuation flight_command(const Observation& obs) const;
+  Actuation stance_command(const Observation& obs);
+  Actuation limit(Vec2 force) const;
+  Vec2 within_friction_cone(const HopperState& s, Vec2 force);
+
+  // Configuration (const after construction).
+  ControlDef def_;
+  HopperDef hopper_;
+  Slope slope_;
+  double gravity_m_s2_;
+  double restitution_;
+  double control_period_s_;
+
+  // State.
+  bool started_ = false;
+  ContactPhase last_phase_ = ContactPhase::flight;
+  double next_tick_s_ = 0.0;
+  Actuation held_{};
+  double touchdown_time_s_ = 0.0;
+  double predicted_stance_s_ = 0.0;
+  Vec2 last_flight_foot_vel_{};   // foot velocity at the last flight tick (impact velocity)
+  bool window_started_ = false;
+  CompensatorTelemetry tele_;
+};
+
+}  // namespace hopslope

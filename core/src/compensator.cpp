@@ -1,0 +1,191 @@
+#include "hopslope/compensator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace hopslope {
+
+ImpactCoefficients impact_coefficients(ImpactModel model, double alpha_rad, Vec2 foot_vel, Slope slope,
+                                       double restitution, double rest_length_m) {
+  // ΔL_impact = (r_f − r_c) × J with r_f − r_c = −(m_b/M)·d and d = d0·(sin α, cos α):
+  // ΔL = mu·d0·(ê × v) for the sticking impact, so ΔL/I = (ê × v)/d0 with I = mu·d0².
+  const Vec2 e{std::sin(alpha_rad), std::cos(alpha_rad)};
+  const Vec2 de{std::cos(alpha_rad), -std::sin(alpha_rad)};  // d ê / d α
+  if (model == ImpactModel::sticking) {
+    return {cross(e, foot_vel) / rest_length_m, cross(de, foot_vel) / rest_length_m};
+  }
+  // Eq. (10): J = −m_f(1+e)(n·v)·n, so ΔL/I = (1+e)(n·v)(ê × n)/d0 — the slope enters
+  // through ê × n = −sin(α + φ).
+  const double vn = dot(slope.normal, foot_vel);
+  return {(1.0 + restitution) * vn * cross(e, slope.normal) / rest_length_m,
+          (1.0 + restitution) * vn * cross(de, slope.normal) / rest_length_m};
+}
+
+double touchdown_angle_eq11(double alpha_d, double alpha0, double flight_time_s, ImpactCoefficients ab) {
+  // Eq. (11): α* = [α_d·B − A + α0/T] / [B + 1/T]. With B ≤ 0 the quadratic has no
+  // minimum; the only sane answer then is the desired angle itself.
+  const double inv_t = 1.0 / std::max(flight_time_s, 1e-9);
+  if (!(ab.b_per_s > 0.0)) return alpha_d;
+  return (alpha_d * ab.b_per_s - ab.a_rad_s + alpha0 * inv_t) / (ab.b_per_s + inv_t);
+}
+
+double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2, Slope slope) {
+  // Clearance of the foot on a ballistic arc at the centre-of-mass velocity:
+  // c(τ) = c0 + (n·v)τ − ½·g·cos φ·τ²; the positive root.
+  const HopperState& s = obs.state;
+  const double c0 = slope.clearance(s.foot_pos_m, hopper.foot_radius_m);
+  // The centre of mass's velocity, not the foot's: at liftoff the foot is still at
+  // rest, and in flight it oscillates about the centre of mass on the spring.
+  const Vec2 v = com_vel(hopper, s);
+  const double vn = dot(slope.normal, v);
+  const double gn = gravity_m_s2 * slope.normal.z;
+  // At liftoff the foot is still on (or a few µm into) the surface, c0 ≤ 0, and the
+  // centre of mass moves away from it: the positive root is the whole flight.
+  const double disc = vn * vn + 2.0 * gn * c0;
+  if (disc <= 0.0) return 0.0;
+  return std::max(0.0, (vn + std::sqrt(disc)) / gn);
+}
+
+Compensator::Compensator(const Scenario& sc)
+    : def_(sc.control),
+      hopper_(sc.hopper),
+      slope_(Slope::from_degrees(sc.ground.slope_deg)),
+      gravity_m_s2_(sc.sim.gravity_m_s2),
+      restitution_(sc.ground.restitution),
+      control_period_s_(sc.control.rate_hz > 0.0 ? 1.0 / sc.control.rate_hz : 0.0) {
+  validate(sc);
+  // Half a period of the body on the pinned spring: the stance time of an ideal hop,
+  // used until the first stance has been measured.
+  predicted_stance_s_ = std::numbers::pi * std::sqrt(hopper_.body_mass_kg / std::max(hopper_.spring_k_n_per_m, 1e-12));
+}
+
+Actuation Compensator::update(const Observation& obs) {
+  if (def_.mode == ControlMode::none) return {};
+  if (control_period_s_ == 0.0) return held_ = control_tick(obs);
+  // Zero-order hold at the control rate. The small tolerance keeps the tick
+  // schedule from slipping a sample through rounding of t = n·Δt.
+  if (!started_ || obs.time_s + 1e-12 >= next_tick_s_) {
+    held_ = control_tick(obs);
+    next_tick_s_ += control_period_s_;
+    if (next_tick_s_ <= obs.time_s) next_tick_s_ = obs.time_s + control_period_s_;
+  }
+  return held_;
+}
+
+Actuation Compensator::control_tick(const Observation& obs) {
+  if (!started_) {
+    started_ = true;
+    last_phase_ = obs.phase;
+    if (obs.phase == ContactPhase::flight) begin_flight(obs);
+    else touchdown_time_s_ = obs.time_s;
+  }
+  if (obs.phase != last_phase_) {
+    if (obs.phase == ContactPhase::flight) {
+      // Liftoff: measure the stance that ended; it predicts the next one.
+      const double stance = obs.time_s - touchdown_time_s_;
+      if (stance > 0.0) predicted_stance_s_ = stance;
+      begin_flight(obs);
+    } else {
+      touchdown_time_s_ = obs.time_s;
+      window_started_ = false;
+      tele_.pre_couple_nm = 0.0;
+    }
+    last_phase_ = obs.phase;
+  }
+  if (obs.phase == ContactPhase::flight) {
+    last_flight_foot_vel_ = obs.state.foot_vel_m_s;
+    return flight_command(obs);
+  }
+  return stance_command(obs);
+}
+
+void Compensator::begin_flight(const Observation& obs) {
+  ++tele_.flights;
+  const double alpha0 = leg_angle_rad(obs.state);
+  const double t_flight = std::max(predict_flight_time_s(obs, hopper_, gravity_m_s2_, slope_),
+                                   def_.min_horizon_s);
+  // The foot's velocity at the predicted touchdown: ballistic at the centre of mass's velocity.
+  const Vec2 v_td = com_vel(hopper_, obs.state) + Vec2{0.0, -gravity_m_s2_ * t_flight};
+  const double alpha_d = deg_to_rad(def_.touchdown_angle_deg);
+  tele_.alpha0_rad = alpha0;
+  tele_.flight_time_s = t_flight;
+  tele_.ab = impact_coefficients(def_.impact_model, alpha_d, v_td, slope_, restitution_, hopper_.rest_length_m);
+  tele_.alpha_target_rad = touchdown_angle_eq11(alpha_d, alpha0, t_flight, tele_.ab);
+}
+
+Actuation Compensator::flight_command(const Observation& obs) const {
+  if (def_.mode == ControlMode::damping) return {};
+  // Step 1, eqs. (7)–(8): the spin rate that reaches alpha_d*, ω0 = (α* − α)/T,
+  // recomputed every tick over the remaining time (a shrinking horizon), and a rate
+  // servo that realises it with the hip couple. T ends arrive_early_s before the
+  // predicted touchdown: eq. (8) taken literally lands the leg still spinning at ω0,
+  // and that spin becomes a tipping rate in stance.
+  const HopperState& s = obs.state;
+  const double t_rem = std::max(predict_flight_time_s(obs, hopper_, gravity_m_s2_, slope_) - def_.arrive_early_s,
+                                def_.min_horizon_s);
+  const double omega_cmd = (tele_.alpha_target_rad - leg_angle_rad(s)) / t_rem;
+  const Vec2 d = s.body_pos_m - s.foot_pos_m;
+  const double inertia = reduced_mass_kg(hopper_) * dot(d, d);
+  const double couple = inertia * (omega_cmd - leg_rate_rad_s(s)) / def_.servo_time_s;
+  return limit((couple / norm(d)) * leg_normal(d));
+}
+
+Actuation Compensator::stance_command(const Observation& obs) {
+  if (def_.mode == ControlMode::step1) return {};
+  const HopperState& s = obs.state;
+  // Eq. (14): F = −γ·v_horiz on the body, through the actuator pair (the reaction goes
+  // through the foot into the ground).
+  Vec2 force{-def_.gamma_kg_s * s.body_vel_m_s.x, 0.0};
+  if (def_.mode == ControlMode::both) {
+    // Step 2, eqs. (12)–(13): over the last t_s of the predicted stance, a constant
+    // couple τ = ΔL_pre/t_s with ΔL_pre = −L⁻ − ΔL_impact(next landing): cancel the
+    // present spin and pre-load the opposite of the next impact's angular impulse.
+    const double since_td = obs.time_s - touchdown_time_s_;
+    if (!window_started_ && since_td >= predicted_stance_s_ - def_.stance_window_s) {
+      window_started_ = true;
+      const double l_now = angular_momentum_com(hopper_, s);
+      const double inertia0 = reduced_mass_kg(hopper_) * hopper_.rest_length_m * hopper_.rest_length_m;
+      const double alpha_d = deg_to_rad(def_.touchdown_angle_deg);
+      const ImpactCoefficients next = impact_coefficients(def_.impact_model, alpha_d, last_flight_foot_vel_, slope_,
+                                                          restitution_, hopper_.rest_length_m);
+      const double dl_impact = inertia0 * next.a_rad_s;
+      tele_.pre_couple_nm = (-l_now - dl_impact) / def_.stance_window_s;
+    }
+    if (window_started_) {
+      const Vec2 d = s.body_pos_m - s.foot_pos_m;
+      force += (tele_.pre_couple_nm / norm(d)) * leg_normal(d);
+    }
+  }
+  return limit(within_friction_cone(s, force));
+}
+
+Vec2 Compensator::within_friction_cone(const HopperState& s, Vec2 force) {
+  // The foot's non-contact force with the command scaled by k in [0, 1]:
+  // F(k) = F0 − k·P, F0 = m_f·g + spring. Keep |t·F(k)| ≤ c·(−n·F(k)), c = use·mu,
+  // i.e. two linear inequalities p + k·q ≤ 0; take the largest k that meets both.
+  const Vec2 gravity{0.0, -gravity_m_s2_};
+  const Vec2 f0 = hopper_.foot_mass_kg * gravity + internal_forces(hopper_, s, {}).on_foot_N;
+  const double c = def_.friction_use * def_.assumed_mu;
+  const double n0 = -dot(slope_.normal, f0);
+  const double t0 = dot(slope_.tangent, f0);
+  const double a = dot(slope_.normal, force);   // N(k) = n0 + k·a
+  const double b = dot(slope_.tangent, force);  // T(k) = t0 − k·b
+  double k = 1.0;
+  const double ps[2] = {t0 - c * n0, -t0 - c * n0};
+  const double qs[2] = {-b - c * a, b - c * a};
+  for (int i = 0; i < 2; ++i) {
+    if (ps[i] > 0.0) { k = 0.0; break; }  // the passive force alone is outside the cone
+    if (qs[i] > 0.0) k = std::min(k, -ps[i] / qs[i]);
+  }
+  tele_.friction_scale = k;
+  return k * force;
+}
+
+Actuation Compensator::limit(Vec2 force) const {
+  const double mag = norm(force);
+  if (mag > hopper_.max_force_n && mag > 0.0) force *= hopper_.max_force_n / mag;
+  return {force};
+}
+
+}  // namespace hopslope

@@ -1,0 +1,17 @@
+# MuJoCo adapter (Debian libmujoco-dev 2.2.2). Debian's mujocoConfig.cmake exists, but its
+# imported target mujoco::mujoco lists /usr/include/libqhull_r/ in
+# INTERFACE_INCLUDE_DIRECTORIES, a folder that package does not install, and CMake stops
+# at generate time with "Imported target includes non-existent path". So the header and
+# library are found directly and linked PRIVATE: nothing outside this folder sees them.
+find_path(HOPSLOPE_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(HOPSLOPE_MUJOCO_LIBRARY NAMES mujoco)
+if(NOT HOPSLOPE_MUJOCO_INCLUDE_DIR OR NOT HOPSLOPE_MUJOCO_LIBRARY)
+  set(HOPSLOPE_ENGINE_MUJOCO_AVAILABLE FALSE PARENT_SCOPE)
+  return()
+endif()
+
+add_library(hopslope_engine_mujoco STATIC mujoco_engine.cpp)
+target_include_directories(hopslope_engine_mujoco SYSTEM PRIVATE ${HOPSLOPE_MUJOCO_INCLUDE_DIR})
+target_link_libraries(hopslope_engine_mujoco PRIVATE hopslope_engine_iface hopslope_warnings
+  ${HOPSLOPE_MUJOCO_LIBRARY})
+hopslope_conformance_test(mujoco mujoco_conformance_test.cpp)

@@ -1,0 +1,45 @@
+# The Open Dynamics Engine adapter. Needs ODE's double-precision build (dDOUBLE):
+# Debian's libode-dev, pkg-config name `ode`, whose .pc file says precision=dDOUBLE.
+pkg_check_modules(ODE IMPORTED_TARGET ode)
+if(NOT ODE_FOUND)
+  message(STATUS "hopslope: ODE not found by pkg-config (module 'ode')")
+  set(HOPSLOPE_ENGINE_ODE_AVAILABLE FALSE PARENT_SCOPE)
+  return()
+endif()
+
+# 1) What the package says it was built with.
+pkg_get_variable(ODE_PRECISION ode precision)
+if(ODE_PRECISION AND NOT ODE_PRECISION STREQUAL "dDOUBLE")
+  message(STATUS "hopslope: ODE ${ODE_VERSION} is the ${ODE_PRECISION} build; the adapter needs dDOUBLE")
+  set(HOPSLOPE_ENGINE_ODE_AVAILABLE FALSE PARENT_SCOPE)
+  return()
+endif()
+
+# 2) What the headers and the library agree on: dReal is double with these compile flags
+#    and dInitODE2 links, and the library itself reports ODE_double_precision.
+include(CheckCXXSourceRuns)
+include(CMakePushCheckState)
+cmake_push_check_state(RESET)
+set(CMAKE_REQUIRED_LIBRARIES PkgConfig::ODE)
+set(CMAKE_REQUIRED_QUIET ON)
+check_cxx_source_runs([=[
+#include <ode/ode.h>
+static_assert(sizeof(dReal) == sizeof(double), "not dDOUBLE");
+int main() {
+  if (!dInitODE2(0)) return 1;
+  const int ok = dCheckConfiguration("ODE_double_precision");
+  dCloseODE();
+  return ok ? 0 : 2;
+}
+]=] HOPSLOPE_ODE_IS_DOUBLE)
+cmake_pop_check_state()
+if(NOT HOPSLOPE_ODE_IS_DOUBLE)
+  message(STATUS "hopslope: ODE ${ODE_VERSION} found but it is not a working double-precision (dDOUBLE) build")
+  set(HOPSLOPE_ENGINE_ODE_AVAILABLE FALSE PARENT_SCOPE)
+  return()
+endif()
+message(STATUS "hopslope: ODE ${ODE_VERSION} (dDOUBLE)")
+
+add_library(hopslope_engine_ode STATIC ode_engine.cpp)
+target_link_libraries(hopslope_engine_ode PRIVATE hopslope_engine_iface hopslope_warnings PkgConfig::ODE)
+hopslope_conformance_test(ode ode_conformance_test.cpp)

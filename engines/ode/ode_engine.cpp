@@ -1,0 +1,368 @@
+// The hopper in the Open Dynamics Engine (ODE 0.16, double precision). ENGINE.md in this
+// folder documents every setting below, why it has its value, and what changes with it.
+//
+// Frame: ODE's Plane2D joint keeps a body in ODE's z = 0 plane, so hopslope's (x, z) is
+// mapped onto ODE's (X, Y) with gravity along −Y, and ODE's Z is hopslope's y (always 0).
+// Rotation: the same Plane2D joint removes rotation about X and Y; its angular motor, with
+// target velocity 0 and unbounded force, removes rotation about Z. The spheres therefore
+// cannot roll: friction at the foot acts on translation only (SPEC §2: it slides).
+// Contact: the slope is a static dCreatePlane geom; each step a simple space is collided,
+// the near callback makes one dContact joint per sphere touching the plane (ODE's
+// sphere–plane test makes one point) in a joint group emptied before the next collision.
+// One friction row along the slope's tangent, mu as a Coulomb coefficient (dContactApprox1).
+#include <ode/ode.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "hopslope/engine.hpp"
+
+static_assert(sizeof(dReal) == sizeof(double), "hopslope needs ODE built for double precision (dDOUBLE)");
+
+namespace hopslope {
+namespace {
+
+constexpr const char* kPrefix = "ode";
+constexpr int kBody = 0;
+constexpr int kFoot = 1;
+// Collision categories: the spheres collide with the slope only, never with each other
+// (the leg is a spring computed outside ODE, not a collision pair).
+constexpr unsigned long kSphereCategory = 1UL;
+constexpr unsigned long kSlopeCategory = 2UL;
+constexpr std::size_t kBodyStateSize = 13;  // position 3, quaternion 4, linear 3, angular 3
+
+// Holds one reference to the ODE library: dInitODE2 / dCloseODE are reference counted
+// inside ODE (not thread-safe: create and destroy engines on one thread at a time).
+// Collision data is allocated for the constructing thread; step on that thread.
+class OdeLibrary {
+ public:
+  OdeLibrary() {
+    if (dInitODE2(0) == 0) throw std::runtime_error("ode: dInitODE2 failed");
+    if (dAllocateODEDataForThread(dAllocateMaskAll) == 0) {
+      dCloseODE();
+      throw std::runtime_error("ode: dAllocateODEDataForThread failed");
+    }
+    if (dCheckConfiguration("ODE_double_precision") == 0) {
+      dCloseODE();
+      throw std::runtime_error("ode: the ODE library is not the double-precision build");
+    }
+  }
+  ~OdeLibrary() { dCloseODE(); }
+  OdeLibrary(const OdeLibrary&) = delete;
+  OdeLibrary& operator=(const OdeLibrary&) = delete;
+};
+
+struct OdeOptions {
+  bool use_kinetic_mu = false;
+  double erp = 0.2;
+  double cfm = 1e-10;
+  double max_correcting_vel = 0.0;
+  double surface_layer = 0.0;
+  bool quickstep = false;
+  int iterations = 50;
+};
+
+bool read_flag(const Scenario& sc, std::string_view key, bool fallback) {
+  const double v = engine_option(sc, kPrefix, key, fallback ? 1.0 : 0.0);
+  if (v != 0.0 && v != 1.0) throw ParamError("ode." + std::string(key), "must be 0 or 1");
+  return v == 1.0;
+}
+
+double read_range(const Scenario& sc, std::string_view key, double fallback, double lo, double hi) {
+  const double v = engine_option(sc, kPrefix, key, fallback);
+  if (!(v >= lo && v <= hi))
+    throw ParamError("ode." + std::string(key), "must be in [" + format_double(lo) + ", " + format_double(hi) + "]");
+  return v;
+}
+
+OdeOptions read_options(const Scenario& sc) {
+  check_engine_options(sc, kPrefix,
+                       {"use_kinetic_mu", "erp", "cfm", "max_correcting_vel", "surface_layer", "quickstep", "iterations"});
+  OdeOptions o;
+  o.use_kinetic_mu = read_flag(sc, "use_kinetic_mu", o.use_kinetic_mu);
+  o.erp = read_range(sc, "erp", o.erp, 0.0, 1.0);
+  o.cfm = read_range(sc, "cfm", o.cfm, 0.0, 1.0);
+  o.max_correcting_vel = read_range(sc, "max_correcting_vel", o.max_correcting_vel, 0.0, dInfinity);
+  o.surface_layer = read_range(sc, "surface_layer", o.surface_layer, 0.0, 0.01);
+  o.quickstep = read_flag(sc, "quickstep", o.quickstep);
+  const double it = read_range(sc, "iterations", o.iterations, 1.0, 100000.0);
+  if (it != std::floor(it)) throw ParamError("ode.iterations", "must be a whole number");
+  o.iterations = static_cast<int>(it);
+  return o;
+}
+
+class OdeEngine final : public Engine {
+ public:
+  explicit OdeEngine(const Scenario& sc)
+      : hopper_(sc.hopper),
+        slope_(Slope::from_degrees(sc.ground.slope_deg)),
+        dt_s_(sc.sim.dt_s),
+        opt_(read_options(sc)),
+        mu_(opt_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static),
+        restitution_(sc.ground.restitution) {
+    world_ = dWorldCreate();
+    dWorldSetGravity(world_, 0.0, -sc.sim.gravity_m_s2, 0.0);
+    // Set before any joint is made: joint motors copy the world CFM when created.
+    dWorldSetERP(world_, opt_.erp);
+    dWorldSetCFM(world_, opt_.cfm);
+    dWorldSetContactMaxCorrectingVel(world_, opt_.max_correcting_vel);
+    dWorldSetContactSurfaceLayer(world_, opt_.surface_layer);
+    dWorldSetQuickStepNumIterations(world_, opt_.iterations);
+    dWorldSetAutoDisableFlag(world_, 0);
+    dWorldSetLinearDamping(world_, 0.0);
+    dWorldSetAngularDamping(world_, 0.0);
+
+    space_ = dSimpleSpaceCreate(nullptr);
+    plane_ = dCreatePlane(space_, slope_.normal.x, slope_.normal.z, 0.0, 0.0);
+    dGeomSetCategoryBits(plane_, kSlopeCategory);
+    dGeomSetCollideBits(plane_, kSphereCategory);
+    contacts_ = dJointGroupCreate(0);
+
+    const HopperState s0 = initial_state(sc);
+    make_sphere(kBody, hopper_.body_mass_kg, hopper_.body_radius_m, s0.body_pos_m);
+    make_sphere(kFoot, hopper_.foot_mass_kg, hopper_.foot_radius_m, s0.foot_pos_m);
+
+    // The contact template: everything but the geometry is fixed for the whole run.
+    for (dContact& c : contact_) {
+      c = dContact{};
+      c.surface.mode = dContactApprox1 | dContactMu2 | dContactFDir1 | dContactSoftERP | dContactSoftCFM;
+      c.surface.mu = mu_;
+      c.surface.mu2 = 0.0;  // no friction row out of the motion plane (Plane2D holds it)
+      c.surface.soft_erp = opt_.erp;
+      c.surface.soft_cfm = opt_.cfm;
+      if (restitution_ > 0.0) {
+        c.surface.mode |= dContactBounce;
+        c.surface.bounce = restitution_;
+        c.surface.bounce_vel = 0.0;
+      }
+      c.fdir1[0] = slope_.tangent.x;
+      c.fdir1[1] = slope_.tangent.z;
+      c.fdir1[2] = 0.0;
+    }
+    // Touch the joint group's arena and the stepper's memory once, here, so the first
+    // step() does not allocate them (see ENGINE.md, "allocation").
+    prime_memory();
+  }
+
+  ~OdeEngine() override {
+    dJointGroupDestroy(contacts_);
+    dSpaceDestroy(space_);  // destroys the geoms it holds (cleanup mode on by default)
+    dWorldDestroy(world_);  // destroys the bodies and the Plane2D joints
+  }
+  OdeEngine(const OdeEngine&) = delete;
+  OdeEngine& operator=(const OdeEngine&) = delete;
+
+  std::string_view name() const override { return kPrefix; }
+
+  void step(const Actuation& act) override {
+    const InternalForces f = internal_forces(hopper_, state(), act);
+    dBodyAddForce(body_[kBody], f.on_body_N.x, f.on_body_N.z, 0.0);
+    dBodyAddForce(body_[kFoot], f.on_foot_N.x, f.on_foot_N.z, 0.0);
+
+    dJointGroupEmpty(contacts_);
+    touching_[kBody] = touching_[kFoot] = false;
+    feedback_[kBody] = feedback_[kFoot] = dJointFeedback{};
+    dSpaceCollide(space_, this, &OdeEngine::near_callback);
+
+    if (opt_.quickstep)
+      dWorldQuickStep(world_, dt_s_);
+    else
+      dWorldStep(world_, dt_s_);
+
+    foot_normal_N_ = touching_[kFoot] ? normal_component(feedback_[kFoot]) : 0.0;
+    body_touched_ = touching_[kBody];
+    ++sample_;
+    time_s_ = static_cast<double>(sample_) * dt_s_;
+  }
+
+  Observation observe() const override {
+    return {time_s_, state(), foot_normal_N_ > 0.0 ? ContactPhase::stance : ContactPhase::flight, slope_.phi_rad};
+  }
+
+  ContactReport contact() const override {
+    ContactReport r;
+    r.foot_in_contact = foot_normal_N_ > 0.0;
+    r.normal_force_N = foot_normal_N_;
+    const double c = slope_.clearance(foot_pos(), hopper_.foot_radius_m);
+    r.penetration_m = c < 0.0 ? -c : 0.0;
+    r.body_touched_ground = body_touched_;
+    return r;
+  }
+
+  // Saves the full 3-D state of both bodies (position, orientation, linear and angular
+  // velocity) and the last step's contact results, so observe() and contact() after a
+  // restore equal those at the save. Nothing else carries over between ODE steps here:
+  // contact joints are rebuilt every step from the geometry, dWorldStep (Dantzig LCP)
+  // starts each solve from zero, and the QuickStep of this build has no warm start
+  // (WARM_STARTING is off in ODE 0.16), force accumulators are empty between steps.
+  EngineSnapshot save() const override {
+    EngineSnapshot snap;
+    snap.time_s = time_s_;
+    snap.data.reserve(2 * kBodyStateSize + 4);
+    for (dBodyID b : body_) {
+      const dReal* p = dBodyGetPosition(b);
+      const dReal* q = dBodyGetQuaternion(b);
+      const dReal* v = dBodyGetLinearVel(b);
+      const dReal* w = dBodyGetAngularVel(b);
+      snap.data.insert(snap.data.end(), {p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], w[0], w[1], w[2]});
+    }
+    snap.data.insert(snap.data.end(),
+                     {foot_normal_N_, body_touched_ ? 1.0 : 0.0, static_cast<double>(sample_), 0.0});
+    return snap;
+  }
+
+  void restore(const EngineSnapshot& snap) override {
+    if (snap.data.size() != 2 * kBodyStateSize + 4) throw std::invalid_argument("ode: snapshot of the wrong size");
+    const double* d = snap.data.data();
+    for (dBodyID b : body_) {
+      dBodySetPosition(b, d[0], d[1], d[2]);
+      const dQuaternion q{d[3], d[4], d[5], d[6]};
+      dBodySetQuaternion(b, q);
+      dBodySetLinearVel(b, d[7], d[8], d[9]);
+      dBodySetAngularVel(b, d[10], d[11], d[12]);
+      d += kBodyStateSize;
+    }
+    foot_normal_N_ = d[0];
+    body_touched_ = d[1] != 0.0;
+    sample_ = static_cast<long long>(d[2]);
+    time_s_ = snap.time_s;
+  }
+
+  std::vector<EngineSetting> settings() const override {
+    const std::string f = format_double(opt_.erp);
+    const std::string c = format_double(opt_.cfm);
+    return {
+        {"ode.stepper", opt_.quickstep ? "dWorldQuickStep" : "dWorldStep",
+         opt_.quickstep ? "projected Gauss-Seidel (SOR), ode.iterations sweeps" : "Dantzig LCP, exact per step"},
+        {"ode.quickstep", opt_.quickstep ? "1" : "0", "0: dWorldStep, 1: dWorldQuickStep"},
+        {"ode.iterations", std::to_string(opt_.iterations), "QuickStep sweeps (unused by dWorldStep)"},
+        {"ode.erp", f, "world ERP and contact soft_erp"},
+        {"ode.cfm", c, "world CFM and contact soft_cfm: contact creep cfm*N m/s"},
+        {"ode.max_correcting_vel", format_double(opt_.max_correcting_vel),
+         "m/s, cap on the ERP push-out of a contact (0: penetration is never pushed out)"},
+        {"ode.surface_layer", format_double(opt_.surface_layer), "m, penetration left uncorrected"},
+        {"ode.use_kinetic_mu", opt_.use_kinetic_mu ? "1" : "0", "0: mu_static, 1: mu_kinetic"},
+        {"ode.mu", format_double(mu_), "Coulomb coefficient of the one friction row"},
+        {"ode.contact_mode", "dContactApprox1|dContactMu2(mu2=0)|dContactFDir1(slope tangent)|SoftERP|SoftCFM",
+         "friction bound mu*N; one friction row in the motion plane"},
+        {"ode.restitution", format_double(restitution_), restitution_ > 0.0 ? "dContactBounce, bounce_vel 0" : "no bounce"},
+        {"ode.geometry", "body and foot dSphere, slope dPlane (static), simple space",
+         "spheres do not collide with each other"},
+        {"ode.constraint", "dJointPlane2D per body, angle motor vel 0 fmax inf",
+         "hopslope (x,z) = ODE (X,Y), gravity -Y; no rotation"},
+        {"ode.integrator", "semi-implicit Euler (ODE): v += a dt, x += v_new dt", "differs from paper eq. (1)"},
+        {"ode.stance", "contact feedback normal force on the foot > 0", ""},
+        {"ode.version", dGetConfiguration(), "dGetConfiguration()"},
+    };
+  }
+
+ private:
+  void make_sphere(int i, double mass_kg, double radius_m, Vec2 pos) {
+    body_[i] = dBodyCreate(world_);
+    dMass m;
+    dMassSetSphereTotal(&m, mass_kg, radius_m);
+    dBodySetMass(body_[i], &m);
+    dBodySetPosition(body_[i], pos.x, pos.z, 0.0);
+    geom_[i] = dCreateSphere(space_, radius_m);
+    dGeomSetBody(geom_[i], body_[i]);
+    dGeomSetCategoryBits(geom_[i], kSphereCategory);
+    dGeomSetCollideBits(geom_[i], kSlopeCategory);
+    plane2d_[i] = dJointCreatePlane2D(world_, nullptr);
+    dJointAttach(plane2d_[i], body_[i], nullptr);
+    dJointSetPlane2DAngleParam(plane2d_[i], dParamVel, 0.0);
+    dJointSetPlane2DAngleParam(plane2d_[i], dParamFMax, dInfinity);
+  }
+
+  // One contact joint per body, made once with the body deep in the slope, and one step
+  // of both steppers: allocates the joint group's arena and the working memory of both
+  // steppers for the largest system this model has (2 bodies, 2 Plane2D, 2 contacts);
+  // then the state is put back exactly.
+  void prime_memory() {
+    const EngineSnapshot s = save();
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int i = 0; i < 2; ++i) {
+        dContact c = contact_[i];
+        c.geom.pos[0] = c.geom.pos[1] = c.geom.pos[2] = 0.0;
+        c.geom.normal[0] = slope_.normal.x;
+        c.geom.normal[1] = slope_.normal.z;
+        c.geom.normal[2] = 0.0;
+        c.geom.depth = 0.0;
+        c.geom.g1 = geom_[i];
+        c.geom.g2 = plane_;
+        const dJointID j = dJointCreateContact(world_, contacts_, &c);
+        dJointAttach(j, body_[i], nullptr);
+        dJointSetFeedback(j, &feedback_[i]);
+      }
+      if (pass == 0)
+        dWorldStep(world_, dt_s_);
+      else
+        dWorldQuickStep(world_, dt_s_);
+      dJointGroupEmpty(contacts_);
+      restore(s);
+    }
+    feedback_[kBody] = feedback_[kFoot] = dJointFeedback{};
+  }
+
+  static void near_callback(void* data, dGeomID o1, dGeomID o2) {
+    auto* self = static_cast<OdeEngine*>(data);
+    const dGeomID sphere = o1 == self->plane_ ? o2 : o1;
+    const int i = sphere == self->geom_[kBody] ? kBody : kFoot;
+    dContact& c = self->contact_[i];
+    // Always (sphere, plane): the normal then points out of the slope, into the sphere.
+    if (dCollide(sphere, self->plane_, 1, &c.geom, sizeof(dContact)) == 0) return;
+    const dJointID j = dJointCreateContact(self->world_, self->contacts_, &c);
+    dJointAttach(j, self->body_[i], nullptr);
+    dJointSetFeedback(j, &self->feedback_[i]);
+    self->touching_[i] = true;
+  }
+
+  double normal_component(const dJointFeedback& fb) const {
+    return fb.f1[0] * slope_.normal.x + fb.f1[1] * slope_.normal.z;
+  }
+
+  Vec2 foot_pos() const {
+    const dReal* p = dBodyGetPosition(body_[kFoot]);
+    return {p[0], p[1]};
+  }
+
+  HopperState state() const {
+    const dReal* bp = dBodyGetPosition(body_[kBody]);
+    const dReal* bv = dBodyGetLinearVel(body_[kBody]);
+    const dReal* fp = dBodyGetPosition(body_[kFoot]);
+    const dReal* fv = dBodyGetLinearVel(body_[kFoot]);
+    return {{bp[0], bp[1]}, {bv[0], bv[1]}, {fp[0], fp[1]}, {fv[0], fv[1]}};
+  }
+
+  OdeLibrary library_;  // first member: ODE is initialised before and closed after the rest
+  HopperDef hopper_;
+  Slope slope_;
+  double dt_s_;
+  OdeOptions opt_;
+  double mu_;
+  double restitution_;
+
+  dWorldID world_ = nullptr;
+  dSpaceID space_ = nullptr;
+  dGeomID plane_ = nullptr;
+  dJointGroupID contacts_ = nullptr;
+  dBodyID body_[2] = {nullptr, nullptr};
+  dGeomID geom_[2] = {nullptr, nullptr};
+  dJointID plane2d_[2] = {nullptr, nullptr};
+  dContact contact_[2] = {};
+  dJointFeedback feedback_[2] = {};
+  bool touching_[2] = {false, false};
+
+  double foot_normal_N_ = 0.0;  // ground on foot along n, over the last step
+  bool body_touched_ = false;
+  long long sample_ = 0;
+  double time_s_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<Engine> make_ode_engine(const Scenario& sc) { return std::make_unique<OdeEngine>(sc); }
+
+}  // namespace hopslope

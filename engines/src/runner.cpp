@@ -1,0 +1,62 @@
+#include "hopslope/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace hopslope {
+
+long long sample_count(const Scenario& sc) { return std::llround(sc.sim.duration_s / sc.sim.dt_s); }
+
+long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metrics, long long steps,
+                   const RunOptions& opts, std::vector<TrajectorySample>* trajectory, int decimation) {
+  constexpr long long kProgressMask = (1LL << 17) - 1;
+  Observation obs = engine.observe();
+  long long n = 0;
+  while (n < steps) {
+    const Actuation act = comp.update(obs);
+    engine.step(act);
+    ++n;
+    obs = engine.observe();
+    const ContactReport contact = engine.contact();
+    const bool alive = metrics.add(obs, contact, act);
+    if (trajectory != nullptr && (n % decimation == 0 || !alive)) {
+      trajectory->push_back({obs.time_s, obs.state.body_pos_m, obs.state.foot_pos_m, obs.state.body_vel_m_s,
+                             leg_angle_rad(obs.state), obs.phase == ContactPhase::stance ? 1 : 0,
+                             act.force_on_body_N, contact.normal_force_N});
+    }
+    if (!alive) break;
+    if ((n & kProgressMask) == 0 && opts.progress) opts.progress(static_cast<double>(n) / static_cast<double>(steps));
+  }
+  return n;
+}
+
+RunResult run_scenario(const Scenario& sc, const std::string& engine_name, const RunOptions& opts) {
+  validate(sc);
+  std::unique_ptr<Engine> engine = create_engine(engine_name, sc);
+  Compensator comp(sc);
+  const Observation first = engine->observe();
+  MetricsAccumulator metrics(sc, first);
+  const long long steps = sample_count(sc);
+
+  RunResult r;
+  r.engine = engine_name;
+  r.scenario = sc;
+  r.settings = engine->settings();
+  const int decimation = sc.sim.trajectory_decimation;
+  if (opts.record_trajectory) {
+    r.trajectory.reserve(static_cast<std::size_t>(steps / decimation) + 3);
+    r.trajectory.push_back({first.time_s, first.state.body_pos_m, first.state.foot_pos_m, first.state.body_vel_m_s,
+                            leg_angle_rad(first.state), first.phase == ContactPhase::stance ? 1 : 0, {}, 0.0});
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const long long taken = run_loop(*engine, comp, metrics, steps, opts, opts.record_trajectory ? &r.trajectory : nullptr,
+                                   decimation);
+  const auto t1 = std::chrono::steady_clock::now();
+  r.wall_s = std::chrono::duration<double>(t1 - t0).count();
+  r.steps_per_s = r.wall_s > 0.0 ? static_cast<double>(taken) / r.wall_s : 0.0;
+  r.metrics = metrics.finish(engine->observe());
+  r.control = comp.telemetry();
+  return r;
+}
+
+}  // namespace hopslope

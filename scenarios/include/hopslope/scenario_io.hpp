@@ -1,0 +1,39 @@
+#pragma once
+// Scenarios as files: each scenario is written once, as JSON under scenarios/, and
+// embedded in the binary at build time so that every tool, test and benchmark loads
+// the same definition. A path (anything ending in .json) loads that file instead.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hopslope/params.hpp"
+
+namespace hopslope {
+
+// Names of the embedded scenarios and scenario sets.
+std::vector<std::string> builtin_scenarios();
+
+// Loads a single scenario by built-in name or path. Throws ParamError("scenario", ...)
+// for an unknown name, a missing file or bad JSON, and ParamError(key, ...) for a bad
+// parameter. The result is validated.
+Scenario load_scenario(const std::string& name_or_path);
+
+// Applies "key=value" overrides in order, then validates.
+void apply_overrides(Scenario& sc, const std::vector<std::string>& assignments);
+
+// A scenario set (like "paper"): named runs over a base scenario.
+struct ScenarioRun {
+  std::string label;
+  std::string title;
+  double paper_drift_m = 0.0;  // what the paper reports, NaN if nothing
+  Scenario scenario;
+};
+struct ScenarioSet {
+  std::string name;
+  std::string description;
+  std::vector<ScenarioRun> runs;
+};
+// Overrides are applied to every run after the run's own parameters.
+ScenarioSet load_scenario_set(const std::string& name_or_path, const std::vector<std::string>& overrides = {});
+
+}  // namespace hopslope

@@ -1,0 +1,24 @@
+#pragma once
+// Runs many independent scenarios on a few threads. Each run is independent and
+// deterministic, so the results do not depend on the number of threads.
+#include <string>
+#include <vector>
+
+#include "hopslope/runner.hpp"
+
+namespace hopslope {
+
+struct RunRequest {
+  std::string label;
+  std::string engine;
+  Scenario scenario;
+  bool record_trajectory = false;
+};
+
+// Prints one progress line per finished run to stderr when `progress` is true.
+// Rethrows the first error after all threads stop.
+std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int jobs, bool progress);
+
+int default_jobs();
+
+}  // namespace hopslope
