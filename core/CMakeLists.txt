@@ -3,6 +3,7 @@
 add_library(hopslope_core
   src/params.cpp
   src/core_model.cpp
+  src/core_batch.cpp
   src/compensator.cpp
 )
 target_include_directories(hopslope_core PUBLIC include)

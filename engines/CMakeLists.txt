@@ -48,6 +48,7 @@ set(HOPSLOPE_CONFORMANCE_SUITE ${PROJECT_SOURCE_DIR}/tests/conformance/conforman
 function(hopslope_conformance_test name source)
   if(HOPSLOPE_BUILD_TESTS)
     add_executable(conformance_${name} ${HOPSLOPE_CONFORMANCE_SUITE} ${source})
+    # The conformance suite source and its per-engine instantiation, one binary per engine.
     target_include_directories(conformance_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/conformance)
     target_link_libraries(conformance_${name} PRIVATE hopslope_engine_api hopslope_scenarios
       GTest::gtest GTest::gtest_main hopslope_warnings)

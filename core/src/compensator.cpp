@@ -25,7 +25,7 @@ ImpactCoefficients impact_coefficients(ImpactModel model, double alpha_rad, Vec2
 double touchdown_angle_eq11(double alpha_d, double alpha0, double flight_time_s, ImpactCoefficients ab) {
   // Eq. (11): α* = [α_d·B − A + α0/T] / [B + 1/T]. With B ≤ 0 the quadratic has no
   // minimum; the only sane answer then is the desired angle itself.
-  const double inv_t = 1.0 / std::max(flight_time_s, 1e-9);
+  const double inv_t = 1.0 / std::max(flight_time_s, 1e-9);  // 1/inf = 0: no flight term
   if (!(ab.b_per_s > 0.0)) return alpha_d;
   return (alpha_d * ab.b_per_s - ab.a_rad_s + alpha0 * inv_t) / (ab.b_per_s + inv_t);
 }
@@ -111,7 +111,9 @@ void Compensator::begin_flight(const Observation& obs) {
   tele_.alpha0_rad = alpha0;
   tele_.flight_time_s = t_flight;
   tele_.ab = impact_coefficients(def_.impact_model, alpha_d, v_td, slope_, restitution_, hopper_.rest_length_m);
-  tele_.alpha_target_rad = touchdown_angle_eq11(alpha_d, alpha0, t_flight, tele_.ab);
+  // The weight scales 1/T, i.e. divides the flight time seen by eq. (11).
+  const double t_eff = def_.eq11_flight_weight > 0.0 ? t_flight / def_.eq11_flight_weight : 1e300;
+  tele_.alpha_target_rad = touchdown_angle_eq11(alpha_d, alpha0, t_eff, tele_.ab);
 }
 
 Actuation Compensator::flight_command(const Observation& obs) const {

@@ -32,6 +32,7 @@ const std::vector<Row>& rows() {
       {{"drop_height_m", "m", "initial foot centre height above the surface point beneath it"}, HOPSLOPE_FIELD(initial.drop_height_m)},
       {{"tilt_deg", "deg", "initial leg tilt alpha0 from vertical, + = body uphill"}, HOPSLOPE_FIELD(initial.tilt_deg)},
       {{"foot_x_m", "m", "initial foot x"}, HOPSLOPE_FIELD(initial.foot_x_m)},
+      {{"leg_stretch_m", "m", "initial spring stretch: body starts at rest_length + this (0 = SPEC section 4)"}, HOPSLOPE_FIELD(initial.leg_stretch_m)},
       {{"dt_s", "s", "sample time (5e-6 = 200 kHz)"}, HOPSLOPE_FIELD(sim.dt_s)},
       {{"duration_s", "s", "simulated time"}, HOPSLOPE_FIELD(sim.duration_s)},
       {{"gravity_m_s2", "m/s^2", "gravitational acceleration g"}, HOPSLOPE_FIELD(sim.gravity_m_s2)},
@@ -45,6 +46,7 @@ const std::vector<Row>& rows() {
       {{"control_rate_hz", "Hz", "compensator rate, zero-order hold (0 = every sample)"}, HOPSLOPE_FIELD(control.rate_hz)},
       {{"servo_time_s", "s", "time constant of the flight spin-rate servo realising eq. (8)"}, HOPSLOPE_FIELD(control.servo_time_s)},
       {{"min_horizon_s", "s", "eq. (8) flight-time horizon is never taken below this"}, HOPSLOPE_FIELD(control.min_horizon_s)},
+      {{"eq11_flight_weight", "1", "weight of eq. (11)'s 1/T term (1 = paper; 0 = land at the impact-cancelling angle)"}, HOPSLOPE_FIELD(control.eq11_flight_weight)},
       {{"arrive_early_s", "s", "step 1 reaches alpha_d* this long before the predicted touchdown, then holds it"}, HOPSLOPE_FIELD(control.arrive_early_s)},
       {{"assumed_mu", "1", "friction coefficient the compensator assumes when limiting its stance force"}, HOPSLOPE_FIELD(control.assumed_mu)},
       {{"friction_use", "1", "fraction of the assumed friction cone the stance command may use, (0, 1]"}, HOPSLOPE_FIELD(control.friction_use)},
@@ -187,6 +189,9 @@ void validate(const Scenario& s) {
   require_finite("tilt_deg", s.initial.tilt_deg);
   if (std::abs(s.initial.tilt_deg) >= 90.0) throw ParamError("tilt_deg", "must be in (-90, 90) degrees");
   require_finite("foot_x_m", s.initial.foot_x_m);
+  require_finite("leg_stretch_m", s.initial.leg_stretch_m);
+  if (h.rest_length_m + s.initial.leg_stretch_m <= h.body_radius_m + h.foot_radius_m)
+    throw ParamError("leg_stretch_m", "the initial leg would make the body and foot spheres overlap");
   require_positive("dt_s", s.sim.dt_s);
   require_positive("duration_s", s.sim.duration_s);
   if (s.sim.duration_s / s.sim.dt_s > 1e10) throw ParamError("duration_s", "more than 1e10 samples");
@@ -202,6 +207,7 @@ void validate(const Scenario& s) {
   require_positive("servo_time_s", c.servo_time_s);
   require_positive("min_horizon_s", c.min_horizon_s);
   require_non_negative("arrive_early_s", c.arrive_early_s);
+  require_non_negative("eq11_flight_weight", c.eq11_flight_weight);
   require_non_negative("assumed_mu", c.assumed_mu);
   require_positive("friction_use", c.friction_use);
   if (c.friction_use > 1.0) throw ParamError("friction_use", "must be in (0, 1] (got " + fmt(c.friction_use) + ")");

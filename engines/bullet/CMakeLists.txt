@@ -1,20 +1,46 @@
-# Bullet Physics 3 adapter, double precision (pkg-config module bullet-float64).
-# The SDK and its -DBT_USE_DOUBLE_PRECISION define stay PRIVATE to this target: nothing
-# outside this folder includes a Bullet header, and the define must never leak into
-# code that does not link the float64 libraries.
+# Bullet Physics 3 adapter, double precision (Debian's libbullet-dev, pkg-config module
+# bullet-float64: the *-float64 libraries and Cflags -DBT_USE_DOUBLE_PRECISION).
 pkg_check_modules(BULLET IMPORTED_TARGET bullet-float64)
 if(NOT BULLET_FOUND)
+  message(STATUS "hopslope: Bullet not found by pkg-config (module 'bullet-float64')")
   set(HOPSLOPE_ENGINE_BULLET_AVAILABLE FALSE PARENT_SCOPE)
   return()
 endif()
 
+# The headers compiled with BT_USE_DOUBLE_PRECISION and the library must agree: a float
+# library behind double headers corrupts every struct silently. Call a function compiled
+# into the library (btSphereShape::calculateLocalInertia) and check its double result.
+include(CheckCXXSourceRuns)
+include(CMakePushCheckState)
+cmake_push_check_state(RESET)
+set(CMAKE_REQUIRED_LIBRARIES PkgConfig::BULLET)
+set(CMAKE_REQUIRED_DEFINITIONS -DBT_USE_DOUBLE_PRECISION)
+set(CMAKE_REQUIRED_QUIET ON)
+check_cxx_source_runs([=[
+#include <btBulletCollisionCommon.h>
+static_assert(sizeof(btScalar) == sizeof(double), "not double precision");
+int main() {
+  btSphereShape s(btScalar(0.5));
+  btVector3 inertia(0, 0, 0);
+  s.calculateLocalInertia(btScalar(2), inertia);  // 0.4 m r^2 = 0.2
+  const double d = inertia.x() - 0.2;
+  return (d < 1e-15 && d > -1e-15 && inertia.y() == inertia.x()) ? 0 : 1;
+}
+]=] HOPSLOPE_BULLET_IS_DOUBLE)
+cmake_pop_check_state()
+if(NOT HOPSLOPE_BULLET_IS_DOUBLE)
+  message(STATUS "hopslope: Bullet ${BULLET_VERSION} found but it is not a working double-precision build")
+  set(HOPSLOPE_ENGINE_BULLET_AVAILABLE FALSE PARENT_SCOPE)
+  return()
+endif()
+message(STATUS "hopslope: Bullet ${BULLET_VERSION} (double precision)")
+
 add_library(hopslope_engine_bullet STATIC bullet_engine.cpp)
-# PkgConfig::BULLET carries the include path, the libraries and -DBT_USE_DOUBLE_PRECISION
-# (from the .pc Cflags); linked PRIVATE, so none of them propagate to dependants. The
-# explicit define makes the precision independent of how the .pc file spells it.
+# PkgConfig::BULLET carries the include path (as a system include: Bullet's headers are
+# not -Wshadow/-Wconversion clean), the libraries and -DBT_USE_DOUBLE_PRECISION from the
+# .pc Cflags. All PRIVATE: no Bullet header, library or define reaches any dependant.
+# The explicit define keeps the precision independent of how the .pc file spells it.
 target_link_libraries(hopslope_engine_bullet PRIVATE PkgConfig::BULLET hopslope_engine_iface hopslope_warnings)
 target_compile_definitions(hopslope_engine_bullet PRIVATE BT_USE_DOUBLE_PRECISION)
-# Bullet's own headers are not -Wshadow/-Wconversion clean: mark them as system headers.
-target_include_directories(hopslope_engine_bullet SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 
 hopslope_conformance_test(bullet bullet_conformance_test.cpp)

@@ -23,6 +23,8 @@
 namespace hopslope {
 namespace {
 
+static_assert(sizeof(btScalar) == sizeof(double), "the bullet adapter needs Bullet's double-precision build");
+
 constexpr std::string_view kPrefix = "bullet";
 
 // Every engine option, with its default. See ENGINE.md for why each value.
@@ -32,8 +34,7 @@ struct BulletSettings {
   double erp = 0.2;                    // m_erp and m_erp2 (contacts use m_erp2)
   bool split_impulse = true;           // m_splitImpulse
   double split_threshold_m = 0.0;      // m_splitImpulsePenetrationThreshold: split below this
-  bool warm_starting = true;           // SOLVER_USE_WARMSTARTING
-  double warmstart_factor = 0.85;      // m_warmstartingFactor
+  double warmstart_factor = 0.85;      // m_warmstartingFactor (0: no warm start)
   int friction_directions = 2;         // 2: SOLVER_USE_2_FRICTION_DIRECTIONS
   double margin_m = 0.0;               // collision margin of the plane and the spheres
   double breaking_threshold_m = 1e-4;  // manifold contact breaking threshold
@@ -43,7 +44,7 @@ struct BulletSettings {
 BulletSettings read_settings(const Scenario& sc) {
   check_engine_options(sc, kPrefix,
                        {"use_kinetic_mu", "solver_iterations", "erp", "split_impulse", "split_threshold_m",
-                        "warm_starting", "warmstart_factor", "friction_directions", "margin_m",
+                        "warmstart_factor", "friction_directions", "margin_m",
                         "breaking_threshold_m", "processing_threshold_m"});
   BulletSettings s;
   auto flag = [&](std::string_view key, bool fallback) {
@@ -69,7 +70,6 @@ BulletSettings read_settings(const Scenario& sc) {
   s.erp = number("erp", s.erp, 0.0, 1.0);
   s.split_impulse = flag("split_impulse", s.split_impulse);
   s.split_threshold_m = number("split_threshold_m", s.split_threshold_m, -1.0, 0.0);
-  s.warm_starting = flag("warm_starting", s.warm_starting);
   s.warmstart_factor = number("warmstart_factor", s.warmstart_factor, 0.0, 1.0);
   s.friction_directions = integer("friction_directions", s.friction_directions, 1, 2);
   s.margin_m = number("margin_m", s.margin_m, 0.0, 0.04);
@@ -143,8 +143,9 @@ class BulletEngine final : public Engine {
                                                        inertia(foot_shape_, sc.hopper.foot_mass_kg))),
         world_(&dispatcher_, &broadphase_, &solver_, &config_) {
     if (sc.ground.restitution != 0.0) {
-      // Bullet only applies restitution above m_restitutionVelocityThreshold; keep it exact.
-      throw ParamError("ground.restitution", "the bullet adapter supports only 0 (plastic contact)");
+      // Bullet's restitution acts only above m_restitutionVelocityThreshold and interacts
+      // with speculative contacts; SPEC slope30 needs 0, so anything else is refused.
+      throw ParamError("restitution", "the bullet adapter supports only 0 (plastic contact, like the core)");
     }
     mu_ = set_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static;
 
@@ -156,7 +157,10 @@ class BulletEngine final : public Engine {
     info.m_splitImpulse = set_.split_impulse ? 1 : 0;
     info.m_splitImpulsePenetrationThreshold = set_.split_threshold_m;
     info.m_warmstartingFactor = set_.warmstart_factor;
-    info.m_solverMode = SOLVER_SIMD | (set_.warm_starting ? SOLVER_USE_WARMSTARTING : 0) |
+    // SOLVER_USE_WARMSTARTING stays on: without it Bullet does not write the solved impulses
+    // back to the manifold points (solveGroupCacheFriendlyFinish), and stance detection
+    // reads them. warmstart_factor = 0 switches warm starting off while keeping them.
+    info.m_solverMode = SOLVER_SIMD | SOLVER_USE_WARMSTARTING |
                         (set_.friction_directions == 2 ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
     info.m_globalCfm = 0.0;
     info.m_linearSlop = 0.0;
@@ -294,8 +298,8 @@ class BulletEngine final : public Engine {
         {"bullet.split_impulse", b(set_.split_impulse), "position correction without added velocity"},
         {"bullet.split_threshold_m", num(set_.split_threshold_m),
          "penetrations deeper than this use split impulse, shallower use Baumgarte"},
-        {"bullet.warm_starting", b(set_.warm_starting), "SOLVER_USE_WARMSTARTING"},
-        {"bullet.warmstart_factor", num(set_.warmstart_factor), "m_warmstartingFactor"},
+        {"bullet.warmstart_factor", num(set_.warmstart_factor),
+         "m_warmstartingFactor: share of last step's impulse applied first (0 = no warm start)"},
         {"bullet.friction_directions", std::to_string(set_.friction_directions),
          "2: SOLVER_USE_2_FRICTION_DIRECTIONS (friction along the slope even at zero slip)"},
         {"bullet.margin_m", num(set_.margin_m), "shape margins (no effect on sphere-plane; spheres use radius)"},

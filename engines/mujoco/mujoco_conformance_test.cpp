@@ -17,7 +17,10 @@ hopslope::testing::ConformanceTolerances mujoco_tolerances() {
   // m g z0, i.e. ~5e-6 at z0 ~ 1 m; measured 4.5e-6 with a small leg oscillation), plus a
   // bounded O(omega*dt) oscillation of the spring energy. 5e-5 covers a drop height down
   // to ~0.1 m. Loosened from the default 1e-6 for the integrator, not for the contact.
-  t.flight_energy_rel = 5e-5;
+  // The suite stretches the leg 1 cm: semi-implicit Euler's energy then also swings by
+  // ±(ω·dt/2)·E_osc about its conserved modified energy (bounded), 9.3e-5 of the suite's
+  // scale, the same as ODE and Bullet measure (1.149e-4 in all three). 2e-4 covers it.
+  t.flight_energy_rel = 2e-4;
   // Measured +6.6e-6 s (about one sample: contact is found at the start of the sample in
   // which the foot first penetrates, and reported at its end). Default 2e-5 stands.
   t.touchdown_time_s = 2e-5;
@@ -30,11 +33,14 @@ hopslope::testing::ConformanceTolerances mujoco_tolerances() {
   // Semi-implicit Euler vs paper eq. (1): g*dt*t/2 = 8.5e-6 m at the first touchdown
   // (t = 0.348 s); measured 8.54e-6 m. Loosened from 1e-6 for the integrator only.
   t.pre_touchdown_vs_core_m = 1e-5;
+  // MuJoCo's Euler is core's semi_implicit_euler: against that, the 1e-6 m.
+  t.integrator = "semi_implicit_euler";
   return t;
 }
 
 }  // namespace
 
-INSTANTIATE_TEST_SUITE_P(MuJoCo, Conformance,
-                         ::testing::Values(hopslope::testing::ConformanceCase{"mujoco", mujoco_tolerances()}),
-                         hopslope::testing::CaseName);
+namespace hopslope::testing {
+INSTANTIATE_TEST_SUITE_P(MuJoCo, Conformance, ::testing::Values(ConformanceCase{"mujoco", mujoco_tolerances()}),
+                         CaseName);
+}  // namespace hopslope::testing

@@ -197,8 +197,8 @@ class MujocoEngine final : public Engine {
       : hopper_(sc.hopper), slope_(Slope::from_degrees(sc.ground.slope_deg)),
         set_(read_settings(sc)), mu_(set_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static) {
     if (sc.ground.restitution != 0.0) {
-      throw ParamError("ground.restitution", "mujoco has no restitution coefficient; only 0 is supported "
-                                             "(the contact is a critically damped soft constraint)");
+      throw ParamError("restitution", "mujoco has no restitution coefficient; only 0 is supported "
+                                             "(the contact is an overdamped soft constraint)");
     }
     model_ = load_model(make_mjcf(sc, set_, mu_));
     data_.reset(mj_makeData(model_.get()));
@@ -330,7 +330,7 @@ class MujocoEngine final : public Engine {
         {"mujoco.margin", fmt(m->geom_margin[foot_geom_]), "m, contact margin and gap 0 on every geom"},
         {"mujoco.condim", std::to_string(m->geom_condim[foot_geom_]), "normal + 2 sliding friction directions"},
         {"mujoco.joints", "2 slide joints per sphere (x, z); armature, damping, stiffness, frictionloss 0", ""},
-        {"mujoco.restitution", "0 (none in MuJoCo; critically damped soft contact)", ""},
+        {"mujoco.restitution", "0 (none in MuJoCo; overdamped soft contact, see solref)", ""},
         {"mujoco.body_foot_contact", "excluded", "the leg is the external spring"},
     };
     return out;

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,12 +35,24 @@ constexpr unsigned long kSphereCategory = 1UL;
 constexpr unsigned long kSlopeCategory = 2UL;
 constexpr std::size_t kBodyStateSize = 13;  // position 3, quaternion 4, linear 3, angular 3
 
-// Holds one reference to the ODE library: dInitODE2 / dCloseODE are reference counted
-// inside ODE (not thread-safe: create and destroy engines on one thread at a time).
-// Collision data is allocated for the constructing thread; step on that thread.
+// ODE keeps process-wide state that is not thread-safe: the dInitODE2/dCloseODE
+// reference count and what it initialises, object creation and destruction, and the
+// random generator dWorldQuickStep uses to reorder its rows. The tools run engines on
+// several threads at once, so every use of that state takes this one lock (the only
+// mutable static of the adapter, and it guards a C library's globals, not ours).
+// dWorldStep itself runs unlocked: each engine gives its world its own threading object.
+std::mutex& ode_global_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+// Holds one reference to the ODE library (dInitODE2 / dCloseODE are reference counted
+// inside ODE). Collision data is allocated for the constructing thread: an engine must
+// be stepped on the thread that created it.
 class OdeLibrary {
  public:
   OdeLibrary() {
+    const std::lock_guard<std::mutex> lock(ode_global_mutex());
     if (dInitODE2(0) == 0) throw std::runtime_error("ode: dInitODE2 failed");
     if (dAllocateODEDataForThread(dAllocateMaskAll) == 0) {
       dCloseODE();
@@ -50,7 +63,10 @@ class OdeLibrary {
       throw std::runtime_error("ode: the ODE library is not the double-precision build");
     }
   }
-  ~OdeLibrary() { dCloseODE(); }
+  ~OdeLibrary() {
+    const std::lock_guard<std::mutex> lock(ode_global_mutex());
+    dCloseODE();
+  }
   OdeLibrary(const OdeLibrary&) = delete;
   OdeLibrary& operator=(const OdeLibrary&) = delete;
 };
@@ -103,7 +119,17 @@ class OdeEngine final : public Engine {
         opt_(read_options(sc)),
         mu_(opt_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static),
         restitution_(sc.ground.restitution) {
+    const std::lock_guard<std::mutex> lock(ode_global_mutex());
     world_ = dWorldCreate();
+    // A threading object of its own (ODE's default one is shared by all worlds and
+    // "likely to crash" when two worlds step in parallel, objects.h). Self-threaded:
+    // the step runs in the calling thread.
+    threading_ = dThreadingAllocateSelfThreadedImplementation();
+    if (threading_ == nullptr) {
+      dWorldDestroy(world_);
+      throw std::runtime_error("ode: dThreadingAllocateSelfThreadedImplementation failed");
+    }
+    dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
     dWorldSetGravity(world_, 0.0, -sc.sim.gravity_m_s2, 0.0);
     // Set before any joint is made: joint motors copy the world CFM when created.
     dWorldSetERP(world_, opt_.erp);
@@ -148,9 +174,12 @@ class OdeEngine final : public Engine {
   }
 
   ~OdeEngine() override {
+    const std::lock_guard<std::mutex> lock(ode_global_mutex());
     dJointGroupDestroy(contacts_);
     dSpaceDestroy(space_);  // destroys the geoms it holds (cleanup mode on by default)
+    dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
     dWorldDestroy(world_);  // destroys the bodies and the Plane2D joints
+    dThreadingFreeImplementation(threading_);
   }
   OdeEngine(const OdeEngine&) = delete;
   OdeEngine& operator=(const OdeEngine&) = delete;
@@ -168,7 +197,7 @@ class OdeEngine final : public Engine {
     dSpaceCollide(space_, this, &OdeEngine::near_callback);
 
     if (opt_.quickstep)
-      dWorldQuickStep(world_, dt_s_);
+      quick_step();
     else
       dWorldStep(world_, dt_s_);
 
@@ -193,11 +222,12 @@ class OdeEngine final : public Engine {
   }
 
   // Saves the full 3-D state of both bodies (position, orientation, linear and angular
-  // velocity) and the last step's contact results, so observe() and contact() after a
-  // restore equal those at the save. Nothing else carries over between ODE steps here:
-  // contact joints are rebuilt every step from the geometry, dWorldStep (Dantzig LCP)
-  // starts each solve from zero, and the QuickStep of this build has no warm start
-  // (WARM_STARTING is off in ODE 0.16), force accumulators are empty between steps.
+  // velocity), the last step's contact results (so observe() and contact() after a
+  // restore equal those at the save) and this engine's QuickStep random seed. Nothing
+  // else carries over between ODE steps here: contact joints are rebuilt every step from
+  // the geometry, dWorldStep (Dantzig LCP) starts each solve from zero, QuickStep has no
+  // warm start in ODE 0.16 (WARM_STARTING is off) but reorders its rows at random, and
+  // the force accumulators are empty between steps. A restored run repeats bit for bit.
   EngineSnapshot save() const override {
     EngineSnapshot snap;
     snap.time_s = time_s_;
@@ -210,7 +240,8 @@ class OdeEngine final : public Engine {
       snap.data.insert(snap.data.end(), {p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], w[0], w[1], w[2]});
     }
     snap.data.insert(snap.data.end(),
-                     {foot_normal_N_, body_touched_ ? 1.0 : 0.0, static_cast<double>(sample_), 0.0});
+                     {foot_normal_N_, body_touched_ ? 1.0 : 0.0, static_cast<double>(sample_),
+                      static_cast<double>(quickstep_seed_)});
     return snap;
   }
 
@@ -228,6 +259,7 @@ class OdeEngine final : public Engine {
     foot_normal_N_ = d[0];
     body_touched_ = d[1] != 0.0;
     sample_ = static_cast<long long>(d[2]);
+    quickstep_seed_ = static_cast<unsigned long>(d[3]);
     time_s_ = snap.time_s;
   }
 
@@ -236,7 +268,8 @@ class OdeEngine final : public Engine {
     const std::string c = format_double(opt_.cfm);
     return {
         {"ode.stepper", opt_.quickstep ? "dWorldQuickStep" : "dWorldStep",
-         opt_.quickstep ? "projected Gauss-Seidel (SOR), ode.iterations sweeps" : "Dantzig LCP, exact per step"},
+         opt_.quickstep ? "projected Gauss-Seidel (SOR 1.3), ode.iterations sweeps, rows reordered at random (own seed, from 0)"
+                        : "Dantzig LCP, exact per step"},
         {"ode.quickstep", opt_.quickstep ? "1" : "0", "0: dWorldStep, 1: dWorldQuickStep"},
         {"ode.iterations", std::to_string(opt_.iterations), "QuickStep sweeps (unused by dWorldStep)"},
         {"ode.erp", f, "world ERP and contact soft_erp"},
@@ -306,6 +339,17 @@ class OdeEngine final : public Engine {
     feedback_[kBody] = feedback_[kFoot] = dJointFeedback{};
   }
 
+  // dWorldQuickStep reorders its constraint rows with ODE's one global random generator
+  // (CONSTRAINTS_REORDERING_METHOD = RANDOMLY in ODE 0.16). Each engine keeps its own
+  // seed, so a QuickStep run does not depend on what other engines did, and save() /
+  // restore() can carry it; the lock makes the seed swap atomic across threads.
+  void quick_step() {
+    const std::lock_guard<std::mutex> lock(ode_global_mutex());
+    dRandSetSeed(quickstep_seed_);
+    dWorldQuickStep(world_, dt_s_);
+    quickstep_seed_ = dRandGetSeed();
+  }
+
   static void near_callback(void* data, dGeomID o1, dGeomID o2) {
     auto* self = static_cast<OdeEngine*>(data);
     const dGeomID sphere = o1 == self->plane_ ? o2 : o1;
@@ -345,6 +389,7 @@ class OdeEngine final : public Engine {
   double restitution_;
 
   dWorldID world_ = nullptr;
+  dThreadingImplementationID threading_ = nullptr;
   dSpaceID space_ = nullptr;
   dGeomID plane_ = nullptr;
   dJointGroupID contacts_ = nullptr;
@@ -359,6 +404,7 @@ class OdeEngine final : public Engine {
   bool body_touched_ = false;
   long long sample_ = 0;
   double time_s_ = 0.0;
+  unsigned long quickstep_seed_ = 0;  // ODE's generator is 32-bit: exact in a double
 };
 
 }  // namespace

@@ -18,6 +18,13 @@ std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc)
     throw ParamError("engine", "unknown or not built: '" + std::string(name) + "' (built: " + list + ")");
   }
   validate(sc);
+  // Every engine option must belong to a built engine (a typo in the prefix is an error);
+  // the engine named here checks its own keys when it is created.
+  for (const auto& [key, value] : sc.engine_options) {
+    const std::string prefix = key.substr(0, key.find('.'));
+    if (find_engine(prefix) == nullptr)
+      throw ParamError(key, "no engine '" + prefix + "' is built into this binary");
+  }
   return info->create(sc);
 }
 

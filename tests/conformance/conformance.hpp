@@ -11,6 +11,7 @@
 // "_rel". Write down, beside each value, why the engine needs it (docs/engines.md too).
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 
 namespace hopslope::testing {
@@ -32,12 +33,21 @@ struct ConformanceTolerances {
   double hold_slip_m = 1e-6;
   // slope30: every engine matches core before the first touchdown.
   double pre_touchdown_vs_core_m = 1e-6;
+  // slope30: the same, against core run with the integrator this engine uses (below),
+  // so that only the rebuilt scene and the contact detection are compared: issue 3's 1e-6 m.
+  double pre_touchdown_same_integrator_m = 1e-6;
+  const char* integrator = "paper_eq1";  // core's integrator closest to this engine's
+  // save(), 5000 steps, restore(), the same 5000 steps: max position difference.
+  // 0 means bitwise: the snapshot holds everything the step reads.
+  double restore_repeat_m = 0.0;
 };
 
 struct ConformanceCase {
   std::string engine;
   ConformanceTolerances tol;
 };
+
+inline void PrintTo(const ConformanceCase& c, std::ostream* os) { *os << c.engine; }
 
 class Conformance : public ::testing::TestWithParam<ConformanceCase> {};
 

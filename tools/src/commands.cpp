@@ -81,7 +81,7 @@ int cmd_run(const RunArgs& a) {
     out.add("run.json", j.dump(2) + "\n");
     out.add("trajectory.csv", trajectory_csv(r));
     out.commit();
-    if (a.common.plots) make_plots("run", a.common.out, {a.common.out + "/trajectory.csv"});
+    if (a.common.plots) make_plots("run", a.common.out, sc.ground.slope_deg, {a.common.out + "/trajectory.csv"});
   }
   if (a.common.json) {
     std::cout << j.dump(2) << "\n";
@@ -220,7 +220,7 @@ int cmd_paper(const PaperArgs& a) {
     }
     out.add("summary.csv", summary_csv(first, labels));
     out.commit();
-    if (a.common.plots) make_plots("compare", a.common.out, csvs);
+    if (a.common.plots) make_plots("compare", a.common.out, base.ground.slope_deg, csvs);
   }
   if (a.common.json) std::cout << j.dump(2) << "\n";
   else std::cout << t.str();
@@ -337,7 +337,7 @@ int cmd_compare(const CompareArgs& a) {
       csvs.push_back(a.common.out + "/" + file);
     }
     out.commit();
-    if (a.common.plots) make_plots("compare", a.common.out, csvs);
+    if (a.common.plots) make_plots("compare", a.common.out, sc.ground.slope_deg, csvs);
   }
   if (a.common.json) std::cout << arr.dump(2) << "\n";
   else {

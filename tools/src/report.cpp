@@ -155,12 +155,13 @@ void OutputDir::commit() const {
   }
 }
 
-bool make_plots(const std::string& kind, const std::string& out_dir, const std::vector<std::string>& args) {
+bool make_plots(const std::string& kind, const std::string& out_dir, double slope_deg,
+                const std::vector<std::string>& csv_files) {
   const std::string script = std::string(HOPSLOPE_SOURCE_DIR) + "/tools/plot.py";
   const char* python = std::getenv("HOPSLOPE_PYTHON");
   std::string cmd = std::string(python != nullptr ? python : "/usr/bin/python3") + " '" + script + "' " + kind +
-                    " --out '" + out_dir + "'";
-  for (const std::string& a : args) cmd += " '" + a + "'";
+                    " --out '" + out_dir + "' --slope-deg " + format_double(slope_deg);
+  for (const std::string& a : csv_files) cmd += " '" + a + "'";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     std::cerr << "hopslope: plots not written (" << cmd << " exited " << rc

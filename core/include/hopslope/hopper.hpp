@@ -128,7 +128,7 @@ inline HopperState initial_state(const Scenario& sc) {
   const double a0 = deg_to_rad(sc.initial.tilt_deg);
   HopperState s{};
   s.foot_pos_m = {sc.initial.foot_x_m, sc.initial.foot_x_m * std::tan(phi) + sc.initial.drop_height_m};
-  s.body_pos_m = s.foot_pos_m + sc.hopper.rest_length_m * Vec2{std::sin(a0), std::cos(a0)};
+  s.body_pos_m = s.foot_pos_m + (sc.hopper.rest_length_m + sc.initial.leg_stretch_m) * Vec2{std::sin(a0), std::cos(a0)};
   return s;
 }
 

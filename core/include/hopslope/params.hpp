@@ -41,6 +41,7 @@ struct InitialDef {
   double drop_height_m = 0.60;     // foot centre, vertically above the surface point beneath it
   double tilt_deg = 0.0;           // alpha0: leg angle from vertical, + = body uphill of foot
   double foot_x_m = 0.0;
+  double leg_stretch_m = 0.0;      // body starts at rest_length + this along the leg (0: SPEC §4)
 };
 
 enum class Integrator { paper_eq1, semi_implicit_euler };
@@ -67,6 +68,7 @@ struct ControlDef {
   double rate_hz = 0.0;                // 0: every sample; else zero-order hold at this rate
   double servo_time_s = 0.005;         // time constant of the flight spin-rate servo (eq. 8)
   double min_horizon_s = 0.01;         // eq. (8) horizon T is never taken below this
+  double eq11_flight_weight = 1.0;     // scales eq. (11)'s 1/T term (1 = the paper; 0 = cancel the impact only)
   double arrive_early_s = 0.05;        // eq. (8) aims to reach alpha_d* this long before touchdown, then holds
   ImpactModel impact_model = ImpactModel::sticking;  // how A(phi), B(phi) are computed
   // In stance the actuator's reaction goes through the foot into the ground. The

@@ -34,6 +34,7 @@ class OutputDir {
 
 // Runs tools/plot.py with Debian's python3 to turn CSVs into PNGs. Returns false (and
 // prints why) if python3 or matplotlib is missing; the data files are written anyway.
-bool make_plots(const std::string& kind, const std::string& out_dir, const std::vector<std::string>& args);
+bool make_plots(const std::string& kind, const std::string& out_dir, double slope_deg,
+                const std::vector<std::string>& csv_files);
 
 }  // namespace hopslope

@@ -1,0 +1,53 @@
+#pragma once
+// Shared pieces of the benchmark suite: the slope30 scene and the counters every
+// benchmark reports (steps/s and real-time factor, simulated seconds per wall second).
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "hopslope/hopper.hpp"
+#include "hopslope/params.hpp"
+#include "hopslope/scenario_io.hpp"
+
+namespace hopslope::bench {
+
+// slope30 as shipped (alpha0 = 0.006 deg, 200 kHz), with a compensator mode.
+inline Scenario slope30(const std::string& control = "none") {
+  Scenario sc = load_scenario("slope30");
+  set_param(sc, "control", control);
+  validate(sc);
+  return sc;
+}
+
+// Samples of the first flight only: the 0.60 m drop touches down at about 0.348 s.
+constexpr long long kFlightSteps = 60000;  // 0.3 s at 5 us
+
+inline void set_rate_counters(benchmark::State& state, double steps, double dt_s) {
+  state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
+  state.counters["rtf"] = benchmark::Counter(steps * dt_s, benchmark::Counter::kIsRate);
+  state.SetItemsProcessed(static_cast<long long>(steps));
+}
+
+void register_core_benchmarks();
+void register_engine_benchmarks();
+void register_raw_bullet();
+void register_raw_ode();
+void register_raw_mujoco();
+
+}  // namespace hopslope::bench
+
+namespace hopslope::bench {
+
+// The scenes used by the adapter-overhead benchmarks: slope30, control none, from the
+// start: the first flight only, or 0.5 s (flight, touchdown and 0.15 s of contact).
+constexpr long long kMixedSteps = 100000;
+
+// Through the Engine interface, actuation zero: step() only (`full` false) or step() +
+// observe() + contact() each sample (what run_loop asks of an engine). Final state out.
+HopperState interface_run(const std::string& engine, long long steps, bool full);
+// Registers overhead/<engine>/iface_step/<scene> and overhead/<engine>/iface_full/<scene>.
+void register_interface_overhead(const std::string& engine);
+// Counter `same_state_as_adapter`: 1 if `raw` equals the adapter's final state bit for bit.
+void check_same_state(benchmark::State& state, const std::string& engine, long long steps, const HopperState& raw);
+
+}  // namespace hopslope::bench

@@ -1,0 +1,95 @@
+// Every engine in engine_registry(), through the Engine interface and the same loop
+// as `hopslope run` (run_loop: compensator, engine step, observe, contact, metrics), on
+// slope30 at 5 us. Cases: the first flight only (0.3 s, no contact) and the whole 3 s
+// run (it stops early if the robot falls; the counters use the samples actually taken),
+// each with the compensator off (none) and on (both).
+#include <memory>
+#include <string>
+
+#include "bench_common.hpp"
+#include "hopslope/runner.hpp"
+
+namespace hopslope::bench {
+namespace {
+
+void engine_run(benchmark::State& state, const std::string& engine, const std::string& control, bool flight_only) {
+  const Scenario sc = slope30(control);
+  const long long steps = flight_only ? kFlightSteps : sample_count(sc);
+  double taken = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::unique_ptr<Engine> e = create_engine(engine, sc);
+    Compensator comp(sc);
+    MetricsAccumulator metrics(sc, e->observe());
+    state.ResumeTiming();
+    taken += static_cast<double>(run_loop(*e, comp, metrics, steps, RunOptions{}, nullptr, 1));
+  }
+  state.counters["samples_per_run"] = taken / static_cast<double>(state.iterations());
+  set_rate_counters(state, taken, sc.sim.dt_s);
+}
+
+}  // namespace
+
+void register_engine_benchmarks() {
+  for (const EngineInfo& info : engine_registry()) {
+    const std::string e = info.name;
+    for (const char* control : {"none", "both"})
+      for (bool flight : {true, false}) {
+        const std::string name = "engine/" + e + "/" + (flight ? "flight" : "whole") + "/" + control;
+        benchmark::RegisterBenchmark(name.c_str(), engine_run, e, std::string(control), flight)
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.2);
+      }
+  }
+}
+
+}  // namespace hopslope::bench
+
+namespace hopslope::bench {
+
+HopperState interface_run(const std::string& engine, long long steps, bool full) {
+  const Scenario sc = slope30("none");
+  std::unique_ptr<Engine> e = create_engine(engine, sc);
+  const Actuation zero{};
+  double sink = 0.0;
+  for (long long n = 0; n < steps; ++n) {
+    e->step(zero);
+    if (full) {
+      const Observation obs = e->observe();
+      const ContactReport c = e->contact();
+      sink += obs.state.body_pos_m.x + c.normal_force_N;
+    }
+  }
+  benchmark::DoNotOptimize(sink);
+  return e->observe().state;
+}
+
+namespace {
+
+void interface_bench(benchmark::State& state, const std::string& engine, long long steps, bool full) {
+  const Scenario sc = slope30("none");
+  for (auto _ : state) benchmark::DoNotOptimize(interface_run(engine, steps, full));
+  set_rate_counters(state, static_cast<double>(steps) * static_cast<double>(state.iterations()), sc.sim.dt_s);
+}
+
+}  // namespace
+
+void register_interface_overhead(const std::string& engine) {
+  for (bool full : {false, true})
+    for (long long steps : {kFlightSteps, kMixedSteps}) {
+      const std::string name = "overhead/" + engine + (full ? "/iface_full/" : "/iface_step/") +
+                               (steps == kFlightSteps ? "flight" : "mixed");
+      benchmark::RegisterBenchmark(name.c_str(), interface_bench, engine, steps, full)
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(0.3);
+    }
+}
+
+void check_same_state(benchmark::State& state, const std::string& engine, long long steps, const HopperState& raw) {
+  const HopperState a = interface_run(engine, steps, false);
+  const bool same = a.body_pos_m == raw.body_pos_m && a.body_vel_m_s == raw.body_vel_m_s &&
+                    a.foot_pos_m == raw.foot_pos_m && a.foot_vel_m_s == raw.foot_vel_m_s;
+  state.counters["same_state_as_adapter"] = same ? 1.0 : 0.0;
+}
+
+}  // namespace hopslope::bench

@@ -1,0 +1,23 @@
+// hopslope_bench: Google Benchmark main. Benchmarks are registered at run time so that
+// every engine in engine_registry() is measured without naming it here.
+#include "bench_common.hpp"
+
+int main(int argc, char** argv) {
+  namespace b = hopslope::bench;
+  b::register_core_benchmarks();
+  b::register_engine_benchmarks();
+#ifdef HOPSLOPE_BENCH_RAW_BULLET
+  b::register_raw_bullet();
+#endif
+#ifdef HOPSLOPE_BENCH_RAW_ODE
+  b::register_raw_ode();
+#endif
+#ifdef HOPSLOPE_BENCH_RAW_MUJOCO
+  b::register_raw_mujoco();
+#endif
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,59 @@
+#pragma once
+// Fast paths for the core model (SPEC §3), bit-for-bit identical to core_step():
+//  - core_run(): many samples of one hopper with the actuation held, the state kept
+//    in registers instead of going through memory every sample.
+//  - CoreBatch: many independent hoppers of one CoreModel, stored as structure of
+//    arrays and stepped with SIMD (AVX-512, AVX2 or SSE2, chosen at run time) on
+//    several threads. Each lane does exactly the IEEE operations of core_step(), in
+//    the same order (no FMA, no reciprocals, correctly rounded sqrt and divide), so
+//    every lane's trajectory equals a single run's bit for bit (tests/core_batch_test.cpp).
+// Nothing here allocates while stepping.
+#include <cstddef>
+#include <vector>
+
+#include "hopslope/core_model.hpp"
+
+namespace hopslope {
+
+// `steps` samples of core_step(m, st, act), bitwise identical, faster.
+void core_run(const CoreModel& m, CoreState& st, const Actuation& act, long long steps);
+
+// The instruction set a batch kernel uses. `best` = the widest this CPU supports.
+enum class SimdIsa { best, scalar, sse2, avx2, avx512 };
+const char* to_string(SimdIsa isa);
+SimdIsa best_simd_isa();             // never `best`
+bool simd_isa_supported(SimdIsa isa);
+int simd_width(SimdIsa isa);         // doubles per vector (scalar: 1)
+
+class CoreBatch {
+ public:
+  // `lanes` hoppers, every lane starting from make_core_state(m, sc) of the scenario
+  // the model came from is the caller's business: lanes start zeroed; set them with
+  // set_state(). Throws ParamError if lanes == 0.
+  CoreBatch(const CoreModel& m, std::size_t lanes);
+
+  std::size_t size() const { return lanes_; }
+  const CoreModel& model() const { return model_; }
+
+  void set_state(std::size_t lane, const CoreState& st);
+  CoreState state(std::size_t lane) const;
+  // Held over every sample of the next run() calls (default: zero).
+  void set_actuation(std::size_t lane, const Actuation& act);
+
+  // Advances every lane `steps` samples. threads <= 0: std::thread::hardware_concurrency().
+  // Throws ParamError if `isa` is not supported here.
+  void run(long long steps, int threads = 0, SimdIsa isa = SimdIsa::best);
+
+ private:
+  void run_range(std::size_t first, std::size_t last, long long steps, SimdIsa isa);
+
+  CoreModel model_;
+  std::size_t lanes_;
+  std::size_t padded_;  // a multiple of the widest vector times the interleave
+  // One array per state component (SoA), `padded_` long. Phase and the flags are
+  // 0 or ~0 (all bits set), the mask form of a vector compare.
+  std::vector<double> bpx_, bpz_, bvx_, bvz_, fpx_, fpz_, fvx_, fvz_, actx_, actz_, normal_;
+  std::vector<long long> stance_, touchdown_, sliding_, sample_;
+};
+
+}  // namespace hopslope

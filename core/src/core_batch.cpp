@@ -1,0 +1,456 @@
+// Fast, bitwise-identical paths for core_step() (see core_batch.hpp).
+//
+// One kernel, written once as a template over a "lane" type: `double` for one hopper
+// (core_run) or a GCC vector of 2, 4 or 8 doubles (SSE2, AVX2, AVX-512) for the batch.
+// It is core_accelerations() + core_step() with the branches turned into masks: every
+// lane computes the same IEEE operations in the same order as the scalar code, so the
+// results are the same bits. The operations that only some lanes need (the sliding
+// branch's divide, the free foot's divide) are skipped when no lane of the vector needs
+// them. The ISA-specific wrappers carry a target attribute and `flatten`, so the
+// generic kernel is compiled inside each with that ISA's registers; the CPU is asked
+// at run time which one to use.
+#include "hopslope/core_batch.hpp"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+// The kernel passes GCC vectors between inline functions that are compiled for a wider
+// ISA than the translation unit's default; the psABI note about that is moot (everything
+// is inlined into the target-specific wrappers, nothing crosses a library boundary).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace hopslope {
+namespace {
+
+// ---- Lane types. ----
+struct ScalarOps {
+  using V = double;
+  using M = bool;
+  static constexpr int width = 1;
+  static V splat(double x) { return x; }
+  static V sqrt(V x) { return std::sqrt(x); }
+  static V abs(V x) { return std::abs(x); }
+  static V sel(M m, V a, V b) { return m ? a : b; }
+  static bool any(M m) { return m; }
+  static M mand(M a, M b) { return a && b; }
+  static M mor(M a, M b) { return a || b; }
+  static M mnot(M a) { return !a; }
+  static M load_mask(const long long* p) { return *p != 0; }
+  static void store_mask(long long* p, M m) { *p = m ? ~0LL : 0LL; }
+};
+
+template <class Vec>
+struct VecOpsBase {
+  using V = Vec;
+  using M = decltype(V{} < V{});
+  static constexpr int width = static_cast<int>(sizeof(V) / sizeof(double));
+  static V splat(double x) {
+    V v;
+    for (int i = 0; i < width; ++i) v[i] = x;
+    return v;
+  }
+  static V abs(V x) {
+    M bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    bits &= ~static_cast<long long>(1ULL << 63);  // clear the sign, as std::abs does
+    std::memcpy(&x, &bits, sizeof x);
+    return x;
+  }
+  static V sel(M m, V a, V b) { return m ? a : b; }
+  static bool any(M m) {
+    long long r = 0;
+    for (int i = 0; i < width; ++i) r |= m[i];
+    return r != 0;
+  }
+  static M mand(M a, M b) { return a & b; }
+  static M mor(M a, M b) { return a | b; }
+  static M mnot(M a) { return ~a; }
+  static M load_mask(const long long* p) {
+    M m;
+    std::memcpy(&m, p, sizeof m);
+    return m;
+  }
+  static void store_mask(long long* p, M m) { std::memcpy(p, &m, sizeof m); }
+};
+
+typedef double v2d __attribute__((vector_size(16)));
+typedef double v4d __attribute__((vector_size(32)));
+typedef double v8d __attribute__((vector_size(64)));
+
+struct Sse2Ops : VecOpsBase<v2d> {
+  static V sqrt(V x) { return reinterpret_cast<V>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x))); }
+};
+struct Avx2Ops : VecOpsBase<v4d> {
+  [[gnu::target("avx2")]] static V sqrt(V x) {
+    return reinterpret_cast<V>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(x)));
+  }
+};
+struct Avx512Ops : VecOpsBase<v8d> {
+  [[gnu::target("avx512f")]] static V sqrt(V x) {
+    const __m512d v = reinterpret_cast<__m512d>(x);
+    return reinterpret_cast<V>(_mm512_mask_sqrt_pd(v, static_cast<__mmask8>(0xFF), v));
+  }
+};
+
+// ---- The model's constants, each computed exactly as core_step() computes it. ----
+struct Consts {
+  double neg_k, d0, mb, mf, gbx, gbz, gfx, gfz, rho, nx, nz, tx, tz, mus, muk, dt, half_dt, half_dt2;
+  bool eq1;
+};
+
+Consts consts_of(const CoreModel& m) {
+  const HopperDef& h = m.hopper;
+  Consts c{};
+  c.neg_k = -h.spring_k_n_per_m;
+  c.d0 = h.rest_length_m;
+  c.mb = h.body_mass_kg;
+  c.mf = h.foot_mass_kg;
+  c.gbx = 0.0;                          // gravity = {0, -g}
+  c.gbz = -m.gravity_m_s2;
+  c.gfx = h.foot_mass_kg * 0.0;         // foot_mass * gravity
+  c.gfz = h.foot_mass_kg * -m.gravity_m_s2;
+  c.rho = h.foot_radius_m;
+  c.nx = m.slope.normal.x;
+  c.nz = m.slope.normal.z;
+  c.tx = m.slope.tangent.x;
+  c.tz = m.slope.tangent.z;
+  c.mus = m.mu_static;
+  c.muk = m.mu_kinetic;
+  c.dt = m.dt_s;
+  c.half_dt = 0.5 * m.dt_s;
+  c.half_dt2 = 0.5 * m.dt_s * m.dt_s;
+  c.eq1 = m.integrator == Integrator::paper_eq1;
+  return c;
+}
+
+template <class O>
+struct Lane {
+  typename O::V bpx, bpz, bvx, bvz, fpx, fpz, fvx, fvz, actx, actz;
+  typename O::M stance;
+  // Diagnostics of the last sample (written only by a step with kDiag).
+  typename O::V normal;
+  typename O::M touchdown, sliding;
+};
+
+template <class O>
+typename O::V sign_of(typename O::V v) {
+  const typename O::V one = O::splat(1.0), minus_one = O::splat(-1.0), zero = O::splat(0.0);
+  return O::sel(v > 0.0, one, O::sel(v < 0.0, minus_one, zero));
+}
+
+// One sample of core_step() on every lane of `s`. kDiag: also write the diagnostics
+// (touchdown force, flags), which nothing inside the loop reads.
+template <class O, bool kEq1, bool kDiag>
+inline void step_lane(const Consts& c, Lane<O>& s) {
+  using V = typename O::V;
+  using M = typename O::M;
+  const V zero = O::splat(0.0);
+
+  // Stage 1 — spring (internal_forces) and actuator pair.
+  const V dx = s.bpx - s.fpx;
+  const V dz = s.bpz - s.fpz;
+  const V len = O::sqrt(dx * dx + dz * dz);
+  const V scale = (c.neg_k * (len - c.d0)) / len;
+  const M has_len = len > 0.0;
+  const V sbx = O::sel(has_len, scale * dx, zero);
+  const V sbz = O::sel(has_len, scale * dz, zero);
+  const V abx = c.gbx + (sbx + s.actx) / c.mb;
+  const V abz = c.gbz + (sbz + s.actz) / c.mb;
+  const V ffx = c.gfx + (-sbx - s.actx);  // non-contact force on the foot
+  const V ffz = c.gfz + (-sbz - s.actz);
+
+  // Stage 2 — contact of the foot.
+  const M flight = O::mnot(s.stance);
+  const V clear = (c.nx * s.fpx + c.nz * s.fpz) - c.rho;
+  const V nv = c.nx * s.fvx + c.nz * s.fvz;
+  const M td = O::mand(flight, O::mand(clear <= 0.0, nv < 0.0));
+  const V normal = -(c.nx * ffx + c.nz * ffz);
+  const M lift = O::mand(s.stance, normal <= 0.0);
+  const M in_stance = O::mand(s.stance, O::mnot(lift));
+  const V ft = c.tx * ffx + c.tz * ffz;
+  const V vt = c.tx * s.fvx + c.tz * s.fvz;
+  const M vt_zero = vt == 0.0;
+  const M stick = O::mand(in_stance, O::mand(vt_zero, O::abs(ft) <= c.mus * normal));
+  const M slide = O::mand(in_stance, O::mnot(stick));
+  const M free_foot = O::mor(O::mand(flight, O::mnot(td)), lift);
+
+  V afx = zero, afz = zero;
+  M stops = O::mor(td, stick);
+  if (O::any(free_foot)) {
+    afx = O::sel(free_foot, ffx / c.mf, afx);
+    afz = O::sel(free_foot, ffz / c.mf, afz);
+  }
+  if (O::any(slide)) {
+    const V dir = O::sel(vt_zero, sign_of<O>(ft), sign_of<O>(vt));
+    const V at = (ft - c.muk * normal * dir) / c.mf;
+    const M reverse = O::mand(slide, O::mand(O::mnot(vt_zero), sign_of<O>(vt + at * c.dt) != sign_of<O>(vt)));
+    stops = O::mor(stops, reverse);
+    const M moves = O::mand(slide, O::mnot(reverse));
+    afx = O::sel(moves, at * c.tx, afx);
+    afz = O::sel(moves, at * c.tz, afz);
+  }
+  if constexpr (kDiag) {
+    const V td_normal = normal - (c.mf * nv) / c.dt;
+    s.normal = O::sel(td, td_normal, O::sel(in_stance, normal, zero));
+    s.touchdown = td;
+    s.sliding = slide;
+  }
+  s.stance = O::mor(td, in_stance);
+
+  // Stage 3 — integration.
+  if constexpr (kEq1) {
+    s.bpx = s.bpx + (c.dt * s.bvx + c.half_dt2 * abx);
+    s.bpz = s.bpz + (c.dt * s.bvz + c.half_dt2 * abz);
+    s.bvx = s.bvx + c.dt * abx;
+    s.bvz = s.bvz + c.dt * abz;
+    s.fpx = O::sel(stops, s.fpx + c.half_dt * s.fvx, s.fpx + (c.dt * s.fvx + c.half_dt2 * afx));
+    s.fpz = O::sel(stops, s.fpz + c.half_dt * s.fvz, s.fpz + (c.dt * s.fvz + c.half_dt2 * afz));
+    s.fvx = O::sel(stops, zero, s.fvx + c.dt * afx);
+    s.fvz = O::sel(stops, zero, s.fvz + c.dt * afz);
+  } else {
+    s.bvx = s.bvx + c.dt * abx;
+    s.bvz = s.bvz + c.dt * abz;
+    s.bpx = s.bpx + c.dt * s.bvx;
+    s.bpz = s.bpz + c.dt * s.bvz;
+    s.fvx = O::sel(stops, zero, s.fvx + c.dt * afx);
+    s.fvz = O::sel(stops, zero, s.fvz + c.dt * afz);
+    s.fpx = O::sel(stops, s.fpx, s.fpx + c.dt * s.fvx);
+    s.fpz = O::sel(stops, s.fpz, s.fpz + c.dt * s.fvz);
+  }
+}
+
+// `steps` samples on J interleaved vectors (independent dependency chains that the
+// out-of-order core overlaps); the diagnostics only on the last sample.
+template <class O, bool kEq1, int J>
+inline void run_lanes(const Consts& c, Lane<O> (&s)[J], long long steps) {
+  for (long long n = 1; n < steps; ++n)
+    for (int j = 0; j < J; ++j) step_lane<O, kEq1, false>(c, s[j]);
+  if (steps > 0)
+    for (int j = 0; j < J; ++j) step_lane<O, kEq1, true>(c, s[j]);
+}
+
+// ---- Batch kernels over SoA arrays. ----
+struct Soa {
+  double *bpx, *bpz, *bvx, *bvz, *fpx, *fpz, *fvx, *fvz, *actx, *actz, *normal;
+  long long *stance, *touchdown, *sliding;
+};
+
+template <class O>
+void load_lane(const Soa& a, std::size_t i, Lane<O>& s) {
+  constexpr std::size_t n = sizeof(typename O::V);
+  std::memcpy(&s.bpx, a.bpx + i, n);
+  std::memcpy(&s.bpz, a.bpz + i, n);
+  std::memcpy(&s.bvx, a.bvx + i, n);
+  std::memcpy(&s.bvz, a.bvz + i, n);
+  std::memcpy(&s.fpx, a.fpx + i, n);
+  std::memcpy(&s.fpz, a.fpz + i, n);
+  std::memcpy(&s.fvx, a.fvx + i, n);
+  std::memcpy(&s.fvz, a.fvz + i, n);
+  std::memcpy(&s.actx, a.actx + i, n);
+  std::memcpy(&s.actz, a.actz + i, n);
+  std::memcpy(&s.normal, a.normal + i, n);
+  s.stance = O::load_mask(a.stance + i);
+  s.touchdown = O::load_mask(a.touchdown + i);
+  s.sliding = O::load_mask(a.sliding + i);
+}
+
+template <class O>
+void store_lane(const Soa& a, std::size_t i, const Lane<O>& s) {
+  constexpr std::size_t n = sizeof(typename O::V);
+  std::memcpy(a.bpx + i, &s.bpx, n);
+  std::memcpy(a.bpz + i, &s.bpz, n);
+  std::memcpy(a.bvx + i, &s.bvx, n);
+  std::memcpy(a.bvz + i, &s.bvz, n);
+  std::memcpy(a.fpx + i, &s.fpx, n);
+  std::memcpy(a.fpz + i, &s.fpz, n);
+  std::memcpy(a.fvx + i, &s.fvx, n);
+  std::memcpy(a.fvz + i, &s.fvz, n);
+  std::memcpy(a.normal + i, &s.normal, n);
+  O::store_mask(a.stance + i, s.stance);
+  O::store_mask(a.touchdown + i, s.touchdown);
+  O::store_mask(a.sliding + i, s.sliding);
+}
+
+// Lanes [first, last) (multiples of width*J), every group of J vectors for all steps
+// with its state in registers.
+template <class O, int J>
+inline void batch_kernel(const Consts& c, const Soa& a, std::size_t first, std::size_t last, long long steps) {
+  constexpr std::size_t group = static_cast<std::size_t>(O::width * J);
+  for (std::size_t i = first; i < last; i += group) {
+    Lane<O> s[J];
+    for (int j = 0; j < J; ++j) load_lane<O>(a, i + static_cast<std::size_t>(j * O::width), s[j]);
+    if (c.eq1) run_lanes<O, true, J>(c, s, steps);
+    else run_lanes<O, false, J>(c, s, steps);
+    for (int j = 0; j < J; ++j) store_lane<O>(a, i + static_cast<std::size_t>(j * O::width), s[j]);
+  }
+}
+
+constexpr int kInterleave = 2;
+constexpr std::size_t kMaxGroup = 8 * kInterleave;  // widest vector times the interleave
+
+[[gnu::flatten]] void batch_scalar(const Consts& c, const Soa& a, std::size_t f, std::size_t l, long long n) {
+  batch_kernel<ScalarOps, kInterleave>(c, a, f, l, n);
+}
+[[gnu::flatten]] void batch_sse2(const Consts& c, const Soa& a, std::size_t f, std::size_t l, long long n) {
+  batch_kernel<Sse2Ops, kInterleave>(c, a, f, l, n);
+}
+[[gnu::target("avx2"), gnu::flatten]] void batch_avx2(const Consts& c, const Soa& a, std::size_t f, std::size_t l,
+                                                        long long n) {
+  batch_kernel<Avx2Ops, kInterleave>(c, a, f, l, n);
+}
+[[gnu::target("avx512f"), gnu::flatten]] void batch_avx512(const Consts& c, const Soa& a, std::size_t f,
+                                                             std::size_t l, long long n) {
+  batch_kernel<Avx512Ops, kInterleave>(c, a, f, l, n);
+}
+
+}  // namespace
+
+// ---- One hopper. ----
+void core_run(const CoreModel& m, CoreState& st, const Actuation& act, long long steps) {
+  if (steps <= 0) return;
+  const Consts c = consts_of(m);
+  Lane<ScalarOps> s[1];
+  s[0] = {st.s.body_pos_m.x, st.s.body_pos_m.z, st.s.body_vel_m_s.x, st.s.body_vel_m_s.z,
+          st.s.foot_pos_m.x, st.s.foot_pos_m.z, st.s.foot_vel_m_s.x, st.s.foot_vel_m_s.z,
+          act.force_on_body_N.x, act.force_on_body_N.z, st.phase == ContactPhase::stance,
+          st.normal_force_N, st.touchdown, st.sliding};
+  if (c.eq1) run_lanes<ScalarOps, true, 1>(c, s, steps);
+  else run_lanes<ScalarOps, false, 1>(c, s, steps);
+  st.s = {{s[0].bpx, s[0].bpz}, {s[0].bvx, s[0].bvz}, {s[0].fpx, s[0].fpz}, {s[0].fvx, s[0].fvz}};
+  st.phase = s[0].stance ? ContactPhase::stance : ContactPhase::flight;
+  st.normal_force_N = s[0].normal;
+  st.touchdown = s[0].touchdown;
+  st.sliding = s[0].sliding;
+  st.sample += steps;
+  st.time_s = static_cast<double>(st.sample) * m.dt_s;
+}
+
+// ---- ISA selection. ----
+const char* to_string(SimdIsa isa) {
+  switch (isa) {
+    case SimdIsa::best: return "best";
+    case SimdIsa::scalar: return "scalar";
+    case SimdIsa::sse2: return "sse2";
+    case SimdIsa::avx2: return "avx2";
+    case SimdIsa::avx512: return "avx512";
+  }
+  return "?";
+}
+
+bool simd_isa_supported(SimdIsa isa) {
+  switch (isa) {
+    case SimdIsa::best:
+    case SimdIsa::scalar:
+    case SimdIsa::sse2: return true;
+    case SimdIsa::avx2: return __builtin_cpu_supports("avx2") != 0;
+    case SimdIsa::avx512: return __builtin_cpu_supports("avx512f") != 0;
+  }
+  return false;
+}
+
+SimdIsa best_simd_isa() {
+  if (simd_isa_supported(SimdIsa::avx512)) return SimdIsa::avx512;
+  if (simd_isa_supported(SimdIsa::avx2)) return SimdIsa::avx2;
+  return SimdIsa::sse2;
+}
+
+int simd_width(SimdIsa isa) {
+  switch (isa == SimdIsa::best ? best_simd_isa() : isa) {
+    case SimdIsa::avx512: return 8;
+    case SimdIsa::avx2: return 4;
+    case SimdIsa::sse2: return 2;
+    default: return 1;
+  }
+}
+
+// ---- The batch. ----
+CoreBatch::CoreBatch(const CoreModel& m, std::size_t lanes) : model_(m), lanes_(lanes) {
+  if (lanes == 0) throw ParamError("lanes", "a batch needs at least one hopper");
+  padded_ = (lanes + kMaxGroup - 1) / kMaxGroup * kMaxGroup;
+  for (std::vector<double>* v : {&bpx_, &bpz_, &bvx_, &bvz_, &fpx_, &fpz_, &fvx_, &fvz_, &actx_, &actz_, &normal_})
+    v->assign(padded_, 0.0);
+  for (std::vector<long long>* v : {&stance_, &touchdown_, &sliding_}) v->assign(padded_, 0);
+  sample_.assign(lanes_, 0);
+  // Padding lanes run a harmless copy of lane 0 (finite numbers, no NaN or subnormal
+  // slow paths); set_state() keeps them in step with it.
+  const CoreState zero;
+  for (std::size_t i = 0; i < lanes_; ++i) set_state(i, zero);
+}
+
+void CoreBatch::set_state(std::size_t lane, const CoreState& st) {
+  auto put = [&](std::size_t i) {
+    bpx_[i] = st.s.body_pos_m.x;
+    bpz_[i] = st.s.body_pos_m.z;
+    bvx_[i] = st.s.body_vel_m_s.x;
+    bvz_[i] = st.s.body_vel_m_s.z;
+    fpx_[i] = st.s.foot_pos_m.x;
+    fpz_[i] = st.s.foot_pos_m.z;
+    fvx_[i] = st.s.foot_vel_m_s.x;
+    fvz_[i] = st.s.foot_vel_m_s.z;
+    normal_[i] = st.normal_force_N;
+    stance_[i] = st.phase == ContactPhase::stance ? ~0LL : 0LL;
+    touchdown_[i] = st.touchdown ? ~0LL : 0LL;
+    sliding_[i] = st.sliding ? ~0LL : 0LL;
+  };
+  if (lane >= padded_) throw ParamError("lane", "out of range");
+  put(lane);
+  if (lane < lanes_) sample_[lane] = st.sample;
+  if (lane == 0)
+    for (std::size_t i = lanes_; i < padded_; ++i) put(i);
+}
+
+CoreState CoreBatch::state(std::size_t lane) const {
+  if (lane >= lanes_) throw ParamError("lane", "out of range");
+  CoreState st;
+  st.s = {{bpx_[lane], bpz_[lane]}, {bvx_[lane], bvz_[lane]}, {fpx_[lane], fpz_[lane]}, {fvx_[lane], fvz_[lane]}};
+  st.phase = stance_[lane] != 0 ? ContactPhase::stance : ContactPhase::flight;
+  st.normal_force_N = normal_[lane];
+  st.touchdown = touchdown_[lane] != 0;
+  st.sliding = sliding_[lane] != 0;
+  st.sample = sample_[lane];
+  st.time_s = static_cast<double>(st.sample) * model_.dt_s;
+  return st;
+}
+
+void CoreBatch::set_actuation(std::size_t lane, const Actuation& act) {
+  if (lane >= lanes_) throw ParamError("lane", "out of range");
+  actx_[lane] = act.force_on_body_N.x;
+  actz_[lane] = act.force_on_body_N.z;
+}
+
+void CoreBatch::run_range(std::size_t first, std::size_t last, long long steps, SimdIsa isa) {
+  const Consts c = consts_of(model_);
+  const Soa a{bpx_.data(),    bpz_.data(),       bvx_.data(),     bvz_.data(),  fpx_.data(),
+              fpz_.data(),    fvx_.data(),       fvz_.data(),     actx_.data(), actz_.data(),
+              normal_.data(), stance_.data(),    touchdown_.data(), sliding_.data()};
+  switch (isa) {
+    case SimdIsa::avx512: batch_avx512(c, a, first, last, steps); break;
+    case SimdIsa::avx2: batch_avx2(c, a, first, last, steps); break;
+    case SimdIsa::sse2: batch_sse2(c, a, first, last, steps); break;
+    default: batch_scalar(c, a, first, last, steps); break;
+  }
+}
+
+void CoreBatch::run(long long steps, int threads, SimdIsa isa) {
+  if (isa == SimdIsa::best) isa = best_simd_isa();
+  if (!simd_isa_supported(isa)) throw ParamError("isa", std::string(to_string(isa)) + " is not supported by this CPU");
+  if (steps <= 0) return;
+  if (threads <= 0) threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  const std::size_t groups = padded_ / kMaxGroup;
+  const std::size_t n_threads = std::min<std::size_t>(static_cast<std::size_t>(threads), groups);
+  std::vector<std::thread> pool;
+  pool.reserve(n_threads);
+  for (std::size_t t = 1; t < n_threads; ++t) {
+    const std::size_t first = groups * t / n_threads * kMaxGroup, last = groups * (t + 1) / n_threads * kMaxGroup;
+    pool.emplace_back([this, first, last, steps, isa] { run_range(first, last, steps, isa); });
+  }
+  run_range(0, groups / n_threads * kMaxGroup, steps, isa);
+  for (std::thread& th : pool) th.join();
+  for (long long& s : sample_) s += steps;
+}
+
+}  // namespace hopslope

@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# The hopslope command as a user meets it: help, bad input, JSON, output files.
+# Usage: cli_test.sh path/to/hopslope
+set -u
+bin=$1
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+check() {  # check NAME CONDITION...
+  local name=$1; shift
+  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
+}
+
+# --help is complete for every subcommand.
+for sub in run paper compare params engines; do
+  "$bin" "$sub" --help > "$tmp/help.txt" 2>&1
+  check "help $sub exits 0" test $? -eq 0
+done
+"$bin" run --help > "$tmp/help.txt"
+for opt in --engine --control --scenario --set --json --out --no-plots --jobs; do
+  check "run --help lists $opt" grep -q -- "$opt" "$tmp/help.txt"
+done
+"$bin" compare --help > "$tmp/help.txt"
+for opt in --engines --tilts --scenario --set --json --out; do
+  check "compare --help lists $opt" grep -q -- "$opt" "$tmp/help.txt"
+done
+"$bin" params > "$tmp/params.txt"
+check "params lists slope_deg" grep -q '^slope_deg ' "$tmp/params.txt"
+
+# Bad input: exit 2, one message naming the parameter, nothing written.
+bad() {  # bad KEY VALUE EXPECTED_WORD
+  local out="$tmp/bad_$1"
+  "$bin" run --set "$1=$2" --out "$out" > "$tmp/stdout" 2> "$tmp/stderr"
+  local rc=$?
+  check "$1=$2 exits 2 (got $rc)" test $rc -eq 2
+  check "$1=$2 names the parameter" grep -q -- "$1" "$tmp/stderr"
+  check "$1=$2 says why" grep -qi -- "$3" "$tmp/stderr"
+  check "$1=$2 writes nothing" test ! -e "$out"
+  check "$1=$2 prints nothing on stdout" test ! -s "$tmp/stdout"
+}
+bad body_mass_kg -0.1 "> 0"
+bad dt_s 0 "> 0"
+bad mu_static -0.5 ">= 0"
+bad slope_deg 90 "90"
+bad slope_deg nan "finite"
+bad tilt_deg NaN "finite"
+bad no_such_key 1 "unknown parameter"
+bad core.no_such_setting 1 "unknown"
+bad nosuchengine.erp 1 "no engine"
+"$bin" run --engine warp > /dev/null 2> "$tmp/stderr"
+check "unknown engine exits 2" test $? -eq 2
+check "unknown engine lists the built ones" grep -q "core" "$tmp/stderr"
+"$bin" run --scenario /nonexistent.json > /dev/null 2> "$tmp/stderr"
+check "missing scenario file exits 2" test $? -eq 2
+"$bin" run --control sometimes > /dev/null 2> "$tmp/stderr"
+check "bad control mode exits 2" test $? -eq 2
+"$bin" run --bogus-flag > /dev/null 2>&1
+check "unknown flag exits 2" test $? -eq 2
+
+# --json: exactly one JSON object with the documented keys.
+"$bin" run --engine core --control both --set duration_s=0.5 --json > "$tmp/run.json"
+check "run --json exits 0" test $? -eq 0
+$py - "$tmp/run.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+keys = ["engine", "scenario", "control", "drift_m", "hops", "fell", "steps", "sim_time_s", "wall_s",
+        "steps_per_s", "params", "engine_settings", "foot_slip_m", "peak_penetration_m", "peak_force_n",
+        "peak_couple_nm", "actuator_work_j", "apex_heights_m", "stance_durations_s", "energy_final_j"]
+missing = [k for k in keys if k not in j]
+assert not missing, missing
+assert j["engine"] == "core" and j["control"] == "both" and j["steps"] == 100000, j
+assert j["params"]["slope_deg"] == 30
+PY
+check "run --json has the keys" test $? -eq 0
+
+# --out writes the JSON and the trajectory, and the same inputs give the same bytes.
+"$bin" run --set duration_s=0.5 --set decimation=50 --out "$tmp/o1" --no-plots > /dev/null
+"$bin" run --set duration_s=0.5 --set decimation=50 --out "$tmp/o2" --no-plots > /dev/null
+check "trajectory.csv written" test -s "$tmp/o1/trajectory.csv"
+check "run.json written" test -s "$tmp/o1/run.json"
+check "trajectory rows = samples/decimation + 1 + header" test "$(wc -l < "$tmp/o1/trajectory.csv")" -eq 2002
+check "same inputs, same trajectory bytes" cmp -s "$tmp/o1/trajectory.csv" "$tmp/o2/trajectory.csv"
+
+# compare --json prints one array of run objects.
+"$bin" compare --engines core --tilts 0 --set duration_s=0.3 --json > "$tmp/cmp.json" 2> /dev/null
+check "compare --json exits 0" test $? -eq 0
+$py -c "import json,sys; a=json.load(open(sys.argv[1])); assert isinstance(a,list) and len(a)==4 and all('drift_m' in r for r in a)" "$tmp/cmp.json"
+check "compare --json is an array of runs" test $? -eq 0
+
+echo "cli: $pass passed, $fail failed"
+test "$fail" -eq 0

@@ -1,0 +1,65 @@
+// Same inputs, same outputs, bit for bit — and a golden hash of the core's final
+// state (built with -ffp-contract=off, so it holds across optimisation levels).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+
+#include "hopslope/runner.hpp"
+#include "hopslope/scenario_io.hpp"
+
+namespace hopslope {
+namespace {
+
+// Measured on x86-64, g++ 12, -ffp-contract=off (Release and Debug alike).
+constexpr std::uint64_t kGoldenCoreBothHash = 0x598694fafc117dfbULL;
+
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 1469598103934665603ULL) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  return h;
+}
+
+std::uint64_t trajectory_hash(const RunResult& r) {
+  std::uint64_t h = 1469598103934665603ULL;
+  // Field by field: the struct has padding after `stance`, whose bytes are indeterminate.
+  for (const TrajectorySample& s : r.trajectory) {
+    const double v[] = {s.t_s,           s.body_pos_m.x,   s.body_pos_m.z,      s.foot_pos_m.x,
+                        s.foot_pos_m.z,  s.body_vel_m_s.x, s.body_vel_m_s.z,    s.leg_angle_rad,
+                        s.force_on_body_N.x, s.force_on_body_N.z, s.normal_force_N, static_cast<double>(s.stance)};
+    h = fnv1a(v, sizeof v, h);
+  }
+  return h;
+}
+
+TEST(Determinism, TwoIdenticalRunsAreBitwiseIdentical) {
+  for (const EngineInfo& info : engine_registry()) {
+    Scenario sc = load_scenario("slope30");
+    set_param(sc, "control", "both");
+    set_param(sc, "duration_s", "1.0");
+    RunOptions opts;
+    opts.record_trajectory = true;
+    const RunResult a = run_scenario(sc, info.name, opts);
+    const RunResult b = run_scenario(sc, info.name, opts);
+    ASSERT_EQ(a.trajectory.size(), b.trajectory.size()) << info.name;
+    EXPECT_EQ(trajectory_hash(a), trajectory_hash(b)) << info.name;
+    EXPECT_EQ(std::memcmp(&a.metrics.drift_m, &b.metrics.drift_m, sizeof(double)), 0) << info.name;
+  }
+}
+
+TEST(Determinism, GoldenCoreState) {
+  // slope30, control both, 3 s: a hash of the final state's bits. If this changes,
+  // the core's arithmetic changed: say so in the commit, and update the value.
+  Scenario sc = load_scenario("slope30");
+  set_param(sc, "control", "both");
+  auto engine = create_engine("core", sc);
+  Compensator comp(sc);
+  MetricsAccumulator metrics(sc, engine->observe());
+  run_loop(*engine, comp, metrics, sample_count(sc), {}, nullptr, 1);
+  const HopperState s = engine->observe().state;
+  const std::uint64_t h = fnv1a(&s, sizeof s);
+  EXPECT_EQ(h, kGoldenCoreBothHash) << "hash 0x" << std::hex << h;
+}
+
+}  // namespace
+}  // namespace hopslope

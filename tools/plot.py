@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""Plots for hopslope runs (Debian's /usr/bin/python3 with python3-matplotlib).
+
+  plot.py run     --out DIR trajectory.csv            -> DIR/paths.png
+  plot.py compare --out DIR traj_<engine>_<mode>.csv... -> DIR/paths.png, DIR/drift.png
+
+paths.png: x-z paths of body and foot with the slope line (the paper's Figs. 2-4),
+one panel per CSV; drift.png: body drift x_b(t) - x_b(0) against time, all runs
+on one axis (symlog scale, since drifts span nm to cm).
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise SystemExit(f"plot.py: {path} has no samples")
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def label_of(path):
+    name = os.path.splitext(os.path.basename(path))[0]
+    return name[5:].replace("_", " ") if name.startswith("traj_") else name
+
+
+def slope_deg_guess(d):
+    # The foot's resting points lie on the slope: fit z = x tan(phi) + rho/cos(phi)
+    # through stance samples; fall back to 30 degrees.
+    xs = [x for x, s in zip(d["foot_x_m"], d["stance"]) if s > 0.5]
+    zs = [z for z, s in zip(d["foot_z_m"], d["stance"]) if s > 0.5]
+    if len(xs) > 2 and max(xs) - min(xs) > 1e-6:
+        n = len(xs)
+        mx, mz = sum(xs) / n, sum(zs) / n
+        sxx = sum((x - mx) ** 2 for x in xs)
+        sxz = sum((x - mx) * (z - mz) for x, z in zip(xs, zs))
+        return math.degrees(math.atan(sxz / sxx))
+    return None
+
+
+def paths(files, out, slope_deg):
+    n = len(files)
+    cols = min(n, 3)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.6 * rows), squeeze=False)
+    for ax, path in zip(axes.flat, files):
+        d = read(path)
+        ax.plot(d["body_x_m"], d["body_z_m"], lw=0.8, label="body")
+        ax.plot(d["foot_x_m"], d["foot_z_m"], lw=0.8, label="foot")
+        xs = d["body_x_m"] + d["foot_x_m"]
+        lo, hi = min(xs), max(xs)
+        pad = max(0.05, (hi - lo) * 0.5)
+        phi = math.radians(slope_deg)
+        sx = [lo - pad, hi + pad]
+        ax.plot(sx, [x * math.tan(phi) for x in sx], color="0.4", lw=1.5, label=f"slope {slope_deg:g} deg")
+        drift = d["drift_m"][-1]
+        ax.set_title(f"{label_of(path)}\ndrift {drift * 1e3:.3g} mm", fontsize=9)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("z (m)")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left")
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "paths.png"), dpi=110)
+    plt.close(fig)
+
+
+def drift(files, out):
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    smallest = 1e-9
+    for path in files:
+        d = read(path)
+        ax.plot(d["t_s"], d["drift_m"], lw=0.9, label=label_of(path))
+        nz = [abs(v) for v in d["drift_m"] if v != 0.0]
+        if nz:
+            smallest = max(smallest, min(min(nz), 1e-6))
+    ax.set_yscale("symlog", linthresh=smallest)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("body drift x_b(t) - x_b(0) (m, symlog)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "drift.png"), dpi=110)
+    plt.close(fig)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("kind", choices=["run", "compare"])
+    p.add_argument("--out", required=True, help="directory for the PNG files")
+    p.add_argument("--slope-deg", type=float, default=None, help="slope angle (default: fitted from stance samples, else 30)")
+    p.add_argument("csv", nargs="+", help="trajectory CSV files written by hopslope")
+    a = p.parse_args()
+    for f in a.csv:
+        if not os.path.isfile(f):
+            print(f"plot.py: no such file: {f}", file=sys.stderr)
+            return 2
+    slope = a.slope_deg
+    if slope is None:
+        slope = slope_deg_guess(read(a.csv[0])) or 30.0
+        slope = round(slope, 1)
+    paths(a.csv, a.out, slope)
+    drift(a.csv, a.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
