@@ -83,16 +83,22 @@ typedef double v8d __attribute__((vector_size(64)));
 
 struct Sse2Ops : VecOpsBase<v2d> {
   static V sqrt(V x) { return reinterpret_cast<V>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x))); }
+  static bool any(M m) { return _mm_movemask_pd(reinterpret_cast<__m128d>(m)) != 0; }
 };
 struct Avx2Ops : VecOpsBase<v4d> {
   [[gnu::target("avx2")]] static V sqrt(V x) {
     return reinterpret_cast<V>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(x)));
   }
+  [[gnu::target("avx2")]] static bool any(M m) { return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0; }
 };
 struct Avx512Ops : VecOpsBase<v8d> {
   [[gnu::target("avx512f")]] static V sqrt(V x) {
     const __m512d v = reinterpret_cast<__m512d>(x);
     return reinterpret_cast<V>(_mm512_mask_sqrt_pd(v, static_cast<__mmask8>(0xFF), v));
+  }
+  [[gnu::target("avx512f")]] static bool any(M m) {
+    const __m512i v = reinterpret_cast<__m512i>(m);
+    return _mm512_test_epi64_mask(v, v) != 0;
   }
 };
 
@@ -289,7 +295,10 @@ inline void batch_kernel(const Consts& c, const Soa& a, std::size_t first, std::
   }
 }
 
-constexpr int kInterleave = 2;
+#ifndef HOPSLOPE_BATCH_INTERLEAVE
+#define HOPSLOPE_BATCH_INTERLEAVE 2
+#endif
+constexpr int kInterleave = HOPSLOPE_BATCH_INTERLEAVE;
 constexpr std::size_t kMaxGroup = 8 * kInterleave;  // widest vector times the interleave
 
 [[gnu::flatten]] void batch_scalar(const Consts& c, const Soa& a, std::size_t f, std::size_t l, long long n) {
@@ -353,8 +362,11 @@ bool simd_isa_supported(SimdIsa isa) {
 }
 
 SimdIsa best_simd_isa() {
-  if (simd_isa_supported(SimdIsa::avx512)) return SimdIsa::avx512;
+  // AVX2 before AVX-512: the kernel is bound by the divider and the square root, whose
+  // per-double throughput is no better on 8-wide vectors, and the 8-wide kernel measured
+  // slower (bench/README.md: 1.2e8 against 2.0e8 hopper-steps/s on one core).
   if (simd_isa_supported(SimdIsa::avx2)) return SimdIsa::avx2;
+  if (simd_isa_supported(SimdIsa::avx512)) return SimdIsa::avx512;
   return SimdIsa::sse2;
 }
 

@@ -136,6 +136,16 @@ int cmd_paper(const PaperArgs& a) {
     rows.push_back({modes[i], std::string("slope30, alpha0 = ") + format_double(sc.initial.tilt_deg) + " deg, control " + modes[i],
                     paper_for_mode[i], sc});
   }
+  {
+    // Eq. (11) without its flight term: the touchdown angle that cancels the impact's
+    // spin alone (docs/model.md, "eq. (11)"). Not in the paper; shows what the term costs.
+    Scenario sc = base;
+    set_param(sc, "control", "both");
+    set_param(sc, "eq11_flight_weight", "0");
+    sc.name = "slope30/both-w0";
+    rows.push_back({"both*", "as 'both' with eq11_flight_weight = 0 (eq. 11 without its 1/T term; not in the paper)",
+                    13e-6, sc});
+  }
   std::vector<RunRequest> req;
   for (const Row& r : rows) req.push_back({r.label, a.engine, r.sc, !a.common.out.empty()});
   for (const Row& r : rows)
@@ -213,7 +223,7 @@ int cmd_paper(const PaperArgs& a) {
       labels.push_back(rows[i].label);
       std::string name = rows[i].label;
       for (char& ch : name)
-        if (ch == '(' || ch == ')') ch = '_';
+        if (ch == '(' || ch == ')' || ch == '*') ch = '_';
       const std::string file = "traj_" + a.engine + "_" + name + ".csv";
       out.add(file, trajectory_csv(res[i]));
       csvs.push_back(a.common.out + "/" + file);
@@ -269,16 +279,16 @@ int cmd_compare(const CompareArgs& a) {
 
   std::ostringstream t;
   t << "hopslope compare: scenario " << sc.name << ", alpha0 = " << format_double(sc.initial.tilt_deg) << " deg, "
-    << format_double(sc.sim.duration_s) << " s at " << format_double(1.0 / sc.sim.dt_s) << " Hz\n\n";
+    << format_double(sc.sim.duration_s) << " s at " << sci(1.0 / sc.sim.dt_s) << " Hz\n\n";
   char line[512];
-  std::snprintf(line, sizeof line, "  %-8s %-6s %-12s %-10s %5s %-11s %-10s %-10s %-9s %-11s %-9s %s\n", "engine", "mode",
+  std::snprintf(line, sizeof line, "  %-8s %-6s %-10s %-9s %4s %-11s %-10s %-10s %-11s %-12s %-9s %s\n", "engine", "mode",
                 "drift", "vs none", "hops", "fell", "foot slip", "peak pen", "peak F", "peak couple", "steps/s",
                 "max|drift|");
   t << line;
   for (std::size_t i = 0; i < n_modes; ++i) {
     const RunMetrics& m = res[i].metrics;
     const RunMetrics& none = res[i - i % 3].metrics;
-    std::snprintf(line, sizeof line, "  %-8s %-6s %-12s %-10s %5d %-11s %-10s %-10s %-9s %-11s %-9s %s\n",
+    std::snprintf(line, sizeof line, "  %-8s %-6s %-10s %-9s %4d %-11s %-10s %-10s %-11s %-12s %-9s %s\n",
                   res[i].engine.c_str(), req[i].label.c_str(), format_length(m.drift_m).c_str(),
                   (i % 3 == 0 ? std::string("-") : pct(m.drift_m, none.drift_m)).c_str(), m.hops, fell_text(m).c_str(),
                   format_length(m.foot_slip_m).c_str(), format_length(m.peak_penetration_m).c_str(),

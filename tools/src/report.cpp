@@ -118,7 +118,8 @@ std::string format_length(double meters) {
   else if (a >= 1e-2) std::snprintf(buf, sizeof buf, "%.3g cm", meters * 1e2);
   else if (a >= 1e-3) std::snprintf(buf, sizeof buf, "%.3g mm", meters * 1e3);
   else if (a >= 1e-6 || a == 0.0) std::snprintf(buf, sizeof buf, "%.3g um", meters * 1e6);
-  else std::snprintf(buf, sizeof buf, "%.3g nm", meters * 1e9);
+  else if (a >= 1e-9) std::snprintf(buf, sizeof buf, "%.3g nm", meters * 1e9);
+  else std::snprintf(buf, sizeof buf, "%.2g m", meters);
   return buf;
 }
 
