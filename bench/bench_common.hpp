@@ -26,6 +26,9 @@ inline void set_rate_counters(benchmark::State& state, double steps, double dt_s
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
   state.counters["rtf"] = benchmark::Counter(steps * dt_s, benchmark::Counter::kIsRate);
   state.SetItemsProcessed(static_cast<long long>(steps));
+  // Every benchmark carries the same counters (the CSV reporter needs that).
+  state.counters["samples_per_run"] = state.iterations() > 0 ? steps / static_cast<double>(state.iterations()) : 0.0;
+  state.counters["same_state_as_adapter"] = -1.0;  // -1: not a raw-loop benchmark
 }
 
 void register_core_benchmarks();

@@ -24,7 +24,6 @@ void engine_run(benchmark::State& state, const std::string& engine, const std::s
     state.ResumeTiming();
     taken += static_cast<double>(run_loop(*e, comp, metrics, steps, RunOptions{}, nullptr, 1));
   }
-  state.counters["samples_per_run"] = taken / static_cast<double>(state.iterations());
   set_rate_counters(state, taken, sc.sim.dt_s);
 }
 

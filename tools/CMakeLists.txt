@@ -2,6 +2,7 @@ add_library(hopslope_tools
   src/report.cpp
   src/batch.cpp
   src/commands.cpp
+  src/cmd_bench.cpp
 )
 target_include_directories(hopslope_tools PUBLIC include)
 target_compile_definitions(hopslope_tools PRIVATE HOPSLOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

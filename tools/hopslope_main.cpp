@@ -66,6 +66,21 @@ int main(int argc, char** argv) {
       "With --out DIR: runs.json, summary.csv, report.md, traj_<engine>_<mode>.csv, paths.png (x-z paths per engine "
       "and mode, like the paper's Figs. 2-4) and drift.png (drift against time, all engines).");
 
+  cli::BenchArgs bench;
+  CLI::App* bench_cmd = app.add_subcommand(
+      "bench", "step throughput (steps/s, real-time factor) of every engine on slope30, compensator off and on, "
+               "flight only and whole run; --accuracy adds the dt sweep from 5 us to 1 ms");
+  bench_cmd->add_option("--engines", bench.engines, "comma-separated engines (default: every built engine)")
+      ->delimiter(',');
+  bench_cmd->add_flag("--accuracy", bench.accuracy, "also sweep dt: error against the finest dt and against core");
+  bench_cmd->add_option("--dts", bench.dts_s, "dt values (s) for --accuracy")->delimiter(',')->capture_default_str();
+  bench_cmd->add_option("--repeat", bench.repeat, "time each case N times, keep the fastest")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  add_common(bench_cmd, bench.common);
+  bench_cmd->footer("With --out DIR: throughput.csv, machine.csv, bench.txt and, with --accuracy, accuracy.csv and "
+                    "accuracy.png (bench/plot_accuracy.py).");
+
   CLI::App* params_cmd = app.add_subcommand("params", "list every scenario parameter with its unit and slope30 value");
   CLI::App* engines_cmd = app.add_subcommand("engines", "list the engines built into this binary");
 
@@ -79,6 +94,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return cli::cmd_run(run);
     if (*paper_cmd) return cli::cmd_paper(paper);
     if (*compare_cmd) return cli::cmd_compare(compare);
+    if (*bench_cmd) return cli::cmd_bench(bench);
     if (*params_cmd) return cli::cmd_params();
     if (*engines_cmd) return cli::cmd_engines();
   } catch (const hopslope::ParamError& e) {

@@ -3,9 +3,10 @@
 // Each engine's folder instantiates it once with that engine's own tolerances:
 //
 //   #include "conformance.hpp"
+//   namespace hopslope::testing {
 //   INSTANTIATE_TEST_SUITE_P(Bullet, Conformance,
-//       ::testing::Values(hopslope::testing::ConformanceCase{"bullet", {/* tolerances */}}),
-//       hopslope::testing::CaseName);
+//       ::testing::Values(ConformanceCase{"bullet", {/* tolerances */}}), CaseName);
+//   }
 //
 // Every tolerance is absolute in the unit named by its field, or relative where it says
 // "_rel". Write down, beside each value, why the engine needs it (docs/engines.md too).

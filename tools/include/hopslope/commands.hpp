@@ -36,6 +36,17 @@ struct CompareArgs {
 };
 int cmd_compare(const CompareArgs& a);
 
+// hopslope bench: steps/s and real-time factor per engine and case; --accuracy adds the
+// dt sweep (tools/src/cmd_bench.cpp, bench/README.md).
+struct BenchArgs {
+  CommonArgs common;
+  std::vector<std::string> engines;  // empty = all built
+  bool accuracy = false;
+  std::vector<double> dts_s{5e-6, 1e-5, 2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 1e-3};
+  int repeat = 1;                    // best of N timings
+};
+int cmd_bench(const BenchArgs& a);
+
 int cmd_params();
 int cmd_engines();
 
