@@ -16,3 +16,9 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 # The command-line tool: bad input, output files, JSON.
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(cli_tests PROPERTIES TIMEOUT 300)
+
+# The fast scalar path and the SIMD/threaded batch core give the same bits as core_step.
+add_executable(core_batch_test core_batch_test.cpp)
+target_link_libraries(core_batch_test PRIVATE hopslope_core hopslope_scenarios GTest::gtest GTest::gtest_main
+  hopslope_warnings)
+gtest_discover_tests(core_batch_test DISCOVERY_TIMEOUT 60)

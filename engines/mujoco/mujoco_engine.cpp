@@ -41,9 +41,11 @@ struct MujocoSettings {
   double solref_dampratio = 20.0;
   double solref_stiffness = 0.0;     // > 0 (with damping): MuJoCo's direct form solref = (-k, -b)
   double solref_damping = 0.0;
-  double solimp_dmin = 0.99;
+  // A 1 um "skin": impedance mjMINIMP at zero depth rising to 0.99 at 1 um (ENGINE.md,
+  // "Sliding contact"). With a constant 0.99 a sliding foot hops off the slope.
+  double solimp_dmin = mjMINIMP;
   double solimp_dmax = 0.99;
-  double solimp_width_m = 0.001;
+  double solimp_width_m = 1e-6;
   double impratio = 1.0;
   int solver = mjSOL_NEWTON;
   int iterations = 100;
@@ -91,12 +93,15 @@ MujocoSettings read_settings(const Scenario& sc) {
   if ((s.solref_stiffness > 0.0) != (s.solref_damping > 0.0)) {
     throw ParamError("mujoco.solref_stiffness", "the direct form needs both solref_stiffness and solref_damping > 0");
   }
-  s.solimp_dmin = option_pos(sc, "solimp_dmin", 0.99, false);
-  s.solimp_dmax = option_pos(sc, "solimp_dmax", 0.99, false);
+  s.solimp_dmin = option_pos(sc, "solimp_dmin", s.solimp_dmin, false);
+  s.solimp_dmax = option_pos(sc, "solimp_dmax", s.solimp_dmax, false);
   for (auto [key, v] : {std::pair{"solimp_dmin", s.solimp_dmin}, std::pair{"solimp_dmax", s.solimp_dmax}}) {
-    if (v >= 1.0) throw ParamError(std::string("mujoco.") + key, "must be in (0, 1)");
+    // MuJoCo silently clamps impedance to [mjMINIMP, mjMAXIMP]; say so instead.
+    if (v < mjMINIMP || v > mjMAXIMP) {
+      throw ParamError(std::string("mujoco.") + key, "must be in [1e-4, 0.9999] (MuJoCo's mjMINIMP, mjMAXIMP)");
+    }
   }
-  s.solimp_width_m = option_pos(sc, "solimp_width", 0.001, false);
+  s.solimp_width_m = option_pos(sc, "solimp_width", s.solimp_width_m, false);
   s.impratio = option_pos(sc, "impratio", 1.0, false);
   s.solver = option_int(sc, "solver", mjSOL_NEWTON, mjSOL_PGS, mjSOL_NEWTON);
   s.iterations = option_int(sc, "iterations", 100, 1, 100000);

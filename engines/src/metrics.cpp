@@ -12,7 +12,8 @@ MetricsAccumulator::MetricsAccumulator(const Scenario& sc, const Observation& fi
       gravity_(sc.sim.gravity_m_s2),
       fall_tilt_rad_(deg_to_rad(sc.sim.fall_tilt_deg)),
       prev_(first),
-      body_start_(first.state.body_pos_m) {
+      body_start_(first.state.body_pos_m),
+      com_start_(com_pos(sc.hopper, first.state)) {
   // A hop lasts at least a stance of ~pi·sqrt(m_b/k); reserve for far more hops than
   // can happen so the step loop never reallocates.
   const auto cap = static_cast<std::size_t>(sc.sim.duration_s / 0.01) + 16;
@@ -89,6 +90,7 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
 RunMetrics MetricsAccumulator::finish(const Observation& last) {
   const Vec2 disp = last.state.body_pos_m - body_start_;
   m_.drift_m = disp.x;
+  m_.com_drift_m = com_pos(hopper_, last.state).x - com_start_.x;
   m_.along_slope_m = have_first_foot_ ? dot(slope_.tangent, last.state.foot_pos_m - first_foot_) : 0.0;
   m_.sim_time_s = last.time_s;
   m_.energy_final_j = mechanical_energy_j(hopper_, gravity_, last.state);

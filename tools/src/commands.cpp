@@ -93,7 +93,8 @@ int cmd_run(const RunArgs& a) {
             << sc.ground.slope_deg << " deg slope\n"
             << "  drift (x_b(end) - x_b(0))   " << format_length(m.drift_m) << "  (" << format_double(m.drift_m)
             << " m)\n"
-            << "  along slope                 " << format_length(m.along_slope_m) << "\n"
+            << "  centre-of-mass drift        " << format_length(m.com_drift_m) << "\n"
+            << "  foot travel along slope     " << format_length(m.along_slope_m) << "\n"
             << "  max |drift| during the run  " << format_length(m.max_abs_drift_m) << "\n"
             << "  hops / touchdowns           " << m.hops << " / " << m.touchdowns << "\n"
             << "  fell                        " << (m.fell ? "yes, at " + fixed(m.fall_time_s, 4) + " s: " + m.fall_reason : "no")

@@ -46,6 +46,7 @@ json run_json(const RunResult& r) {
   j["sim_time_s"] = m.sim_time_s;
   j["wall_s"] = r.wall_s;
   j["steps_per_s"] = r.steps_per_s;
+  j["com_drift_m"] = m.com_drift_m;
   j["along_slope_m"] = m.along_slope_m;
   j["max_abs_drift_m"] = m.max_abs_drift_m;
   j["touchdowns"] = m.touchdowns;
@@ -95,13 +96,13 @@ std::string trajectory_csv(const RunResult& r) {
 
 std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<std::string>& labels) {
   std::ostringstream o;
-  o << "label,engine,scenario,control,tilt_deg,drift_m,max_abs_drift_m,hops,fell,fall_time_s,foot_slip_m,"
+  o << "label,engine,scenario,control,tilt_deg,drift_m,com_drift_m,max_abs_drift_m,hops,fell,fall_time_s,foot_slip_m,"
        "peak_penetration_m,peak_force_n,peak_couple_nm,actuator_work_j,steps,sim_time_s,wall_s,steps_per_s\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunResult& r = runs[i];
     const RunMetrics& m = r.metrics;
     o << (i < labels.size() ? labels[i] : "") << ',' << r.engine << ',' << r.scenario.name << ','
-      << to_string(r.scenario.control.mode) << ',' << num(r.scenario.initial.tilt_deg) << ',' << num(m.drift_m) << ','
+      << to_string(r.scenario.control.mode) << ',' << num(r.scenario.initial.tilt_deg) << ',' << num(m.drift_m) << ',' << num(m.com_drift_m) << ','
       << num(m.max_abs_drift_m) << ',' << m.hops << ',' << (m.fell ? 1 : 0) << ','
       << (m.fell ? num(m.fall_time_s) : std::string()) << ',' << num(m.foot_slip_m) << ',' << num(m.peak_penetration_m)
       << ',' << num(m.peak_force_n) << ',' << num(m.peak_couple_nm) << ',' << num(m.actuator_work_j) << ','

@@ -27,9 +27,9 @@ int simd_width(SimdIsa isa);         // doubles per vector (scalar: 1)
 
 class CoreBatch {
  public:
-  // `lanes` hoppers, every lane starting from make_core_state(m, sc) of the scenario
-  // the model came from is the caller's business: lanes start zeroed; set them with
-  // set_state(). Throws ParamError if lanes == 0.
+  // `lanes` hoppers sharing the model `m`. Lanes start as a default CoreState; give each
+  // its start with set_state() (e.g. make_core_state() of one scenario per lane, as an
+  // alpha0 sweep does). Throws ParamError if lanes == 0.
   CoreBatch(const CoreModel& m, std::size_t lanes);
 
   std::size_t size() const { return lanes_; }

@@ -10,6 +10,7 @@ namespace hopslope {
 
 struct RunMetrics {
   double drift_m = 0.0;              // x_b(end) − x_b(0)
+  double com_drift_m = 0.0;          // x_c(end) − x_c(0), the centre of mass (flight rotation of the leg cannot move it)
   double along_slope_m = 0.0;        // foot travel along the slope, t·(r_f(end) − r_f(first touchdown))
   int hops = 0;                      // liftoffs after a stance of at least kMinHopStance_s
   int foot_bounces = 0;              // liftoffs after a shorter stance (the foot bouncing)
@@ -53,6 +54,7 @@ class MetricsAccumulator {
   double fall_tilt_rad_;
   Observation prev_;
   Vec2 body_start_;
+  Vec2 com_start_;
   RunMetrics m_;
   double stance_start_s_ = 0.0;
   double apex_candidate_m_ = -1e300;
