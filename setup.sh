@@ -3,7 +3,8 @@
 #
 #   ./setup.sh            install what is missing, build (Release), and run the main job:
 #                         hopslope compare on the paper's scenario -> table + out/compare/
-#   ./setup.sh test       install what is missing, build with warnings as errors, run every test
+#   ./setup.sh test       install what is missing, build with warnings as errors and run every
+#                         test; then the same under the address/UB sanitizers
 #   ./setup.sh build      install what is missing and build (Release) only
 #   ./setup.sh deps       install what is missing only
 #
@@ -64,8 +65,10 @@ case "$mode" in
     ;;
   test)
     install_missing
-    build ci
+    build ci                                   # Release, warnings are errors
     ctest --preset ci -j "$jobs"
+    build asan                                 # Debug, address + undefined-behaviour sanitizers
+    ctest --preset asan -j "$jobs"
     ;;
   -h|--help|help)
     sed -n '2,12p' "$0"

@@ -19,7 +19,7 @@ for sub in run paper compare params engines; do
   check "help $sub exits 0" test $? -eq 0
 done
 "$bin" run --help > "$tmp/help.txt"
-for opt in --engine --control --scenario --set --json --out --no-plots --jobs; do
+for opt in --engine --control --scenario --set --json --out --no-plots; do
   check "run --help lists $opt" grep -q -- "$opt" "$tmp/help.txt"
 done
 "$bin" compare --help > "$tmp/help.txt"

@@ -8,7 +8,7 @@
 
 namespace {
 
-void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario = true) {
+void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario = true, bool with_jobs = true) {
   if (with_scenario)
     app->add_option("--scenario", c.scenario, "built-in scenario name or path to a scenario .json")
         ->capture_default_str();
@@ -18,7 +18,9 @@ void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario 
   app->add_flag("--json", c.json, "print machine-readable JSON on stdout instead of the table");
   app->add_option("--out", c.out, "directory for JSON, CSV, Markdown and PNG output (created if missing)");
   app->add_flag("!--no-plots", c.plots, "with --out: do not run the plotting script");
-  app->add_option("--jobs", c.jobs, "parallel runs (default: all cores)")->check(CLI::NonNegativeNumber);
+  if (with_jobs)
+    app->add_option("--jobs", c.jobs, "parallel runs (default: all cores); results do not depend on it")
+        ->check(CLI::NonNegativeNumber);
 }
 
 }  // namespace
@@ -36,10 +38,10 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "simulate one scenario on one engine and print its metrics");
   run_cmd->add_option("--engine", run.engine, "engine to run ('hopslope engines' lists them)")->capture_default_str();
   run_cmd->add_option("--control", run.control, "compensator mode: none | step1 | damping | both (default: the scenario's)");
-  add_common(run_cmd, run.common);
+  add_common(run_cmd, run.common, true, false);
   run_cmd->footer(
       "With --out DIR: DIR/run.json (the JSON of --json), DIR/trajectory.csv (every <decimation>-th sample; "
-      "--set decimation=N) and DIR/paths.png.");
+      "--set decimation=N), DIR/paths.png (x-z paths) and DIR/drift.png (drift against time).");
 
   cli::PaperArgs paper;
   CLI::App* paper_cmd = app.add_subcommand(

@@ -355,8 +355,17 @@ bool simd_isa_supported(SimdIsa isa) {
     case SimdIsa::best:
     case SimdIsa::scalar:
     case SimdIsa::sse2: return true;
+#if defined(__OPTIMIZE__)
     case SimdIsa::avx2: return __builtin_cpu_supports("avx2") != 0;
     case SimdIsa::avx512: return __builtin_cpu_supports("avx512f") != 0;
+#else
+    // The AVX kernels depend on `flatten` inlining the generic kernel into the
+    // target-specific wrapper, which GCC does only when optimising. Unoptimised (Debug,
+    // sanitizer) builds would pass 32/64-byte vectors between functions of different
+    // ISAs — a psABI mismatch that corrupts them — so those builds offer SSE2 at most.
+    case SimdIsa::avx2:
+    case SimdIsa::avx512: return false;
+#endif
   }
   return false;
 }

@@ -1,5 +1,5 @@
 // The conformance suite (SPEC §7) on the MuJoCo adapter, with MuJoCo's tolerances.
-// Measured values (scratch driver, default settings, 2.2.2) are given beside each; see
+// Measured values (this suite, default settings, 2.2.2) are given beside each; see
 // ENGINE.md for how they were measured.
 #include "conformance.hpp"
 
@@ -21,14 +21,17 @@ hopslope::testing::ConformanceTolerances mujoco_tolerances() {
   // ±(ω·dt/2)·E_osc about its conserved modified energy (bounded), 9.3e-5 of the suite's
   // scale, the same as ODE and Bullet measure (1.149e-4 in all three). 2e-4 covers it.
   t.flight_energy_rel = 2e-4;
-  // Measured +6.6e-6 s (about one sample: contact is found at the start of the sample in
+  // Measured +2.6e-6 s (within one sample: contact is found at the start of the sample in
   // which the foot first penetrates, and reported at its end). Default 2e-5 stands.
   t.touchdown_time_s = 2e-5;
-  // Measured 0.044425 s flat-ground stance; the soft contact adds a few samples. Default.
+  // Measured +1.8e-4 relative flat-ground stance. Default.
   t.stance_duration_rel = 0.02;
-  // Measured +0.28 % (elliptic) / +0.17 % (pyramidal): soft friction. Default 1 % stands.
+  // Measured +1.2e-6 relative, in stance every sample (the 0.3 um impedance skin, ENGINE.md
+  // "Sliding contact"; without it the foot hops and the check fails). Default 1 % stands.
   t.slide_accel_rel = 0.01;
-  // Measured 3.3e-8 m over 0.1 s (regularised friction creeps). Default 1e-6 stands.
+  // Measured 6.6e-7 m over 0.1 s: regularised friction creeps by (1-d)/d * g sin(phi)/b,
+  // and the resting foot sits 0.2 um deep in the skin at d ~ 0.97 (3.3e-8 m at d = 0.99).
+  // Default 1e-6 stands.
   t.hold_slip_m = 1e-6;
   // Semi-implicit Euler vs paper eq. (1): g*dt*t/2 = 8.5e-6 m at the first touchdown
   // (t = 0.348 s); measured 8.54e-6 m. Loosened from 1e-6 for the integrator only.

@@ -41,11 +41,11 @@ struct MujocoSettings {
   double solref_dampratio = 20.0;
   double solref_stiffness = 0.0;     // > 0 (with damping): MuJoCo's direct form solref = (-k, -b)
   double solref_damping = 0.0;
-  // A 1 um "skin": impedance mjMINIMP at zero depth rising to 0.99 at 1 um (ENGINE.md,
+  // A 0.3 um "skin": impedance mjMINIMP at zero depth rising to 0.99 at 0.3 um (ENGINE.md,
   // "Sliding contact"). With a constant 0.99 a sliding foot hops off the slope.
   double solimp_dmin = mjMINIMP;
   double solimp_dmax = 0.99;
-  double solimp_width_m = 1e-6;
+  double solimp_width_m = 3e-7;
   double impratio = 1.0;
   int solver = mjSOL_NEWTON;
   int iterations = 100;

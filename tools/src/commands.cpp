@@ -109,7 +109,8 @@ int cmd_run(const RunArgs& a) {
             << "  max leg tilt from normal    " << fixed(m.max_tilt_from_normal_deg, 3) << " deg\n"
             << "  steps, simulated time       " << m.steps << ", " << fixed(m.sim_time_s, 6) << " s\n"
             << "  wall time, steps/s          " << fixed(r.wall_s, 3) << " s, " << sci(r.steps_per_s) << "\n";
-  if (!a.common.out.empty()) std::cout << "  wrote                       " << a.common.out << "/{run.json,trajectory.csv,paths.png}\n";
+  if (!a.common.out.empty())
+    std::cout << "  wrote                       " << a.common.out << "/{run.json,trajectory.csv,paths.png,drift.png}\n";
   return 0;
 }
 
