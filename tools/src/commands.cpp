@@ -268,6 +268,21 @@ int cmd_compare(const CompareArgs& a) {
       validate(s);
       req.push_back({"none a0=" + format_double(t), e, s, false});
     }
+  // SPEC §6: rigid engines use one Coulomb coefficient, mu_static by default; report
+  // runs with mu_kinetic too (engines that offer "<engine>.use_kinetic_mu").
+  const std::size_t n_before_muk = req.size();
+  for (const std::string& e : engines)
+    for (const char* mode : {"none", "both"}) {
+      Scenario s = sc;
+      set_param(s, "control", mode);
+      set_param(s, e + ".use_kinetic_mu", "1");
+      try {
+        create_engine(e, s);
+      } catch (const ParamError&) {
+        continue;  // this engine has no such option (core uses both coefficients)
+      }
+      req.push_back({std::string(mode) + " mu_k", e, s, false});
+    }
   const std::vector<RunResult> res = run_many(req, jobs_of(a.common), progress_wanted(a.common.json));
 
   json arr = json::array();
@@ -315,6 +330,18 @@ int cmd_compare(const CompareArgs& a) {
       t << line;
     }
     t << "\n";
+  }
+
+  if (res.size() > n_before_muk) {
+    t << "\n  rigid engines with their one Coulomb mu = mu_kinetic (" << format_double(sc.ground.mu_kinetic)
+      << " < tan phi) instead of mu_static (<engine>.use_kinetic_mu=1)\n";
+    for (std::size_t i = n_before_muk; i < res.size(); ++i) {
+      const RunMetrics& m = res[i].metrics;
+      std::snprintf(line, sizeof line, "  %-8s %-8s drift %-10s hops %d, fell %s, foot slip %s\n", res[i].engine.c_str(),
+                    req[i].label.c_str(), format_length(m.drift_m).c_str(), m.hops, fell_text(m).c_str(),
+                    format_length(m.foot_slip_m).c_str());
+      t << line;
+    }
   }
 
   if (!a.common.out.empty()) {

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Design rules that a compiler does not check:
+#  1. an engine SDK's headers are included only inside that engine's folder;
+#  2. no engine is named in the engine-agnostic code (core/, scenarios/, tools/, the
+#     engine interface), so adding an engine touches only its folder and one registry line.
+# Usage: layout_test.sh SOURCE_DIR
+set -u
+root=$1
+cd "$root" || exit 1
+pass=0
+fail=0
+check() { local name=$1; shift; if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi; }
+
+std_or_project='^(hopslope/|gtest/|gmock/|benchmark/|CLI/|nlohmann/|[a-z_0-9]+$|[a-z_0-9]+\.h$|sys/|bits/|experimental/)'
+for dir in engines/*/; do
+  name=$(basename "$dir")
+  case "$name" in include|src|core) continue ;; esac
+  # The SDK headers this adapter includes (anything not standard or the project's own).
+  mapfile -t sdk < <(grep -rhoE '^#include <[^>]+>' "$dir" --include='*.cpp' --include='*.hpp' --include='*.h' \
+                     | sed -E 's/#include <(.*)>/\1/' | grep -vE "$std_or_project" | sort -u)
+  check "$name: adapter includes its SDK" test ${#sdk[@]} -gt 0
+  for h in "${sdk[@]}"; do
+    outside=$(grep -rlF "#include <$h>" core engines scenarios tools tests bench --include='*.cpp' --include='*.hpp' \
+              --include='*.h' 2>/dev/null | grep -v "^engines/$name/")
+    check "$name: <$h> included only in engines/$name/ (also in: $outside)" test -z "$outside"
+  done
+  # The engine's name does not appear in the engine-agnostic sources.
+  # (in code, not in comments: `//` comments are stripped first)
+  named=""
+  while IFS= read -r f; do
+    sed 's://.*$::' "$f" | grep -qiw -- "$name" && named="$named $f"
+  done < <(find core scenarios tools engines/include engines/src -name '*.cpp' -o -name '*.hpp' -o -name '*.in')
+  check "$name: not named in engine-agnostic code (named in: $named)" test -z "$named"
+  # Exactly one registry line.
+  lines=$(grep -cE "^hopslope_engine\($name " engines/CMakeLists.txt)
+  check "$name: one hopslope_engine() line" test "$lines" -eq 1
+done
+echo "layout: $pass passed, $fail failed"
+test "$fail" -eq 0
