@@ -6,15 +6,7 @@ int main(int argc, char** argv) {
   namespace b = hopslope::bench;
   b::register_core_benchmarks();
   b::register_engine_benchmarks();
-#ifdef HOPSLOPE_BENCH_RAW_BULLET
-  b::register_raw_bullet();
-#endif
-#ifdef HOPSLOPE_BENCH_RAW_ODE
-  b::register_raw_ode();
-#endif
-#ifdef HOPSLOPE_BENCH_RAW_MUJOCO
-  b::register_raw_mujoco();
-#endif
+  b::register_raw_benchmarks();  // generated: every engine's raw loop that was built
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -59,6 +59,31 @@ if(HOPSLOPE_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+# hopslope_raw_bench(<name> <source> [LIBS ...] [INCLUDES ...] [DEFINES ...])
+#   An engine's optional raw loop for bench/ (the same scene written straight against the
+#   SDK, timed beside the adapter). It stays in the engine's folder with the SDK usage the
+#   folder already knows; bench/ links every one registered here and calls
+#   hopslope::bench::register_raw_<name>() from a generated list.
+function(hopslope_raw_bench name source)
+  if(NOT HOPSLOPE_BUILD_BENCH)
+    return()
+  endif()
+  cmake_parse_arguments(RAW "" "" "LIBS;INCLUDES;DEFINES" ${ARGN})
+  set(target hopslope_raw_bench_${name})
+  add_library(${target} OBJECT ${source})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+  if(RAW_INCLUDES)
+    target_include_directories(${target} SYSTEM PRIVATE ${RAW_INCLUDES})
+  endif()
+  target_compile_definitions(${target} PRIVATE ${RAW_DEFINES})
+  target_link_libraries(${target} PRIVATE ${RAW_LIBS} hopslope_engine_iface hopslope_scenarios benchmark::benchmark
+    hopslope_warnings)
+  foreach(lib ${RAW_LIBS})
+    target_link_libraries(${target} INTERFACE $<LINK_ONLY:${lib}>)
+  endforeach()
+  set_property(GLOBAL APPEND PROPERTY HOPSLOPE_RAW_BENCH_ENGINES ${name})
+endfunction()
+
 # ---- The registry: one line per engine. ----
 hopslope_engine(core   ON "the paper's discrete-time two-mass model (SPEC section 3)")
 hopslope_engine(bullet ON "Bullet Physics 3, double precision (rigid spheres on a static plane)")

@@ -22,3 +22,7 @@ add_executable(core_batch_test core_batch_test.cpp)
 target_link_libraries(core_batch_test PRIVATE hopslope_core hopslope_scenarios GTest::gtest GTest::gtest_main
   hopslope_warnings)
 gtest_discover_tests(core_batch_test DISCOVERY_TIMEOUT 60)
+
+# Design rules: SDK headers only inside their adapter's folder, no engine named in the
+# engine-agnostic code, one registry line per engine.
+add_test(NAME layout_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh ${PROJECT_SOURCE_DIR})

@@ -29,7 +29,7 @@ for dir in engines/*/; do
   named=""
   while IFS= read -r f; do
     sed 's://.*$::' "$f" | grep -qiw -- "$name" && named="$named $f"
-  done < <(find core scenarios tools engines/include engines/src -name '*.cpp' -o -name '*.hpp' -o -name '*.in')
+  done < <(find core scenarios tools bench engines/include engines/src -name '*.cpp' -o -name '*.hpp' -o -name '*.in')
   check "$name: not named in engine-agnostic code (named in: $named)" test -z "$named"
   # Exactly one registry line.
   lines=$(grep -cE "^hopslope_engine\($name " engines/CMakeLists.txt)

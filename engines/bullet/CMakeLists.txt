@@ -44,3 +44,4 @@ target_link_libraries(hopslope_engine_bullet PRIVATE PkgConfig::BULLET hopslope_
 target_compile_definitions(hopslope_engine_bullet PRIVATE BT_USE_DOUBLE_PRECISION)
 
 hopslope_conformance_test(bullet bullet_conformance_test.cpp)
+hopslope_raw_bench(bullet bullet_raw_bench.cpp LIBS PkgConfig::BULLET DEFINES BT_USE_DOUBLE_PRECISION)

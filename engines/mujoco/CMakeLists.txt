@@ -15,3 +15,4 @@ target_include_directories(hopslope_engine_mujoco SYSTEM PRIVATE ${HOPSLOPE_MUJO
 target_link_libraries(hopslope_engine_mujoco PRIVATE hopslope_engine_iface hopslope_warnings
   ${HOPSLOPE_MUJOCO_LIBRARY})
 hopslope_conformance_test(mujoco mujoco_conformance_test.cpp)
+hopslope_raw_bench(mujoco mujoco_raw_bench.cpp LIBS ${HOPSLOPE_MUJOCO_LIBRARY} INCLUDES ${HOPSLOPE_MUJOCO_INCLUDE_DIR})
