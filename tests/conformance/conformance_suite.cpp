@@ -221,19 +221,8 @@ TEST_P(Conformance, MatchesCoreWithTheSameIntegratorBeforeFirstTouchdown) {
 }
 
 TEST_P(Conformance, MatchesCoreBeforeFirstTouchdown) {
-  const Scenario sc = base();
-  auto engine = create_engine(GetParam().engine, sc);
-  auto core = create_engine("core", sc);
-  double worst = 0.0;
   long long steps = 0;
-  for (; steps < 200000; ++steps) {
-    const Observation a = engine->observe();
-    const Observation b = core->observe();
-    if (a.phase == ContactPhase::stance || b.phase == ContactPhase::stance) break;
-    worst = std::max({worst, norm(a.state.body_pos_m - b.state.body_pos_m), norm(a.state.foot_pos_m - b.state.foot_pos_m)});
-    engine->step({});
-    core->step({});
-  }
+  const double worst = worst_gap_before_touchdown(GetParam().engine, "paper_eq1", &steps);
   EXPECT_GT(steps, 60000) << "touchdown came too early";
   EXPECT_LE(worst, GetParam().tol.pre_touchdown_vs_core_m);
   RecordProperty("pre_touchdown_vs_core_m", format_double(worst));
