@@ -89,5 +89,24 @@ check "compare --json exits 0" test $? -eq 0
 $py -c "import json,sys; a=json.load(open(sys.argv[1])); assert isinstance(a,list) and len(a)==4 and all('drift_m' in r for r in a)" "$tmp/cmp.json"
 check "compare --json is an array of runs" test $? -eq 0
 
+# bench --json prints one array of objects with the documented keys (a speed number is
+# not asserted: benchmarks never fail a test because the machine is slow).
+"$bin" bench --engines core --json > "$tmp/bench.json" 2> /dev/null
+check "bench --json exits 0" test $? -eq 0
+$py -c "
+import json, sys
+a = json.load(open(sys.argv[1]))
+assert isinstance(a, list) and a, a
+for r in a:
+    for k in ('engine', 'case', 'steps_per_s', 'realtime_factor'):
+        assert k in r, (k, r)
+    assert r['steps_per_s'] > 0
+" "$tmp/bench.json"
+check "bench --json is an array with engine/case/steps_per_s/realtime_factor" test $? -eq 0
+for sub in bench; do
+  "$bin" "$sub" --help > /dev/null 2>&1
+  check "help $sub exits 0" test $? -eq 0
+done
+
 echo "cli: $pass passed, $fail failed"
 test "$fail" -eq 0
