@@ -76,12 +76,22 @@ def paths(files, out, slope_deg):
     plt.close(fig)
 
 
+STYLES = {"none": "-", "step1": "--", "both": ":", "damping": "-."}
+
+
 def drift(files, out):
     fig, ax = plt.subplots(figsize=(8, 4.5))
     smallest = 1e-9
+    colors = {}
     for path in files:
         d = read(path)
-        ax.plot(d["t_s"], d["drift_m"], lw=0.9, label=label_of(path))
+        label = label_of(path)
+        words = label.split()
+        # One colour per engine, one line style per control mode (12 runs, 4 engines).
+        engine = words[0] if words else label
+        mode = words[1] if len(words) > 1 else ""
+        color = colors.setdefault(engine, "C%d" % len(colors))
+        ax.plot(d["t_s"], d["drift_m"], lw=1.1, color=color, ls=STYLES.get(mode, "-"), label=label)
         nz = [abs(v) for v in d["drift_m"] if v != 0.0]
         if nz:
             smallest = max(smallest, min(min(nz), 1e-6))
