@@ -43,6 +43,26 @@ struct ConformanceTolerances {
   double restore_repeat_m = 0.0;
 };
 
+// Tolerances for an engine that integrates with semi-implicit Euler (v += a·dt, then
+// x += v_new·dt: Bullet, ODE and MuJoCo), not the paper's eq. (1). Its departures from
+// eq. (1) are exact and analytic, not the adapter's: under constant gravity it runs ahead
+// of the exact parabola by g·dt·t/2, and its energy loses m·g²·dt·t/2 in gravity and swings
+// by ±(ω·dt/2) of the leg oscillation's energy. Each value is that analytic size plus a
+// margin; an engine overrides what its contact needs, with the reason beside it.
+inline ConformanceTolerances semi_implicit_euler_tolerances() {
+  ConformanceTolerances t;
+  // g·dt·t/2 = 9.81 × 5e-6 × 0.2 / 2 = 4.905e-6 m after the suite's 0.2 s (+22 %).
+  t.flight_com_m = 6e-6;
+  // The suite stretches the leg 1 cm (E_osc = 0.025 J, ω·dt = 1.62e-3): ±2.03e-5 J swing,
+  // plus m·g²·dt·t/2 = 4.8e-6 J to gravity over 0.2 s = 1.155e-4 of the 0.2175 J scale (+73 %).
+  t.flight_energy_rel = 2e-4;
+  // g·dt·t/2 = 8.54e-6 m at slope30's first touchdown, t = 0.348 s (+17 %).
+  t.pre_touchdown_vs_core_m = 1e-5;
+  // Against core run with the same integrator the scene alone is compared: the 1e-6 m.
+  t.integrator = "semi_implicit_euler";
+  return t;
+}
+
 struct ConformanceCase {
   std::string engine;
   ConformanceTolerances tol;
