@@ -56,6 +56,9 @@ check "unknown engine lists the built ones" grep -q "core" "$tmp/stderr"
 check "missing scenario file exits 2" test $? -eq 2
 "$bin" run --control sometimes > /dev/null 2> "$tmp/stderr"
 check "bad control mode exits 2" test $? -eq 2
+"$bin" run --out /proc/hopslope_no_such_dir > /dev/null 2> "$tmp/stderr"
+check "unwritable --out exits 2 before running" test $? -eq 2
+check "unwritable --out names --out" grep -q -- "--out" "$tmp/stderr"
 "$bin" run --bogus-flag > /dev/null 2>&1
 check "unknown flag exits 2" test $? -eq 2
 

@@ -31,6 +31,15 @@ void check_out_dir(const std::string& out) {
   std::error_code ec;
   if (fs::exists(out, ec) && !fs::is_directory(out, ec))
     throw ParamError("--out", "'" + out + "' exists and is not a directory");
+  // Fail before the runs, not after them: create the folder as a probe and remove what
+  // the probe created (the files are written, atomically, only after the runs).
+  if (fs::exists(out, ec)) return;
+  fs::path first_missing = fs::absolute(out, ec);
+  while (first_missing.has_parent_path() && !fs::exists(first_missing.parent_path(), ec))
+    first_missing = first_missing.parent_path();
+  if (!fs::create_directories(out, ec) || ec)
+    throw ParamError("--out", "cannot create '" + out + "': " + ec.message());
+  fs::remove_all(first_missing, ec);
 }
 
 int jobs_of(const CommonArgs& c) { return c.jobs > 0 ? c.jobs : default_jobs(); }
