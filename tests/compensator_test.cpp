@@ -79,20 +79,26 @@ TEST(Compensator, RespectsTheForceLimitAndTheFrictionCone) {
   auto engine = create_engine("core", sc);
   Compensator c(sc);
   const Slope sl = Slope::from_degrees(30.0);
+  int at_limit = 0, cone_checks = 0;
   for (int i = 0; i < 300000; ++i) {
     const Observation o = engine->observe();
     const Actuation a = c.update(o);
     ASSERT_LE(norm(a.force_on_body_N), 0.05 * (1.0 + 1e-12));
+    if (norm(a.force_on_body_N) > 0.05 * (1.0 - 1e-9)) ++at_limit;
     if (o.phase == ContactPhase::stance) {
       // The foot's force with the reaction −P stays inside 0.99 · 0.6 of the cone.
       const Vec2 f = sc.hopper.foot_mass_kg * Vec2{0.0, -9.81} + internal_forces(sc.hopper, o.state, a).on_foot_N;
       const double n = -dot(sl.normal, f), t = std::abs(dot(sl.tangent, f));
       if (norm(a.force_on_body_N) > 0.0) {
+        ++cone_checks;
         ASSERT_LE(t, 0.99 * 0.6 * n * (1.0 + 1e-9)) << "t = " << o.time_s;
       }
     }
     engine->step(a);
   }
+  // Both limits must have been exercised, or the checks above asserted nothing.
+  EXPECT_GT(at_limit, 0) << "the force limit never bound";
+  EXPECT_GT(cone_checks, 1000) << "too few stance samples with a command";
 }
 
 TEST(Compensator, ControlRateHoldsTheCommandBetweenTicks) {

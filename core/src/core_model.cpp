@@ -19,12 +19,12 @@ CoreModel make_core_model(const Scenario& sc) {
   return m;
 }
 
-CoreState make_core_state(const CoreModel& m, const Scenario& sc) {
+CoreState make_core_state(const CoreModel& /*m*/, const Scenario& sc) {
+  // Every run starts in flight: a foot that starts on the slope enters stance when the
+  // touchdown rule fires in the first sample. (The model argument keeps the signature of
+  // the model/state pair; the initial state depends on the scenario only.)
   CoreState st;
   st.s = initial_state(sc);
-  // A foot that starts touching the slope starts in stance only once the touchdown
-  // rule fires; the first sample decides.
-  (void)m;
   return st;
 }
 

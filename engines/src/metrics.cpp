@@ -20,7 +20,6 @@ MetricsAccumulator::MetricsAccumulator(const Scenario& sc, const Observation& fi
   m_.apex_heights_m.reserve(cap);
   m_.stance_durations_s.reserve(cap);
   m_.energy_initial_j = mechanical_energy_j(hopper_, gravity_, first.state);
-  in_flight_ = first.phase == ContactPhase::flight;
 }
 
 bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contact, const Actuation& applied) {

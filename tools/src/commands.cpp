@@ -254,10 +254,8 @@ int cmd_compare(const CompareArgs& a) {
   std::vector<std::string> engines = a.engines;
   if (engines.empty())
     for (const EngineInfo& e : engine_registry()) engines.emplace_back(e.name);
-  for (const std::string& e : engines)
-    if (find_engine(e) == nullptr) create_engine(e, sc);  // throws with the list
-  // Engine options are checked when each engine is created; create them all now so
-  // that a bad --set fails before any run starts.
+  // Unknown engines and engine options are rejected when an engine is created; create
+  // them all now so that bad input fails before any run starts.
   for (const std::string& e : engines) create_engine(e, sc);
 
   const char* modes[] = {"none", "step1", "both"};

@@ -58,7 +58,6 @@ class MetricsAccumulator {
   RunMetrics m_;
   double stance_start_s_ = 0.0;
   double apex_candidate_m_ = -1e300;
-  bool in_flight_ = true;
   Vec2 first_foot_{};
   bool have_first_foot_ = false;
 };
