@@ -9,7 +9,9 @@
 // stepSimulation() call, in clearForces()). One sample = stepSimulation(dt, 0):
 // maxSubSteps = 0 makes Bullet take exactly one internal step of dt, with no fixed
 // 1/60 s sub-stepping and no interpolation. Bullet integrates with semi-implicit
-// (symplectic) Euler: v += a dt, then r += v_new dt. ENGINE.md documents every setting.
+// (symplectic) Euler: v += a dt, then r += v_new dt. The solver is HopperSolver
+// (bullet_solver.hpp): Bullet's sequential impulse with its pools reserved and the arrival
+// friction cap on speculative landings. ENGINE.md documents every setting.
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -18,6 +20,7 @@
 #include <memory>
 #include <type_traits>
 
+#include "bullet_solver.hpp"
 #include "hopslope/engine.hpp"
 
 namespace hopslope {
@@ -39,13 +42,14 @@ struct BulletSettings {
   double margin_m = 0.0;               // collision margin of the plane and the spheres
   double breaking_threshold_m = 1e-4;  // manifold contact breaking threshold
   double processing_threshold_m = 1e-4;  // manifold/body contact processing threshold
+  bool arrival_friction_cap = true;    // HopperSolver: friction of an arriving speculative point
 };
 
 BulletSettings read_settings(const Scenario& sc) {
   check_engine_options(sc, kPrefix,
                        {"use_kinetic_mu", "solver_iterations", "erp", "split_impulse", "split_threshold_m",
                         "warmstart_factor", "friction_directions", "margin_m",
-                        "breaking_threshold_m", "processing_threshold_m"});
+                        "breaking_threshold_m", "processing_threshold_m", "arrival_friction_cap"});
   BulletSettings s;
   auto flag = [&](std::string_view key, bool fallback) {
     const double v = engine_option(sc, kPrefix, key, fallback ? 1.0 : 0.0);
@@ -75,6 +79,7 @@ BulletSettings read_settings(const Scenario& sc) {
   s.margin_m = number("margin_m", s.margin_m, 0.0, 0.04);
   s.breaking_threshold_m = number("breaking_threshold_m", s.breaking_threshold_m, 0.0, 0.1);
   s.processing_threshold_m = number("processing_threshold_m", s.processing_threshold_m, 0.0, 0.1);
+  s.arrival_friction_cap = flag("arrival_friction_cap", s.arrival_friction_cap);
   return s;
 }
 
@@ -97,23 +102,6 @@ class ThresholdDispatcher final : public btCollisionDispatcher {
   btScalar processing_m_;
 };
 
-// Reserves the solver's scratch pools up front so that step() never grows them.
-class ReservingSolver final : public btSequentialImpulseConstraintSolver {
- public:
-  ReservingSolver() {
-    constexpr int kContacts = 2 * MANIFOLD_CACHE_SIZE;  // two manifolds of at most 4 points
-    m_tmpSolverBodyPool.reserve(8);
-    m_tmpSolverContactConstraintPool.reserve(kContacts);
-    m_tmpSolverContactFrictionConstraintPool.reserve(2 * kContacts);
-    m_tmpSolverContactRollingFrictionConstraintPool.reserve(3 * kContacts);
-    m_tmpSolverNonContactConstraintPool.reserve(4);
-    m_orderTmpConstraintPool.reserve(kContacts);
-    m_orderNonContactConstraintPool.reserve(4);
-    m_orderFrictionConstraintPool.reserve(2 * kContacts);
-    m_tmpConstraintSizesPool.reserve(4);
-  }
-};
-
 // Filter groups: body and foot collide with the ground only (the leg is not a contact).
 constexpr int kGroupGround = 1;
 constexpr int kGroupBody = 2;
@@ -133,6 +121,7 @@ class BulletEngine final : public Engine {
         slope_(Slope::from_degrees(sc.ground.slope_deg)),
         dt_s_(sc.sim.dt_s),
         dispatcher_(&config_, set_.breaking_threshold_m, set_.processing_threshold_m),
+        solver_(set_.arrival_friction_cap),
         plane_shape_(btVector3(slope_.normal.x, 0.0, slope_.normal.z), 0.0),
         body_shape_(sc.hopper.body_radius_m),
         foot_shape_(sc.hopper.foot_radius_m),
@@ -307,6 +296,10 @@ class BulletEngine final : public Engine {
          "contact breaking threshold: contacts within this gap are kept (speculative)"},
         {"bullet.processing_threshold_m", num(set_.processing_threshold_m),
          "contacts with gap above this are not solved"},
+        {"bullet.arrival_friction_cap", b(set_.arrival_friction_cap),
+         "1: a speculative point arriving from flight (gap > 0, no impulse last step) gets friction "
+         "min(mu, |v_t|/|v_n|) for that step, so a landing inside the cone stops where its path meets "
+         "the slope; 0: mu (Bullet's)"},
         {"bullet.deactivation", "disabled", "DISABLE_DEACTIVATION on both spheres"},
         {"bullet.damping", "0", "linear and angular damping"},
         {"bullet.global_cfm", "0", "hard contact"},
@@ -413,7 +406,7 @@ class BulletEngine final : public Engine {
   btDefaultCollisionConfiguration config_;
   ThresholdDispatcher dispatcher_;
   btDbvtBroadphase broadphase_;
-  ReservingSolver solver_;
+  bullet::HopperSolver solver_;
   btStaticPlaneShape plane_shape_;
   btSphereShape body_shape_;
   btSphereShape foot_shape_;

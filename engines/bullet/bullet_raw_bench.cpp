@@ -4,13 +4,16 @@
 // the final state must equal the adapter's bit for bit (counter same_state_as_adapter).
 // The raw loop does what any user of Bullet must do for this hopper each sample: read
 // the two positions, compute the leg spring (hopslope::internal_forces), apply the two
-// forces and step. What the adapter adds: the virtual call, the manifold scan for the
+// forces and step, with the adapter's solver (bullet_solver.hpp: pools reserved up front,
+// the arrival friction cap), which any user needs for the same results. What the adapter
+// adds: the virtual call, the manifold scan for the
 // stance impulse (foot and body) and the time bookkeeping.
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
 
 #include "bench_common.hpp"
+#include "bullet_solver.hpp"
 
 namespace hopslope::bench {
 namespace {
@@ -23,22 +26,6 @@ class Dispatcher final : public btCollisionDispatcher {
     m->setContactBreakingThreshold(1e-4);
     m->setContactProcessingThreshold(1e-4);
     return m;
-  }
-};
-
-class Solver final : public btSequentialImpulseConstraintSolver {
- public:
-  Solver() {
-    constexpr int kContacts = 2 * MANIFOLD_CACHE_SIZE;
-    m_tmpSolverBodyPool.reserve(8);
-    m_tmpSolverContactConstraintPool.reserve(kContacts);
-    m_tmpSolverContactFrictionConstraintPool.reserve(2 * kContacts);
-    m_tmpSolverContactRollingFrictionConstraintPool.reserve(3 * kContacts);
-    m_tmpSolverNonContactConstraintPool.reserve(4);
-    m_orderTmpConstraintPool.reserve(kContacts);
-    m_orderNonContactConstraintPool.reserve(4);
-    m_orderFrictionConstraintPool.reserve(2 * kContacts);
-    m_tmpConstraintSizesPool.reserve(4);
   }
 };
 
@@ -69,7 +56,7 @@ HopperState raw_run(long long steps) {
   btDefaultCollisionConfiguration config;
   Dispatcher dispatcher(&config);
   btDbvtBroadphase broadphase;
-  Solver solver;
+  bullet::HopperSolver solver(/*cap_arrival_friction=*/true);  // the adapter's solver (bullet_solver.hpp)
   btStaticPlaneShape plane(btVector3(slope.normal.x, 0.0, slope.normal.z), 0.0);
   btSphereShape body_shape(h.body_radius_m), foot_shape(h.foot_radius_m);
   btRigidBody ground(btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, &plane));

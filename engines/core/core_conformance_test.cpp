@@ -21,6 +21,10 @@ INSTANTIATE_TEST_SUITE_P(Core, Conformance,
                                  .stance_duration_rel = 2e-3,    // liftoff within a sample of the analytic time
                                  .slide_accel_rel = 1e-9,        // constant force, eq. (1) exact
                                  .hold_slip_m = 0.0,             // sticks exactly
+                                 // Eq. (4) removes all foot momentum at the impact sample: the foot
+                                 // then stays put at any mu inside the cone (measured 0 and 0).
+                                 .landing_stop_m = 0.0,
+                                 .landing_mu_shift_m = 0.0,
                                  .pre_touchdown_vs_core_m = 0.0, // itself
                                  .restore_repeat_m = 0.0,        // bitwise
                              }}),

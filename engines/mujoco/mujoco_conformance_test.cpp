@@ -18,6 +18,13 @@ ConformanceTolerances mujoco_tolerances() {
   // Hold slip: measured 6.6e-7 m over 0.1 s, two thirds of the default 1e-6 — regularised
   // friction creeps by (1-d)/d · g sin φ / b, and the resting foot sits 0.2 µm deep in the
   // skin at d ≈ 0.97 (3.3e-8 m at d = 0.99). The default stands.
+  // Landing inside the cone: the soft contact builds its force over a few samples (solref
+  // time constant 4·dt, overdamped), so the foot still moves measured 1.24e-6 m along the slope
+  // after its touchdown sample: half a sample of its tangential speed at impact (falling 5 cm,
+  // |v_t| dt = 0.495 m/s × 5 µs = 2.48e-6 m). The tolerance is that one sample's travel:
+  // a foot that slid would move that far every sample. The rest point does not depend on mu
+  // (measured 0 between mu = 0.6 and 0.8): the default stands.
+  t.landing_stop_m = 2.5e-6;
   // save()/restore() restores qpos, qvel, time and qacc_warmstart: bitwise.
   t.restore_repeat_m = 0.0;
   return t;

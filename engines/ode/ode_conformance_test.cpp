@@ -12,6 +12,9 @@ ConformanceTolerances ode_tolerances() {
   // The rest keep the suite's defaults; measured: spring frequency 1.1e-7 rel; touchdown
   // +2.6e-6 s; stance duration 7.0e-5 rel (the contact is an exact LCP, no softness);
   // sliding 2.2e-13 rel and holding 2.4e-13 m (exact Coulomb with dContactApprox1).
+  // Landing inside the cone: the defaults (1e-9 m) stand; measured 1.2e-13 m of motion after
+  // the touchdown sample (the contact's CFM creep) and 0 between mu = 0.6 and 0.8 (the LCP
+  // stops the foot in the sample after it crossed the surface, with an impulse inside the cone).
   // Bitwise: the snapshot holds the full 3-D body state and the QuickStep seed, and
   // nothing else carries over between ODE steps (ode_engine.cpp, save()).
   t.restore_repeat_m = 0.0;

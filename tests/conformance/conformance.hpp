@@ -14,6 +14,8 @@
 
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace hopslope::testing {
 
@@ -32,6 +34,12 @@ struct ConformanceTolerances {
   double slide_accel_rel = 0.01;
   // Foot alone on the slope, mu above tan(phi): slip over 0.1 s of holding.
   double hold_slip_m = 1e-6;
+  // The foot alone lands on the slope inside the friction cone (mu = 0.6 and 0.8 > tan 30°):
+  // the distance it moves along the slope after its touchdown sample (the first in stance),
+  double landing_stop_m = 1e-9;
+  // and how far its rest point at mu = 0.8 is from the one at mu = 0.6 (it must not depend
+  // on mu inside the cone).
+  double landing_mu_shift_m = 1e-9;
   // slope30: every engine matches core before the first touchdown.
   double pre_touchdown_vs_core_m = 1e-6;
   // slope30: the same, against core run with the integrator this engine uses (below),
@@ -62,6 +70,17 @@ inline ConformanceTolerances semi_implicit_euler_tolerances() {
   t.integrator = "semi_implicit_euler";
   return t;
 }
+
+// The foot alone dropped onto the slope with Coulomb mu (conformance_suite.cpp; each
+// "set" is a parameter or engine setting for that run, as for --set).
+struct FootLanding {
+  double touchdown_s = -1.0;              // time of the first sample in stance; < 0: never landed
+  double moved_after_touchdown_m = 0.0;   // max |along-slope displacement| over 0.05 s after it
+  double rest_along_m = 0.0;              // along-slope position 0.05 s after it
+  bool stayed_in_stance = false;
+};
+FootLanding land_foot_on_slope(const std::string& engine, double mu,
+                               const std::vector<std::pair<std::string, std::string>>& set = {});
 
 struct ConformanceCase {
   std::string engine;

@@ -1,9 +1,12 @@
 // The conformance suite: SPEC §7's analytic checks and the cross-engine match,
 // run against whichever engine the instantiating file names, with its tolerances.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "conformance.hpp"
@@ -137,7 +140,8 @@ TEST_P(Conformance, FlatDropTouchdownTimeAndStanceDuration) {
 }
 
 // ---- The foot alone on the slope (no spring; the body far above, falling freely). ----
-Scenario foot_alone(double mu) {
+// The foot starts `clearance_m` vertically above the slope, at rest (default: resting, 1 µm clear).
+Scenario foot_alone(double mu, double clearance_m = 1e-6) {
   Scenario sc = base();
   set(sc, "spring_k_n_per_m", 0.0);
   set(sc, "rest_length_m", 0.4);
@@ -145,7 +149,7 @@ Scenario foot_alone(double mu) {
   set(sc, "mu_static", mu);
   set(sc, "mu_kinetic", mu);
   const double phi = deg_to_rad(sc.ground.slope_deg);
-  set(sc, "drop_height_m", sc.hopper.foot_radius_m / std::cos(phi) + 1e-6);  // resting, 1 µm clear
+  set(sc, "drop_height_m", sc.hopper.foot_radius_m / std::cos(phi) + clearance_m);
   return sc;
 }
 
@@ -188,6 +192,58 @@ TEST_P(Conformance, FootSlidesAtTheCoulombAcceleration) {
   const double accel = -(dot(sl.tangent, b.state.foot_vel_m_s) - dot(sl.tangent, a.state.foot_vel_m_s)) / (b.time_s - a.time_s);
   EXPECT_NEAR(accel / a_exact, 1.0, GetParam().tol.slide_accel_rel) << "downhill accel " << accel << " vs " << a_exact;
   RecordProperty("slide_accel_rel_error", format_double(accel / a_exact - 1.0));
+}
+
+}  // namespace
+
+// ---- A landing inside the friction cone (declared in conformance.hpp). ----
+// The foot alone falls 5 cm straight down onto the slope: it arrives at about 1 m/s with
+// |v_t|/|v_n| = tan φ (0.577 at 30°), so a contact impulse that stops it has the same
+// tangential/normal ratio, inside the cone for μ > tan φ. The body hangs 0.4 m above on
+// a spring of stiffness 0 and lands much later (0.3 s).
+FootLanding land_foot_on_slope(const std::string& engine_name, double mu,
+                               const std::vector<std::pair<std::string, std::string>>& overrides) {
+  Scenario sc = foot_alone(mu, 0.05);
+  for (const auto& [key, value] : overrides) set_param(sc, key, value);
+  auto engine = create_engine(engine_name, sc);
+  const Slope sl = Slope::from_degrees(sc.ground.slope_deg);
+  const auto n_fall = std::llround(0.2 / sc.sim.dt_s);
+  FootLanding out;
+  for (long long i = 0; i < n_fall && engine->observe().phase == ContactPhase::flight; ++i) engine->step({});
+  const Observation td = engine->observe();
+  if (td.phase != ContactPhase::stance) return out;  // never landed: touchdown_s stays < 0
+  out.touchdown_s = td.time_s;
+  const double x_td = dot(sl.tangent, td.state.foot_pos_m);
+  out.stayed_in_stance = true;
+  const auto n_after = std::llround(0.05 / sc.sim.dt_s);
+  for (long long i = 0; i < n_after; ++i) {
+    engine->step({});
+    const Observation o = engine->observe();
+    out.stayed_in_stance = out.stayed_in_stance && o.phase == ContactPhase::stance;
+    out.rest_along_m = dot(sl.tangent, o.state.foot_pos_m);
+    out.moved_after_touchdown_m = std::max(out.moved_after_touchdown_m, std::abs(out.rest_along_m - x_td));
+  }
+  return out;
+}
+
+namespace {
+
+TEST_P(Conformance, FootLandingInsideTheConeStopsWhereItLands) {
+  const double tan_phi = std::tan(deg_to_rad(base().ground.slope_deg));
+  const FootLanding a = land_foot_on_slope(GetParam().engine, 0.6);
+  const FootLanding b = land_foot_on_slope(GetParam().engine, 0.8);
+  ASSERT_GT(0.6, tan_phi) << "both landings must be inside the friction cone";
+  for (const FootLanding* l : {&a, &b}) {
+    ASSERT_GE(l->touchdown_s, 0.0) << "the foot never landed";
+    EXPECT_TRUE(l->stayed_in_stance) << "the foot left the slope after landing";
+    EXPECT_LE(l->moved_after_touchdown_m, GetParam().tol.landing_stop_m)
+        << "moved along the slope after its touchdown sample (mu = " << (l == &a ? 0.6 : 0.8) << ")";
+  }
+  EXPECT_LE(std::abs(b.rest_along_m - a.rest_along_m), GetParam().tol.landing_mu_shift_m)
+      << "the landing point depends on mu inside the cone";
+  RecordProperty("landing_moved_after_touchdown_m",
+                 format_double(std::max(a.moved_after_touchdown_m, b.moved_after_touchdown_m)));
+  RecordProperty("landing_mu_shift_m", format_double(b.rest_along_m - a.rest_along_m));
 }
 
 // ---- slope30: every engine matches core until the first touchdown. ----
