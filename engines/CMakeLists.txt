@@ -20,6 +20,7 @@ add_library(hopslope_engine_api
   src/engine_registry.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp
   src/runner.cpp
+  src/health.cpp
   src/metrics.cpp
 )
 target_link_libraries(hopslope_engine_api PUBLIC hopslope_engine_iface PRIVATE hopslope_warnings)

@@ -26,3 +26,23 @@ gtest_discover_tests(core_batch_test DISCOVERY_TIMEOUT 60)
 # Design rules: SDK headers only inside their adapter's folder, no engine named in the
 # engine-agnostic code, one registry line per engine.
 add_test(NAME layout_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh ${PROJECT_SOURCE_DIR})
+
+# Reliability: numerical health on every engine, extreme values, the scenario parser.
+add_executable(reliability_tests health_test.cpp scenario_file_test.cpp)
+target_link_libraries(reliability_tests PRIVATE hopslope_engine_api hopslope_scenarios GTest::gtest GTest::gtest_main
+  hopslope_warnings)
+gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The scenario parser under mutated input: 10 000 files from a fixed seed, bounded in time
+# (in the sanitizer build this is the ASan/UBSan fuzz run of ./setup.sh test).
+add_executable(scenario_fuzz scenario_fuzz.cpp)
+target_link_libraries(scenario_fuzz PRIVATE hopslope_scenarios hopslope_warnings)
+add_test(NAME scenario_fuzz COMMAND scenario_fuzz --cases 10000 --seconds 120)
+set_tests_properties(scenario_fuzz PROPERTIES TIMEOUT 300)
+
+# The promises of the README, as a user meets them: no shell, output as a transaction
+# (SIGKILL at each step of publishing, SIGINT/SIGTERM, concurrent runs, planted links),
+# checked writes (/dev/full, closed stdout), bad files, engine health through the CLI.
+add_test(NAME reliability_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:hopslope>
+  $<TARGET_FILE:scenario_fuzz>)
+set_tests_properties(reliability_cli PROPERTIES TIMEOUT 600)

@@ -1,7 +1,8 @@
 // The step loop allocates nothing: every engine's step, the compensator and the
-// metrics, counted by the interposed allocator of alloc_counter.cpp.
+// metrics and the health checks, counted by the interposed allocator of alloc_counter.cpp.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <vector>
 
@@ -33,13 +34,17 @@ TEST(Allocation, StepLoopAllocatesNothingOnAnyEngine) {
       auto engine = create_engine(info.name, sc);
       Compensator comp(sc);
       MetricsAccumulator metrics(sc, engine->observe());
+      HealthMonitor health(sc, engine->observe());  // the checks run_scenario makes every sample
+      std::atomic<int> stop{0};
       RunOptions opts;
+      opts.stop = &stop;
       // Through touchdown, stance and liftoff: 0.45 s.
       const long long before = testing::allocation_count();
-      const long long steps = run_loop(*engine, comp, metrics, 90000, opts, nullptr, 1);
+      const long long steps = run_loop(*engine, comp, metrics, 90000, opts, nullptr, 1, &health);
       const long long allocated = testing::allocation_count() - before;
       EXPECT_EQ(allocated, 0) << info.name << " / " << mode << ": " << allocated << " allocations in " << steps << " steps";
       EXPECT_EQ(steps, 90000) << info.name;
+      EXPECT_EQ(health.status(), RunStatus::ok) << info.name << ": " << health.reason();
     }
   }
 }

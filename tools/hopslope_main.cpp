@@ -1,14 +1,111 @@
 // hopslope: run the paper's hopper on the core model and on every built engine.
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <new>
+#include <string>
+#include <system_error>
+#include <thread>
 
 #include "hopslope/commands.hpp"
+#include "hopslope/output.hpp"
 #include "hopslope/params.hpp"
 
 namespace {
 
+// SIGINT and SIGTERM are blocked in every thread and taken by one thread with sigwait();
+// it stores the signal number in `stop`, which the runs poll (every kStopCheckSamples
+// samples), the plot helper's wait loop polls, and the publishing step checks. The
+// command then unwinds: the temporary result folder is removed and the exit status is
+// 128 + signal. (A second signal changes nothing: cleanup is short.)
+class SignalStop {
+ public:
+  SignalStop() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, nullptr);
+    try {
+      thread_ = std::thread([this] {
+        for (;;) {
+          int sig = 0;
+          if (sigwait(&set_, &sig) != 0) continue;
+          if (done_.load()) return;
+          int expected = 0;
+          stop_.compare_exchange_strong(expected, sig);
+        }
+      });
+    } catch (const std::system_error&) {
+      // No thread to spare (a memory limit): the signals keep their default action, which
+      // ends the process like SIGKILL would; the next run removes what it left.
+      pthread_sigmask(SIG_UNBLOCK, &set_, nullptr);
+    }
+  }
+  ~SignalStop() {
+    if (!thread_.joinable()) return;
+    done_.store(true);
+    pthread_kill(thread_.native_handle(), SIGTERM);
+    thread_.join();
+  }
+  SignalStop(const SignalStop&) = delete;
+  SignalStop& operator=(const SignalStop&) = delete;
+  const std::atomic<int>* flag() const { return &stop_; }
+
+ private:
+  sigset_t set_{};
+  std::atomic<int> stop_{0};
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+// Error messages are one line: a line break in a path or a value is shown as '?'.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = '?';
+  return s;
+}
+
+// Every byte for stdout and stderr is flushed and checked before exit: a full disk, a
+// closed or broken pipe, /dev/full all exit 1 with a message (on stderr, if it works).
+int finish(int rc) {
+  std::cout.flush();
+  const bool out_ok = !std::cout.fail() && std::fflush(stdout) == 0 && std::ferror(stdout) == 0;
+  const int out_errno = errno;
+  bool out_closed_ok = true;
+  if (out_ok) out_closed_ok = ::close(STDOUT_FILENO) == 0 || errno == EINTR;
+  if (!out_ok || !out_closed_ok) {
+    std::fprintf(stderr, "hopslope: error: writing standard output failed: %s\n",
+                 std::strerror(out_ok ? errno : out_errno));
+    rc = rc == 0 ? 1 : rc;
+  }
+  std::cerr.flush();
+  if (std::cerr.fail() || std::fflush(stderr) != 0 || std::ferror(stderr) != 0) rc = rc == 0 ? 1 : rc;
+  return rc;
+}
+
+// fds 0-2 must be open before anything else is: a file opened later must never land on
+// fd 1 and receive the table. A closed stdout is an error (everything prints there).
+bool standard_fds_open() {
+  bool stdout_open = true;
+  for (int fd = 0; fd <= 2; ++fd) {
+    if (::fcntl(fd, F_GETFD) != -1) continue;
+    if (fd == STDOUT_FILENO) stdout_open = false;
+    const int n = ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+    if (n != fd && n >= 0) ::close(n);
+  }
+  return stdout_open;
+}
+
 void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario = true, bool with_jobs = true) {
+  app->add_flag("--yes", c.yes, "run even when a run has more than 1e8 samples (duration_s / dt_s)");
   if (with_scenario)
     app->add_option("--scenario", c.scenario, "built-in scenario name or path to a scenario .json")
         ->capture_default_str();
@@ -23,14 +120,34 @@ void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario 
         ->check(CLI::NonNegativeNumber);
 }
 
+int run_main(int argc, char** argv, const std::atomic<int>* stop);
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!standard_fds_open()) {
+    std::fputs("hopslope: error: standard output is closed\n", stderr);
+    return 1;
+  }
+  ::signal(SIGPIPE, SIG_IGN);  // a closed pipe is a write error we report, not a silent death
+  int rc = 1;
+  {
+    SignalStop signals;
+    rc = run_main(argc, argv, signals.flag());
+    if (rc == 0 && signals.flag()->load() != 0) rc = 128 + signals.flag()->load();
+  }
+  return finish(rc);
+}
+
+namespace {
+
+int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   namespace cli = hopslope::cli;
   CLI::App app{
       "hopslope: the slope-hopping spring-mass robot of Roberts et al., on the paper's own discrete-time model "
       "(engine 'core') and rebuilt in rigid-body engines, with the paper's two-step slope compensator.\n"
-      "Exit status: 0 success, 2 bad input (nothing written), 1 other failure."};
+      "Exit status: 0 success, 2 bad input (nothing written), 1 other failure (nothing written; for 'run' also a run "
+      "that did not end healthy, whose result carries its status), 130/143 interrupted by SIGINT/SIGTERM."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hopslope 0.1.0");
 
@@ -79,7 +196,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--repeat", bench.repeat, "time each case N times, keep the fastest")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  add_common(bench_cmd, bench.common);
+  add_common(bench_cmd, bench.common, true, false);  // one case at a time: --jobs would change nothing
   bench_cmd->footer("With --out DIR: throughput.csv, machine.csv, bench.txt and, with --accuracy, accuracy.csv and "
                     "accuracy.png (bench/plot_accuracy.py).");
 
@@ -92,6 +209,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  for (cli::CommonArgs* c : {&run.common, &paper.common, &compare.common, &bench.common}) c->stop = stop;
   try {
     if (*run_cmd) return cli::cmd_run(run);
     if (*paper_cmd) return cli::cmd_paper(paper);
@@ -100,11 +218,19 @@ int main(int argc, char** argv) {
     if (*params_cmd) return cli::cmd_params();
     if (*engines_cmd) return cli::cmd_engines();
   } catch (const hopslope::ParamError& e) {
-    std::cerr << "hopslope: bad input: " << e.what() << "\n";
+    std::cerr << "hopslope: bad input: " << one_line(e.what()) << "\n";
     return 2;
+  } catch (const hopslope::Interrupted& e) {
+    std::cerr << "hopslope: " << e.what() << "; nothing written\n";
+    return 128 + e.signal();
+  } catch (const std::bad_alloc&) {
+    std::fputs("hopslope: error: out of memory; nothing written\n", stderr);
+    return 1;
   } catch (const std::exception& e) {
-    std::cerr << "hopslope: error: " << e.what() << "\n";
+    std::cerr << "hopslope: error: " << one_line(e.what()) << "\n";
     return 1;
   }
   return 1;
 }
+
+}  // namespace

@@ -162,22 +162,45 @@ std::string get_param(const Scenario& s, const std::string& key) {
   throw ParamError(key, "unknown parameter");
 }
 
+namespace {
+
+// Every number has a range: physically motivated for a hopper of grams to tonnes and
+// centimetres to metres, and narrow enough that no value reaches a limit inside an engine
+// (ODE's and Bullet's mass and inertia checks, MuJoCo's compiler, overflow of an energy).
+// A ParamError names the key and the range.
+void require_range(const char* key, double v, double lo, double hi, const char* unit) {
+  require_finite(key, v);
+  if (!(v >= lo && v <= hi)) {
+    throw ParamError(key, "must be in [" + fmt(lo) + ", " + fmt(hi) + "] " + unit + " (got " + fmt(v) + ")");
+  }
+}
+
+}  // namespace
+
 void validate(const Scenario& s) {
   const HopperDef& h = s.hopper;
   require_positive("body_mass_kg", h.body_mass_kg);
+  require_range("body_mass_kg", h.body_mass_kg, 1e-4, 1e3, "kg");
   require_positive("foot_mass_kg", h.foot_mass_kg);
+  require_range("foot_mass_kg", h.foot_mass_kg, 1e-4, 1e3, "kg");
   require_positive("body_radius_m", h.body_radius_m);
+  require_range("body_radius_m", h.body_radius_m, 1e-4, 1.0, "m");
   require_positive("foot_radius_m", h.foot_radius_m);
+  require_range("foot_radius_m", h.foot_radius_m, 1e-4, 1.0, "m");
   require_non_negative("spring_k_n_per_m", h.spring_k_n_per_m);
+  require_range("spring_k_n_per_m", h.spring_k_n_per_m, 0.0, 1e7, "N/m");
   require_positive("rest_length_m", h.rest_length_m);
+  require_range("rest_length_m", h.rest_length_m, 1e-3, 10.0, "m");
   if (h.rest_length_m <= h.body_radius_m + h.foot_radius_m)
     throw ParamError("rest_length_m", "must exceed body_radius_m + foot_radius_m so the spheres do not overlap");
   require_non_negative("max_force_n", h.max_force_n);
+  require_range("max_force_n", h.max_force_n, 0.0, 1e5, "N");
   const GroundDef& g = s.ground;
   require_finite("slope_deg", g.slope_deg);
   if (!(g.slope_deg >= 0.0 && g.slope_deg < 90.0))
     throw ParamError("slope_deg", "must be in [0, 90) degrees (got " + fmt(g.slope_deg) + ")");
   require_non_negative("mu_static", g.mu_static);
+  require_range("mu_static", g.mu_static, 0.0, 10.0, "");
   require_non_negative("mu_kinetic", g.mu_kinetic);
   if (g.mu_kinetic > g.mu_static)
     throw ParamError("mu_kinetic", "must not exceed mu_static (" + fmt(g.mu_kinetic) + " > " + fmt(g.mu_static) + ")");
@@ -186,31 +209,47 @@ void validate(const Scenario& s) {
   require_finite("drop_height_m", s.initial.drop_height_m);
   if (s.initial.drop_height_m < h.foot_radius_m)
     throw ParamError("drop_height_m", "must be >= foot_radius_m so the foot starts on or above the slope");
+  require_range("drop_height_m", s.initial.drop_height_m, 0.0, 100.0, "m");
   require_finite("tilt_deg", s.initial.tilt_deg);
   if (std::abs(s.initial.tilt_deg) >= 90.0) throw ParamError("tilt_deg", "must be in (-90, 90) degrees");
-  require_finite("foot_x_m", s.initial.foot_x_m);
-  require_finite("leg_stretch_m", s.initial.leg_stretch_m);
+  require_range("foot_x_m", s.initial.foot_x_m, -1e3, 1e3, "m");
+  require_range("leg_stretch_m", s.initial.leg_stretch_m, -h.rest_length_m, h.rest_length_m, "m (|stretch| <= rest_length_m)");
   if (h.rest_length_m + s.initial.leg_stretch_m <= h.body_radius_m + h.foot_radius_m)
     throw ParamError("leg_stretch_m", "the initial leg would make the body and foot spheres overlap");
   require_positive("dt_s", s.sim.dt_s);
+  require_range("dt_s", s.sim.dt_s, 1e-8, 1e-2, "s");
   require_positive("duration_s", s.sim.duration_s);
-  if (s.sim.duration_s / s.sim.dt_s > 1e10) throw ParamError("duration_s", "more than 1e10 samples");
+  require_range("duration_s", s.sim.duration_s, 0.0, 1e5, "s");
+  if (std::llround(s.sim.duration_s / s.sim.dt_s) < 1)
+    throw ParamError("duration_s", "is shorter than one sample (dt_s = " + fmt(s.sim.dt_s) + " s): nothing would run");
+  if (s.sim.duration_s / s.sim.dt_s > kMaxSamples)
+    throw ParamError("duration_s", "more than " + fmt(kMaxSamples) + " samples (duration_s / dt_s)");
   require_positive("gravity_m_s2", s.sim.gravity_m_s2);
+  require_range("gravity_m_s2", s.sim.gravity_m_s2, 1e-12, 1e3, "m/s^2");
   require_positive("fall_tilt_deg", s.sim.fall_tilt_deg);
   if (s.sim.fall_tilt_deg > 90.0) throw ParamError("fall_tilt_deg", "must be in (0, 90] degrees");
   const ControlDef& c = s.control;
   require_non_negative("gamma_kg_s", c.gamma_kg_s);
+  require_range("gamma_kg_s", c.gamma_kg_s, 0.0, 1e4, "kg/s");
   require_positive("stance_window_s", c.stance_window_s);
+  require_range("stance_window_s", c.stance_window_s, 1e-6, 10.0, "s");
   require_finite("touchdown_angle_deg", c.touchdown_angle_deg);
   if (std::abs(c.touchdown_angle_deg) >= 90.0) throw ParamError("touchdown_angle_deg", "must be in (-90, 90) degrees");
   require_non_negative("control_rate_hz", c.rate_hz);
+  if (c.rate_hz != 0.0) require_range("control_rate_hz", c.rate_hz, 1e-3, 1e9, "Hz (or 0: every sample)");
   require_positive("servo_time_s", c.servo_time_s);
+  require_range("servo_time_s", c.servo_time_s, 1e-6, 10.0, "s");
   require_positive("min_horizon_s", c.min_horizon_s);
+  require_range("min_horizon_s", c.min_horizon_s, 1e-6, 10.0, "s");
   require_non_negative("arrive_early_s", c.arrive_early_s);
+  require_range("arrive_early_s", c.arrive_early_s, 0.0, 10.0, "s");
   require_non_negative("eq11_flight_weight", c.eq11_flight_weight);
+  require_range("eq11_flight_weight", c.eq11_flight_weight, 0.0, 1e3, "");
   require_non_negative("assumed_mu", c.assumed_mu);
+  require_range("assumed_mu", c.assumed_mu, 0.0, 10.0, "");
   require_positive("friction_use", c.friction_use);
   if (c.friction_use > 1.0) throw ParamError("friction_use", "must be in (0, 1] (got " + fmt(c.friction_use) + ")");
+  require_range("friction_use", c.friction_use, 1e-6, 1.0, "");
   for (const auto& [key, value] : s.engine_options) {
     if (!std::isfinite(value)) throw ParamError(key, "must be a finite number");
   }

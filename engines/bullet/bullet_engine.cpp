@@ -16,8 +16,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <mutex>
+#include <new>
 #include <type_traits>
 
 #include "bullet_solver.hpp"
@@ -112,6 +115,22 @@ constexpr int kGroupFoot = 4;
 static_assert(std::is_trivially_copyable_v<btManifoldPoint>);
 constexpr std::size_t kPointDoubles = (sizeof(btManifoldPoint) + sizeof(double) - 1) / sizeof(double);
 constexpr std::size_t kStateDoubles = 11;  // 8 kinematics, 2 impulses, sample count
+
+// Bullet allocates through process-wide function pointers and uses the result unchecked
+// (out of memory, a null pointer crashes it). They are pointed, once, at malloc and free
+// with a failed allocation thrown as std::bad_alloc: the tools report it and exit 1.
+void* bullet_alloc(size_t size) {
+  void* p = std::malloc(size);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void bullet_free(void* p) { std::free(p); }
+struct CheckedBulletAllocation {
+  CheckedBulletAllocation() {
+    static std::once_flag once;
+    std::call_once(once, [] { btAlignedAllocSetCustom(&bullet_alloc, &bullet_free); });
+  }
+};
 
 class BulletEngine final : public Engine {
  public:
@@ -397,6 +416,7 @@ class BulletEngine final : public Engine {
     body_impulse_ = 0.0;
   }
 
+  CheckedBulletAllocation checked_allocation_;  // first: before any Bullet object
   BulletSettings set_;
   HopperDef hopper_;
   Slope slope_;

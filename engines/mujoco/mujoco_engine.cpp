@@ -7,9 +7,13 @@
 #include <mujoco/mujoco.h>
 
 #include <array>
+#include <csetjmp>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
+#include <mutex>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -31,6 +35,89 @@ struct VfsDeleter {
     delete v;
   }
 };
+
+// MuJoCo reports warnings and errors through two process-wide hooks, mju_user_warning and
+// mju_user_error; unset, it prints warnings on stdout, appends both to MUJOCO_LOG.TXT in
+// the working folder and exits on an error. hopslope sets both hooks once: a message goes
+// into the fault record of the engine whose MuJoCo call is running on this thread (found
+// through a thread-local pointer set only during a guarded call), and after an error the
+// call is left by a jump, so the run ends with status engine_error. MuJoCo's model
+// compiler swaps both hooks for its own while it runs and puts back what it found, so every
+// compile, and the installation of the hooks, holds this one lock (the only mutable static
+// of the adapter; it guards the library's globals).
+std::mutex& mujoco_global_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+struct MujocoFault {
+  char message[256] = {};
+  bool raised = false;  // a warning or an error was reported
+  bool broken = false;  // an error: MuJoCo's call was left by a jump (mjData is only freed after it)
+  std::jmp_buf* jump = nullptr;
+};
+
+MujocoFault*& current_fault() {
+  thread_local MujocoFault* f = nullptr;
+  return f;
+}
+
+void record_fault(MujocoFault& f, const char* kind, const char* msg) {
+  if (f.raised) return;  // keep the first
+  std::snprintf(f.message, sizeof f.message, "MuJoCo %s: %s", kind, msg != nullptr ? msg : "");
+  f.raised = true;
+}
+
+void on_mujoco_warning(const char* msg) {
+  MujocoFault* f = current_fault();
+  if (f == nullptr) {
+    std::fprintf(stderr, "hopslope: MuJoCo warning: %s\n", msg != nullptr ? msg : "");
+    return;
+  }
+  record_fault(*f, "warning", msg);
+}
+
+void on_mujoco_error(const char* msg) {
+  MujocoFault* f = current_fault();
+  if (f == nullptr || f->jump == nullptr) {
+    std::fprintf(stderr, "hopslope: MuJoCo error outside an engine call: %s\n", msg != nullptr ? msg : "");
+    std::abort();
+  }
+  record_fault(*f, "error", msg);
+  std::longjmp(*f->jump, 1);
+}
+
+void install_mujoco_hooks() {
+  const std::lock_guard<std::mutex> lock(mujoco_global_mutex());
+  mju_user_warning = &on_mujoco_warning;
+  mju_user_error = &on_mujoco_error;
+}
+
+// Runs `call` with `fault` as this thread's fault record; false if MuJoCo reported
+// anything (after an error the call was left by a jump and the mjData must not be used).
+template <class Call>
+bool guarded(MujocoFault& fault, Call&& call) {
+  MujocoFault* const outer = current_fault();
+  current_fault() = &fault;
+  std::jmp_buf jump;
+  if (setjmp(jump) != 0) {
+    fault.broken = true;
+    fault.jump = nullptr;
+    current_fault() = outer;
+    return false;
+  }
+  fault.jump = &jump;
+  try {
+    call();
+  } catch (...) {
+    fault.jump = nullptr;
+    current_fault() = outer;
+    throw;
+  }
+  fault.jump = nullptr;
+  current_fault() = outer;
+  return !fault.raised;
+}
 
 // Every result-changing MuJoCo setting, read once from the scenario.
 struct MujocoSettings {
@@ -109,6 +196,20 @@ MujocoSettings read_settings(const Scenario& sc) {
   s.noslip_iterations = option_int(sc, "noslip_iterations", 0, 0, 100000);
   s.warmstart = option_int(sc, "warmstart", 1, 0, 1) == 1;
   return s;
+}
+
+const char* warning_name(int w) {
+  switch (w) {
+    case mjWARN_INERTIA: return "inertia";
+    case mjWARN_CONTACTFULL: return "contact buffer full";
+    case mjWARN_CNSTRFULL: return "constraint buffer full";
+    case mjWARN_VGEOMFULL: return "visual geom buffer full";
+    case mjWARN_BADQPOS: return "bad qpos";
+    case mjWARN_BADQVEL: return "bad qvel";
+    case mjWARN_BADQACC: return "bad qacc";
+    case mjWARN_BADCTRL: return "bad ctrl";
+    default: return "unknown";
+  }
 }
 
 const char* integrator_name(int i) {
@@ -191,8 +292,17 @@ std::unique_ptr<mjModel, ModelDeleter> load_model(const std::string& xml) {
   const int idx = mj_findFileVFS(vfs.get(), fname);
   std::memcpy(vfs->filedata[idx], xml.data(), xml.size());
   std::array<char, 1000> err{};
-  mjModel* m = mj_loadXML(fname, vfs.get(), err.data(), static_cast<int>(err.size()));
-  if (m == nullptr) throw std::runtime_error(std::string("mujoco: mj_loadXML failed: ") + err.data());
+  mjModel* m = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(mujoco_global_mutex());  // the compiler swaps the hooks
+    m = mj_loadXML(fname, vfs.get(), err.data(), static_cast<int>(err.size()));
+  }
+  if (m == nullptr) {
+    if (std::strstr(err.data(), "allocate") != nullptr) throw std::bad_alloc();
+    // Every value in the MJCF comes from a validated parameter; a model MuJoCo still
+    // rejects is bad input for this engine.
+    throw ParamError("scenario", std::string("MuJoCo cannot build this hopper from these parameters: ") + err.data());
+  }
   return std::unique_ptr<mjModel, ModelDeleter>(m);
 }
 
@@ -205,9 +315,11 @@ class MujocoEngine final : public Engine {
       throw ParamError("restitution", "mujoco has no restitution coefficient; only 0 is supported "
                                              "(the contact is an overdamped soft constraint)");
     }
+    install_mujoco_hooks();
     model_ = load_model(make_mjcf(sc, set_, mu_));
-    data_.reset(mj_makeData(model_.get()));
-    if (!data_) throw std::runtime_error("mujoco: mj_makeData failed");
+    if (!guarded(fault_, [&] { data_.reset(mj_makeData(model_.get())); }) || !data_) {
+      throw std::runtime_error(std::string("mujoco: mj_makeData failed: ") + fault_.message);
+    }
     mjModel* m = model_.get();
     if (m->nq != 4 || m->nv != 4 || m->na != 0) throw std::runtime_error("mujoco: unexpected model size");
     plane_geom_ = mj_name2id(m, mjOBJ_GEOM, "slope");
@@ -223,7 +335,9 @@ class MujocoEngine final : public Engine {
     mju_zero(d->qvel, 4);
     d->time = 0.0;
     // Check the plane's orientation: its world z axis must be the slope normal n.
-    mj_kinematics(m, d);
+    if (!guarded(fault_, [&] { mj_kinematics(m, d); })) {
+      throw std::runtime_error(std::string("mujoco: ") + fault_.message);
+    }
     const mjtNum* R = d->geom_xmat + 9 * plane_geom_;
     if (std::abs(R[2] - slope_.normal.x) > 1e-12 || std::abs(R[5]) > 1e-12 || std::abs(R[8] - slope_.normal.z) > 1e-12) {
       throw std::runtime_error("mujoco: slope plane normal does not match n = (-sin phi, cos phi)");
@@ -233,7 +347,10 @@ class MujocoEngine final : public Engine {
 
   std::string_view name() const override { return "mujoco"; }
 
+  std::string_view fault() const override { return fault_.raised ? std::string_view(fault_.message) : std::string_view(); }
+
   void step(const Actuation& act) override {
+    if (fault_.raised) return;  // the runner stops at the first fault; never step past it
     const mjModel* m = model_.get();
     mjData* d = data_.get();
     const InternalForces f = internal_forces(hopper_, state(), act);
@@ -241,7 +358,7 @@ class MujocoEngine final : public Engine {
     d->qfrc_applied[1] = f.on_body_N.z;
     d->qfrc_applied[2] = f.on_foot_N.x;
     d->qfrc_applied[3] = f.on_foot_N.z;
-    mj_step(m, d);
+    if (!guarded(fault_, [&] { mj_step(m, d); }) && fault_.broken) return;
     // mj_step = mj_forward at the start state + integration: the contact list and the
     // constraint forces left in mjData are the ones that acted over this sample
     // (for RK4: those of its last stage).
@@ -260,9 +377,11 @@ class MujocoEngine final : public Engine {
       }
     }
     for (int w = 0; w < mjNWARNING; ++w) {
-      if (d->warning[w].number != warnings_[w]) {
+      if (d->warning[w].number != warnings_[w] && !fault_.raised) {
         // mj_step resets the data on a bad qacc; never continue silently.
-        throw std::runtime_error("mujoco: warning " + std::to_string(w) + " raised at t = " + fmt(d->time));
+        std::snprintf(fault_.message, sizeof fault_.message, "MuJoCo warning %d (%s) at t = %.17g", w,
+                      warning_name(w), d->time);
+        fault_.raised = true;
       }
     }
   }
@@ -358,6 +477,7 @@ class MujocoEngine final : public Engine {
   int body_geom_ = -1;
   int foot_geom_ = -1;
   std::array<int, mjNWARNING> warnings_{};
+  MujocoFault fault_;
   double normal_force_N_ = 0.0;
   bool body_touched_ = false;
 };

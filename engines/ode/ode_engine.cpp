@@ -12,6 +12,9 @@
 // One friction row along the slope's tangent, mu as a Coulomb coefficient (dContactApprox1).
 #include <ode/ode.h>
 
+#include <csetjmp>
+#include <cstdarg>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -46,6 +49,91 @@ std::mutex& ode_global_mutex() {
   return m;
 }
 
+// ODE reports errors (dError), failed internal checks (dDebug) and warnings (dMessage)
+// through three process-wide handlers that take no context; by default it prints them and,
+// for the first two, aborts the process. hopslope installs its own handlers once (under
+// the lock above): they write the message into the fault record of the engine whose ODE
+// call is running on this thread, and after an error jump back out of that call, so the
+// run ends with status engine_error instead of the process aborting. The record is found
+// through a thread-local pointer, set only for the duration of a guarded call: an engine is
+// stepped on the thread that created it (see OdeLibrary).
+struct OdeFault {
+  char message[256] = {};
+  bool raised = false;  // a message, a failed check or an error was reported
+  std::jmp_buf* jump = nullptr;  // set while a guarded call runs
+};
+
+OdeFault*& current_fault() {
+  thread_local OdeFault* f = nullptr;
+  return f;
+}
+
+void record_fault(OdeFault& f, const char* kind, int num, const char* msg, va_list ap) {
+  if (f.raised) return;  // keep the first
+  const int n = std::snprintf(f.message, sizeof f.message, "ODE %s %d: ", kind, num);
+  if (n > 0 && static_cast<std::size_t>(n) < sizeof f.message) {
+    std::vsnprintf(f.message + n, sizeof f.message - static_cast<std::size_t>(n), msg, ap);
+  }
+  f.raised = true;
+}
+
+[[noreturn]] void fatal_outside_engine(const char* kind, int num, const char* msg, va_list ap) {
+  std::fprintf(stderr, "hopslope: ODE %s %d outside an engine call: ", kind, num);
+  std::vfprintf(stderr, msg, ap);
+  std::fputc('\n', stderr);
+  std::abort();
+}
+
+void on_ode_error(int num, const char* msg, va_list ap) {
+  OdeFault* f = current_fault();
+  if (f == nullptr || f->jump == nullptr) fatal_outside_engine("error", num, msg, ap);
+  record_fault(*f, "error", num, msg, ap);
+  std::longjmp(*f->jump, 1);
+}
+
+void on_ode_debug(int num, const char* msg, va_list ap) {
+  OdeFault* f = current_fault();
+  if (f == nullptr || f->jump == nullptr) fatal_outside_engine("internal error", num, msg, ap);
+  record_fault(*f, "internal error", num, msg, ap);
+  std::longjmp(*f->jump, 1);
+}
+
+void on_ode_message(int num, const char* msg, va_list ap) {
+  OdeFault* f = current_fault();
+  if (f == nullptr) {
+    std::fprintf(stderr, "hopslope: ODE message %d: ", num);
+    std::vfprintf(stderr, msg, ap);
+    std::fputc('\n', stderr);
+    return;
+  }
+  record_fault(*f, "message", num, msg, ap);  // ODE goes on; the runner stops the run
+}
+
+// Runs `call` with `fault` as this thread's fault record; false if ODE raised an error
+// (the call was left by a jump: ODE's objects touched by it must not be used again).
+template <class Call>
+bool guarded(OdeFault& fault, Call&& call) {
+  OdeFault* const outer = current_fault();
+  current_fault() = &fault;
+  std::jmp_buf jump;
+  if (setjmp(jump) != 0) {
+    fault.jump = nullptr;
+    current_fault() = outer;
+    return false;
+  }
+  fault.jump = &jump;
+  try {
+    call();
+  } catch (...) {
+    fault.jump = nullptr;
+    current_fault() = outer;
+    throw;
+  }
+  fault.jump = nullptr;
+  current_fault() = outer;
+  return !fault.raised;
+}
+
 // Holds one reference to the ODE library (dInitODE2 / dCloseODE are reference counted
 // inside ODE). Collision data is allocated for the constructing thread: an engine must
 // be stepped on the thread that created it.
@@ -53,6 +141,9 @@ class OdeLibrary {
  public:
   OdeLibrary() {
     const std::lock_guard<std::mutex> lock(ode_global_mutex());
+    dSetErrorHandler(&on_ode_error);
+    dSetDebugHandler(&on_ode_debug);
+    dSetMessageHandler(&on_ode_message);
     if (dInitODE2(0) == 0) throw std::runtime_error("ode: dInitODE2 failed");
     if (dAllocateODEDataForThread(dAllocateMaskAll) == 0) {
       dCloseODE();
@@ -120,6 +211,46 @@ class OdeEngine final : public Engine {
         mu_(opt_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static),
         restitution_(sc.ground.restitution) {
     const std::lock_guard<std::mutex> lock(ode_global_mutex());
+    if (!guarded(fault_, [&] { build(sc); })) {
+      throw std::runtime_error(std::string("ode: cannot build the scene: ") + fault_.message);
+    }
+  }
+
+  ~OdeEngine() override {
+    // Guarded too: after an ODE error its objects may be inconsistent; should ODE complain
+    // while they are destroyed, the rest is left rather than the process aborted.
+    const std::lock_guard<std::mutex> lock(ode_global_mutex());
+    guarded(fault_, [&] {
+      dJointGroupDestroy(contacts_);
+      dSpaceDestroy(space_);  // destroys the geoms it holds (cleanup mode on by default)
+      dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
+      dWorldDestroy(world_);  // destroys the bodies and the Plane2D joints
+      dThreadingFreeImplementation(threading_);
+    });
+  }
+  OdeEngine(const OdeEngine&) = delete;
+  OdeEngine& operator=(const OdeEngine&) = delete;
+
+  std::string_view name() const override { return kPrefix; }
+
+  std::string_view fault() const override { return fault_.raised ? std::string_view(fault_.message) : std::string_view(); }
+
+  void step(const Actuation& act) override {
+    if (fault_.raised) return;  // ODE's state is undefined after an error: never step again
+    const InternalForces f = internal_forces(hopper_, state(), act);
+    if (opt_.quickstep) {
+      // QuickStep swaps ODE's global random seed (quick_step()): the lock is taken here,
+      // outside the guarded call, so that a jump out of ODE cannot leave it held.
+      const std::lock_guard<std::mutex> lock(ode_global_mutex());
+      guarded(fault_, [&] { step_world(f); });
+    } else {
+      guarded(fault_, [&] { step_world(f); });
+    }
+  }
+
+ private:
+  // Everything ODE-side of the constructor, run as one guarded call.
+  void build(const Scenario& sc) {
     world_ = dWorldCreate();
     // A threading object of its own (ODE's default one is shared by all worlds and
     // "likely to crash" when two worlds step in parallel, objects.h). Self-threaded:
@@ -173,21 +304,7 @@ class OdeEngine final : public Engine {
     prime_memory();
   }
 
-  ~OdeEngine() override {
-    const std::lock_guard<std::mutex> lock(ode_global_mutex());
-    dJointGroupDestroy(contacts_);
-    dSpaceDestroy(space_);  // destroys the geoms it holds (cleanup mode on by default)
-    dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
-    dWorldDestroy(world_);  // destroys the bodies and the Plane2D joints
-    dThreadingFreeImplementation(threading_);
-  }
-  OdeEngine(const OdeEngine&) = delete;
-  OdeEngine& operator=(const OdeEngine&) = delete;
-
-  std::string_view name() const override { return kPrefix; }
-
-  void step(const Actuation& act) override {
-    const InternalForces f = internal_forces(hopper_, state(), act);
+  void step_world(const InternalForces& f) {
     dBodyAddForce(body_[kBody], f.on_body_N.x, f.on_body_N.z, 0.0);
     dBodyAddForce(body_[kFoot], f.on_foot_N.x, f.on_foot_N.z, 0.0);
 
@@ -207,6 +324,7 @@ class OdeEngine final : public Engine {
     time_s_ = static_cast<double>(sample_) * dt_s_;
   }
 
+ public:
   Observation observe() const override {
     return {time_s_, state(), foot_normal_N_ > 0.0 ? ContactPhase::stance : ContactPhase::flight, slope_.phi_rad};
   }
@@ -342,9 +460,9 @@ class OdeEngine final : public Engine {
   // dWorldQuickStep reorders its constraint rows with ODE's one global random generator
   // (CONSTRAINTS_REORDERING_METHOD = RANDOMLY in ODE 0.16). Each engine keeps its own
   // seed, so a QuickStep run does not depend on what other engines did, and save() /
-  // restore() can carry it; the lock makes the seed swap atomic across threads.
+  // restore() can carry it; the caller holds the lock, which makes the seed swap atomic
+  // across threads.
   void quick_step() {
-    const std::lock_guard<std::mutex> lock(ode_global_mutex());
     dRandSetSeed(quickstep_seed_);
     dWorldQuickStep(world_, dt_s_);
     quickstep_seed_ = dRandGetSeed();
@@ -381,6 +499,7 @@ class OdeEngine final : public Engine {
   }
 
   OdeLibrary library_;  // first member: ODE is initialised before and closed after the rest
+  OdeFault fault_;
   HopperDef hopper_;
   Slope slope_;
   double dt_s_;

@@ -28,4 +28,19 @@ std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc)
   return info->create(sc);
 }
 
+void check_engine_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines) {
+  for (const auto& [key, value] : sc.engine_options) {
+    const std::string prefix = key.substr(0, key.find('.'));
+    if (find_engine(prefix) == nullptr) throw ParamError(key, "no engine '" + prefix + "' is built into this binary");
+    bool in_run = false;
+    for (const std::string& e : engines) in_run = in_run || e == prefix;
+    if (!in_run) {
+      std::string list;
+      for (const std::string& e : engines) list += (list.empty() ? "" : ", ") + e;
+      throw ParamError(key, "is a setting of engine '" + prefix + "', which is not in this run (engines: " + list +
+                                "); it would be ignored");
+    }
+  }
+}
+
 }  // namespace hopslope

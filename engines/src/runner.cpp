@@ -2,14 +2,18 @@
 
 #include <chrono>
 #include <cmath>
+#include <new>
 
 namespace hopslope {
 
 long long sample_count(const Scenario& sc) { return std::llround(sc.sim.duration_s / sc.sim.dt_s); }
 
 long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metrics, long long steps,
-                   const RunOptions& opts, std::vector<TrajectorySample>* trajectory, int decimation) {
+                   const RunOptions& opts, std::vector<TrajectorySample>* trajectory, int decimation,
+                   HealthMonitor* health) {
   constexpr long long kProgressMask = (1LL << 17) - 1;
+  constexpr long long kStopMask = kStopCheckSamples - 1;
+  static_assert((kStopCheckSamples & kStopMask) == 0, "kStopCheckSamples must be a power of two");
   Observation obs = engine.observe();
   long long n = 0;
   while (n < steps) {
@@ -18,6 +22,7 @@ long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metric
     ++n;
     obs = engine.observe();
     const ContactReport contact = engine.contact();
+    if (health != nullptr && !health->check(n, obs, contact, act, engine)) break;
     const bool alive = metrics.add(obs, contact, act);
     if (trajectory != nullptr && (n % decimation == 0 || !alive)) {
       trajectory->push_back({obs.time_s, obs.state.body_pos_m, obs.state.foot_pos_m, obs.state.body_vel_m_s,
@@ -26,6 +31,10 @@ long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metric
     }
     if (!alive) break;
     if ((n & kProgressMask) == 0 && opts.progress) opts.progress(static_cast<double>(n) / static_cast<double>(steps));
+    if ((n & kStopMask) == 0 && opts.stop != nullptr && opts.stop->load(std::memory_order_relaxed) != 0) {
+      if (health != nullptr) health->interrupt(n, obs.time_s);
+      break;
+    }
   }
   return n;
 }
@@ -36,6 +45,7 @@ RunResult run_scenario(const Scenario& sc, const std::string& engine_name, const
   Compensator comp(sc);
   const Observation first = engine->observe();
   MetricsAccumulator metrics(sc, first);
+  HealthMonitor health(sc, first);
   const long long steps = sample_count(sc);
 
   RunResult r;
@@ -49,13 +59,39 @@ RunResult run_scenario(const Scenario& sc, const std::string& engine_name, const
                             leg_angle_rad(first.state), first.phase == ContactPhase::stance ? 1 : 0, {}, 0.0});
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const long long taken = run_loop(*engine, comp, metrics, steps, opts, opts.record_trajectory ? &r.trajectory : nullptr,
-                                   decimation);
+  long long taken = 0;
+  if (health.status() == RunStatus::ok) {
+    try {
+      taken = run_loop(*engine, comp, metrics, steps, opts, opts.record_trajectory ? &r.trajectory : nullptr,
+                       decimation, &health);
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      // An engine that throws from step() has failed inside its library: record it as
+      // this run's status and let the other runs of a batch go on.
+      r.status = RunStatus::engine_error;
+      r.status_reason = e.what();
+      r.status_sample = health.last_healthy_sample() + 1;
+      r.status_time_s = health.last_healthy().time_s;
+      taken = r.status_sample;
+    }
+  }
   const auto t1 = std::chrono::steady_clock::now();
   r.wall_s = std::chrono::duration<double>(t1 - t0).count();
   r.steps_per_s = r.wall_s > 0.0 ? static_cast<double>(taken) / r.wall_s : 0.0;
-  r.metrics = metrics.finish(engine->observe());
+  if (r.status == RunStatus::ok && health.status() != RunStatus::ok) {
+    r.status = health.status();
+    r.status_sample = health.failed_sample();
+    r.status_time_s = health.failed_time_s();
+    r.status_reason = health.reason();
+  }
+  // The metrics end at the last sample that passed every check.
+  r.metrics = metrics.finish(r.status == RunStatus::ok ? engine->observe() : health.last_healthy());
   r.control = comp.telemetry();
+  r.energy_allowance_j = health.energy_allowance_j();
+  r.max_energy_excess_j = health.max_energy_excess_j();
+  r.max_penetration_m = health.max_penetration_m();
+  r.penetration_limit_m = health.penetration_limit_m();
   return r;
 }
 

@@ -14,7 +14,8 @@ int default_jobs() {
   return n == 0 ? 1 : static_cast<int>(n);
 }
 
-std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int jobs, bool progress) {
+std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int jobs, bool progress,
+                                const std::atomic<int>* stop) {
   std::vector<RunResult> results(requests.size());
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
@@ -27,12 +28,15 @@ std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int job
       try {
         RunOptions opts;
         opts.record_trajectory = requests[i].record_trajectory;
+        opts.stop = stop;
         results[i] = run_scenario(requests[i].scenario, requests[i].engine, opts);
         const std::size_t k = done.fetch_add(1) + 1;
         if (progress) {
           const std::lock_guard<std::mutex> lock(mu);
-          std::fprintf(stderr, "[%zu/%zu] %-8s %-24s %6.2f s wall\n", k, requests.size(),
-                       requests[i].engine.c_str(), requests[i].label.c_str(), results[i].wall_s);
+          std::fprintf(stderr, "[%zu/%zu] %-8s %-24s %6.2f s wall%s%s\n", k, requests.size(),
+                       requests[i].engine.c_str(), requests[i].label.c_str(), results[i].wall_s,
+                       results[i].status == RunStatus::ok ? "" : ", ",
+                       results[i].status == RunStatus::ok ? "" : to_string(results[i].status));
         }
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mu);

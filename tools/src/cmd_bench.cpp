@@ -14,12 +14,14 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "hopslope/commands.hpp"
 #include "hopslope/core_batch.hpp"
 #include "hopslope/engine.hpp"
+#include "hopslope/output.hpp"
 #include "hopslope/report.hpp"
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
@@ -45,16 +47,22 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // One run of the runner's loop; the engine is created before the clock starts.
-Row time_engine(const std::string& engine, const Scenario& sc, bool flight_only, int repeat) {
+Row time_engine(const std::string& engine, const Scenario& sc, bool flight_only, int repeat,
+                const std::atomic<int>* stop) {
   Row r{engine, std::string(flight_only ? "flight/" : "whole/") + to_string(sc.control.mode), 0, sc.sim.dt_s, 0.0};
   const long long steps = flight_only ? std::min(kFlightSteps, sample_count(sc)) : sample_count(sc);
   for (int k = 0; k < repeat; ++k) {
     std::unique_ptr<Engine> e = create_engine(engine, sc);
     Compensator comp(sc);
     MetricsAccumulator metrics(sc, e->observe());
+    HealthMonitor health(sc, e->observe());
+    RunOptions opts;
+    opts.stop = stop;
     const auto t0 = std::chrono::steady_clock::now();
-    const long long taken = run_loop(*e, comp, metrics, steps, RunOptions{}, nullptr, 1);
+    const long long taken = run_loop(*e, comp, metrics, steps, opts, nullptr, 1, &health);
     const double wall = seconds_since(t0);
+    throw_if_stopped(stop);
+    if (health.status() != RunStatus::ok) r.kase += std::string(" (") + to_string(health.status()) + ")";
     if (k == 0 || static_cast<double>(taken) / wall > r.steps_per_s()) {
       r.steps = taken;
       r.wall_s = wall;
@@ -113,6 +121,7 @@ struct AccuracyRow {
   double err_self_rms_m = NAN, err_self_max_m = NAN, err_core_rms_m = NAN, err_core_max_m = NAN;
   double drift_m = 0.0;
   bool fell = false;
+  RunStatus status = RunStatus::ok;
   int compared = 0;  // 1 ms samples compared
 };
 
@@ -145,7 +154,7 @@ void path_error(const std::map<long long, Vec2>& a, const std::map<long long, Ve
 }
 
 std::vector<AccuracyRow> accuracy_sweep(const std::vector<std::string>& engines, const Scenario& base,
-                                        const std::vector<double>& dts, bool progress) {
+                                        const std::vector<double>& dts, bool progress, const std::atomic<int>* stop) {
   std::vector<AccuracyRow> rows;
   std::map<std::string, std::map<long long, Vec2>> finest;
   std::map<long long, Vec2> core_ref;
@@ -156,8 +165,11 @@ std::vector<AccuracyRow> accuracy_sweep(const std::vector<std::string>& engines,
     validate(sc);
     RunOptions o;
     o.record_trajectory = true;
+    o.stop = stop;
     if (progress) std::fprintf(stderr, "hopslope bench: accuracy %s dt=%s\n", e.c_str(), format_double(dt).c_str());
-    return run_scenario(sc, e, o);
+    RunResult r = run_scenario(sc, e, o);
+    throw_if_stopped(stop);
+    return r;
   };
   const double dt_min = *std::min_element(dts.begin(), dts.end());
   if (find_engine("core") != nullptr) core_ref = body_path(run_at("core", dt_min));
@@ -173,7 +185,8 @@ std::vector<AccuracyRow> accuracy_sweep(const std::vector<std::string>& engines,
       a.dt_s = dt;
       a.steps_per_s = r.steps_per_s;
       a.rtf = r.steps_per_s * dt;
-      a.drift_m = r.metrics.drift_m;
+      a.status = r.status;
+      a.drift_m = r.status == RunStatus::ok ? r.metrics.drift_m : NAN;  // no drift for a run that diverged
       a.fell = r.metrics.fell;
       path_error(path, finest[e], a.err_self_rms_m, a.err_self_max_m, a.compared);
       int n = 0;
@@ -195,7 +208,7 @@ std::string machine_text() {
     }
   utsname u{};
   uname(&u);
-  m << "cpu," << model << "\nlogical_cpus," << std::thread::hardware_concurrency() << "\nkernel," << u.sysname << " "
+  m << "cpu," << csv_field(model) << "\nlogical_cpus," << std::thread::hardware_concurrency() << "\nkernel," << u.sysname << " "
     << u.release << "\nmachine," << u.machine << "\ncompiler,GCC " << __VERSION__ << "\nsimd_batch_isa,"
     << to_string(best_simd_isa()) << "\n";
   return m.str();
@@ -216,6 +229,10 @@ int cmd_bench(const BenchArgs& a) {
   if (engines.empty())
     for (const EngineInfo& e : engine_registry()) engines.emplace_back(e.name);
   for (const std::string& e : engines) create_engine(e, sc);  // unknown engine or bad option: exit 2 now
+  check_engine_settings_in_run(sc, engines);
+  // Bench runs one case at a time (timings); the result folder is opened before the first.
+  std::optional<ResultFolder> out;
+  if (!a.common.out.empty()) out.emplace(a.common.out, a.common.stop);
   const int repeat = std::max(1, a.repeat);
   const bool progress = !a.common.json;
 
@@ -226,7 +243,7 @@ int cmd_bench(const BenchArgs& a) {
         Scenario s = sc;
         set_param(s, "control", mode);
         if (progress) std::fprintf(stderr, "hopslope bench: %s %s %s\n", e.c_str(), flight ? "flight" : "whole", mode);
-        rows.push_back(time_engine(e, s, flight, repeat));
+        rows.push_back(time_engine(e, s, flight, repeat, a.common.stop));
       }
   if (std::find(engines.begin(), engines.end(), "core") != engines.end()) {
     const std::vector<Row> fast = time_core_fast(sc, repeat);
@@ -239,7 +256,7 @@ int cmd_bench(const BenchArgs& a) {
     set_param(s, "control", "both");  // a stable run: errors measure the integrator, not the instability
     set_param(s, "duration_s", "1.0");
     apply_overrides(s, a.common.sets);
-    acc = accuracy_sweep(engines, s, a.dts_s, progress);
+    acc = accuracy_sweep(engines, s, a.dts_s, progress, a.common.stop);
   }
 
   json arr = json::array();
@@ -251,7 +268,8 @@ int cmd_bench(const BenchArgs& a) {
                    {"steps_per_s", r.steps_per_s}, {"realtime_factor", r.rtf},
                    {"err_self_rms_m", r.err_self_rms_m}, {"err_self_max_m", r.err_self_max_m},
                    {"err_core_rms_m", r.err_core_rms_m}, {"err_core_max_m", r.err_core_max_m},
-                   {"drift_m", r.drift_m}, {"fell", r.fell}, {"samples_compared", r.compared}});
+                   {"drift_m", r.drift_m}, {"fell", r.fell}, {"samples_compared", r.compared},
+                   {"status", to_string(r.status)}});
 
   std::ostringstream t, csv, acsv;
   char line[512];
@@ -289,22 +307,21 @@ int cmd_bench(const BenchArgs& a) {
     }
   }
 
-  if (!a.common.out.empty()) {
-    OutputDir out(a.common.out);
-    out.add("throughput.csv", csv.str());
-    out.add("machine.csv", "key,value\n" + machine_text());
-    out.add("bench.txt", t.str());
-    if (!acc.empty()) out.add("accuracy.csv", acsv.str());
-    out.commit();
-    if (!acc.empty() && a.common.plots) {
-      const char* python = std::getenv("HOPSLOPE_PYTHON");
-      const std::string cmd = std::string(python != nullptr ? python : "/usr/bin/python3") + " '" +
-                              HOPSLOPE_SOURCE_DIR "/bench/plot_accuracy.py' '" + a.common.out + "/accuracy.csv' '" +
-                              a.common.out + "/accuracy.png'";
-      if (std::system(cmd.c_str()) != 0) std::cerr << "hopslope bench: plotting failed (" << cmd << ")\n";
+  if (out) {
+    out->write("throughput.csv", csv.str());
+    out->write("machine.csv", "key,value\n" + machine_text());
+    out->write("bench.txt", t.str());
+    if (!acc.empty()) {
+      out->write("accuracy.csv", acsv.str());
+      if (a.common.plots) {
+        run_helper({python_interpreter(), helper_script("plot_accuracy.py"), out->staging_path() + "/accuracy.csv",
+                    out->staging_path() + "/accuracy.png"},
+                   a.common.stop, "plots");
+      }
     }
+    out->publish();
   }
-  if (a.common.json) std::cout << arr.dump(2) << "\n";
+  if (a.common.json) std::cout << arr.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
   else std::cout << t.str();
   return 0;
 }

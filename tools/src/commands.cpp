@@ -4,12 +4,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "hopslope/batch.hpp"
 #include "hopslope/engine.hpp"
+#include "hopslope/output.hpp"
 #include "hopslope/report.hpp"
 #include "hopslope/scenario_io.hpp"
 
@@ -25,21 +26,50 @@ Scenario scenario_from(const CommonArgs& c) {
   return sc;
 }
 
-void check_out_dir(const std::string& out) {
-  if (out.empty()) return;
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
-    throw ParamError("--out", "'" + out + "' exists and is not a directory");
-  // Fail before the runs, not after them: create the folder as a probe and remove what
-  // the probe created (the files are written, atomically, only after the runs).
-  if (fs::exists(out, ec)) return;
-  fs::path first_missing = fs::absolute(out, ec);
-  while (first_missing.has_parent_path() && !fs::exists(first_missing.parent_path(), ec))
-    first_missing = first_missing.parent_path();
-  if (!fs::create_directories(out, ec) || ec)
-    throw ParamError("--out", "cannot create '" + out + "': " + ec.message());
-  fs::remove_all(first_missing, ec);
+// The result folder of --out, opened before any run: its lock is taken and its
+// temporary folder created, so that a folder that cannot be written, or one another
+// hopslope is writing, fails before the runs instead of after them.
+std::unique_ptr<ResultFolder> open_out(const CommonArgs& c) {
+  return c.out.empty() ? nullptr : std::make_unique<ResultFolder>(c.out, c.stop);
+}
+
+// A trajectory row is ~100 bytes in memory and ~200 in its CSV: 2e7 rows is ~2 GB/4 GB.
+constexpr double kMaxTrajectoryRows = 2e7;
+
+// Refuses runs too long to start without confirmation and trajectories too large to
+// keep in memory.
+void check_run_size(const Scenario& sc, const CommonArgs& c, bool records_trajectory) {
+  const double samples = sc.sim.duration_s / sc.sim.dt_s;
+  if (samples > kMaxSamplesUnconfirmed && !c.yes) {
+    throw ParamError("duration_s", format_double(std::round(samples)) + " samples (duration_s / dt_s) is more than " +
+                                       format_double(kMaxSamplesUnconfirmed) + " per run; add --yes to run it");
+  }
+  if (records_trajectory && samples / sc.sim.trajectory_decimation > kMaxTrajectoryRows) {
+    throw ParamError("decimation", "the trajectory would keep " +
+                                       format_double(std::round(samples / sc.sim.trajectory_decimation)) +
+                                       " rows, more than " + format_double(kMaxTrajectoryRows) +
+                                       "; raise decimation (every Nth sample is kept)");
+  }
+}
+
+std::string dump(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n"; }
+
+// Interrupted runs stop the whole command: nothing is published.
+void throw_if_interrupted(const std::vector<RunResult>& res, const CommonArgs& c) {
+  throw_if_stopped(c.stop);
+  for (const RunResult& r : res)
+    if (r.status == RunStatus::interrupted) throw Interrupted(c.stop != nullptr ? c.stop->load() : 0);
+}
+
+// The plots, written by tools/plot.py into the temporary folder, so they are part of the
+// one published result.
+void make_plots(ResultFolder& out, const CommonArgs& c, const char* kind, double slope_deg,
+                const std::vector<std::string>& csv_files) {
+  if (!c.plots) return;
+  std::vector<std::string> argv{python_interpreter(), helper_script("plot.py"), kind, "--out", out.staging_path(),
+                                "--slope-deg", format_double(slope_deg)};
+  for (const std::string& f : csv_files) argv.push_back(out.staging_path() + "/" + f);
+  run_helper(argv, c.stop, "plots");
 }
 
 int jobs_of(const CommonArgs& c) { return c.jobs > 0 ? c.jobs : default_jobs(); }
@@ -67,42 +97,69 @@ std::string sci(double v) {
 
 std::string fell_text(const RunMetrics& m) { return m.fell ? "yes @" + fixed(m.fall_time_s, 3) + "s" : "no"; }
 
+// A run that did not end healthy: "diverged @1.234s" (the drift columns show this instead
+// of a number).
+std::string status_cell(const RunResult& r) { return std::string(to_string(r.status)) + " @" + fixed(r.status_time_s, 3) + "s"; }
+std::string drift_cell(const RunResult& r) {
+  return r.status == RunStatus::ok ? format_length(r.metrics.drift_m) : status_cell(r);
+}
+std::string pct_cell(const RunResult& r, const RunResult& base) {
+  if (r.status != RunStatus::ok || base.status != RunStatus::ok) return "n/a";
+  return pct(r.metrics.drift_m, base.metrics.drift_m);
+}
+
 }  // namespace
 
 int cmd_run(const RunArgs& a) {
   Scenario sc = load_scenario(a.common.scenario);
   if (!a.control.empty()) set_param(sc, "control", a.control);
   apply_overrides(sc, a.common.sets);
-  check_out_dir(a.common.out);
   if (find_engine(a.engine) == nullptr) create_engine(a.engine, sc);  // throws the list of engines
+  check_engine_settings_in_run(sc, {a.engine});
+  check_run_size(sc, a.common, !a.common.out.empty());
+  const std::unique_ptr<ResultFolder> out = open_out(a.common);
 
   RunOptions opts;
-  opts.record_trajectory = !a.common.out.empty();
+  opts.record_trajectory = out != nullptr;
+  opts.stop = a.common.stop;
   if (isatty(STDERR_FILENO) != 0) {
     opts.progress = [&](double f) { std::fprintf(stderr, "\rhopslope: %s %3.0f %%", a.engine.c_str(), 100.0 * f); };
   }
   const RunResult r = run_scenario(sc, a.engine, opts);
   if (opts.progress) std::fprintf(stderr, "\r%40s\r", "");
+  throw_if_interrupted({}, a.common);
+  if (r.status == RunStatus::interrupted) throw Interrupted(a.common.stop != nullptr ? a.common.stop->load() : 0);
   const json j = run_json(r);
+  const bool ok = r.status == RunStatus::ok;
 
-  if (!a.common.out.empty()) {
-    OutputDir out(a.common.out);
-    out.add("run.json", j.dump(2) + "\n");
-    out.add("trajectory.csv", trajectory_csv(r));
-    out.commit();
-    if (a.common.plots) make_plots("run", a.common.out, sc.ground.slope_deg, {a.common.out + "/trajectory.csv"});
+  if (out) {
+    out->write("run.json", dump(j));
+    out->write("trajectory.csv", trajectory_csv(r));
+    make_plots(*out, a.common, "run", sc.ground.slope_deg, {"trajectory.csv"});
+    out->publish();
+  }
+  // A run that did not end healthy is reported (with its status) and exits 1.
+  const int rc = ok ? 0 : 1;
+  if (!ok) {
+    std::cerr << "hopslope: the run ended " << to_string(r.status) << " at t = " << format_double(r.status_time_s)
+              << " s (sample " << r.status_sample << "): " << r.status_reason << "\n";
   }
   if (a.common.json) {
-    std::cout << j.dump(2) << "\n";
-    return 0;
+    std::cout << dump(j);
+    return rc;
   }
   const RunMetrics& m = r.metrics;
   std::cout << "hopslope run: engine " << r.engine << ", scenario " << sc.name << ", control "
             << to_string(sc.control.mode) << ", alpha0 " << format_double(sc.initial.tilt_deg) << " deg, "
-            << sc.ground.slope_deg << " deg slope\n"
-            << "  drift (x_b(end) - x_b(0))   " << format_length(m.drift_m) << "  (" << format_double(m.drift_m)
-            << " m)\n"
-            << "  centre-of-mass drift        " << format_length(m.com_drift_m) << "\n"
+            << sc.ground.slope_deg << " deg slope\n";
+  if (!ok) {
+    std::cout << "  status                      " << to_string(r.status) << " at t = " << fixed(r.status_time_s, 6)
+              << " s, sample " << r.status_sample << ": " << r.status_reason << "\n"
+              << "  (no drift is reported for this run; the numbers below stop at the last healthy sample)\n";
+  }
+  std::cout << "  drift (x_b(end) - x_b(0))   " << (ok ? format_length(m.drift_m) : drift_cell(r)) << "  ("
+            << (ok ? format_double(m.drift_m) : std::string("-")) << " m)\n"
+            << "  centre-of-mass drift        " << (ok ? format_length(m.com_drift_m) : std::string("-")) << "\n"
             << "  foot travel along slope     " << format_length(m.along_slope_m) << "\n"
             << "  max |drift| during the run  " << format_length(m.max_abs_drift_m) << "\n"
             << "  hops / touchdowns           " << m.hops << " / " << m.touchdowns << "\n"
@@ -118,18 +175,22 @@ int cmd_run(const RunArgs& a) {
             << "  max leg tilt from normal    " << fixed(m.max_tilt_from_normal_deg, 3) << " deg\n"
             << "  steps, simulated time       " << m.steps << ", " << fixed(m.sim_time_s, 6) << " s\n"
             << "  wall time, steps/s          " << fixed(r.wall_s, 3) << " s, " << sci(r.steps_per_s) << "\n";
-  if (!a.common.out.empty())
-    std::cout << "  wrote                       " << a.common.out << "/{run.json,trajectory.csv,paths.png,drift.png}\n";
-  return 0;
+  if (out)
+    std::cout << "  wrote                       " << a.common.out << "/{run.json,trajectory.csv"
+              << (a.common.plots ? ",paths.png,drift.png" : "") << "}\n";
+  return rc;
 }
 
 int cmd_paper(const PaperArgs& a) {
-  check_out_dir(a.common.out);
   const ScenarioSet set = load_scenario_set("paper", a.common.sets);
   Scenario base = load_scenario("slope30");
   set_param(base, "tilt_deg", "0.006");
   apply_overrides(base, a.common.sets);
   if (find_engine(a.engine) == nullptr) create_engine(a.engine, base);
+  check_engine_settings_in_run(base, {a.engine});
+  check_run_size(base, a.common, !a.common.out.empty());
+  for (const ScenarioRun& r : set.runs) check_run_size(r.scenario, a.common, !a.common.out.empty());
+  const std::unique_ptr<ResultFolder> out = open_out(a.common);
 
   struct Row {
     std::string label, title;
@@ -166,7 +227,8 @@ int cmd_paper(const PaperArgs& a) {
       validate(sc);
       req.push_back({r.label + " a0=" + format_double(t), a.engine, sc, false});
     }
-  const std::vector<RunResult> res = run_many(req, jobs_of(a.common), progress_wanted(a.common.json));
+  const std::vector<RunResult> res = run_many(req, jobs_of(a.common), progress_wanted(a.common.json), a.common.stop);
+  throw_if_interrupted(res, a.common);
 
   json j;
   j["engine"] = a.engine;
@@ -180,8 +242,9 @@ int cmd_paper(const PaperArgs& a) {
     json sens = json::array();
     for (std::size_t k = 0; k < a.tilts_deg.size(); ++k) {
       const RunResult& s = res[rows.size() + i * a.tilts_deg.size() + k];
-      sens.push_back({{"tilt_deg", a.tilts_deg[k]}, {"drift_m", s.metrics.drift_m}, {"fell", s.metrics.fell},
-                      {"hops", s.metrics.hops}});
+      const bool ok = s.status == RunStatus::ok;
+      sens.push_back({{"tilt_deg", a.tilts_deg[k]}, {"drift_m", ok ? json(s.metrics.drift_m) : json(nullptr)},
+                      {"fell", s.metrics.fell}, {"hops", s.metrics.hops}, {"status", to_string(s.status)}});
     }
     rj["sensitivity"] = sens;
     j["runs"].push_back(rj);
@@ -194,16 +257,14 @@ int cmd_paper(const PaperArgs& a) {
     const RunMetrics& m = res[i].metrics;
     char line[512];
     std::snprintf(line, sizeof line, "  %-6s  %-12s  %-15s  %-11s  %4d  %-11s  %-9s  %-11s  %s\n", rows[i].label.c_str(),
-                  format_length(rows[i].paper).c_str(), format_length(m.drift_m).c_str(),
-                  format_length(m.max_abs_drift_m).c_str(), m.hops, fell_text(m).c_str(),
+                  format_length(rows[i].paper).c_str(), drift_cell(res[i]).c_str(),
+                  res[i].status == RunStatus::ok ? format_length(m.max_abs_drift_m).c_str() : "-", m.hops, fell_text(m).c_str(),
                   (sci(m.peak_force_n) + " N").c_str(), (sci(m.peak_couple_nm) + " N m").c_str(), rows[i].title.c_str());
     t << line;
   }
   t << "\n  reductions against the same alpha0 without control (paper: step1 -97 %, both -99.9 %; (b)->(c) -99.9 %):\n";
-  const RunMetrics& none = res[3].metrics;
-  t << "    step1 vs none: " << pct(res[4].metrics.drift_m, none.drift_m)
-    << "    both vs none: " << pct(res[5].metrics.drift_m, none.drift_m)
-    << "    (c) vs (b): " << pct(res[2].metrics.drift_m, res[1].metrics.drift_m) << "\n";
+  t << "    step1 vs none: " << pct_cell(res[4], res[3]) << "    both vs none: " << pct_cell(res[5], res[3])
+    << "    (c) vs (b): " << pct_cell(res[2], res[1]) << "\n";
   t << "\n  sensitivity: drift after 3 s against the initial tilt alpha0 (deg); F = fell\n  run   ";
   for (double tl : a.tilts_deg) {
     char c[32];
@@ -216,17 +277,18 @@ int cmd_paper(const PaperArgs& a) {
     std::snprintf(c, sizeof c, "  %-6s", rows[i].label.c_str());
     t << c;
     for (std::size_t k = 0; k < a.tilts_deg.size(); ++k) {
-      const RunMetrics& m = res[rows.size() + i * a.tilts_deg.size() + k].metrics;
-      std::snprintf(c, sizeof c, " %11s", (format_length(m.drift_m) + (m.fell ? "F" : "")).c_str());
+      const RunResult& rk = res[rows.size() + i * a.tilts_deg.size() + k];
+      const std::string cell = rk.status == RunStatus::ok ? format_length(rk.metrics.drift_m) + (rk.metrics.fell ? "F" : "")
+                                                          : std::string(to_string(rk.status));
+      std::snprintf(c, sizeof c, " %11s", cell.c_str());
       t << c;
     }
     t << "\n";
   }
 
-  if (!a.common.out.empty()) {
-    OutputDir out(a.common.out);
-    out.add("paper.json", j.dump(2) + "\n");
-    out.add("paper.txt", t.str());
+  if (out) {
+    out->write("paper.json", dump(j));
+    out->write("paper.txt", t.str());
     std::vector<RunResult> first(res.begin(), res.begin() + static_cast<long>(rows.size()));
     std::vector<std::string> labels;
     std::vector<std::string> csvs;
@@ -236,27 +298,32 @@ int cmd_paper(const PaperArgs& a) {
       for (char& ch : name)
         if (ch == '(' || ch == ')' || ch == '*') ch = '_';
       const std::string file = "traj_" + a.engine + "_" + name + ".csv";
-      out.add(file, trajectory_csv(res[i]));
-      csvs.push_back(a.common.out + "/" + file);
+      out->write(file, trajectory_csv(res[i]));
+      csvs.push_back(file);
     }
-    out.add("summary.csv", summary_csv(first, labels));
-    out.commit();
-    if (a.common.plots) make_plots("compare", a.common.out, base.ground.slope_deg, csvs);
+    out->write("summary.csv", summary_csv(first, labels));
+    make_plots(*out, a.common, "compare", base.ground.slope_deg, csvs);
+    out->publish();
   }
-  if (a.common.json) std::cout << j.dump(2) << "\n";
+  if (a.common.json) std::cout << dump(j);
   else std::cout << t.str();
   return 0;
 }
 
 int cmd_compare(const CompareArgs& a) {
-  check_out_dir(a.common.out);
   const Scenario sc = scenario_from(a.common);
   std::vector<std::string> engines = a.engines;
   if (engines.empty())
     for (const EngineInfo& e : engine_registry()) engines.emplace_back(e.name);
+  for (std::size_t i = 0; i < engines.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (engines[i] == engines[k]) throw ParamError("--engines", "'" + engines[i] + "' is named twice");
   // Unknown engines and engine options are rejected when an engine is created; create
   // them all now so that bad input fails before any run starts.
   for (const std::string& e : engines) create_engine(e, sc);
+  check_engine_settings_in_run(sc, engines);
+  check_run_size(sc, a.common, !a.common.out.empty());
+  const std::unique_ptr<ResultFolder> out = open_out(a.common);
 
   const char* modes[] = {"none", "step1", "both"};
   std::vector<RunRequest> req;
@@ -264,7 +331,7 @@ int cmd_compare(const CompareArgs& a) {
     for (const char* mode : modes) {
       Scenario s = sc;
       set_param(s, "control", mode);
-      req.push_back({std::string(mode), e, s, true});
+      req.push_back({std::string(mode), e, s, out != nullptr});  // trajectories only when written
     }
   const std::size_t n_modes = req.size();
   for (const std::string& e : engines)
@@ -290,7 +357,8 @@ int cmd_compare(const CompareArgs& a) {
       }
       req.push_back({std::string(mode) + " mu_k", e, s, false});
     }
-  const std::vector<RunResult> res = run_many(req, jobs_of(a.common), progress_wanted(a.common.json));
+  const std::vector<RunResult> res = run_many(req, jobs_of(a.common), progress_wanted(a.common.json), a.common.stop);
+  throw_if_interrupted(res, a.common);
 
   json arr = json::array();
   std::vector<std::string> labels;
@@ -313,13 +381,13 @@ int cmd_compare(const CompareArgs& a) {
   t << line;
   for (std::size_t i = 0; i < n_modes; ++i) {
     const RunMetrics& m = res[i].metrics;
-    const RunMetrics& none = res[i - i % 3].metrics;
     std::snprintf(line, sizeof line, "  %-8s %-6s %-10s %-9s %4d %-11s %-10s %-10s %-11s %-12s %-9s %s\n",
-                  res[i].engine.c_str(), req[i].label.c_str(), format_length(m.drift_m).c_str(),
-                  (i % 3 == 0 ? std::string("-") : pct(m.drift_m, none.drift_m)).c_str(), m.hops, fell_text(m).c_str(),
+                  res[i].engine.c_str(), req[i].label.c_str(), drift_cell(res[i]).c_str(),
+                  (i % 3 == 0 ? std::string("-") : pct_cell(res[i], res[i - i % 3])).c_str(), m.hops, fell_text(m).c_str(),
                   format_length(m.foot_slip_m).c_str(), format_length(m.peak_penetration_m).c_str(),
                   (sci(m.peak_force_n) + " N").c_str(), (sci(m.peak_couple_nm) + " Nm").c_str(),
-                  sci(res[i].steps_per_s).c_str(), format_length(m.max_abs_drift_m).c_str());
+                  sci(res[i].steps_per_s).c_str(),
+                  res[i].status == RunStatus::ok ? format_length(m.max_abs_drift_m).c_str() : "-");
     t << line;
   }
   t << "\n  no-control drift against alpha0 (deg); F = fell (time)\n  engine  ";
@@ -332,9 +400,10 @@ int cmd_compare(const CompareArgs& a) {
     std::snprintf(line, sizeof line, "  %-8s", engines[e].c_str());
     t << line;
     for (std::size_t k = 0; k < a.tilts_deg.size(); ++k) {
-      const RunMetrics& m = res[n_modes + e * a.tilts_deg.size() + k].metrics;
-      std::string cell = format_length(m.drift_m);
-      if (m.fell) cell += " F" + fixed(m.fall_time_s, 2);
+      const RunResult& rk = res[n_modes + e * a.tilts_deg.size() + k];
+      const RunMetrics& m = rk.metrics;
+      std::string cell = drift_cell(rk);
+      if (m.fell && rk.status == RunStatus::ok) cell += " F" + fixed(m.fall_time_s, 2);
       std::snprintf(line, sizeof line, " %16s", cell.c_str());
       t << line;
     }
@@ -347,16 +416,27 @@ int cmd_compare(const CompareArgs& a) {
     for (std::size_t i = n_before_muk; i < res.size(); ++i) {
       const RunMetrics& m = res[i].metrics;
       std::snprintf(line, sizeof line, "  %-8s %-8s drift %-10s hops %d, fell %s, foot slip %s\n", res[i].engine.c_str(),
-                    req[i].label.c_str(), format_length(m.drift_m).c_str(), m.hops, fell_text(m).c_str(),
+                    req[i].label.c_str(), drift_cell(res[i]).c_str(), m.hops, fell_text(m).c_str(),
                     format_length(m.foot_slip_m).c_str());
       t << line;
     }
   }
 
-  if (!a.common.out.empty()) {
-    OutputDir out(a.common.out);
-    out.add("runs.json", arr.dump(2) + "\n");
-    out.add("summary.csv", summary_csv(res, labels));
+  bool all_ok = true;
+  for (const RunResult& r : res) all_ok = all_ok && r.status == RunStatus::ok;
+  if (!all_ok) {
+    t << "\n  runs that did not end healthy (no drift is reported for them; see docs/results.md, \"Numerical health\")\n";
+    for (std::size_t i = 0; i < res.size(); ++i) {
+      if (res[i].status == RunStatus::ok) continue;
+      t << "  " << res[i].engine << " " << req[i].label << ": " << to_string(res[i].status) << " at t = "
+        << format_double(res[i].status_time_s) << " s (sample " << res[i].status_sample << "): " << res[i].status_reason
+        << "\n";
+    }
+  }
+
+  if (out) {
+    out->write("runs.json", dump(arr));
+    out->write("summary.csv", summary_csv(res, labels));
     std::ostringstream md;
     md << "# hopslope compare\n\nCommand: `hopslope compare";
     if (!a.engines.empty()) {
@@ -364,7 +444,7 @@ int cmd_compare(const CompareArgs& a) {
       for (std::size_t i = 0; i < a.engines.size(); ++i) md << (i ? "," : "") << a.engines[i];
     }
     md << " --scenario " << a.common.scenario;
-    for (const std::string& s : a.common.sets) md << " --set " << s;
+    for (const std::string& s : a.common.sets) md << " --set " << s;  // each one parsed and validated
     md << "`\n\n```\n" << t.str() << "```\n\n";
     md << "![x-z paths](paths.png)\n\n![drift against time](drift.png)\n\n## Engine settings\n\n";
     for (std::size_t e = 0; e < engines.size(); ++e) {
@@ -377,20 +457,22 @@ int cmd_compare(const CompareArgs& a) {
     for (const auto& [k, v] : params.items()) md << "| `" << k << "` | " << v.dump() << " |\n";
     md << "\nEvery number above comes from the runs in `runs.json` (one object per run, the keys of "
           "`hopslope run --json`). Trajectories are in `traj_<engine>_<mode>.csv`.\n";
-    out.add("report.md", md.str());
+    out->write("report.md", md.str());
     std::vector<std::string> csvs;
     for (std::size_t i = 0; i < n_modes; ++i) {
       const std::string file = "traj_" + res[i].engine + "_" + req[i].label + ".csv";
-      out.add(file, trajectory_csv(res[i]));
-      csvs.push_back(a.common.out + "/" + file);
+      out->write(file, trajectory_csv(res[i]));
+      csvs.push_back(file);
     }
-    out.commit();
-    if (a.common.plots) make_plots("compare", a.common.out, sc.ground.slope_deg, csvs);
+    make_plots(*out, a.common, "compare", sc.ground.slope_deg, csvs);
+    out->publish();
   }
-  if (a.common.json) std::cout << arr.dump(2) << "\n";
+  if (a.common.json) std::cout << dump(arr);
   else {
     std::cout << t.str();
-    if (!a.common.out.empty()) std::cout << "\n  wrote " << a.common.out << "/{runs.json,summary.csv,report.md,traj_*.csv,paths.png,drift.png}\n";
+    if (out)
+      std::cout << "\n  wrote " << a.common.out << "/{runs.json,summary.csv,report.md,traj_*.csv"
+                << (a.common.plots ? ",paths.png,drift.png" : "") << "}\n";
   }
   return 0;
 }

@@ -5,11 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <sstream>
-#include <stdexcept>
 
 namespace hopslope {
 
@@ -77,6 +73,19 @@ json run_json(const RunResult& r) {
   json settings = json::object();
   for (const EngineSetting& s : r.settings) settings[s.key] = {{"value", s.value}, {"note", s.note}};
   j["engine_settings"] = settings;
+  // Run status (engines/include/hopslope/health.hpp): a run that did not end healthy
+  // says where and why, and reports no drift as a number.
+  j["status"] = to_string(r.status);
+  j["status_sample"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_sample);
+  j["status_time_s"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_time_s);
+  j["status_reason"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_reason);
+  j["health"] = {{"energy_allowance_j", r.energy_allowance_j},
+                 {"max_energy_excess_j", r.max_energy_excess_j},
+                 {"max_penetration_m", r.max_penetration_m},
+                 {"penetration_limit_m", r.penetration_limit_m}};
+  if (r.status != RunStatus::ok)
+    for (const char* k : {"drift_m", "com_drift_m", "max_abs_drift_m", "along_slope_m", "foot_travel_m"})
+      if (j.contains(k)) j[k] = nullptr;
   return j;
 }
 
@@ -97,18 +106,30 @@ std::string trajectory_csv(const RunResult& r) {
 std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<std::string>& labels) {
   std::ostringstream o;
   o << "label,engine,scenario,control,tilt_deg,drift_m,com_drift_m,max_abs_drift_m,hops,fell,fall_time_s,foot_slip_m,"
-       "peak_penetration_m,peak_force_n,peak_couple_nm,actuator_work_j,steps,sim_time_s,wall_s,steps_per_s\n";
+       "peak_penetration_m,peak_force_n,peak_couple_nm,actuator_work_j,steps,sim_time_s,wall_s,steps_per_s,status\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunResult& r = runs[i];
     const RunMetrics& m = r.metrics;
-    o << (i < labels.size() ? labels[i] : "") << ',' << r.engine << ',' << r.scenario.name << ','
-      << to_string(r.scenario.control.mode) << ',' << num(r.scenario.initial.tilt_deg) << ',' << num(m.drift_m) << ',' << num(m.com_drift_m) << ','
-      << num(m.max_abs_drift_m) << ',' << m.hops << ',' << (m.fell ? 1 : 0) << ','
+    const bool ok = r.status == RunStatus::ok;  // no drift for a run that did not end healthy
+    o << csv_field(i < labels.size() ? labels[i] : "") << ',' << csv_field(r.engine) << ',' << csv_field(r.scenario.name) << ','
+      << to_string(r.scenario.control.mode) << ',' << num(r.scenario.initial.tilt_deg) << ',' << (ok ? num(m.drift_m) : "") << ',' << (ok ? num(m.com_drift_m) : "") << ','
+      << (ok ? num(m.max_abs_drift_m) : "") << ',' << m.hops << ',' << (m.fell ? 1 : 0) << ','
       << (m.fell ? num(m.fall_time_s) : std::string()) << ',' << num(m.foot_slip_m) << ',' << num(m.peak_penetration_m)
       << ',' << num(m.peak_force_n) << ',' << num(m.peak_couple_nm) << ',' << num(m.actuator_work_j) << ','
-      << m.steps << ',' << num(m.sim_time_s) << ',' << num(r.wall_s) << ',' << num(r.steps_per_s) << '\n';
+      << m.steps << ',' << num(m.sim_time_s) << ',' << num(r.wall_s) << ',' << num(r.steps_per_s) << ',' << to_string(r.status) << '\n';
   }
   return o.str();
+}
+
+std::string csv_field(std::string_view text) {
+  // RFC 4180: a field with a comma, a quote or a line break is quoted, quotes doubled.
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
 }
 
 std::string format_length(double meters) {
@@ -122,55 +143,6 @@ std::string format_length(double meters) {
   else if (a >= 1e-9) std::snprintf(buf, sizeof buf, "%.3g nm", meters * 1e9);
   else std::snprintf(buf, sizeof buf, "%.2g m", meters);
   return buf;
-}
-
-OutputDir::OutputDir(std::string dir) : dir_(std::move(dir)) {}
-
-void OutputDir::add(const std::string& name, const std::string& contents) { files_.emplace_back(name, contents); }
-
-void OutputDir::commit() const {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(dir_, ec);
-  if (ec) throw std::runtime_error("--out: cannot create directory '" + dir_ + "': " + ec.message());
-  std::vector<fs::path> temps;
-  auto cleanup = [&] {
-    for (const auto& t : temps) fs::remove(t, ec);
-  };
-  for (const auto& [name, contents] : files_) {
-    const fs::path tmp = fs::path(dir_) / ("." + name + ".tmp");
-    temps.push_back(tmp);
-    std::ofstream out(tmp, std::ios::binary);
-    out << contents;
-    out.close();
-    if (!out) {
-      cleanup();
-      throw std::runtime_error("--out: cannot write '" + tmp.string() + "'");
-    }
-  }
-  for (std::size_t i = 0; i < files_.size(); ++i) {
-    fs::rename(temps[i], fs::path(dir_) / files_[i].first, ec);
-    if (ec) {
-      cleanup();
-      throw std::runtime_error("--out: cannot rename into '" + dir_ + "': " + ec.message());
-    }
-  }
-}
-
-bool make_plots(const std::string& kind, const std::string& out_dir, double slope_deg,
-                const std::vector<std::string>& csv_files) {
-  const std::string script = std::string(HOPSLOPE_SOURCE_DIR) + "/tools/plot.py";
-  const char* python = std::getenv("HOPSLOPE_PYTHON");
-  std::string cmd = std::string(python != nullptr ? python : "/usr/bin/python3") + " '" + script + "' " + kind +
-                    " --out '" + out_dir + "' --slope-deg " + format_double(slope_deg);
-  for (const std::string& a : csv_files) cmd += " '" + a + "'";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    std::cerr << "hopslope: plots not written (" << cmd << " exited " << rc
-              << "); is python3-matplotlib installed? Run ./setup.sh\n";
-    return false;
-  }
-  return true;
 }
 
 }  // namespace hopslope

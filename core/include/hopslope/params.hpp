@@ -92,8 +92,14 @@ struct Scenario {
   std::map<std::string, double> engine_options;
 };
 
-// Throws ParamError naming the first invalid parameter.
+// Throws ParamError naming the first invalid parameter and its range (every number has
+// one; see validate() in params.cpp).
 void validate(const Scenario& s);
+
+// The most samples (duration_s / dt_s) a scenario may have at all. The tools refuse more
+// than kMaxSamplesUnconfirmed per run unless the user confirms with --yes.
+inline constexpr double kMaxSamples = 1e10;
+inline constexpr double kMaxSamplesUnconfirmed = 1e8;
 
 // ---- The flat parameter table: one row per key, shared by the file loader,
 // --set overrides, --help and the JSON echo of every run. ----

@@ -52,6 +52,12 @@ class Engine {
 
   // Every setting that changes a result (contact model, solver, margins, ...).
   virtual std::vector<EngineSetting> settings() const = 0;
+
+  // Empty while the engine is healthy; else the first warning or error the engine's own
+  // library reported (ODE's message/debug/error handlers, MuJoCo's warning/error hooks),
+  // held in the adapter's own buffer. The runner ends the run with status engine_error.
+  // Must not allocate.
+  virtual std::string_view fault() const { return {}; }
 };
 
 // ---- Registry: every engine built into this binary. ----
@@ -69,6 +75,9 @@ const std::vector<EngineInfo>& engine_registry();
 const EngineInfo* find_engine(std::string_view name);
 // Throws ParamError("engine", ...) listing the built engines if `name` is unknown.
 std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc);
+// Throws ParamError(key, ...) for an engine setting ("<engine>.<key>") of an engine that
+// is not among `engines`, the engines of this run: it would be silently ignored.
+void check_engine_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines);
 
 // Helper for adapters: reads "<prefix>.<key>" from sc.engine_options or returns the
 // default; check_engine_options() rejects keys with this prefix that are not in `known`.

@@ -1,12 +1,14 @@
 #pragma once
 // One run: an engine, the compensator and the metrics, stepped for the scenario's
 // duration. The same loop for every engine; it allocates only before the loop.
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "hopslope/compensator.hpp"
 #include "hopslope/engine.hpp"
+#include "hopslope/health.hpp"
 #include "hopslope/metrics.hpp"
 
 namespace hopslope {
@@ -26,7 +28,12 @@ struct RunOptions {
   bool record_trajectory = false;  // every sim.trajectory_decimation-th sample
   // Called about every 2^17 samples with the fraction done; may be empty.
   std::function<void(double)> progress;
+  // When set, read every kStopCheckSamples samples: non-zero (the signal number) stops
+  // the run with status `interrupted`.
+  const std::atomic<int>* stop = nullptr;
 };
+
+inline constexpr long long kStopCheckSamples = 4096;
 
 struct RunResult {
   std::string engine;
@@ -34,6 +41,17 @@ struct RunResult {
   RunMetrics metrics;
   std::vector<EngineSetting> settings;
   CompensatorTelemetry control;
+  // ok, or why the run ended early without a trustworthy result (health.hpp): the
+  // sample and time of the first failed check and what failed. For a status other than
+  // ok the metrics stop at the last healthy sample and no drift is reported.
+  RunStatus status = RunStatus::ok;
+  long long status_sample = -1;
+  double status_time_s = 0.0;
+  std::string status_reason;
+  double energy_allowance_j = 0.0;    // the health bound on E − E0 − W
+  double max_energy_excess_j = 0.0;   // the largest E − E0 − W of the run
+  double max_penetration_m = 0.0;     // as checked against penetration_limit_m
+  double penetration_limit_m = 0.0;
   double wall_s = 0.0;
   double steps_per_s = 0.0;
   std::vector<TrajectorySample> trajectory;
@@ -44,9 +62,12 @@ RunResult run_scenario(const Scenario& sc, const std::string& engine, const RunO
 
 // The loop itself, for callers that hold an engine already (tests, benchmarks):
 // steps `steps` samples with the compensator; returns the number of steps taken
-// (fewer if the robot fell).
+// (fewer if the robot fell, a health check failed or opts.stop was raised). With a
+// health monitor, the sample that fails a check reaches neither the metrics nor the
+// trajectory.
 long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metrics, long long steps,
-                   const RunOptions& opts, std::vector<TrajectorySample>* trajectory, int decimation);
+                   const RunOptions& opts, std::vector<TrajectorySample>* trajectory, int decimation,
+                   HealthMonitor* health = nullptr);
 
 long long sample_count(const Scenario& sc);  // duration / dt, rounded
 

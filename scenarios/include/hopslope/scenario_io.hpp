@@ -2,6 +2,7 @@
 // Scenarios as files: each scenario is written once, as JSON under scenarios/, and
 // embedded in the binary at build time so that every tool, test and benchmark loads
 // the same definition. A path (anything ending in .json) loads that file instead.
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,9 +15,16 @@ namespace hopslope {
 std::vector<std::string> builtin_scenarios();
 
 // Loads a single scenario by built-in name or path. Throws ParamError("scenario", ...)
-// for an unknown name, a missing file or bad JSON, and ParamError(key, ...) for a bad
-// parameter. The result is validated.
+// for an unknown name, a file that is missing, not a regular file or larger than
+// kMaxScenarioBytes; ParamError("scenario FILE", "line L, column C: reason") for a syntax
+// error; ParamError(key, ...) for a bad key, type or value. Every message is one line.
+// The result is validated.
 Scenario load_scenario(const std::string& name_or_path);
+
+inline constexpr std::size_t kMaxScenarioBytes = 1 << 20;
+
+// The same from text already in memory (`source` names it in messages).
+Scenario parse_scenario(const std::string& source, const std::string& text);
 
 // Applies "key=value" overrides in order, then validates.
 void apply_overrides(Scenario& sc, const std::vector<std::string>& assignments);
@@ -35,5 +43,7 @@ struct ScenarioSet {
 };
 // Overrides are applied to every run after the run's own parameters.
 ScenarioSet load_scenario_set(const std::string& name_or_path, const std::vector<std::string>& overrides = {});
+ScenarioSet parse_scenario_set(const std::string& source, const std::string& text,
+                               const std::vector<std::string>& overrides = {});
 
 }  // namespace hopslope

@@ -1,6 +1,8 @@
 #pragma once
 // The hopslope subcommands. Each returns the process exit status; bad input is
-// reported by throwing ParamError (exit 2, nothing written).
+// reported by throwing ParamError (exit 2, nothing written), a failure to publish by
+// OutputError (exit 1, nothing written), a signal by Interrupted (exit 128 + signal).
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,8 @@ struct CommonArgs {
   std::string out;                // output directory, empty = none
   bool plots = true;              // with --out, also write PNG plots
   int jobs = 0;                   // 0 = all cores
+  bool yes = false;               // --yes: run more than kMaxSamplesUnconfirmed samples
+  const std::atomic<int>* stop = nullptr;  // set by SIGINT/SIGTERM (the signal number)
 };
 
 struct RunArgs {

@@ -1,0 +1,115 @@
+#include "hopslope/health.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace hopslope {
+
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::ok: return "ok";
+    case RunStatus::diverged: return "diverged";
+    case RunStatus::engine_error: return "engine_error";
+    case RunStatus::interrupted: return "interrupted";
+  }
+  return "?";
+}
+
+namespace {
+
+bool finite(Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.z); }
+
+bool finite(const HopperState& s) {
+  return finite(s.body_pos_m) && finite(s.body_vel_m_s) && finite(s.foot_pos_m) && finite(s.foot_vel_m_s);
+}
+
+}  // namespace
+
+HealthMonitor::HealthMonitor(const Scenario& sc, const Observation& first)
+    : hopper_(sc.hopper),
+      gravity_(sc.sim.gravity_m_s2),
+      dt_s_(sc.sim.dt_s),
+      energy0_j_(mechanical_energy_j(sc.hopper, sc.sim.gravity_m_s2, first.state)),
+      energy_scale_j_(0.0),
+      penetration_limit_m_(sc.hopper.foot_radius_m),
+      prev_(first.state),
+      last_ok_(first) {
+  // The energy the robot has above the slope point under its starting foot: E0 less the
+  // potential energy of the whole robot at that surface height.
+  const double total_mass = hopper_.body_mass_kg + hopper_.foot_mass_kg;
+  const double surface_z = first.state.foot_pos_m.x * std::tan(deg_to_rad(sc.ground.slope_deg));
+  energy_scale_j_ = std::max(energy0_j_ - total_mass * gravity_ * surface_z,
+                             total_mass * gravity_ * hopper_.foot_radius_m);
+  if (!finite(first.state) || !std::isfinite(energy0_j_)) {
+    fail(RunStatus::diverged, "initial state is not finite", 0, first.time_s);
+  }
+}
+
+bool HealthMonitor::fail(RunStatus s, const char* what, long long sample, double time_s, double value,
+                         double limit) {
+  if (status_ != RunStatus::ok) return false;
+  bad_value_ = value;
+  bad_limit_ = limit;
+  status_ = s;
+  what_ = what;
+  failed_sample_ = sample;
+  failed_time_s_ = time_s;
+  return false;
+}
+
+void HealthMonitor::interrupt(long long sample, double time_s) {
+  fail(RunStatus::interrupted, "stopped by a signal", sample, time_s);
+}
+
+bool HealthMonitor::check(long long sample, const Observation& obs, const ContactReport& contact,
+                          const Actuation& applied, const Engine& engine) {
+  if (status_ != RunStatus::ok) return false;
+  const std::string_view fault = engine.fault();
+  if (!fault.empty()) {
+    const std::size_t n = std::min(fault.size(), sizeof engine_message_ - 1);
+    std::memcpy(engine_message_, fault.data(), n);
+    engine_message_[n] = '\0';
+    return fail(RunStatus::engine_error, "engine reported", sample, obs.time_s);
+  }
+  const HopperState& s = obs.state;
+  if (!std::isfinite(obs.time_s) || !finite(s)) return fail(RunStatus::diverged, "state is not finite", sample, obs.time_s);
+  if (!finite(applied.force_on_body_N)) {
+    return fail(RunStatus::diverged, "actuator command is not finite", sample, obs.time_s);
+  }
+
+  // Actuator work over the sample, as the metrics count it: P · (mean relative velocity) dt.
+  const Vec2 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev_.body_vel_m_s - prev_.foot_vel_m_s));
+  work_j_ += dot(applied.force_on_body_N, rel_vel) * dt_s_;
+  prev_ = s;
+  const double excess = mechanical_energy_j(hopper_, gravity_, s) - energy0_j_ - work_j_;
+  if (!std::isfinite(excess)) return fail(RunStatus::diverged, "energy is not finite", sample, obs.time_s);
+  max_excess_j_ = std::max(max_excess_j_, excess);
+  if (excess > energy_allowance_j()) {
+    return fail(RunStatus::diverged, "energy rose beyond what the actuator's work explains (E - E0 - W > allowance, J)",
+                sample, obs.time_s, excess, energy_allowance_j());
+  }
+
+  max_penetration_m_ = std::max(max_penetration_m_, contact.penetration_m);
+  if (!(contact.penetration_m <= penetration_limit_m_)) {
+    return fail(RunStatus::diverged, "foot sank deeper than foot_radius_m into the slope (m)", sample, obs.time_s,
+                contact.penetration_m, penetration_limit_m_);
+  }
+  last_ok_ = obs;
+  last_ok_sample_ = sample;
+  return true;
+}
+
+std::string HealthMonitor::reason() const {
+  if (status_ == RunStatus::ok) return "";
+  std::string r = what_;
+  if (status_ == RunStatus::engine_error) {
+    r += ": ";
+    r += engine_message_;
+  } else if (!std::isnan(bad_limit_)) {  // a bound was exceeded: say by how much
+    r += ": " + format_double(bad_value_) + " > " + format_double(bad_limit_);
+  }
+  return r;
+}
+
+}  // namespace hopslope

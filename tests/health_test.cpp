@@ -1,0 +1,189 @@
+// Numerical health (engines/include/hopslope/health.hpp): extreme parameter values never
+// reach an engine (every one is refused with its key, or runs healthy, or ends with a
+// status), blow-ups end as `diverged` instead of a fall, healthy runs are not flagged, a
+// non-finite command never crashes an engine, and SIGINT's stop flag ends a run.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hopslope/engine.hpp"
+#include "hopslope/health.hpp"
+#include "hopslope/runner.hpp"
+#include "hopslope/scenario_io.hpp"
+
+namespace hopslope {
+namespace {
+
+std::vector<std::string> engines() {
+  std::vector<std::string> names;
+  for (const EngineInfo& e : engine_registry()) names.emplace_back(e.name);
+  return names;
+}
+
+bool finite_metrics(const RunResult& r) {
+  const RunMetrics& m = r.metrics;
+  return std::isfinite(m.drift_m) && std::isfinite(m.com_drift_m) && std::isfinite(m.max_abs_drift_m) &&
+         std::isfinite(m.energy_final_j) && std::isfinite(m.actuator_work_j) && std::isfinite(m.peak_penetration_m);
+}
+
+// Every numeric parameter at 1e308, -1e308 and denormals, on every engine: refused with
+// a message naming that parameter, or a run that is healthy with finite numbers, or a run
+// that ends with a status. Never an abort, a crash or a non-finite number reported as ok.
+TEST(Health, ExtremeValuesAreRefusedOrRunHealthyOnEveryEngine) {
+  const double values[] = {1e308, -1e308, 5e-324, -5e-324, 1e-310};
+  int refused = 0, ran = 0;
+  for (const ParamInfo& p : param_table()) {
+    const std::string key = p.key;
+    if (key == "integrator" || key == "control" || key == "impact_model" || key == "decimation") continue;
+    for (const double v : values) {
+      Scenario sc = load_scenario("slope30");
+      set_param(sc, "control", "both");
+      if (key != "duration_s") set_param(sc, "duration_s", "0.02");
+      if (key == "mu_static") set_param(sc, "mu_kinetic", "0");  // mu_kinetic <= mu_static
+      try {
+        set_param(sc, key, format_double(v));
+        validate(sc);
+      } catch (const ParamError& e) {
+        EXPECT_EQ(e.key(), key) << e.what();
+        ++refused;
+        continue;
+      }
+      for (const std::string& engine : engines()) {
+        RunResult r;
+        try {
+          r = run_scenario(sc, engine);
+        } catch (const ParamError& e) {
+          EXPECT_EQ(e.key(), key) << engine << ": " << e.what();  // an engine's own, narrower limit
+          continue;
+        }
+        ++ran;
+        if (r.status == RunStatus::ok) {
+          EXPECT_TRUE(finite_metrics(r)) << engine << " " << key << "=" << v;
+        } else {
+          EXPECT_FALSE(r.status_reason.empty()) << engine << " " << key << "=" << v;
+        }
+      }
+    }
+  }
+  EXPECT_GT(refused, 20);  // most keys have a range that excludes these values
+  EXPECT_GT(ran, 0);       // and some values are legitimate (a denormal tilt, ...)
+}
+
+RunResult run(const std::string& engine, const std::vector<std::string>& sets) {
+  Scenario sc = load_scenario("slope30");
+  apply_overrides(sc, sets);
+  return run_scenario(sc, engine);
+}
+
+// The blow-ups of the issue: a sample of 10 ms on every engine (the leg spring's
+// omega*dt = 3.2: semi-implicit Euler is unstable, the core's impact sinks the foot), the
+// core with k = 1e6 (eq. (1) pumps the 14 krad/s oscillation), MuJoCo with an undamped
+// soft contact. Each ends `diverged`, before any fall, with no drift.
+TEST(Health, BlowUpsEndDivergedNotAsFalls) {
+  for (const std::string& engine : engines()) {
+    const RunResult r = run(engine, {"dt_s=1e-2", "duration_s=3"});
+    EXPECT_EQ(r.status, RunStatus::diverged) << engine << ": " << r.status_reason;
+    EXPECT_FALSE(r.metrics.fell) << engine;
+    EXPECT_GT(r.status_sample, 0) << engine;
+  }
+  const RunResult stiff = run("core", {"spring_k_n_per_m=1e6", "duration_s=0.5"});
+  EXPECT_EQ(stiff.status, RunStatus::diverged) << stiff.status_reason;
+  EXPECT_NE(stiff.status_reason.find("energy"), std::string::npos) << stiff.status_reason;
+  if (find_engine("mujoco") != nullptr) {
+    const RunResult soft = run("mujoco", {"mujoco.solref_dampratio=1e-5", "duration_s=0.5"});
+    EXPECT_EQ(soft.status, RunStatus::diverged) << soft.status_reason;
+    EXPECT_FALSE(soft.metrics.fell);
+  }
+}
+
+// Healthy runs are never flagged: every engine, through the first touchdown, stance and
+// liftoff, with and without control, and off the default scenario. (The full sweep and
+// its margins are in docs/results.md, "Numerical health".)
+TEST(Health, HealthyRunsAreNotFlagged) {
+  const std::vector<std::vector<std::string>> cases = {
+      {"control=none"},
+      {"control=both"},
+      {"control=step1", "slope_deg=10"},
+      {"control=both", "slope_deg=35", "mu_static=1"},
+      {"control=both", "dt_s=5e-5"},
+  };
+  for (const std::string& engine : engines()) {
+    for (const auto& c : cases) {
+      std::vector<std::string> sets = c;
+      sets.emplace_back("duration_s=0.6");
+      sets.emplace_back("tilt_deg=0.006");
+      const RunResult r = run(engine, sets);
+      EXPECT_EQ(r.status, RunStatus::ok) << engine << " " << c.back() << ": " << r.status_reason;
+      EXPECT_LT(r.max_energy_excess_j, 0.5 * r.energy_allowance_j) << engine << " " << c.back();
+      EXPECT_LT(r.max_penetration_m, 0.5 * r.penetration_limit_m) << engine << " " << c.back();
+    }
+  }
+}
+
+// A non-finite actuator command reaches no engine unnoticed: the engine does not crash,
+// and the monitor ends the run (diverged, or engine_error when the engine's library
+// complained first). It is also how the ODE and MuJoCo error hooks are exercised.
+TEST(Health, NonFiniteCommandIsCaughtOnEveryEngine) {
+  for (const std::string& name : engines()) {
+    Scenario sc = load_scenario("slope30");
+    auto engine = create_engine(name, sc);
+    HealthMonitor health(sc, engine->observe());
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const Actuation bad{{nan, nan}};
+    bool healthy = true;
+    for (long long n = 1; n <= 10 && healthy; ++n) {
+      engine->step(bad);
+      healthy = health.check(n, engine->observe(), engine->contact(), bad, *engine);
+    }
+    EXPECT_FALSE(healthy) << name;
+    EXPECT_NE(health.status(), RunStatus::ok) << name;
+    EXPECT_FALSE(health.reason().empty()) << name;
+    // ODE fails an internal assertion (dxNormalize4), which would abort the process without
+    // the adapter's handlers; MuJoCo warns (bad qacc), which it would print on stdout.
+    if (name == "ode" || name == "mujoco") {
+      EXPECT_EQ(health.status(), RunStatus::engine_error) << name << ": " << health.reason();
+      EXPECT_FALSE(engine->fault().empty()) << name;
+    }
+  }
+}
+
+TEST(Health, StopFlagEndsTheRunInterrupted) {
+  Scenario sc = load_scenario("slope30");
+  std::atomic<int> stop{2};
+  RunOptions opts;
+  opts.stop = &stop;
+  const RunResult r = run_scenario(sc, "core", opts);
+  EXPECT_EQ(r.status, RunStatus::interrupted);
+  EXPECT_EQ(r.metrics.steps, kStopCheckSamples);
+}
+
+TEST(Health, ForeignEngineSettingsAreRefused) {
+  Scenario sc = load_scenario("slope30");
+  set_param(sc, "bullet.erp", "0.5");
+  EXPECT_THROW(check_engine_settings_in_run(sc, {"core"}), ParamError);
+  EXPECT_NO_THROW(check_engine_settings_in_run(sc, {"core", "bullet"}));
+  try {
+    check_engine_settings_in_run(sc, {"core", "ode"});
+    ADD_FAILURE() << "not refused";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.key(), "bullet.erp");
+  }
+}
+
+TEST(Health, ZeroSampleRunIsRefused) {
+  Scenario sc = load_scenario("slope30");
+  set_param(sc, "duration_s", "2e-6");  // below dt_s = 5e-6: llround gives 0 samples
+  try {
+    validate(sc);
+    ADD_FAILURE() << "not refused";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.key(), "duration_s");
+  }
+}
+
+}  // namespace
+}  // namespace hopslope
