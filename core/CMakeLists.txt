@@ -5,6 +5,7 @@ add_library(hopslope_core
   src/core_model.cpp
   src/core_batch.cpp
   src/compensator.cpp
+  src/hop_cycle.cpp
 )
 target_include_directories(hopslope_core PUBLIC include)
 target_link_libraries(hopslope_core PRIVATE hopslope_warnings)

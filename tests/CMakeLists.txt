@@ -4,6 +4,8 @@ include(GoogleTest)
 add_executable(core_tests
   core_model_test.cpp
   compensator_test.cpp
+  hop_cycle_test.cpp
+  compensator_engines_test.cpp
   params_test.cpp
   determinism_test.cpp
   allocation_test.cpp

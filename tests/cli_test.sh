@@ -69,7 +69,8 @@ $py - "$tmp/run.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
 keys = ["engine", "scenario", "control", "drift_m", "hops", "fell", "steps", "sim_time_s", "wall_s",
-        "steps_per_s", "params", "engine_settings", "foot_slip_m", "peak_penetration_m", "peak_force_n",
+        "steps_per_s", "params", "engine_settings", "foot_slip_path_m", "foot_slip_net_m", "stances", "bounces",
+        "longest_bounce_s", "foot_travel_m", "compensator", "peak_penetration_m", "peak_force_n",
         "peak_couple_nm", "actuator_work_j", "apex_heights_m", "stance_durations_s", "energy_final_j"]
 missing = [k for k in keys if k not in j]
 assert not missing, missing

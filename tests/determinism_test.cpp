@@ -11,8 +11,14 @@
 namespace hopslope {
 namespace {
 
-// Measured on x86-64, g++ 12, -ffp-contract=off (Release and Debug alike).
-constexpr std::uint64_t kGoldenCoreBothHash = 0x598694fafc117dfbULL;
+// Measured on x86-64, g++ 12, -ffp-contract=off (Release and Debug alike). Changed
+// from 0x598694fafc117dfb when the hop cycle stopped the compensator treating core's
+// one-sample foot bounce at the second landing as a stance (which had re-planned the
+// flight and opened the next pre-takeoff window at touchdown), and eq. (13)'s estimate
+// of the next impact moved from the foot's velocity at the last flight tick to the
+// touchdown velocity predicted at liftoff. The model's arithmetic is unchanged (the
+// conformance suite and core's no-control runs are bitwise the same).
+constexpr std::uint64_t kGoldenCoreBothHash = 0x38663301cdb7dd43ULL;
 
 std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 1469598103934665603ULL) {
   const auto* p = static_cast<const unsigned char*>(data);

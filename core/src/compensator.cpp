@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace hopslope {
@@ -53,7 +54,8 @@ Compensator::Compensator(const Scenario& sc)
       slope_(Slope::from_degrees(sc.ground.slope_deg)),
       gravity_m_s2_(sc.sim.gravity_m_s2),
       restitution_(sc.ground.restitution),
-      control_period_s_(sc.control.rate_hz > 0.0 ? 1.0 / sc.control.rate_hz : 0.0) {
+      control_period_s_(sc.control.rate_hz > 0.0 ? 1.0 / sc.control.rate_hz : 0.0),
+      cycle_(hop_cycle_def(sc)) {
   validate(sc);
   // Half a period of the body on the pinned spring: the stance time of an ideal hop,
   // used until the first stance has been measured.
@@ -74,29 +76,35 @@ Actuation Compensator::update(const Observation& obs) {
 }
 
 Actuation Compensator::control_tick(const Observation& obs) {
-  if (!started_) {
-    started_ = true;
-    last_phase_ = obs.phase;
-    if (obs.phase == ContactPhase::flight) begin_flight(obs);
-    else touchdown_time_s_ = obs.time_s;
-  }
-  if (obs.phase != last_phase_) {
-    if (obs.phase == ContactPhase::flight) {
-      // Liftoff: measure the stance that ended; it predicts the next one.
-      const double stance = obs.time_s - touchdown_time_s_;
-      if (stance > 0.0) predicted_stance_s_ = stance;
-      begin_flight(obs);
-    } else {
+  // The hop cycle decides what a contact is: a bounce (a contact too short to carry the
+  // body) neither ends the flight nor predicts the next stance; the flight's plan of
+  // eq. (11) and its servo go on as if the foot had not touched.
+  const bool first = !started_;
+  started_ = true;
+  switch (cycle_.update(obs)) {
+    case HopEvent::touchdown:
       touchdown_time_s_ = obs.time_s;
       window_started_ = false;
       tele_.pre_couple_nm = 0.0;
-    }
-    last_phase_ = obs.phase;
+      break;
+    case HopEvent::liftoff:
+      // The stance that ended predicts the next one.
+      predicted_stance_s_ = cycle_.last_contact_s();
+      begin_flight(obs);
+      break;
+    case HopEvent::bounce:
+      ++tele_.bounces;
+      window_started_ = false;
+      tele_.pre_couple_nm = 0.0;
+      break;
+    default:
+      break;
   }
-  if (obs.phase == ContactPhase::flight) {
-    last_flight_foot_vel_ = obs.state.foot_vel_m_s;
-    return flight_command(obs);
+  if (first) {
+    if (cycle_.in_contact()) touchdown_time_s_ = obs.time_s;
+    else begin_flight(obs);
   }
+  if (!cycle_.in_contact()) return flight_command(obs);
   return stance_command(obs);
 }
 
@@ -116,7 +124,7 @@ void Compensator::begin_flight(const Observation& obs) {
   tele_.alpha_target_rad = touchdown_angle_eq11(alpha_d, alpha0, t_eff, tele_.ab);
 }
 
-Actuation Compensator::flight_command(const Observation& obs) const {
+Actuation Compensator::flight_command(const Observation& obs) {
   if (def_.mode == ControlMode::damping) return {};
   // Step 1, eqs. (7)–(8): the spin rate that reaches alpha_d*, ω0 = (α* − α)/T,
   // recomputed every tick over the remaining time (a shrinking horizon), and a rate
@@ -148,10 +156,10 @@ Actuation Compensator::stance_command(const Observation& obs) {
       window_started_ = true;
       const double l_now = angular_momentum_com(hopper_, s);
       const double inertia0 = reduced_mass_kg(hopper_) * hopper_.rest_length_m * hopper_.rest_length_m;
-      const double alpha_d = deg_to_rad(def_.touchdown_angle_deg);
-      const ImpactCoefficients next = impact_coefficients(def_.impact_model, alpha_d, last_flight_foot_vel_, slope_,
-                                                          restitution_, hopper_.rest_length_m);
-      const double dl_impact = inertia0 * next.a_rad_s;
+      // The next landing's impact is estimated as this flight's: A at alpha_d for the
+      // touchdown velocity predicted at liftoff (the estimate eq. (11) used), so it
+      // depends on the compensator's model alone, not on how the foot bounced.
+      const double dl_impact = inertia0 * tele_.ab.a_rad_s;
       tele_.pre_couple_nm = (-l_now - dl_impact) / def_.stance_window_s;
     }
     if (window_started_) {
@@ -159,6 +167,7 @@ Actuation Compensator::stance_command(const Observation& obs) {
       force += (tele_.pre_couple_nm / norm(d)) * leg_normal(d);
     }
   }
+  ++tele_.stance_ticks;
   return limit(within_friction_cone(s, force));
 }
 
@@ -181,13 +190,30 @@ Vec2 Compensator::within_friction_cone(const HopperState& s, Vec2 force) {
     if (qs[i] > 0.0) k = std::min(k, -ps[i] / qs[i]);
   }
   tele_.friction_scale = k;
+  if (k == 0.0) ++tele_.cone_zeroed_ticks;
+  else if (k < 1.0) ++tele_.cone_scaled_ticks;
   return k * force;
 }
 
-Actuation Compensator::limit(Vec2 force) const {
+Actuation Compensator::limit(Vec2 force) {
   const double mag = norm(force);
-  if (mag > hopper_.max_force_n && mag > 0.0) force *= hopper_.max_force_n / mag;
+  if (mag > hopper_.max_force_n && mag > 0.0) {
+    force *= hopper_.max_force_n / mag;
+    ++tele_.force_limited_ticks;
+  }
   return {force};
+}
+
+std::string compensator_blocked_reason(const CompensatorTelemetry& t, const ControlDef& def, double slope_deg) {
+  if (def.mode != ControlMode::damping && def.mode != ControlMode::both) return "";
+  if (t.stance_ticks == 0 || t.cone_zeroed_ticks < t.stance_ticks) return "";
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "the friction-cone limit zeroed every stance command (%lld ticks): the foot's passive force "
+                "was outside friction_use x assumed_mu = %.3f of its cone (tan(slope) = %.3f), so step 2 "
+                "could not act",
+                t.stance_ticks, def.friction_use * def.assumed_mu, std::tan(deg_to_rad(slope_deg)));
+  return buf;
 }
 
 }  // namespace hopslope

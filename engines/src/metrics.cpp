@@ -10,51 +10,76 @@ MetricsAccumulator::MetricsAccumulator(const Scenario& sc, const Observation& fi
       slope_(Slope::from_degrees(sc.ground.slope_deg)),
       dt_s_(sc.sim.dt_s),
       gravity_(sc.sim.gravity_m_s2),
-      fall_tilt_rad_(deg_to_rad(sc.sim.fall_tilt_deg)),
+      cycle_(hop_cycle_def(sc)),
       prev_(first),
       body_start_(first.state.body_pos_m),
       com_start_(com_pos(sc.hopper, first.state)) {
+  cycle_.update(first);
   // A hop lasts at least a stance of ~pi·sqrt(m_b/k); reserve for far more hops than
   // can happen so the step loop never reallocates.
   const auto cap = static_cast<std::size_t>(sc.sim.duration_s / 0.01) + 16;
   m_.apex_heights_m.reserve(cap);
   m_.stance_durations_s.reserve(cap);
   m_.energy_initial_j = mechanical_energy_j(hopper_, gravity_, first.state);
+  m_.bounce_limit_s = cycle_.def().bounce_max_s;
+  if (cycle_.in_contact()) {
+    first_contact_foot_ = last_contact_foot_ = first.state.foot_pos_m;
+    have_contact_foot_ = true;
+    m_.first_touchdown_s = first.time_s;
+  }
 }
 
 bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contact, const Actuation& applied) {
   const HopperState& s = obs.state;
   ++m_.steps;
+  const bool was_in_contact = cycle_.in_contact();
+  const HopEvent ev = cycle_.update(obs, contact.body_touched_ground);
+  const bool in_contact = cycle_.in_contact();
   const double height = s.body_pos_m.z - s.body_pos_m.x * std::tan(slope_.phi_rad);
 
-  if (obs.phase == ContactPhase::stance && prev_.phase == ContactPhase::flight) {
-    ++m_.touchdowns;
-    if (m_.first_touchdown_s < 0.0) m_.first_touchdown_s = obs.time_s;
-    if (apex_candidate_m_ > -1e300) m_.apex_heights_m.push_back(apex_candidate_m_);
-    apex_candidate_m_ = -1e300;
-    stance_start_s_ = obs.time_s;
-  } else if (obs.phase == ContactPhase::flight && prev_.phase == ContactPhase::stance) {
-    const double stance = obs.time_s - stance_start_s_;
-    // A stance shorter than kMinHopStance_s is the foot bouncing off the slope while the
-    // leg spring is stretched (it lifts off by the unilateral rule within a few samples),
-    // not a hop of the body: counted apart.
-    if (stance >= kMinHopStance_s) {
-      ++m_.hops;
-      m_.stance_durations_s.push_back(stance);
-    } else {
-      ++m_.foot_bounces;
+  // Apex heights and flight lengths of real flights: a liftoff opens one, the contact
+  // that turns out to be the next stance closes it (bounces inside it do not).
+  if (in_real_flight_) apex_candidate_m_ = std::max(apex_candidate_m_, height);
+  const bool stance_ends_flight = ev == HopEvent::loaded || (ev == HopEvent::liftoff && in_real_flight_);
+  if (stance_ends_flight && in_real_flight_) {
+    m_.apex_heights_m.push_back(apex_candidate_m_);
+    const double flight = cycle_.contact_start_s() - cycle_.liftoff_s();
+    if (m_.shortest_flight_s < 0.0 || flight < m_.shortest_flight_s) m_.shortest_flight_s = flight;
+    in_real_flight_ = false;
+  }
+  if (ev == HopEvent::liftoff) {
+    m_.stance_durations_s.push_back(cycle_.last_contact_s());
+    in_real_flight_ = true;
+    apex_candidate_m_ = height;
+  }
+  if (ev == HopEvent::touchdown && m_.first_touchdown_s < 0.0) m_.first_touchdown_s = obs.time_s;
+
+  // Foot slip. Samples in contact at both ends count. So does a skip: the foot leaving
+  // at a bounce's end and landing again within the bounce limit moves its footprint by
+  // the along-slope distance between the two points (its arc through the air is not
+  // slip, only where it comes down).
+  const double ds = dot(slope_.tangent, s.foot_pos_m - prev_.state.foot_pos_m);
+  if (was_in_contact && in_contact) {
+    m_.foot_slip_path_m += std::abs(ds);
+    m_.foot_slip_net_m += ds;
+  } else if (ev == HopEvent::bounce) {
+    gap_start_s_ = obs.time_s;
+    gap_net_m_ = ds;
+  } else if (gap_start_s_ >= 0.0) {
+    gap_net_m_ += ds;
+    if (obs.time_s - gap_start_s_ >= cycle_.def().bounce_max_s) {
+      gap_start_s_ = -1.0;  // a real flight after all: not slip
+    } else if (ev == HopEvent::touchdown) {
+      m_.foot_slip_path_m += std::abs(gap_net_m_);
+      m_.foot_slip_net_m += gap_net_m_;
+      m_.foot_skip_path_m += std::abs(gap_net_m_);
+      gap_start_s_ = -1.0;
     }
   }
-  if (obs.phase == ContactPhase::flight) apex_candidate_m_ = std::max(apex_candidate_m_, height);
-
-  // Slip counts samples that start and end in stance: the touchdown sample itself is
-  // the eq. (4) impact, whose half-step of travel is not sliding.
-  if (obs.phase == ContactPhase::stance && prev_.phase == ContactPhase::stance) {
-    m_.foot_slip_m += std::abs(dot(slope_.tangent, s.foot_pos_m - prev_.state.foot_pos_m));
-  }
-  if (obs.phase == ContactPhase::stance && !have_first_foot_) {
-    first_foot_ = s.foot_pos_m;
-    have_first_foot_ = true;
+  if (in_contact) {
+    if (!have_contact_foot_) first_contact_foot_ = s.foot_pos_m;
+    have_contact_foot_ = true;
+    last_contact_foot_ = s.foot_pos_m;
   }
   m_.peak_penetration_m = std::max(m_.peak_penetration_m, contact.penetration_m);
 
@@ -72,14 +97,9 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   m_.max_abs_drift_m = std::max(m_.max_abs_drift_m, std::abs(s.body_pos_m.x - body_start_.x));
   prev_ = obs;
 
-  if (contact.body_touched_ground || slope_.clearance(s.body_pos_m, hopper_.body_radius_m) <= 0.0) {
+  if (ev == HopEvent::fall) {
     m_.fell = true;
-    m_.fall_reason = "body touched the slope";
-  } else if (tilt > fall_tilt_rad_) {
-    m_.fell = true;
-    m_.fall_reason = "leg tilt beyond fall_tilt_deg";
-  }
-  if (m_.fell) {
+    m_.fall_reason = cycle_.fall_reason();
     m_.fall_time_s = obs.time_s;
     return false;
   }
@@ -87,10 +107,14 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
 }
 
 RunMetrics MetricsAccumulator::finish(const Observation& last) {
-  const Vec2 disp = last.state.body_pos_m - body_start_;
-  m_.drift_m = disp.x;
+  m_.drift_m = last.state.body_pos_m.x - body_start_.x;
   m_.com_drift_m = com_pos(hopper_, last.state).x - com_start_.x;
-  m_.along_slope_m = have_first_foot_ ? dot(slope_.tangent, last.state.foot_pos_m - first_foot_) : 0.0;
+  m_.foot_travel_m = have_contact_foot_ ? dot(slope_.tangent, last_contact_foot_ - first_contact_foot_) : 0.0;
+  m_.hops = cycle_.hops();
+  m_.stances = cycle_.stances();
+  m_.bounces = cycle_.bounces();
+  m_.contacts = cycle_.contacts();
+  m_.longest_bounce_s = cycle_.longest_bounce_s();
   m_.sim_time_s = last.time_s;
   m_.energy_final_j = mechanical_energy_j(hopper_, gravity_, last.state);
   return m_;

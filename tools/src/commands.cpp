@@ -160,12 +160,15 @@ int cmd_run(const RunArgs& a) {
   std::cout << "  drift (x_b(end) - x_b(0))   " << (ok ? format_length(m.drift_m) : drift_cell(r)) << "  ("
             << (ok ? format_double(m.drift_m) : std::string("-")) << " m)\n"
             << "  centre-of-mass drift        " << (ok ? format_length(m.com_drift_m) : std::string("-")) << "\n"
-            << "  foot travel along slope     " << format_length(m.along_slope_m) << "\n"
+            << "  foot travel along slope     " << format_length(m.foot_travel_m) << "  (first to last contact)\n"
             << "  max |drift| during the run  " << format_length(m.max_abs_drift_m) << "\n"
-            << "  hops / touchdowns           " << m.hops << " / " << m.touchdowns << "\n"
+            << "  hops / stances / bounces    " << m.hops << " / " << m.stances << " / " << m.bounces
+            << "  (longest bounce " << sci(m.longest_bounce_s) << " s; bounce limit " << sci(m.bounce_limit_s)
+            << " s)\n"
             << "  fell                        " << (m.fell ? "yes, at " + fixed(m.fall_time_s, 4) + " s: " + m.fall_reason : "no")
             << "\n"
-            << "  foot slip distance          " << format_length(m.foot_slip_m) << "\n"
+            << "  foot slip path, net         " << format_length(m.foot_slip_path_m) << ", "
+            << format_length(m.foot_slip_net_m) << "\n"
             << "  peak foot penetration       " << format_length(m.peak_penetration_m) << "\n"
             << "  peak actuator force, couple " << sci(m.peak_force_n) << " N, " << sci(m.peak_couple_nm) << " N m\n"
             << "  actuator work, impulse      " << sci(m.actuator_work_j) << " J, " << sci(m.actuator_impulse_ns)
@@ -175,6 +178,14 @@ int cmd_run(const RunArgs& a) {
             << "  max leg tilt from normal    " << fixed(m.max_tilt_from_normal_deg, 3) << " deg\n"
             << "  steps, simulated time       " << m.steps << ", " << fixed(m.sim_time_s, 6) << " s\n"
             << "  wall time, steps/s          " << fixed(r.wall_s, 3) << " s, " << sci(r.steps_per_s) << "\n";
+  if (sc.control.mode != ControlMode::none) {
+    const CompensatorTelemetry& c = r.control;
+    std::cout << "  compensator                 " << c.flights << " flights planned, " << c.bounces
+              << " bounces ignored; stance commands " << c.stance_ticks << " ticks, cone-scaled " << c.cone_scaled_ticks
+              << ", zeroed " << c.cone_zeroed_ticks << "; force-limited " << c.force_limited_ticks << " ticks\n";
+    const std::string blocked = compensator_blocked_reason(c, sc.control, sc.ground.slope_deg);
+    if (!blocked.empty()) std::cout << "  compensator could not act:  " << blocked << "\n";
+  }
   if (out)
     std::cout << "  wrote                       " << a.common.out << "/{run.json,trajectory.csv"
               << (a.common.plots ? ",paths.png,drift.png" : "") << "}\n";
@@ -384,11 +395,16 @@ int cmd_compare(const CompareArgs& a) {
     std::snprintf(line, sizeof line, "  %-8s %-6s %-10s %-9s %4d %-11s %-10s %-10s %-11s %-12s %-9s %s\n",
                   res[i].engine.c_str(), req[i].label.c_str(), drift_cell(res[i]).c_str(),
                   (i % 3 == 0 ? std::string("-") : pct_cell(res[i], res[i - i % 3])).c_str(), m.hops, fell_text(m).c_str(),
-                  format_length(m.foot_slip_m).c_str(), format_length(m.peak_penetration_m).c_str(),
+                  format_length(m.foot_slip_path_m).c_str(), format_length(m.peak_penetration_m).c_str(),
                   (sci(m.peak_force_n) + " N").c_str(), (sci(m.peak_couple_nm) + " Nm").c_str(),
                   sci(res[i].steps_per_s).c_str(),
                   res[i].status == RunStatus::ok ? format_length(m.max_abs_drift_m).c_str() : "-");
     t << line;
+  }
+  for (std::size_t i = 0; i < n_modes; ++i) {
+    const std::string blocked =
+        compensator_blocked_reason(res[i].control, res[i].scenario.control, res[i].scenario.ground.slope_deg);
+    if (!blocked.empty()) t << "  note: " << res[i].engine << " " << req[i].label << ": " << blocked << "\n";
   }
   t << "\n  no-control drift against alpha0 (deg); F = fell (time)\n  engine  ";
   for (double tl : a.tilts_deg) {
@@ -417,7 +433,7 @@ int cmd_compare(const CompareArgs& a) {
       const RunMetrics& m = res[i].metrics;
       std::snprintf(line, sizeof line, "  %-8s %-8s drift %-10s hops %d, fell %s, foot slip %s\n", res[i].engine.c_str(),
                     req[i].label.c_str(), drift_cell(res[i]).c_str(), m.hops, fell_text(m).c_str(),
-                    format_length(m.foot_slip_m).c_str());
+                    format_length(m.foot_slip_path_m).c_str());
       t << line;
     }
   }

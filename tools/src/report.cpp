@@ -43,16 +43,22 @@ json run_json(const RunResult& r) {
   j["wall_s"] = r.wall_s;
   j["steps_per_s"] = r.steps_per_s;
   j["com_drift_m"] = m.com_drift_m;
-  j["along_slope_m"] = m.along_slope_m;
+  j["foot_travel_m"] = m.foot_travel_m;
   j["max_abs_drift_m"] = m.max_abs_drift_m;
-  j["touchdowns"] = m.touchdowns;
-  j["foot_bounces"] = m.foot_bounces;
+  j["stances"] = m.stances;
+  j["bounces"] = m.bounces;
+  j["contacts"] = m.contacts;
+  j["longest_bounce_s"] = m.longest_bounce_s;
+  j["bounce_limit_s"] = m.bounce_limit_s;
+  j["shortest_flight_s"] = m.shortest_flight_s >= 0.0 ? json(m.shortest_flight_s) : json(nullptr);
   j["fall_time_s"] = m.fell ? json(m.fall_time_s) : json(nullptr);
   j["fall_reason"] = m.fall_reason;
   j["first_touchdown_s"] = m.first_touchdown_s >= 0.0 ? json(m.first_touchdown_s) : json(nullptr);
   j["apex_heights_m"] = m.apex_heights_m;
   j["stance_durations_s"] = m.stance_durations_s;
-  j["foot_slip_m"] = m.foot_slip_m;
+  j["foot_slip_path_m"] = m.foot_slip_path_m;
+  j["foot_slip_net_m"] = m.foot_slip_net_m;
+  j["foot_skip_path_m"] = m.foot_skip_path_m;
   j["peak_penetration_m"] = m.peak_penetration_m;
   j["peak_force_n"] = m.peak_force_n;
   j["peak_couple_nm"] = m.peak_couple_nm;
@@ -63,7 +69,15 @@ json run_json(const RunResult& r) {
   j["max_tilt_from_normal_deg"] = m.max_tilt_from_normal_deg;
   j["tilt_deg"] = r.scenario.initial.tilt_deg;
   const CompensatorTelemetry& c = r.control;
+  const std::string blocked = compensator_blocked_reason(c, r.scenario.control, r.scenario.ground.slope_deg);
   j["compensator"] = {{"flights", c.flights},
+                      {"bounces_ignored", c.bounces},
+                      {"stance_ticks", c.stance_ticks},
+                      {"cone_scaled_ticks", c.cone_scaled_ticks},
+                      {"cone_zeroed_ticks", c.cone_zeroed_ticks},
+                      {"force_limited_ticks", c.force_limited_ticks},
+                      {"could_act", blocked.empty()},
+                      {"blocked_reason", blocked},
                       {"last_alpha_target_deg", finite_or_null(rad_to_deg(c.alpha_target_rad))},
                       {"last_alpha0_deg", finite_or_null(rad_to_deg(c.alpha0_rad))},
                       {"last_flight_time_s", finite_or_null(c.flight_time_s)},
@@ -105,7 +119,7 @@ std::string trajectory_csv(const RunResult& r) {
 
 std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<std::string>& labels) {
   std::ostringstream o;
-  o << "label,engine,scenario,control,tilt_deg,drift_m,com_drift_m,max_abs_drift_m,hops,fell,fall_time_s,foot_slip_m,"
+  o << "label,engine,scenario,control,tilt_deg,drift_m,com_drift_m,max_abs_drift_m,hops,fell,fall_time_s,foot_slip_path_m,"
        "peak_penetration_m,peak_force_n,peak_couple_nm,actuator_work_j,steps,sim_time_s,wall_s,steps_per_s,status\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunResult& r = runs[i];
@@ -114,7 +128,7 @@ std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<st
     o << csv_field(i < labels.size() ? labels[i] : "") << ',' << csv_field(r.engine) << ',' << csv_field(r.scenario.name) << ','
       << to_string(r.scenario.control.mode) << ',' << num(r.scenario.initial.tilt_deg) << ',' << (ok ? num(m.drift_m) : "") << ',' << (ok ? num(m.com_drift_m) : "") << ','
       << (ok ? num(m.max_abs_drift_m) : "") << ',' << m.hops << ',' << (m.fell ? 1 : 0) << ','
-      << (m.fell ? num(m.fall_time_s) : std::string()) << ',' << num(m.foot_slip_m) << ',' << num(m.peak_penetration_m)
+      << (m.fell ? num(m.fall_time_s) : std::string()) << ',' << num(m.foot_slip_path_m) << ',' << num(m.peak_penetration_m)
       << ',' << num(m.peak_force_n) << ',' << num(m.peak_couple_nm) << ',' << num(m.actuator_work_j) << ','
       << m.steps << ',' << num(m.sim_time_s) << ',' << num(r.wall_s) << ',' << num(r.steps_per_s) << ',' << to_string(r.status) << '\n';
   }

@@ -2,6 +2,9 @@
 // The slope compensator of paper section IV.B (SPEC §5). It sees only an
 // Observation and returns the actuator pair; it never knows which engine runs it.
 // docs/model.md maps every paper equation (6)–(14) to the functions here.
+#include <string>
+
+#include "hopslope/hop_cycle.hpp"
 #include "hopslope/hopper.hpp"
 #include "hopslope/params.hpp"
 
@@ -30,16 +33,29 @@ double touchdown_angle_eq11(double alpha_d, double alpha0, double flight_time_s,
 // velocity (leg held); 0 if that arc does not leave the surface.
 double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2, Slope slope);
 
-// What the compensator decided at its last tick, for telemetry and tests.
+// What the compensator decided at its last tick, and how often its limits acted, for
+// telemetry and tests. Counts are in control ticks (every sample at the default rate).
 struct CompensatorTelemetry {
   double alpha_target_rad = 0.0;   // alpha_d* of eq. (11) for the current flight
   double alpha0_rad = 0.0;         // takeoff angle of the current flight
   double flight_time_s = 0.0;      // T of eqs. (7)–(8), predicted at takeoff
   ImpactCoefficients ab;           // A(phi), B(phi) used for the current flight
-  double pre_couple_nm = 0.0;      // eq. (13) torque held in the current stance window
+  double pre_couple_nm = 0.0;     // eq. (13) torque held in the current stance window
   double friction_scale = 1.0;     // last stance command's scale from the friction-cone limit
-  int flights = 0;
+  int flights = 0;                 // flights planned: the start, then one per liftoff of a stance
+  int bounces = 0;                 // contacts the hop cycle called bounces (no re-plan)
+  long long stance_ticks = 0;      // ticks with a stance command (modes damping, both)
+  long long cone_scaled_ticks = 0; // ... of which the friction-cone limit scaled down (0 < k < 1)
+  long long cone_zeroed_ticks = 0; // ... of which it zeroed (k = 0)
+  long long force_limited_ticks = 0;  // ticks whose command was clipped to max_force_n
 };
+
+// Whether the compensator could act as its mode asks, and why not. Derived from the
+// telemetry: "" when it could. In modes damping and both, step 2 cannot act when the
+// friction-cone limit zeroed every stance command: the foot's passive force alone is
+// already outside friction_use × the cone of assumed_mu (on a slope steeper than
+// atan(friction_use · assumed_mu)), so any stance force could start a slide.
+std::string compensator_blocked_reason(const CompensatorTelemetry& t, const ControlDef& def, double slope_deg);
 
 class Compensator {
  public:
@@ -54,9 +70,9 @@ class Compensator {
  private:
   Actuation control_tick(const Observation& obs);
   void begin_flight(const Observation& obs);
-  Actuation flight_command(const Observation& obs) const;
+  Actuation flight_command(const Observation& obs);
   Actuation stance_command(const Observation& obs);
-  Actuation limit(Vec2 force) const;
+  Actuation limit(Vec2 force);
   Vec2 within_friction_cone(const HopperState& s, Vec2 force);
 
   // Configuration (const after construction).
@@ -68,13 +84,12 @@ class Compensator {
   double control_period_s_;
 
   // State.
+  HopCycle cycle_;
   bool started_ = false;
-  ContactPhase last_phase_ = ContactPhase::flight;
   double next_tick_s_ = 0.0;
   Actuation held_{};
   double touchdown_time_s_ = 0.0;
   double predicted_stance_s_ = 0.0;
-  Vec2 last_flight_foot_vel_{};   // foot velocity at the last flight tick (impact velocity)
   bool window_started_ = false;
   CompensatorTelemetry tele_;
 };

@@ -1,42 +1,56 @@
 #pragma once
-// Run metrics of SPEC §4, accumulated sample by sample without allocation
-// (the per-hop lists are reserved when the run is set up).
+// Run metrics, accumulated sample by sample without allocation (the per-hop lists are
+// reserved when the run is set up). The phases — stance, bounce, liftoff, hop, fall —
+// come from the hop cycle (hop_cycle.hpp), the same definition the compensator uses;
+// docs/model.md defines every metric.
 #include <string>
 #include <vector>
 
 #include "hopslope/engine.hpp"
+#include "hopslope/hop_cycle.hpp"
 
 namespace hopslope {
 
 struct RunMetrics {
-  double drift_m = 0.0;              // x_b(end) − x_b(0)
+  double drift_m = 0.0;              // x_b(end) − x_b(0), the body's horizontal displacement
   double com_drift_m = 0.0;          // x_c(end) − x_c(0), the centre of mass (flight rotation of the leg cannot move it)
-  double along_slope_m = 0.0;        // foot travel along the slope, t·(r_f(end) − r_f(first touchdown))
-  int hops = 0;                      // liftoffs after a stance of at least kMinHopStance_s
-  int foot_bounces = 0;              // liftoffs after a shorter stance (the foot bouncing)
-  int touchdowns = 0;
+  double max_abs_drift_m = 0.0;      // max over the run of |x_b − x_b(0)|
+  // The foot's along-slope displacement between its first and its last sample in
+  // contact: both points lie on the slope, so no height can enter it.
+  double foot_travel_m = 0.0;
+  // The foot's motion along the slope while on the ground: over samples that start and
+  // end in contact, plus each skip — a flight from a bounce's end to the next contact,
+  // shorter than the bounce limit — as the along-slope distance from where the foot
+  // left to where it came down. The touchdown sample itself (the impact) and real
+  // flights are not slip.
+  double foot_slip_path_m = 0.0;     // path length, sum of |Δs|
+  double foot_slip_net_m = 0.0;      // net displacement, sum of Δs (+ uphill)
+  double foot_skip_path_m = 0.0;     // the part of foot_slip_path_m made by skips
+  int hops = 0;                      // completed stance → flight cycles (hop_cycle.hpp)
+  int stances = 0;                   // contacts that carried the body
+  int bounces = 0;                   // contacts shorter than the bounce limit
+  int contacts = 0;                  // every contact: stances + bounces (+ one still open)
+  double longest_bounce_s = 0.0;
+  double bounce_limit_s = 0.0;       // the hop cycle's bounce_max_s for this hopper
   bool fell = false;
   double fall_time_s = -1.0;
   std::string fall_reason;           // "" | "body touched the slope" | "leg tilt beyond fall_tilt_deg"
   long long steps = 0;
   double sim_time_s = 0.0;
-  double first_touchdown_s = -1.0;
-  std::vector<double> apex_heights_m;     // body height above the slope (vertical) at each flight's apex
-  std::vector<double> stance_durations_s;
-  double foot_slip_m = 0.0;          // path length of the foot along the slope while in stance
+  double first_touchdown_s = -1.0;   // the first contact of any kind
+  std::vector<double> apex_heights_m;     // body height above the slope (vertical) at the apex of each real
+                                          // flight: from a liftoff to the next stance, bounces inside it
+  std::vector<double> stance_durations_s; // each stance that ended in a liftoff
+  double shortest_flight_s = -1.0;   // shortest real flight (liftoff → next stance); -1: none completed
   double peak_penetration_m = 0.0;
   double peak_force_n = 0.0;         // max |P|
-  double peak_couple_nm = 0.0;       // max |d × P| (hip couple)
+  double peak_couple_nm = 0.0;      // max |d × P| (hip couple)
   double actuator_work_j = 0.0;      // ∫ P·(v_b − v_f) dt
-  double actuator_impulse_ns = 0.0;  // ∫ |P| dt
+  double actuator_impulse_ns = 0.0; // ∫ |P| dt
   double energy_initial_j = 0.0;
   double energy_final_j = 0.0;
   double max_tilt_from_normal_deg = 0.0;  // max |alpha + phi|
-  double max_abs_drift_m = 0.0;
 };
-
-// Stances shorter than this are foot bounces, not hops (a hop's stance is ~43 ms here).
-inline constexpr double kMinHopStance_s = 0.005;
 
 class MetricsAccumulator {
  public:
@@ -45,21 +59,26 @@ class MetricsAccumulator {
   // Returns false once the robot has fallen (the run stops there).
   bool add(const Observation& obs, const ContactReport& contact, const Actuation& applied);
   RunMetrics finish(const Observation& last);
+  // The last observation given to add() (the first one before any).
+  const Observation& last_observation() const { return prev_; }
 
  private:
   HopperDef hopper_;
   Slope slope_;
   double dt_s_;
   double gravity_;
-  double fall_tilt_rad_;
+  HopCycle cycle_;
   Observation prev_;
   Vec2 body_start_;
   Vec2 com_start_;
   RunMetrics m_;
-  double stance_start_s_ = 0.0;
   double apex_candidate_m_ = -1e300;
-  Vec2 first_foot_{};
-  bool have_first_foot_ = false;
+  bool in_real_flight_ = false;      // between a liftoff and the next stance
+  double gap_start_s_ = -1.0;        // end of the last bounce (-1: not skipping)
+  double gap_net_m_ = 0.0;          // the footprint's along-slope move since then, kept if it lands in time
+  Vec2 first_contact_foot_{};
+  Vec2 last_contact_foot_{};
+  bool have_contact_foot_ = false;
 };
 
 }  // namespace hopslope
