@@ -4,7 +4,8 @@
 #   ./setup.sh            install what is missing, build (Release), and run the main job:
 #                         hopslope compare on the paper's scenario -> table + out/compare/
 #   ./setup.sh test       install what is missing, build with warnings as errors and run every
-#                         test; then the same under the address/UB sanitizers
+#                         test; then the same under the address/UB sanitizers; then the
+#                         scenario parser under libFuzzer (clang, ASan/UBSan), 10 000 inputs
 #   ./setup.sh build      install what is missing and build (Release) only
 #   ./setup.sh deps       install what is missing only
 #
@@ -19,6 +20,7 @@ packages=(
   libgtest-dev libbenchmark-dev                # tests and benchmarks
   libcli11-dev nlohmann-json3-dev              # command line, JSON
   python3 python3-matplotlib                   # plots (tools/plot.py runs on /usr/bin/python3)
+  clang libclang-rt-14-dev                     # libFuzzer: the scenario-parser fuzz run of ./setup.sh test
 )
 
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -41,6 +43,22 @@ install_missing() {
   export DEBIAN_FRONTEND=noninteractive
   $sudo apt-get update -q
   $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+# The scenario parser under libFuzzer with ASan/UBSan (tests/fuzz/): 10 000 inputs from the
+# embedded scenarios, at most 5 s each (a hang is a failure), bounded to 2 minutes in all.
+fuzz() {
+  cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ > /dev/null
+  cmake --build build/fuzz -j "$jobs"
+  mkdir -p build/fuzz/corpus
+  if ! build/fuzz/scenario_libfuzzer -runs=10000 -max_total_time=120 -timeout=5 -seed=1 -print_final_stats=1 \
+      -artifact_prefix=build/fuzz/ \
+      build/fuzz/corpus scenarios > build/fuzz/last_run.log 2>&1; then
+    tail -40 build/fuzz/last_run.log
+    echo "setup: the scenario-parser fuzz run failed (build/fuzz/last_run.log)" >&2
+    exit 1
+  fi
+  echo "setup: fuzz: $(grep -m1 '^Done' build/fuzz/last_run.log)"
 }
 
 build() {  # build PRESET
@@ -69,6 +87,7 @@ case "$mode" in
     ctest --preset ci -j "$jobs"
     build asan                                 # Debug, address + undefined-behaviour sanitizers
     ctest --preset asan -j "$jobs"
+    fuzz                                       # libFuzzer + ASan/UBSan on the scenario parser
     ;;
   -h|--help|help)
     sed -n '2,12p' "$0"

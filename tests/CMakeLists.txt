@@ -33,7 +33,13 @@ add_test(NAME layout_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh ${
 add_executable(reliability_tests health_test.cpp scenario_file_test.cpp)
 target_link_libraries(reliability_tests PRIVATE hopslope_engine_api hopslope_scenarios GTest::gtest GTest::gtest_main
   hopslope_warnings)
-gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  TEST_FILTER "-Health.OdeInternalErrorIsAnExceptionNotAnAbort")
+# ODE cannot free a step it was jumped out of: this one test leaves those objects on purpose.
+add_test(NAME Health.OdeInternalErrorIsAnExceptionNotAnAbort COMMAND reliability_tests
+  --gtest_filter=Health.OdeInternalErrorIsAnExceptionNotAnAbort)
+set_tests_properties(Health.OdeInternalErrorIsAnExceptionNotAnAbort PROPERTIES
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/ode_after_error.lsan")
 
 # The scenario parser under mutated input: 10 000 files from a fixed seed, bounded in time
 # (in the sanitizer build this is the ASan/UBSan fuzz run of ./setup.sh test).

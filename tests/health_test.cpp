@@ -6,7 +6,9 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -124,11 +126,26 @@ TEST(Health, HealthyRunsAreNotFlagged) {
   }
 }
 
-// A non-finite actuator command reaches no engine unnoticed: the engine does not crash,
-// and the monitor ends the run (diverged, or engine_error when the engine's library
-// complained first). It is also how the ODE and MuJoCo error hooks are exercised.
-TEST(Health, NonFiniteCommandIsCaughtOnEveryEngine) {
+// A non-finite command never reaches an engine through the runner; the monitor ends the
+// run at that sample.
+TEST(Health, NonFiniteCommandNeverReachesAnEngine) {
+  Scenario sc = load_scenario("slope30");
+  HealthMonitor health(sc, Observation{});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(health.check_command(1, 0.0, Actuation{{1.0, 0.0}}));
+  EXPECT_FALSE(health.check_command(2, 5e-6, Actuation{{nan, 0.0}}));
+  EXPECT_EQ(health.status(), RunStatus::diverged);
+  EXPECT_EQ(health.failed_sample(), 2);
+}
+
+// Stepped directly with a non-finite command (as no run does), no engine crashes and the
+// monitor ends the run: a non-finite state on core and Bullet; MuJoCo's own warning (bad
+// qacc), which it would otherwise print on stdout and log to MUJOCO_LOG.TXT, as engine_error.
+// (ODE fails an internal assertion here; that path is tested at construction below, where
+// ODE can free what it made.)
+TEST(Health, NonFiniteStateIsCaughtOnEveryEngine) {
   for (const std::string& name : engines()) {
+    if (name == "ode") continue;
     Scenario sc = load_scenario("slope30");
     auto engine = create_engine(name, sc);
     HealthMonitor health(sc, engine->observe());
@@ -142,13 +159,32 @@ TEST(Health, NonFiniteCommandIsCaughtOnEveryEngine) {
     EXPECT_FALSE(healthy) << name;
     EXPECT_NE(health.status(), RunStatus::ok) << name;
     EXPECT_FALSE(health.reason().empty()) << name;
-    // ODE fails an internal assertion (dxNormalize4), which would abort the process without
-    // the adapter's handlers; MuJoCo warns (bad qacc), which it would print on stdout.
-    if (name == "ode" || name == "mujoco") {
-      EXPECT_EQ(health.status(), RunStatus::engine_error) << name << ": " << health.reason();
-      EXPECT_FALSE(engine->fault().empty()) << name;
+    if (name == "mujoco") {
+      EXPECT_EQ(health.status(), RunStatus::engine_error) << health.reason();
+      EXPECT_NE(engine->fault().find("MuJoCo warning"), std::string_view::npos) << engine->fault();
     }
   }
+}
+
+// ODE's internal checks abort the process by default. Created past validate() with a mass
+// whose inertia overflows, ODE fails its mass check; the adapter's handler turns it into an
+// exception naming ODE's message, and the process goes on.
+TEST(Health, OdeInternalErrorIsAnExceptionNotAnAbort) {
+  const EngineInfo* ode = find_engine("ode");
+  if (ode == nullptr) GTEST_SKIP() << "ode not built";
+  Scenario sc = load_scenario("slope30");
+  sc.hopper.body_mass_kg = 1e308;  // refused by validate(); the factory is called directly
+  try {
+    ode->create(sc);
+    ADD_FAILURE() << "ODE accepted an infinite inertia";
+  } catch (const ParamError& e) {
+    ADD_FAILURE() << e.what();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("ODE internal error"), std::string::npos) << e.what();
+    std::printf("  %s\n", e.what());
+  }
+  // And ODE still works afterwards.
+  EXPECT_EQ(run_scenario(load_scenario("slope30"), "ode", RunOptions{}).status, RunStatus::ok);
 }
 
 TEST(Health, StopFlagEndsTheRunInterrupted) {

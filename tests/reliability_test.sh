@@ -28,6 +28,7 @@ cat > "$tmp/fakeplot" <<'SH'
 out=""; prev=""
 for a in "$@"; do [ "$prev" = "--out" ] && out=$a; prev=$a; done
 printf '%s\n' "$@" > "$(dirname "$0")/plot.args"
+echo "noise from the plot step on its stdout"
 : > "$out/paths.png"; : > "$out/drift.png"
 SH
 cat > "$tmp/slowplot" <<'SH'
@@ -61,8 +62,9 @@ leftovers() { ls -A "$1" | grep -c 'hopslope-' ; }  # temporary folders and lock
 
 # ---- No shell: a path with quotes and a command in it is only a path. ----
 weird="$tmp/x'; touch $tmp/PWNED; echo '"
-HOPSLOPE_PYTHON="$tmp/fakeplot" "$bin" run "${short[@]}" --out "$weird" > /dev/null 2>&1
+HOPSLOPE_PYTHON="$tmp/fakeplot" "$bin" run "${short[@]}" --json --out "$weird" > "$tmp/q.json" 2> /dev/null
 check "quoted path: exit 0" test $? -eq 0
+check "what the plot step prints does not reach stdout" $py -c "import json, sys; json.load(open(sys.argv[1]))" "$tmp/q.json"
 check "quoted path: no command ran" test ! -e "$tmp/PWNED"
 check "quoted path: the result is in the folder of that name" run_result_is "$weird" 0.006 pngs
 check "plot script found beside the binary" grep -qx "$(cd "$(dirname "$bin")/.." && pwd)/share/hopslope/plot.py" "$tmp/plot.args"

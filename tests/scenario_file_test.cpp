@@ -46,6 +46,13 @@ TEST(ScenarioFile, WrongTypesNameTheKey) {
   EXPECT_EQ(error_of("{\"bogus\": 1}").rfind("bogus: unknown key", 0), 0u);
   EXPECT_EQ(error_of("{\"params\": {\"tilt_deg\": 1e300}}").rfind("tilt_deg: ", 0), 0u);
   try {
+    parse_scenario_set("s.json", "{\"runs\": [{\"\": 1}]}");  // found by libFuzzer: an empty key
+    ADD_FAILURE();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.key(), "scenario");
+    EXPECT_EQ(std::string(e.what()).rfind("scenario: an empty key", 0), 0u) << e.what();
+  }
+  try {
     parse_scenario_set("s.json", "{\"runs\": [{\"paper_drift_m\": \"x\"}]}");
     ADD_FAILURE();
   } catch (const ParamError& e) {

@@ -73,17 +73,69 @@ std::string one_line(std::string s) {
   return s;
 }
 
+// Our standard output, kept apart from fd 1: at start the real stdout is moved to a private
+// descriptor and fd 1 is pointed at stderr, so that whatever an engine library prints with
+// printf (Bullet, ODE and MuJoCo all can) goes to stderr and never into the table or the
+// --json value. std::cout writes to the private descriptor.
+class PrivateStdout {
+ public:
+  PrivateStdout() {
+    const int fd = ::fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 3);
+    if (fd < 0) return;  // then std::cout stays on fd 1
+    file_ = ::fdopen(fd, "w");
+    if (file_ == nullptr) {
+      ::close(fd);
+      return;
+    }
+    ::dup2(STDERR_FILENO, STDOUT_FILENO);
+    buf_.file = file_;
+    old_ = std::cout.rdbuf(&buf_);
+  }
+  ~PrivateStdout() {
+    if (old_ != nullptr) std::cout.rdbuf(old_);
+  }
+  PrivateStdout(const PrivateStdout&) = delete;
+  PrivateStdout& operator=(const PrivateStdout&) = delete;
+
+  // Flushes and closes our stdout; false (errno set) if any byte was not written.
+  bool close() {
+    std::cout.flush();
+    bool ok = !std::cout.fail();
+    if (file_ == nullptr) return ok && std::fflush(stdout) == 0 && std::ferror(stdout) == 0;
+    ok = std::fflush(file_) == 0 && std::ferror(file_) == 0 && ok;
+    const int err = errno;
+    std::cout.rdbuf(old_);
+    old_ = nullptr;
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (ok && !closed) return false;
+    errno = err;
+    return ok;
+  }
+
+ private:
+  struct FileBuf : std::streambuf {
+    FILE* file = nullptr;
+    int_type overflow(int_type c) override {
+      if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+      return std::fputc(traits_type::to_char_type(c), file) == EOF ? traits_type::eof() : c;
+    }
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+      return static_cast<std::streamsize>(std::fwrite(s, 1, static_cast<std::size_t>(n), file));
+    }
+    int sync() override { return std::fflush(file) == 0 ? 0 : -1; }
+  };
+  FILE* file_ = nullptr;
+  FileBuf buf_;
+  std::streambuf* old_ = nullptr;
+};
+
 // Every byte for stdout and stderr is flushed and checked before exit: a full disk, a
 // closed or broken pipe, /dev/full all exit 1 with a message (on stderr, if it works).
-int finish(int rc) {
-  std::cout.flush();
-  const bool out_ok = !std::cout.fail() && std::fflush(stdout) == 0 && std::ferror(stdout) == 0;
-  const int out_errno = errno;
-  bool out_closed_ok = true;
-  if (out_ok) out_closed_ok = ::close(STDOUT_FILENO) == 0 || errno == EINTR;
-  if (!out_ok || !out_closed_ok) {
-    std::fprintf(stderr, "hopslope: error: writing standard output failed: %s\n",
-                 std::strerror(out_ok ? errno : out_errno));
+int finish(int rc, PrivateStdout& out) {
+  errno = 0;
+  if (!out.close()) {
+    std::fprintf(stderr, "hopslope: error: writing standard output failed: %s\n", std::strerror(errno));
     rc = rc == 0 ? 1 : rc;
   }
   std::cerr.flush();
@@ -130,13 +182,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   ::signal(SIGPIPE, SIG_IGN);  // a closed pipe is a write error we report, not a silent death
+  PrivateStdout out;
   int rc = 1;
   {
     SignalStop signals;
     rc = run_main(argc, argv, signals.flag());
-    if (rc == 0 && signals.flag()->load() != 0) rc = 128 + signals.flag()->load();
+    if (rc == 0 && signals.flag()->load() != 0) {
+      std::fprintf(stderr, "hopslope: interrupted by signal %d after the result was complete\n", signals.flag()->load());
+      rc = 128 + signals.flag()->load();
+    }
   }
-  return finish(rc);
+  return finish(rc, out);
 }
 
 namespace {

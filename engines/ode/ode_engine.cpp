@@ -211,7 +211,21 @@ class OdeEngine final : public Engine {
         mu_(opt_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static),
         restitution_(sc.ground.restitution) {
     const std::lock_guard<std::mutex> lock(ode_global_mutex());
-    if (!guarded(fault_, [&] { build(sc); })) {
+    // A guarded call jumps over the frames between it and ODE's report: no object with a
+    // destructor may live in them (the snapshot for prime_memory() is made outside).
+    bool built = false;
+    try {
+      built = guarded(fault_, [&] { build(sc); });
+      if (built) {
+        const EngineSnapshot start = save();
+        built = guarded(fault_, [&] { prime_memory(start); });
+      }
+    } catch (...) {
+      teardown();
+      throw;
+    }
+    if (!built) {
+      teardown();
       throw std::runtime_error(std::string("ode: cannot build the scene: ") + fault_.message);
     }
   }
@@ -220,16 +234,25 @@ class OdeEngine final : public Engine {
     // Guarded too: after an ODE error its objects may be inconsistent; should ODE complain
     // while they are destroyed, the rest is left rather than the process aborted.
     const std::lock_guard<std::mutex> lock(ode_global_mutex());
-    guarded(fault_, [&] {
-      dJointGroupDestroy(contacts_);
-      dSpaceDestroy(space_);  // destroys the geoms it holds (cleanup mode on by default)
-      dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
-      dWorldDestroy(world_);  // destroys the bodies and the Plane2D joints
-      dThreadingFreeImplementation(threading_);
-    });
+    teardown();
   }
   OdeEngine(const OdeEngine&) = delete;
   OdeEngine& operator=(const OdeEngine&) = delete;
+
+  // Destroys what exists, each call guarded: after an ODE error inside a step, ODE's own
+  // teardown may fail a check (a step's pending threading jobs: "m_job_list == NULL"); what
+  // cannot be freed then is left (tens of kB, once per failed engine) rather than the
+  // process aborted. The caller holds the lock.
+  void teardown() {
+    OdeFault ignored;  // the run is over; reports here change nothing
+    if (contacts_ != nullptr) guarded(ignored, [&] { dJointGroupDestroy(contacts_); });
+    if (space_ != nullptr) guarded(ignored, [&] { dSpaceDestroy(space_); });  // and its geoms
+    if (world_ != nullptr) {
+      guarded(ignored, [&] { dWorldSetStepThreadingImplementation(world_, nullptr, nullptr); });
+      guarded(ignored, [&] { dWorldDestroy(world_); });  // and the bodies and Plane2D joints
+    }
+    if (threading_ != nullptr) guarded(ignored, [&] { dThreadingFreeImplementation(threading_); });
+  }
 
   std::string_view name() const override { return kPrefix; }
 
@@ -256,10 +279,7 @@ class OdeEngine final : public Engine {
     // "likely to crash" when two worlds step in parallel, objects.h). Self-threaded:
     // the step runs in the calling thread.
     threading_ = dThreadingAllocateSelfThreadedImplementation();
-    if (threading_ == nullptr) {
-      dWorldDestroy(world_);
-      throw std::runtime_error("ode: dThreadingAllocateSelfThreadedImplementation failed");
-    }
+    if (threading_ == nullptr) throw std::runtime_error("ode: dThreadingAllocateSelfThreadedImplementation failed");
     dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
     dWorldSetGravity(world_, 0.0, -sc.sim.gravity_m_s2, 0.0);
     // Set before any joint is made: joint motors copy the world CFM when created.
@@ -299,9 +319,8 @@ class OdeEngine final : public Engine {
       c.fdir1[1] = slope_.tangent.z;
       c.fdir1[2] = 0.0;
     }
-    // Touch the joint group's arena and the stepper's memory once, here, so the first
-    // step() does not allocate them (see ENGINE.md, "allocation").
-    prime_memory();
+    // Then the constructor touches the joint group's arena and the stepper's memory once
+    // (prime_memory()), so the first step() does not allocate them (ENGINE.md, "allocation").
   }
 
   void step_world(const InternalForces& f) {
@@ -431,8 +450,7 @@ class OdeEngine final : public Engine {
   // of both steppers: allocates the joint group's arena and the working memory of both
   // steppers for the largest system this model has (2 bodies, 2 Plane2D, 2 contacts);
   // then the state is put back exactly.
-  void prime_memory() {
-    const EngineSnapshot s = save();
+  void prime_memory(const EngineSnapshot& s) {
     for (int pass = 0; pass < 2; ++pass) {
       for (int i = 0; i < 2; ++i) {
         dContact c = contact_[i];

@@ -58,6 +58,12 @@ bool HealthMonitor::fail(RunStatus s, const char* what, long long sample, double
   return false;
 }
 
+bool HealthMonitor::check_command(long long sample, double time_s, const Actuation& command) {
+  if (status_ != RunStatus::ok) return false;
+  if (finite(command.force_on_body_N)) return true;
+  return fail(RunStatus::diverged, "actuator command is not finite", sample, time_s);
+}
+
 void HealthMonitor::interrupt(long long sample, double time_s) {
   fail(RunStatus::interrupted, "stopped by a signal", sample, time_s);
 }

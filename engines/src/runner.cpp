@@ -18,6 +18,7 @@ long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metric
   long long n = 0;
   while (n < steps) {
     const Actuation act = comp.update(obs);
+    if (health != nullptr && !health->check_command(n + 1, obs.time_s, act)) break;
     engine.step(act);
     ++n;
     obs = engine.observe();

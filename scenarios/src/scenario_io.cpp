@@ -260,6 +260,7 @@ void check_keys(const json& j, std::initializer_list<std::string_view> allowed, 
   for (const auto& [key, value] : j.items()) {
     bool ok = false;
     for (auto a : allowed) ok = ok || key == a;
+    if (!ok && key.empty()) throw ParamError("scenario", "an empty key in " + where);
     if (!ok) throw ParamError(printable(key), "unknown key in " + where);
   }
 }

@@ -495,18 +495,26 @@ int cmd_compare(const CompareArgs& a) {
 
 int cmd_params() {
   const Scenario sc = load_scenario("slope30");
-  std::printf("%-22s %-8s %-14s %s\n", "key", "unit", "slope30", "meaning");
-  for (const ParamInfo& p : param_table())
-    std::printf("%-22s %-8s %-14s %s\n", p.key, p.unit, get_param(sc, p.key).c_str(), p.doc);
-  std::printf("\nEngine settings are set as <engine>.<key>=value; each engine lists its own in every run's "
-              "'engine_settings' (hopslope run --engine E --json).\nBuilt-in scenarios:");
-  for (const std::string& s : builtin_scenarios()) std::printf(" %s", s.c_str());
-  std::printf("\n");
+  char line[512];
+  std::snprintf(line, sizeof line, "%-22s %-8s %-14s %s\n", "key", "unit", "slope30", "meaning");
+  std::cout << line;
+  for (const ParamInfo& p : param_table()) {
+    std::snprintf(line, sizeof line, "%-22s %-8s %-14s %s\n", p.key, p.unit, get_param(sc, p.key).c_str(), p.doc);
+    std::cout << line;
+  }
+  std::cout << "\nEngine settings are set as <engine>.<key>=value; each engine lists its own in every run's "
+               "'engine_settings' (hopslope run --engine E --json).\nBuilt-in scenarios:";
+  for (const std::string& s : builtin_scenarios()) std::cout << " " << s;
+  std::cout << "\n";
   return 0;
 }
 
 int cmd_engines() {
-  for (const EngineInfo& e : engine_registry()) std::printf("%-8s %s\n", e.name, e.description);
+  char line[512];
+  for (const EngineInfo& e : engine_registry()) {
+    std::snprintf(line, sizeof line, "%-8s %s\n", e.name, e.description);
+    std::cout << line;
+  }
   return 0;
 }
 

@@ -36,6 +36,9 @@ class HealthMonitor {
   // during it. Returns false (and keeps the first failure) once a check fails.
   bool check(long long sample, const Observation& obs, const ContactReport& contact, const Actuation& applied,
              const Engine& engine);
+  // Before each sample: the command about to be applied. A non-finite command never
+  // reaches an engine (false: the run ends diverged at `sample`).
+  bool check_command(long long sample, double time_s, const Actuation& command);
   // Marks the run as stopped by a signal after `sample` samples.
   void interrupt(long long sample, double time_s);
 
