@@ -153,5 +153,28 @@ TEST(CompensatorOnCore, StepOneAndBothKeepTheHopperUpAndNearlyInPlace) {
   EXPECT_LE(both.metrics.peak_force_n, both.scenario.hopper.max_force_n);
 }
 
+TEST(CompensatorOnCore, SaysWhenTheFrictionConeLimitLeavesStepTwoNothingToDo) {
+  // 35° with the world's mu_s = 0.8 (the foot holds) but the compensator's assumed 0.6:
+  // tan 35° = 0.70 > 0.99 · 0.6, so its cone limit zeroes every stance command, `both`
+  // is exactly `step1`, and the telemetry says so. At 30° it does not.
+  Scenario sc = load_scenario("slope30");
+  set_param(sc, "slope_deg", "35");
+  set_param(sc, "mu_static", "0.8");
+  set_param(sc, "control", "step1");
+  const RunResult step1 = run_scenario(sc, "core");
+  set_param(sc, "control", "both");
+  const RunResult both = run_scenario(sc, "core");
+  EXPECT_GT(both.control.stance_ticks, 1000);
+  EXPECT_EQ(both.control.cone_zeroed_ticks, both.control.stance_ticks);
+  EXPECT_EQ(both.metrics.drift_m, step1.metrics.drift_m);
+  const std::string why = compensator_blocked_reason(both.control, both.scenario.control, 35.0);
+  EXPECT_NE(why.find("zeroed every stance command"), std::string::npos) << why;
+  EXPECT_EQ(compensator_blocked_reason(step1.control, step1.scenario.control, 35.0), "");  // step1 has no stance command
+
+  const RunResult at30 = run_mode("both", "0.006");
+  EXPECT_EQ(compensator_blocked_reason(at30.control, at30.scenario.control, 30.0), "");
+  EXPECT_LT(at30.control.cone_zeroed_ticks, at30.control.stance_ticks / 100);
+}
+
 }  // namespace
 }  // namespace hopslope
