@@ -340,9 +340,12 @@ if [ $asan -eq 0 ]; then
   done
 fi
 
-# ---- Fuzzed scenario files through the binary: exit 0 or 2, every 2 one line. ----
+# ---- Fuzzed scenario files through the binary: exit 0 or 2, every 2 one line (100 files;
+# 25 under ASan, where each start costs ~0.3 s). ----
 mkdir -p "$tmp/fz"
-"$fuzz" --write "$tmp/fz" 100
+nfuzz=100
+[ $asan -eq 1 ] && nfuzz=25
+"$fuzz" --write "$tmp/fz" $nfuzz > /dev/null
 bad=0
 for f in "$tmp/fz"/*.json; do
   timeout 60 "$bin" run --scenario "$f" --set duration_s=0.001 --json > /dev/null 2> "$tmp/stderr"
@@ -353,7 +356,7 @@ for f in "$tmp/fz"/*.json; do
     bad=$((bad + 1)); echo "  $f: exit $rc"
   fi
 done
-check "100 fuzzed scenario files: exit 0 or 2 with one line" test $bad -eq 0
+check "$nfuzz fuzzed scenario files: exit 0 or 2 with one line" test $bad -eq 0
 
 echo "reliability: $pass passed, $fail failed"
 test "$fail" -eq 0

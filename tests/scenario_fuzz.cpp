@@ -111,8 +111,13 @@ int main(int argc, char** argv) {
   for (; k < cases; ++k) {
     const std::string text = mutate(seeds[static_cast<std::size_t>(rng() % seeds.size())], rng);
     if (!write_dir.empty()) {
-      if (k >= write_count) return 0;
-      std::ofstream(write_dir + "/case_" + std::to_string(k) + ".json", std::ios::binary) << text;
+      if (k >= write_count) break;
+      std::ofstream f(write_dir + "/case_" + std::to_string(k) + ".json", std::ios::binary);
+      f << text;
+      if (!f) {
+        std::fprintf(stderr, "scenario_fuzz: cannot write into %s\n", write_dir.c_str());
+        return 1;
+      }
       continue;
     }
     const bool is_set = text.find("\"runs\"") != std::string::npos;
@@ -134,6 +139,11 @@ int main(int argc, char** argv) {
       ++k;
       break;
     }
+  }
+  if (!write_dir.empty()) {
+    std::printf("scenario_fuzz: wrote %lld cases (seed %llu) to %s\n", k, static_cast<unsigned long long>(seed),
+                write_dir.c_str());
+    return 0;
   }
   std::printf("scenario_fuzz: %lld cases (seed %llu): %lld loaded, %lld refused with a message, %lld failures\n", k,
               static_cast<unsigned long long>(seed), loaded, refused, failures);
