@@ -132,7 +132,7 @@ RunResult run_mode(const char* mode, const char* tilt) {
 
 TEST(CompensatorOnCore, WithoutControlTheHopperFallsFromPointZeroZeroSixDegrees) {
   const RunResult r = run_mode("none", "0.006");
-  EXPECT_TRUE(r.metrics.fell);  // SPEC §4: the uncontrolled system is unstable
+  EXPECT_TRUE(r.metrics.fell);  // docs/definition.md §4: the uncontrolled system is unstable
 }
 
 TEST(CompensatorOnCore, AlphaZeroIsExactlySymmetric) {

@@ -1,5 +1,5 @@
 #pragma once
-// The slope compensator of paper section IV.B (SPEC §5). It sees only an
+// The slope compensator of paper section IV.B (docs/definition.md §5). It sees only an
 // Observation and returns the actuator pair; it never knows which engine runs it.
 // docs/model.md maps every paper equation (6)–(14) to the functions here.
 #include <string>
