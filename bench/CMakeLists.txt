@@ -1,4 +1,4 @@
-# The Google Benchmark suite (issue 4): step throughput of every built engine, the
+# The Google Benchmark suite: step throughput of every built engine, the
 # adapter overhead against raw engine loops, and the core's single and batch rates.
 # Benchmarks only: nothing here is registered with ctest.
 

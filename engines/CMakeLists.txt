@@ -86,7 +86,7 @@ function(hopslope_raw_bench name source)
 endfunction()
 
 # ---- The registry: one line per engine. ----
-hopslope_engine(core   ON "the paper's discrete-time two-mass model (SPEC section 3)")
+hopslope_engine(core   ON "the paper's discrete-time two-mass model (docs/definition.md §3)")
 hopslope_engine(bullet ON "Bullet Physics 3, double precision (rigid spheres on a static plane)")
 hopslope_engine(ode    ON "Open Dynamics Engine 0.16, double precision")
 hopslope_engine(mujoco ON "MuJoCo 2.2.2 (Debian libmujoco-dev)")

@@ -1,4 +1,4 @@
-// The SPEC §7 conformance suite against the Bullet adapter, with Bullet's tolerances.
+// The docs/definition.md §7 conformance suite against the Bullet adapter, with Bullet's tolerances.
 // Bullet integrates semi-implicit Euler, so the integrator's analytic tolerances come from
 // semi_implicit_euler_tolerances() (conformance.hpp); before the first touchdown the
 // adapter is bitwise identical to core with integrator=semi_implicit_euler. Measured

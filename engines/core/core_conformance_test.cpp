@@ -1,6 +1,6 @@
 // Core's tolerances. The core is the reference: eq. (1) is exact for constant
 // acceleration, so free flight is on the parabola to rounding, and contact follows
-// the SPEC §3 rules to within one sample.
+// the docs/definition.md §3 rules to within one sample.
 #include "conformance.hpp"
 
 namespace hopslope::testing {

@@ -1,4 +1,4 @@
-// The conformance suite (SPEC §7) on the MuJoCo adapter, with MuJoCo's tolerances.
+// The conformance suite (docs/definition.md §7) on the MuJoCo adapter, with MuJoCo's tolerances.
 // MuJoCo's "Euler" is semi-implicit (v += a dt, then q += v_new dt), so the integrator's
 // analytic tolerances come from semi_implicit_euler_tolerances() (conformance.hpp); RK4
 // (mujoco.integrator = 1) would remove them. Measured values (this suite, default

@@ -1,4 +1,4 @@
-// The SPEC §7 conformance suite against the ODE adapter, with ODE's tolerances.
+// The docs/definition.md §7 conformance suite against the ODE adapter, with ODE's tolerances.
 // ODE integrates semi-implicit Euler, so the integrator's analytic tolerances come from
 // semi_implicit_euler_tolerances() (conformance.hpp). Measured values are in
 // engines/ode/ENGINE.md ("Conformance") and docs/results.md.

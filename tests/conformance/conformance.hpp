@@ -1,5 +1,5 @@
 #pragma once
-// The engine conformance suite (SPEC §7), run against every built engine.
+// The engine conformance suite (docs/definition.md §7), run against every built engine.
 // Each engine's folder instantiates it once with that engine's own tolerances:
 //
 //   #include "conformance.hpp"
@@ -43,7 +43,7 @@ struct ConformanceTolerances {
   // slope30: every engine matches core before the first touchdown.
   double pre_touchdown_vs_core_m = 1e-6;
   // slope30: the same, against core run with the integrator this engine uses (below),
-  // so that only the rebuilt scene and the contact detection are compared: issue 3's 1e-6 m.
+  // so that only the rebuilt scene and the contact detection are compared: the 1e-6 m target.
   double pre_touchdown_same_integrator_m = 1e-6;
   const char* integrator = "paper_eq1";  // core's integrator closest to this engine's
   // save(), 5000 steps, restore(), the same 5000 steps: max position difference.

@@ -1,4 +1,4 @@
-// The conformance suite: SPEC §7's analytic checks and the cross-engine match,
+// The conformance suite: docs/definition.md §7's analytic checks and the cross-engine match,
 // run against whichever engine the instantiating file names, with its tolerances.
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
 // The hopper's state and the pieces of physics shared by every engine: slope
-// geometry, the initial state, the leg spring and the actuator pair (SPEC §2).
+// geometry, the initial state, the leg spring and the actuator pair (docs/definition.md §2).
 // Engines differ only in integration, contact and friction; everything here is
 // computed once, by this code, from the state each engine reports.
 #include <cmath>
@@ -24,7 +24,7 @@ struct HopperState {
   Vec2 foot_vel_m_s;
 };
 
-// What every engine reports and the compensator sees (SPEC §5): no engine details.
+// What every engine reports and the compensator sees (docs/definition.md §5): no engine details.
 struct Observation {
   double time_s = 0.0;
   HopperState state;
@@ -49,7 +49,7 @@ struct Slope {
 };
 
 // The actuator command: +force_on_body_N on the body and its opposite on the foot
-// (one internal force pair, SPEC §2).
+// (one internal force pair, docs/definition.md §2).
 struct Actuation {
   Vec2 force_on_body_N;
 };
@@ -121,7 +121,7 @@ inline double mechanical_energy_j(const HopperDef& h, double g, const HopperStat
          0.5 * h.spring_k_n_per_m * stretch * stretch;
 }
 
-// SPEC §4 initial state: at rest; foot centre drop_height_m vertically above the surface
+// docs/definition.md §4 initial state: at rest; foot centre drop_height_m vertically above the surface
 // point beneath it; body at the rest length along the initial leg direction alpha0.
 inline HopperState initial_state(const Scenario& sc) {
   const double phi = deg_to_rad(sc.ground.slope_deg);
