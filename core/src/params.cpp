@@ -32,7 +32,7 @@ const std::vector<Row>& rows() {
       {{"drop_height_m", "m", "initial foot centre height above the surface point beneath it"}, HOPSLOPE_FIELD(initial.drop_height_m)},
       {{"tilt_deg", "deg", "initial leg tilt alpha0 from vertical, + = body uphill"}, HOPSLOPE_FIELD(initial.tilt_deg)},
       {{"foot_x_m", "m", "initial foot x"}, HOPSLOPE_FIELD(initial.foot_x_m)},
-      {{"leg_stretch_m", "m", "initial spring stretch: body starts at rest_length + this (0 = SPEC section 4)"}, HOPSLOPE_FIELD(initial.leg_stretch_m)},
+      {{"leg_stretch_m", "m", "initial spring stretch: body starts at rest_length + this (0 = docs/definition.md §4)"}, HOPSLOPE_FIELD(initial.leg_stretch_m)},
       {{"dt_s", "s", "sample time (5e-6 = 200 kHz)"}, HOPSLOPE_FIELD(sim.dt_s)},
       {{"duration_s", "s", "simulated time"}, HOPSLOPE_FIELD(sim.duration_s)},
       {{"gravity_m_s2", "m/s^2", "gravitational acceleration g"}, HOPSLOPE_FIELD(sim.gravity_m_s2)},

@@ -152,7 +152,7 @@ class BulletEngine final : public Engine {
         world_(&dispatcher_, &broadphase_, &solver_, &config_) {
     if (sc.ground.restitution != 0.0) {
       // Bullet's restitution acts only above m_restitutionVelocityThreshold and interacts
-      // with speculative contacts; SPEC slope30 needs 0, so anything else is refused.
+      // with speculative contacts; slope30 needs 0, so anything else is refused.
       throw ParamError("restitution", "the bullet adapter supports only 0 (plastic contact, like the core)");
     }
     mu_ = set_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static;

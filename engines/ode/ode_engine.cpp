@@ -5,7 +5,7 @@
 // mapped onto ODE's (X, Y) with gravity along −Y, and ODE's Z is hopslope's y (always 0).
 // Rotation: the same Plane2D joint removes rotation about X and Y; its angular motor, with
 // target velocity 0 and unbounded force, removes rotation about Z. The spheres therefore
-// cannot roll: friction at the foot acts on translation only (SPEC §2: it slides).
+// cannot roll: friction at the foot acts on translation only (docs/definition.md §2: it slides).
 // Contact: the slope is a static dCreatePlane geom; each step a simple space is collided,
 // the near callback makes one dContact joint per sphere touching the plane (ODE's
 // sphere–plane test makes one point) in a joint group emptied before the next collision.

@@ -353,7 +353,7 @@ int cmd_compare(const CompareArgs& a) {
       validate(s);
       req.push_back({"none a0=" + format_double(t), e, s, false});
     }
-  // SPEC §6: rigid engines use one Coulomb coefficient, mu_static by default; report
+  // docs/definition.md §6: rigid engines use one Coulomb coefficient, mu_static by default; report
   // runs with mu_kinetic too (engines that offer "<engine>.use_kinetic_mu").
   const std::size_t n_before_muk = req.size();
   for (const std::string& e : engines)

@@ -1,6 +1,6 @@
 #pragma once
 // Definition structs for one hopslope run. Every field carries its unit in its
-// name; defaults are the paper's robot and the `slope30` scenario (SPEC §2, §4).
+// name; defaults are the paper's robot and the `slope30` scenario (docs/definition.md §2, §4).
 // A Scenario is validated once, when it is created (validate()), never in a step.
 #include <map>
 #include <stdexcept>
@@ -41,7 +41,7 @@ struct InitialDef {
   double drop_height_m = 0.60;     // foot centre, vertically above the surface point beneath it
   double tilt_deg = 0.0;           // alpha0: leg angle from vertical, + = body uphill of foot
   double foot_x_m = 0.0;
-  double leg_stretch_m = 0.0;      // body starts at rest_length + this along the leg (0: SPEC §4)
+  double leg_stretch_m = 0.0;      // body starts at rest_length + this along the leg (0: docs/definition.md §4)
 };
 
 enum class Integrator { paper_eq1, semi_implicit_euler };
@@ -58,7 +58,7 @@ struct SimDef {
 enum class ControlMode { none, step1, damping, both };
 enum class ImpactModel { sticking, normal };
 
-// The compensator of paper section IV.B / SPEC §5. Defaults are the paper's values
+// The compensator of paper section IV.B / docs/definition.md §5. Defaults are the paper's values
 // where it gives one; docs/model.md says where each other default comes from.
 struct ControlDef {
   ControlMode mode = ControlMode::none;
