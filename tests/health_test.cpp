@@ -81,7 +81,7 @@ RunResult run(const std::string& engine, const std::vector<std::string>& sets) {
   return run_scenario(sc, engine);
 }
 
-// The blow-ups of the issue: a sample of 10 ms on every engine (the leg spring's
+// Known blow-ups: a sample of 10 ms on every engine (the leg spring's
 // omega*dt = 3.2: semi-implicit Euler is unstable, the core's impact sinks the foot), the
 // core with k = 1e6 (eq. (1) pumps the 14 krad/s oscillation), MuJoCo with an undamped
 // soft contact. Each ends `diverged`, before any fall, with no drift.
