@@ -1,7 +1,8 @@
-// The core model's own speed: core_step() (the reference, state through memory every
-// sample), core_run() (the same arithmetic with the state in registers) and CoreBatch
-// (many hoppers, SIMD lanes, 1 or 2 threads). All three give the same bits
-// (tests/core_batch_test.cpp); here only their speed is measured.
+// The core model's own speed: core_step() (one sample per call, the state through
+// memory), core_run() (many samples, the state in registers) and CoreBatch (many
+// hoppers, SIMD lanes, 1 or 2 threads). All three run the one kernel in
+// core/src/core_kernel.hpp and give the same bits (tests/core_batch_test.cpp); here only
+// their speed is measured.
 #include <string>
 #include <vector>
 

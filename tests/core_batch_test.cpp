@@ -1,6 +1,9 @@
-// The fast core paths (core_run, CoreBatch on every ISA this CPU has, 1 and 2 threads)
-// give bitwise the same trajectories as core_step() on slope30. A correctness test,
-// not a timing test: nothing here depends on the machine's speed.
+// Every core path (core_step, core_run, CoreBatch on every ISA this CPU has, 1 and 2
+// threads) gives bitwise the same trajectories on slope30 as an independent reference:
+// the model's rules written out branch by branch below (reference_step). core_step,
+// core_run and CoreBatch share one kernel (core/src/core_kernel.hpp), so comparing them
+// only with each other would prove little. A correctness test, not a timing test:
+// nothing here depends on the machine's speed.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -40,6 +43,90 @@ std::string diff(const CoreState& a, const CoreState& b) {
   return "";
 }
 
+// ---- TEST-ONLY reference implementation. ----
+// One sample of the core model written straightforwardly: Vec2 arithmetic, one branch
+// per contact rule, nothing shared with core/src/core_kernel.hpp except internal_forces()
+// (hopper.hpp, the spring of every engine). It must do the kernel's IEEE operations in
+// the same order, since the tests compare bits: a deliberate change to the physics is
+// made in the kernel and here.
+double ref_sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+
+void reference_step(const CoreModel& m, CoreState& st, const Actuation& act) {
+  const HopperDef& h = m.hopper;
+  const Slope& sl = m.slope;
+  const double dt = m.dt_s;
+  const Vec2 gravity{0.0, -m.gravity_m_s2};
+  HopperState& s = st.s;
+
+  // Stage 1 — forces: gravity, spring (eqs. 2–3), actuator pair.
+  const InternalForces f = internal_forces(h, s, act);
+  const Vec2 body_a = gravity + f.on_body_N / h.body_mass_kg;
+  const Vec2 foot_force = h.foot_mass_kg * gravity + f.on_foot_N;  // F, without the ground
+  const Vec2 vf = s.foot_vel_m_s;
+
+  // Stage 2 — contact.
+  Vec2 foot_a{};
+  bool stops = false;
+  st.touchdown = false;
+  st.sliding = false;
+  st.normal_force_N = 0.0;
+  if (st.phase == ContactPhase::flight) {
+    if (sl.clearance(s.foot_pos_m, h.foot_radius_m) <= 0.0 && dot(sl.normal, vf) < 0.0) {
+      // Touchdown, eq. (4): a_f = −v_f/Δt.
+      stops = true;
+      st.phase = ContactPhase::stance;
+      st.touchdown = true;
+      st.normal_force_N = -dot(sl.normal, foot_force) - h.foot_mass_kg * dot(sl.normal, vf) / dt;
+    } else {
+      foot_a = foot_force / h.foot_mass_kg;
+    }
+  } else {
+    const double normal = -dot(sl.normal, foot_force);
+    if (normal <= 0.0) {
+      // Liftoff: the ground cannot pull.
+      foot_a = foot_force / h.foot_mass_kg;
+      st.phase = ContactPhase::flight;
+    } else {
+      st.normal_force_N = normal;
+      const double ft = dot(sl.tangent, foot_force);
+      const double vt = dot(sl.tangent, vf);
+      if (vt == 0.0 && std::abs(ft) <= m.mu_static * normal) {
+        stops = true;  // sticks
+      } else {
+        st.sliding = true;
+        const double dir = vt != 0.0 ? ref_sign(vt) : ref_sign(ft);
+        const double at = (ft - m.mu_kinetic * normal * dir) / h.foot_mass_kg;
+        if (vt != 0.0 && ref_sign(vt + at * dt) != ref_sign(vt)) stops = true;  // slip would reverse
+        else foot_a = at * sl.tangent;
+      }
+    }
+  }
+
+  // Stage 3 — integration.
+  if (m.integrator == Integrator::paper_eq1) {
+    s.body_pos_m += dt * s.body_vel_m_s + (0.5 * dt * dt) * body_a;
+    s.body_vel_m_s += dt * body_a;
+    if (stops) {
+      s.foot_pos_m += (0.5 * dt) * s.foot_vel_m_s;  // eq. (1) with a = −v/Δt
+      s.foot_vel_m_s = {};
+    } else {
+      s.foot_pos_m += dt * s.foot_vel_m_s + (0.5 * dt * dt) * foot_a;
+      s.foot_vel_m_s += dt * foot_a;
+    }
+  } else {
+    s.body_vel_m_s += dt * body_a;
+    s.body_pos_m += dt * s.body_vel_m_s;
+    if (stops) {
+      s.foot_vel_m_s = {};
+    } else {
+      s.foot_vel_m_s += dt * foot_a;
+      s.foot_pos_m += dt * s.foot_vel_m_s;
+    }
+  }
+  ++st.sample;
+  st.time_s = static_cast<double>(st.sample) * dt;
+}
+
 struct Coverage {
   long long touchdowns = 0, sticks = 0, slides = 0, liftoffs = 0;
 };
@@ -53,12 +140,12 @@ Scenario slope30_with(double tilt_deg, double drop_m, Integrator integ) {
   return sc;
 }
 
-// Reference: core_step() one sample at a time; the state after every `chunk` samples.
+// The reference one sample at a time; the state after every `chunk` samples.
 std::vector<CoreState> reference(const CoreModel& m, CoreState st, long long steps, long long chunk, Coverage* cov) {
   std::vector<CoreState> out;
   for (long long n = 1; n <= steps; ++n) {
     const ContactPhase before = st.phase;
-    core_step(m, st, Actuation{});
+    reference_step(m, st, Actuation{});
     if (cov != nullptr) {
       cov->touchdowns += st.touchdown;
       cov->slides += st.sliding;
@@ -70,7 +157,54 @@ std::vector<CoreState> reference(const CoreModel& m, CoreState st, long long ste
   return out;
 }
 
-TEST(CoreBatch, CoreRunIsBitwiseCoreStep) {
+TEST(CoreBatch, CoreStepIsBitwiseReference) {
+  for (Integrator integ : {Integrator::paper_eq1, Integrator::semi_implicit_euler}) {
+    for (double tilt : {0.0, 0.006, 1.0, 5.0}) {
+      const Scenario sc = slope30_with(tilt, 0.60, integ);
+      const CoreModel m = make_core_model(sc);
+      const long long steps = std::llround(sc.sim.duration_s / sc.sim.dt_s);
+      Coverage cov;
+      CoreState a = make_core_state(m, sc), b = a;
+      for (long long n = 1; n <= steps; ++n) {
+        const ContactPhase before = b.phase;
+        core_step(m, a, Actuation{});
+        reference_step(m, b, Actuation{});
+        cov.touchdowns += b.touchdown;
+        cov.slides += b.sliding;
+        cov.sticks += b.phase == ContactPhase::stance && !b.touchdown && !b.sliding;
+        cov.liftoffs += before == ContactPhase::stance && b.phase == ContactPhase::flight;
+        const std::string d = diff(a, b);
+        ASSERT_EQ(d, "") << "tilt " << tilt << " integrator " << to_string(integ) << " sample " << n;
+      }
+      if (tilt == 5.0) {
+        EXPECT_GT(cov.touchdowns, 0);
+        EXPECT_GT(cov.sticks, 0);
+        EXPECT_GT(cov.slides, 0);
+        EXPECT_GT(cov.liftoffs, 0);
+      }
+    }
+  }
+}
+
+TEST(CoreBatch, ReferenceCatchesAChangedBranch) {
+  // The comparison can fail: a reference whose kinetic friction is off by one ulp departs
+  // from core_step() within the slide of the first landing.
+  Scenario sc = slope30_with(5.0, 0.60, Integrator::paper_eq1);
+  CoreModel m = make_core_model(sc);
+  CoreModel off = m;
+  off.mu_kinetic = std::nextafter(m.mu_kinetic, 1.0);
+  CoreState a = make_core_state(m, sc), b = a;
+  bool differed = false;
+  const long long steps = std::llround(sc.sim.duration_s / sc.sim.dt_s);
+  for (long long n = 0; n < steps && !differed; ++n) {
+    core_step(m, a, Actuation{});
+    reference_step(off, b, Actuation{});
+    differed = diff(a, b) != "";
+  }
+  EXPECT_TRUE(differed);
+}
+
+TEST(CoreBatch, CoreRunIsBitwiseReference) {
   for (Integrator integ : {Integrator::paper_eq1, Integrator::semi_implicit_euler}) {
     for (double tilt : {0.0, 0.006, 1.0, 5.0}) {
       const Scenario sc = slope30_with(tilt, 0.60, integ);
@@ -167,7 +301,7 @@ TEST(CoreBatch, BatchWithCompensatorIsBitwiseSingleRuns) {
     for (long long n = 0; n < kSteps; ++n) {
       for (std::size_t i = 0; i < kLanes; ++i) {
         const CoreState& s = single[i];
-        core_step(m, single[i], comp_single[i].update({s.time_s, s.s, s.phase, m.slope.phi_rad}));
+        reference_step(m, single[i], comp_single[i].update({s.time_s, s.s, s.phase, m.slope.phi_rad}));
         const CoreState b = batch.state(i);
         batch.set_actuation(i, comp_batch[i].update({b.time_s, b.s, b.phase, m.slope.phi_rad}));
         stance_samples += single[i].phase == ContactPhase::stance;

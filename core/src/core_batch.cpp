@@ -1,20 +1,16 @@
 // Fast, bitwise-identical paths for core_step() (see core_batch.hpp).
 //
-// One kernel, written once as a template over a "lane" type: `double` for one hopper
-// (core_run) or a GCC vector of 2, 4 or 8 doubles (SSE2, AVX2, AVX-512) for the batch.
-// It is core_accelerations() + core_step() with the branches turned into masks: every
-// lane computes the same IEEE operations in the same order as the scalar code, so the
-// results are the same bits. The operations that only some lanes need (the sliding
-// branch's divide, the free foot's divide) are skipped when no lane of the vector needs
-// them. The ISA-specific wrappers carry a target attribute and `flatten`, so the
-// generic kernel is compiled inside each with that ISA's registers; the CPU is asked
-// at run time which one to use.
+// The physics is core_kernel.hpp's step_lane(), the same template core_step() runs on a
+// `double` lane. Here it runs on a `double` lane kept in registers over many samples
+// (core_run) and on GCC vectors of 2, 4 or 8 doubles (SSE2, AVX2, AVX-512) for the batch.
+// The ISA-specific wrappers carry a target attribute and `flatten`, so the generic kernel
+// is compiled inside each with that ISA's registers; the CPU is asked at run time which
+// one to use.
 #include "hopslope/core_batch.hpp"
 
 #include <immintrin.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 #include <thread>
 
@@ -22,26 +18,18 @@
 // ISA than the translation unit's default; the psABI note about that is moot (everything
 // is inlined into the target-specific wrappers, nothing crosses a library boundary).
 #pragma GCC diagnostic ignored "-Wpsabi"
+// After the pragma: the kernel templates are instantiated with the vector lanes below.
+#include "core_kernel.hpp"
 
 namespace hopslope {
 namespace {
 
-// ---- Lane types. ----
-struct ScalarOps {
-  using V = double;
-  using M = bool;
-  static constexpr int width = 1;
-  static V splat(double x) { return x; }
-  static V sqrt(V x) { return std::sqrt(x); }
-  static V abs(V x) { return std::abs(x); }
-  static V sel(M m, V a, V b) { return m ? a : b; }
-  static bool any(M m) { return m; }
-  static M mand(M a, M b) { return a && b; }
-  static M mor(M a, M b) { return a || b; }
-  static M mnot(M a) { return !a; }
-  static M load_mask(const long long* p) { return *p != 0; }
-  static void store_mask(long long* p, M m) { *p = m ? ~0LL : 0LL; }
-};
+// ---- Vector lanes (the `double` lane, ScalarOps, is in core_kernel.hpp). ----
+using core_kernel::Consts;
+using core_kernel::Lane;
+using core_kernel::ScalarOps;
+using core_kernel::consts_of;
+using core_kernel::step_lane;
 
 template <class Vec>
 struct VecOpsBase {
@@ -101,133 +89,6 @@ struct Avx512Ops : VecOpsBase<v8d> {
     return _mm512_test_epi64_mask(v, v) != 0;
   }
 };
-
-// ---- The model's constants, each computed exactly as core_step() computes it. ----
-struct Consts {
-  double neg_k, d0, mb, mf, gbx, gbz, gfx, gfz, rho, nx, nz, tx, tz, mus, muk, dt, half_dt, half_dt2;
-  bool eq1;
-};
-
-Consts consts_of(const CoreModel& m) {
-  const HopperDef& h = m.hopper;
-  Consts c{};
-  c.neg_k = -h.spring_k_n_per_m;
-  c.d0 = h.rest_length_m;
-  c.mb = h.body_mass_kg;
-  c.mf = h.foot_mass_kg;
-  c.gbx = 0.0;                          // gravity = {0, -g}
-  c.gbz = -m.gravity_m_s2;
-  c.gfx = h.foot_mass_kg * 0.0;         // foot_mass * gravity
-  c.gfz = h.foot_mass_kg * -m.gravity_m_s2;
-  c.rho = h.foot_radius_m;
-  c.nx = m.slope.normal.x;
-  c.nz = m.slope.normal.z;
-  c.tx = m.slope.tangent.x;
-  c.tz = m.slope.tangent.z;
-  c.mus = m.mu_static;
-  c.muk = m.mu_kinetic;
-  c.dt = m.dt_s;
-  c.half_dt = 0.5 * m.dt_s;
-  c.half_dt2 = 0.5 * m.dt_s * m.dt_s;
-  c.eq1 = m.integrator == Integrator::paper_eq1;
-  return c;
-}
-
-template <class O>
-struct Lane {
-  typename O::V bpx, bpz, bvx, bvz, fpx, fpz, fvx, fvz, actx, actz;
-  typename O::M stance;
-  // Diagnostics of the last sample (written only by a step with kDiag).
-  typename O::V normal;
-  typename O::M touchdown, sliding;
-};
-
-template <class O>
-typename O::V sign_of(typename O::V v) {
-  const typename O::V one = O::splat(1.0), minus_one = O::splat(-1.0), zero = O::splat(0.0);
-  return O::sel(v > 0.0, one, O::sel(v < 0.0, minus_one, zero));
-}
-
-// One sample of core_step() on every lane of `s`. kDiag: also write the diagnostics
-// (touchdown force, flags), which nothing inside the loop reads.
-template <class O, bool kEq1, bool kDiag>
-inline void step_lane(const Consts& c, Lane<O>& s) {
-  using V = typename O::V;
-  using M = typename O::M;
-  const V zero = O::splat(0.0);
-
-  // Stage 1 — spring (internal_forces) and actuator pair.
-  const V dx = s.bpx - s.fpx;
-  const V dz = s.bpz - s.fpz;
-  const V len = O::sqrt(dx * dx + dz * dz);
-  const V scale = (c.neg_k * (len - c.d0)) / len;
-  const M has_len = len > 0.0;
-  const V sbx = O::sel(has_len, scale * dx, zero);
-  const V sbz = O::sel(has_len, scale * dz, zero);
-  const V abx = c.gbx + (sbx + s.actx) / c.mb;
-  const V abz = c.gbz + (sbz + s.actz) / c.mb;
-  const V ffx = c.gfx + (-sbx - s.actx);  // non-contact force on the foot
-  const V ffz = c.gfz + (-sbz - s.actz);
-
-  // Stage 2 — contact of the foot.
-  const M flight = O::mnot(s.stance);
-  const V clear = (c.nx * s.fpx + c.nz * s.fpz) - c.rho;
-  const V nv = c.nx * s.fvx + c.nz * s.fvz;
-  const M td = O::mand(flight, O::mand(clear <= 0.0, nv < 0.0));
-  const V normal = -(c.nx * ffx + c.nz * ffz);
-  const M lift = O::mand(s.stance, normal <= 0.0);
-  const M in_stance = O::mand(s.stance, O::mnot(lift));
-  const V ft = c.tx * ffx + c.tz * ffz;
-  const V vt = c.tx * s.fvx + c.tz * s.fvz;
-  const M vt_zero = vt == 0.0;
-  const M stick = O::mand(in_stance, O::mand(vt_zero, O::abs(ft) <= c.mus * normal));
-  const M slide = O::mand(in_stance, O::mnot(stick));
-  const M free_foot = O::mor(O::mand(flight, O::mnot(td)), lift);
-
-  V afx = zero, afz = zero;
-  M stops = O::mor(td, stick);
-  if (O::any(free_foot)) {
-    afx = O::sel(free_foot, ffx / c.mf, afx);
-    afz = O::sel(free_foot, ffz / c.mf, afz);
-  }
-  if (O::any(slide)) {
-    const V dir = O::sel(vt_zero, sign_of<O>(ft), sign_of<O>(vt));
-    const V at = (ft - c.muk * normal * dir) / c.mf;
-    const M reverse = O::mand(slide, O::mand(O::mnot(vt_zero), sign_of<O>(vt + at * c.dt) != sign_of<O>(vt)));
-    stops = O::mor(stops, reverse);
-    const M moves = O::mand(slide, O::mnot(reverse));
-    afx = O::sel(moves, at * c.tx, afx);
-    afz = O::sel(moves, at * c.tz, afz);
-  }
-  if constexpr (kDiag) {
-    const V td_normal = normal - (c.mf * nv) / c.dt;
-    s.normal = O::sel(td, td_normal, O::sel(in_stance, normal, zero));
-    s.touchdown = td;
-    s.sliding = slide;
-  }
-  s.stance = O::mor(td, in_stance);
-
-  // Stage 3 — integration.
-  if constexpr (kEq1) {
-    s.bpx = s.bpx + (c.dt * s.bvx + c.half_dt2 * abx);
-    s.bpz = s.bpz + (c.dt * s.bvz + c.half_dt2 * abz);
-    s.bvx = s.bvx + c.dt * abx;
-    s.bvz = s.bvz + c.dt * abz;
-    s.fpx = O::sel(stops, s.fpx + c.half_dt * s.fvx, s.fpx + (c.dt * s.fvx + c.half_dt2 * afx));
-    s.fpz = O::sel(stops, s.fpz + c.half_dt * s.fvz, s.fpz + (c.dt * s.fvz + c.half_dt2 * afz));
-    s.fvx = O::sel(stops, zero, s.fvx + c.dt * afx);
-    s.fvz = O::sel(stops, zero, s.fvz + c.dt * afz);
-  } else {
-    s.bvx = s.bvx + c.dt * abx;
-    s.bvz = s.bvz + c.dt * abz;
-    s.bpx = s.bpx + c.dt * s.bvx;
-    s.bpz = s.bpz + c.dt * s.bvz;
-    s.fvx = O::sel(stops, zero, s.fvx + c.dt * afx);
-    s.fvz = O::sel(stops, zero, s.fvz + c.dt * afz);
-    s.fpx = O::sel(stops, s.fpx, s.fpx + c.dt * s.fvx);
-    s.fpz = O::sel(stops, s.fpz, s.fpz + c.dt * s.fvz);
-  }
-}
 
 // `steps` samples on J interleaved vectors (independent dependency chains that the
 // out-of-order core overlaps); the diagnostics only on the last sample.
@@ -289,7 +150,7 @@ inline void batch_kernel(const Consts& c, const Soa& a, std::size_t first, std::
   for (std::size_t i = first; i < last; i += group) {
     Lane<O> s[J];
     for (int j = 0; j < J; ++j) load_lane<O>(a, i + static_cast<std::size_t>(j * O::width), s[j]);
-    if (c.eq1) run_lanes<O, true, J>(c, s, steps);
+    if (c.eq1()) run_lanes<O, true, J>(c, s, steps);
     else run_lanes<O, false, J>(c, s, steps);
     for (int j = 0; j < J; ++j) store_lane<O>(a, i + static_cast<std::size_t>(j * O::width), s[j]);
   }
@@ -322,18 +183,10 @@ constexpr std::size_t kMaxGroup = 8 * kInterleave;  // widest vector times the i
 void core_run(const CoreModel& m, CoreState& st, const Actuation& act, long long steps) {
   if (steps <= 0) return;
   const Consts c = consts_of(m);
-  Lane<ScalarOps> s[1];
-  s[0] = {st.s.body_pos_m.x, st.s.body_pos_m.z, st.s.body_vel_m_s.x, st.s.body_vel_m_s.z,
-          st.s.foot_pos_m.x, st.s.foot_pos_m.z, st.s.foot_vel_m_s.x, st.s.foot_vel_m_s.z,
-          act.force_on_body_N.x, act.force_on_body_N.z, st.phase == ContactPhase::stance,
-          st.normal_force_N, st.touchdown, st.sliding};
-  if (c.eq1) run_lanes<ScalarOps, true, 1>(c, s, steps);
+  Lane<ScalarOps> s[1] = {core_kernel::lane_of(st, act)};
+  if (c.eq1()) run_lanes<ScalarOps, true, 1>(c, s, steps);
   else run_lanes<ScalarOps, false, 1>(c, s, steps);
-  st.s = {{s[0].bpx, s[0].bpz}, {s[0].bvx, s[0].bvz}, {s[0].fpx, s[0].fpz}, {s[0].fvx, s[0].fvz}};
-  st.phase = s[0].stance ? ContactPhase::stance : ContactPhase::flight;
-  st.normal_force_N = s[0].normal;
-  st.touchdown = s[0].touchdown;
-  st.sliding = s[0].sliding;
+  core_kernel::store_lane(s[0], st);
   st.sample += steps;
   st.time_s = static_cast<double>(st.sample) * m.dt_s;
 }

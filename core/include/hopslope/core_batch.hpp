@@ -1,12 +1,14 @@
 #pragma once
-// Fast paths for the core model (SPEC §3), bit-for-bit identical to core_step():
+// Fast paths for the core model, bit-for-bit identical to core_step() because they run
+// its kernel (core/src/core_kernel.hpp, the one place the physics is written):
 //  - core_run(): many samples of one hopper with the actuation held, the state kept
 //    in registers instead of going through memory every sample.
 //  - CoreBatch: many independent hoppers of one CoreModel, stored as structure of
 //    arrays and stepped with SIMD (AVX-512, AVX2 or SSE2, chosen at run time) on
 //    several threads. Each lane does exactly the IEEE operations of core_step(), in
 //    the same order (no FMA, no reciprocals, correctly rounded sqrt and divide), so
-//    every lane's trajectory equals a single run's bit for bit (tests/core_batch_test.cpp).
+//    every lane's trajectory equals a single run's bit for bit (tests/core_batch_test.cpp
+//    checks both against an independent reference).
 // Nothing here allocates while stepping.
 #include <cstddef>
 #include <vector>

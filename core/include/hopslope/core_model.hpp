@@ -1,6 +1,8 @@
 #pragma once
-// The paper's own discrete-time two-mass model (SPEC §3), as a const model and a
-// mutable state: core_step(model, state, actuation). It allocates nothing.
+// The paper's own discrete-time two-mass model, as a const model and a mutable state:
+// core_step(model, state, actuation). It allocates nothing. The physics of a sample is
+// written once, in core/src/core_kernel.hpp, and shared by core_step(),
+// core_accelerations(), core_run() and CoreBatch (core_batch.hpp).
 #include "hopslope/hopper.hpp"
 #include "hopslope/params.hpp"
 
@@ -44,10 +46,12 @@ struct CoreAccel {
   bool sliding = false;
 };
 
-// Stages 1–2 (forces and contact) of SPEC §3 at the state `st`; reads only.
+// Stages 1–2 (forces, then contact) at the state `st`, as core_step() computes them;
+// reads only. For inspection and tests: core_step() does not call it.
 CoreAccel core_accelerations(const CoreModel& m, const CoreState& st, const Actuation& act);
 
-// One sample: stages 1–2, then stage 3 (integration, paper eq. 1 by default).
+// One sample: stages 1–2, then stage 3 (integration, paper eq. 1 by default): the
+// shared kernel on one `double` lane.
 void core_step(const CoreModel& m, CoreState& st, const Actuation& act);
 
 }  // namespace hopslope
