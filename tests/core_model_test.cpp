@@ -1,4 +1,4 @@
-// The core model against hand-computed values and SPEC §3's rules, one at a time.
+// The core model against hand-computed values and the rules of docs/definition.md §3, one at a time.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -100,7 +100,7 @@ TEST(CoreModel, StickSlipThresholdAtMuEqualsTanPhi) {
   EXPECT_FALSE(stance_with_force(0.6, tan30).sliding);
   EXPECT_FALSE(stance_with_force(tan30 + 1e-9, tan30).sliding);
   EXPECT_TRUE(stance_with_force(tan30 - 1e-9, tan30).sliding);
-  // At the boundary |F_t| = mu_s·N it holds (SPEC: |F_t| <= mu_s N stays put).
+  // At the boundary |F_t| = mu_s·N it holds (definition §3: |F_t| <= mu_s N stays put).
   EXPECT_FALSE(stance_with_force(0.5, 0.5 * (1.0 - 1e-12)).sliding);
   EXPECT_TRUE(stance_with_force(0.5, 0.5 + 1e-9).sliding);
 }

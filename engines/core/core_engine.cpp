@@ -1,4 +1,4 @@
-// The core model (SPEC §3) behind the Engine interface: a thin adapter over
+// The core model (docs/definition.md §3) behind the Engine interface: a thin adapter over
 // hopslope_core's core_step(), the same shape as every other engine.
 #include <memory>
 
@@ -57,7 +57,7 @@ class CoreEngine final : public Engine {
   std::vector<EngineSetting> settings() const override {
     return {{"core.integrator", to_string(model_.integrator), "paper_eq1 = paper eq. (1)"},
             {"core.impact", "plastic (paper eq. 4: a_f = -v_f/dt)", "restitution must be 0"},
-            {"core.friction", "Coulomb, mu_static to hold, mu_kinetic to slide", "SPEC section 3"},
+            {"core.friction", "Coulomb, mu_static to hold, mu_kinetic to slide", "docs/definition.md section 3"},
             {"core.contact", "unilateral: liftoff when N = -n.F <= 0; no position correction", ""}};
   }
 
