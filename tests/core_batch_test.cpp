@@ -301,9 +301,9 @@ TEST(CoreBatch, BatchWithCompensatorIsBitwiseSingleRuns) {
     for (long long n = 0; n < kSteps; ++n) {
       for (std::size_t i = 0; i < kLanes; ++i) {
         const CoreState& s = single[i];
-        reference_step(m, single[i], comp_single[i].update({s.time_s, s.s, s.phase, m.slope.phi_rad}));
+        reference_step(m, single[i], comp_single[i].update({s.time_s, s.s, s.phase}));
         const CoreState b = batch.state(i);
-        batch.set_actuation(i, comp_batch[i].update({b.time_s, b.s, b.phase, m.slope.phi_rad}));
+        batch.set_actuation(i, comp_batch[i].update({b.time_s, b.s, b.phase}));
         stance_samples += single[i].phase == ContactPhase::stance;
       }
       batch.run(1, 1, isa);

@@ -219,14 +219,12 @@ class BulletEngine final : public Engine {
   }
 
   Observation observe() const override {
-    return {time_s_, state(), foot_impulse_ > 0.0 ? ContactPhase::stance : ContactPhase::flight,
-            slope_.phi_rad};
+    return {time_s_, state(), foot_impulse_ > 0.0 ? ContactPhase::stance : ContactPhase::flight};
   }
 
   ContactReport contact() const override {
     const HopperState s = state();
     ContactReport r;
-    r.foot_in_contact = foot_impulse_ > 0.0;
     r.normal_force_N = foot_impulse_ / dt_s_;
     const double c = slope_.clearance(s.foot_pos_m, hopper_.foot_radius_m);
     r.penetration_m = c < 0.0 ? -c : 0.0;

@@ -19,12 +19,11 @@ class CoreEngine final : public Engine {
   void step(const Actuation& act) override { core_step(model_, state_, act); }
 
   Observation observe() const override {
-    return {state_.time_s, state_.s, state_.phase, model_.slope.phi_rad};
+    return {state_.time_s, state_.s, state_.phase};
   }
 
   ContactReport contact() const override {
     ContactReport r;
-    r.foot_in_contact = state_.phase == ContactPhase::stance;
     r.normal_force_N = state_.normal_force_N;
     const double c = model_.slope.clearance(state_.s.foot_pos_m, model_.hopper.foot_radius_m);
     r.penetration_m = c < 0.0 ? -c : 0.0;

@@ -387,13 +387,11 @@ class MujocoEngine final : public Engine {
   }
 
   Observation observe() const override {
-    return {data_->time, state(), normal_force_N_ > 0.0 ? ContactPhase::stance : ContactPhase::flight,
-            slope_.phi_rad};
+    return {data_->time, state(), normal_force_N_ > 0.0 ? ContactPhase::stance : ContactPhase::flight};
   }
 
   ContactReport contact() const override {
     ContactReport r;
-    r.foot_in_contact = normal_force_N_ > 0.0;
     r.normal_force_N = normal_force_N_;
     const double c = slope_.clearance(state().foot_pos_m, hopper_.foot_radius_m);
     r.penetration_m = c < 0.0 ? -c : 0.0;

@@ -345,12 +345,11 @@ class OdeEngine final : public Engine {
 
  public:
   Observation observe() const override {
-    return {time_s_, state(), foot_normal_N_ > 0.0 ? ContactPhase::stance : ContactPhase::flight, slope_.phi_rad};
+    return {time_s_, state(), foot_normal_N_ > 0.0 ? ContactPhase::stance : ContactPhase::flight};
   }
 
   ContactReport contact() const override {
     ContactReport r;
-    r.foot_in_contact = foot_normal_N_ > 0.0;
     r.normal_force_N = foot_normal_N_;
     const double c = slope_.clearance(foot_pos(), hopper_.foot_radius_m);
     r.penetration_m = c < 0.0 ? -c : 0.0;

@@ -28,8 +28,7 @@ struct HopperState {
 struct Observation {
   double time_s = 0.0;
   HopperState state;
-  ContactPhase phase = ContactPhase::flight;
-  double slope_rad = 0.0;
+  ContactPhase phase = ContactPhase::flight;  // the contact flag; the hop cycle (hop_cycle.hpp) reads phases from it
 };
 
 // The slope plane through the origin, rising at phi toward +x.

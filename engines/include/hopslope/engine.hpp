@@ -14,7 +14,6 @@ namespace hopslope {
 
 // Contact diagnostics for metrics and reports; not shown to the compensator.
 struct ContactReport {
-  bool foot_in_contact = false;
   double normal_force_N = 0.0;     // ground on foot over the last sample (impulse / dt)
   double penetration_m = 0.0;      // max(0, −clearance) of the foot
   bool body_touched_ground = false;  // rigid engines: the body sphere hit the slope
