@@ -8,6 +8,7 @@
 
 #include <array>
 #include <csetjmp>
+#include <utility>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -19,6 +20,7 @@
 #include <string>
 
 #include "hopslope/engine.hpp"
+#include "hopslope/engine_fault.hpp"
 
 namespace hopslope {
 namespace {
@@ -50,17 +52,10 @@ std::mutex& mujoco_global_mutex() {
   return m;
 }
 
-struct MujocoFault {
-  char message[256] = {};
-  bool raised = false;  // a warning or an error was reported
-  bool broken = false;  // an error: MuJoCo's call was left by a jump (mjData is only freed after it)
-  std::jmp_buf* jump = nullptr;
-};
-
-MujocoFault*& current_fault() {
-  thread_local MujocoFault* f = nullptr;
-  return f;
-}
+// A warning or an error reported by MuJoCo; after an error (broken) the mjData is only freed.
+using MujocoFault = EngineFault;
+struct MujocoFaults {};
+MujocoFault*& current_fault() { return current_engine_fault<MujocoFaults>(); }
 
 void record_fault(MujocoFault& f, const char* kind, const char* msg) {
   if (f.raised) return;  // keep the first
@@ -97,26 +92,7 @@ void install_mujoco_hooks() {
 // anything (after an error the call was left by a jump and the mjData must not be used).
 template <class Call>
 bool guarded(MujocoFault& fault, Call&& call) {
-  MujocoFault* const outer = current_fault();
-  current_fault() = &fault;
-  std::jmp_buf jump;
-  if (setjmp(jump) != 0) {
-    fault.broken = true;
-    fault.jump = nullptr;
-    current_fault() = outer;
-    return false;
-  }
-  fault.jump = &jump;
-  try {
-    call();
-  } catch (...) {
-    fault.jump = nullptr;
-    current_fault() = outer;
-    throw;
-  }
-  fault.jump = nullptr;
-  current_fault() = outer;
-  return !fault.raised;
+  return guarded_call<MujocoFaults>(fault, std::forward<Call>(call));
 }
 
 // Every result-changing MuJoCo setting, read once from the scenario.

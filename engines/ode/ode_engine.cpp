@@ -13,6 +13,7 @@
 #include <ode/ode.h>
 
 #include <csetjmp>
+#include <utility>
 #include <cstdarg>
 #include <cstdio>
 #include <cmath>
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "hopslope/engine.hpp"
+#include "hopslope/engine_fault.hpp"
 
 static_assert(sizeof(dReal) == sizeof(double), "hopslope needs ODE built for double precision (dDOUBLE)");
 
@@ -57,16 +59,10 @@ std::mutex& ode_global_mutex() {
 // run ends with status engine_error instead of the process aborting. The record is found
 // through a thread-local pointer, set only for the duration of a guarded call: an engine is
 // stepped on the thread that created it (see OdeLibrary).
-struct OdeFault {
-  char message[256] = {};
-  bool raised = false;  // a message, a failed check or an error was reported
-  std::jmp_buf* jump = nullptr;  // set while a guarded call runs
-};
-
-OdeFault*& current_fault() {
-  thread_local OdeFault* f = nullptr;
-  return f;
-}
+// A message, a failed check or an error reported by ODE.
+using OdeFault = EngineFault;
+struct OdeFaults {};
+OdeFault*& current_fault() { return current_engine_fault<OdeFaults>(); }
 
 void record_fault(OdeFault& f, const char* kind, int num, const char* msg, va_list ap) {
   if (f.raised) return;  // keep the first
@@ -113,25 +109,7 @@ void on_ode_message(int num, const char* msg, va_list ap) {
 // (the call was left by a jump: ODE's objects touched by it must not be used again).
 template <class Call>
 bool guarded(OdeFault& fault, Call&& call) {
-  OdeFault* const outer = current_fault();
-  current_fault() = &fault;
-  std::jmp_buf jump;
-  if (setjmp(jump) != 0) {
-    fault.jump = nullptr;
-    current_fault() = outer;
-    return false;
-  }
-  fault.jump = &jump;
-  try {
-    call();
-  } catch (...) {
-    fault.jump = nullptr;
-    current_fault() = outer;
-    throw;
-  }
-  fault.jump = nullptr;
-  current_fault() = outer;
-  return !fault.raised;
+  return guarded_call<OdeFaults>(fault, std::forward<Call>(call));
 }
 
 // Holds one reference to the ODE library (dInitODE2 / dCloseODE are reference counted
