@@ -3,15 +3,7 @@
 # Usage: cli_test.sh path/to/hopslope
 set -u
 bin=$1
-py=/usr/bin/python3
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
-}
+. "$(dirname "$0")/shell_harness.sh"
 
 # --help is complete for every subcommand.
 for sub in run paper compare params engines; do

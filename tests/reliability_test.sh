@@ -7,15 +7,7 @@
 set -u
 bin=$1
 fuzz=$2
-py=/usr/bin/python3
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
-}
+. "$(dirname "$0")/shell_harness.sh"
 short=(--set duration_s=0.05)
 engines=$("$bin" engines | awk '{print $1}')
 has_engine() { echo "$engines" | grep -qx "$1"; }
