@@ -129,6 +129,13 @@ void reference_step(const CoreModel& m, CoreState& st, const Actuation& act) {
 
 struct Coverage {
   long long touchdowns = 0, sticks = 0, slides = 0, liftoffs = 0;
+  // Counts what the sample from phase `before` to state `st` exercised.
+  void add(ContactPhase before, const CoreState& st) {
+    touchdowns += st.touchdown;
+    slides += st.sliding;
+    sticks += st.phase == ContactPhase::stance && !st.touchdown && !st.sliding;
+    liftoffs += before == ContactPhase::stance && st.phase == ContactPhase::flight;
+  }
 };
 
 Scenario slope30_with(double tilt_deg, double drop_m, Integrator integ) {
@@ -146,12 +153,7 @@ std::vector<CoreState> reference(const CoreModel& m, CoreState st, long long ste
   for (long long n = 1; n <= steps; ++n) {
     const ContactPhase before = st.phase;
     reference_step(m, st, Actuation{});
-    if (cov != nullptr) {
-      cov->touchdowns += st.touchdown;
-      cov->slides += st.sliding;
-      cov->sticks += st.phase == ContactPhase::stance && !st.touchdown && !st.sliding;
-      cov->liftoffs += before == ContactPhase::stance && st.phase == ContactPhase::flight;
-    }
+    if (cov != nullptr) cov->add(before, st);
     if (n % chunk == 0) out.push_back(st);
   }
   return out;
@@ -169,10 +171,7 @@ TEST(CoreBatch, CoreStepIsBitwiseReference) {
         const ContactPhase before = b.phase;
         core_step(m, a, Actuation{});
         reference_step(m, b, Actuation{});
-        cov.touchdowns += b.touchdown;
-        cov.slides += b.sliding;
-        cov.sticks += b.phase == ContactPhase::stance && !b.touchdown && !b.sliding;
-        cov.liftoffs += before == ContactPhase::stance && b.phase == ContactPhase::flight;
+        cov.add(before, b);
         const std::string d = diff(a, b);
         ASSERT_EQ(d, "") << "tilt " << tilt << " integrator " << to_string(integ) << " sample " << n;
       }
