@@ -40,8 +40,8 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   // Apex heights and flight lengths of real flights: a liftoff opens one, the contact
   // that turns out to be the next stance closes it (bounces inside it do not).
   if (in_real_flight_) apex_candidate_m_ = std::max(apex_candidate_m_, height);
-  const bool stance_ends_flight = ev == HopEvent::loaded || (ev == HopEvent::liftoff && in_real_flight_);
-  if (stance_ends_flight && in_real_flight_) {
+  // (A stance seen only at its liftoff — coarse observation — closes it too.)
+  if (in_real_flight_ && (ev == HopEvent::loaded || ev == HopEvent::liftoff)) {
     m_.apex_heights_m.push_back(apex_candidate_m_);
     const double flight = cycle_.contact_start_s() - cycle_.liftoff_s();
     if (m_.shortest_flight_s < 0.0 || flight < m_.shortest_flight_s) m_.shortest_flight_s = flight;
