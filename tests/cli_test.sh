@@ -62,8 +62,8 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 keys = ["engine", "scenario", "control", "drift_m", "hops", "fell", "steps", "sim_time_s", "wall_s",
         "steps_per_s", "params", "engine_settings", "foot_slip_path_m", "foot_slip_net_m", "stances", "bounces",
-        "longest_bounce_s", "foot_travel_m", "compensator", "peak_penetration_m", "peak_force_n",
-        "peak_couple_nm", "actuator_work_j", "apex_heights_m", "stance_durations_s", "energy_final_j"]
+        "longest_bounce_s", "foot_travel_m", "compensator", "peak_penetration_m", "peak_force_N",
+        "peak_couple_N_m", "actuator_work_J", "apex_heights_m", "stance_durations_s", "energy_final_J"]
 missing = [k for k in keys if k not in j]
 assert not missing, missing
 assert j["engine"] == "core" and j["control"] == "both" and j["steps"] == 100000, j

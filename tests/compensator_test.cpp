@@ -75,7 +75,7 @@ TEST(Compensator, RespectsTheForceLimitAndTheFrictionCone) {
   Scenario sc = load_scenario("slope30");
   set_param(sc, "control", "both");
   set_param(sc, "tilt_deg", "1");
-  set_param(sc, "max_force_n", "0.05");
+  set_param(sc, "max_force_N", "0.05");
   auto engine = create_engine("core", sc);
   Compensator c(sc);
   const Slope sl = Slope::from_degrees(30.0);
@@ -150,7 +150,7 @@ TEST(CompensatorOnCore, StepOneAndBothKeepTheHopperUpAndNearlyInPlace) {
   EXPECT_GE(step1.metrics.hops, 4);
   EXPECT_LE(std::abs(step1.metrics.drift_m), 0.03 * std::abs(none.metrics.drift_m));  // paper: −97 %
   EXPECT_LE(std::abs(both.metrics.drift_m), 1e-4);
-  EXPECT_LE(both.metrics.peak_force_n, both.scenario.hopper.max_force_n);
+  EXPECT_LE(both.metrics.peak_force_N, both.scenario.hopper.max_force_N);
 }
 
 TEST(CompensatorOnCore, SaysWhenTheFrictionConeLimitLeavesStepTwoNothingToDo) {

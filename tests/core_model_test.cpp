@@ -82,7 +82,7 @@ CoreAccel stance_with_force(double mu_s, double ratio) {
   Scenario sc = slope30();
   set_param(sc, "mu_static", format_double(mu_s));
   set_param(sc, "mu_kinetic", format_double(std::min(0.42, mu_s)));
-  set_param(sc, "spring_k_n_per_m", "0");
+  set_param(sc, "spring_k_N_per_m", "0");
   set_param(sc, "gravity_m_s2", "1e-12");  // only the actuator reaction acts on the foot
   const CoreModel m = make_core_model(sc);
   CoreState st = make_core_state(m, sc);
@@ -107,7 +107,7 @@ TEST(CoreModel, StickSlipThresholdAtMuEqualsTanPhi) {
 
 TEST(CoreModel, SlidingUsesKineticFrictionAndSticksWhenSlipWouldReverse) {
   Scenario sc = slope30();
-  set_param(sc, "spring_k_n_per_m", "0");
+  set_param(sc, "spring_k_N_per_m", "0");
   const CoreModel m = make_core_model(sc);
   CoreState st = make_core_state(m, sc);
   st.phase = ContactPhase::stance;
@@ -159,7 +159,7 @@ double oscillation_energy_growth(const char* integrator) {
     const Vec2 d = s.body_pos_m - s.foot_pos_m;
     const double rel_v = dot(s.body_vel_m_s - s.foot_vel_m_s, d / norm(d));
     const double x = norm(d) - m.hopper.rest_length_m;
-    return 0.5 * mu * rel_v * rel_v + 0.5 * m.hopper.spring_k_n_per_m * x * x;
+    return 0.5 * mu * rel_v * rel_v + 0.5 * m.hopper.spring_k_N_per_m * x * x;
   };
   const double e0 = osc(st.s);
   for (int i = 0; i < 40000; ++i) core_step(m, st, {});
@@ -168,7 +168,7 @@ double oscillation_energy_growth(const char* integrator) {
 
 TEST(CoreModel, EquationOneGrowsTheLegOscillationEnergyAsItsDeterminant) {
   const HopperDef h;
-  const double w = std::sqrt(h.spring_k_n_per_m * (h.body_mass_kg + h.foot_mass_kg) / (h.body_mass_kg * h.foot_mass_kg));
+  const double w = std::sqrt(h.spring_k_N_per_m * (h.body_mass_kg + h.foot_mass_kg) / (h.body_mass_kg * h.foot_mass_kg));
   const double wh = w * 5e-6;
   const double predicted = std::pow(1.0 + 0.5 * wh * wh, 40000);  // 1.054
   // The instantaneous energy also oscillates by O(ωh) within a period; 1e-3 covers it.

@@ -17,7 +17,7 @@ for v in "" "slope_deg=10" "slope_deg=20" "slope_deg=35" "mu_static=0.8" "mu_sta
 import json, sys
 j = json.load(sys.stdin); h = j['health']
 print(f\"{sys.argv[1]:7s} {sys.argv[2]:6s} {sys.argv[3] or 'default':14s} {j['status']:12s} \"
-      f\"excess/E_scale={h['max_energy_excess_j'] / h['energy_allowance_j']:.3e} \"
+      f\"excess/E_scale={h['max_energy_excess_J'] / h['energy_allowance_J']:.3e} \"
       f\"penetration/radius={h['max_penetration_m'] / h['penetration_limit_m']:.3e}\")" "$e" "$c" "$v"
     done
   done

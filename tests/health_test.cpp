@@ -29,7 +29,7 @@ std::vector<std::string> engines() {
 bool finite_metrics(const RunResult& r) {
   const RunMetrics& m = r.metrics;
   return std::isfinite(m.drift_m) && std::isfinite(m.com_drift_m) && std::isfinite(m.max_abs_drift_m) &&
-         std::isfinite(m.energy_final_j) && std::isfinite(m.actuator_work_j) && std::isfinite(m.peak_penetration_m);
+         std::isfinite(m.energy_final_J) && std::isfinite(m.actuator_work_J) && std::isfinite(m.peak_penetration_m);
 }
 
 // Every numeric parameter at 1e308, -1e308 and denormals, on every engine: refused with
@@ -92,7 +92,7 @@ TEST(Health, BlowUpsEndDivergedNotAsFalls) {
     EXPECT_FALSE(r.metrics.fell) << engine;
     EXPECT_GT(r.status_sample, 0) << engine;
   }
-  const RunResult stiff = run("core", {"spring_k_n_per_m=1e6", "duration_s=0.5"});
+  const RunResult stiff = run("core", {"spring_k_N_per_m=1e6", "duration_s=0.5"});
   EXPECT_EQ(stiff.status, RunStatus::diverged) << stiff.status_reason;
   EXPECT_NE(stiff.status_reason.find("energy"), std::string::npos) << stiff.status_reason;
   if (find_engine("mujoco") != nullptr) {
@@ -120,7 +120,7 @@ TEST(Health, HealthyRunsAreNotFlagged) {
       sets.emplace_back("tilt_deg=0.006");
       const RunResult r = run(engine, sets);
       EXPECT_EQ(r.status, RunStatus::ok) << engine << " " << c.back() << ": " << r.status_reason;
-      EXPECT_LT(r.max_energy_excess_j, 0.5 * r.energy_allowance_j) << engine << " " << c.back();
+      EXPECT_LT(r.max_energy_excess_J, 0.5 * r.energy_allowance_J) << engine << " " << c.back();
       EXPECT_LT(r.max_penetration_m, 0.5 * r.penetration_limit_m) << engine << " " << c.back();
     }
   }

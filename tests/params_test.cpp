@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 #include <string>
 
 #include "hopslope/engine.hpp"
@@ -53,6 +54,23 @@ TEST(Params, UnknownKeyIsRejected) {
     EXPECT_NE(std::string(e.what()).find("unknown parameter"), std::string::npos);
   }
   EXPECT_THROW(apply_overrides(sc, {"novalue"}), ParamError);
+}
+
+TEST(Params, RenamedKeysNameTheirNewName) {
+  const std::pair<const char*, const char*> renamed[] = {
+      {"spring_k_n_per_m", "spring_k_N_per_m"}, {"max_force_n", "max_force_N"}, {"gamma_kg_s", "gamma_kg_per_s"}};
+  for (const auto& [old_key, new_key] : renamed) {
+    Scenario sc = load_scenario("slope30");
+    try {
+      set_param(sc, old_key, "1");
+      FAIL() << old_key;
+    } catch (const ParamError& e) {
+      EXPECT_EQ(e.key(), old_key);
+      EXPECT_NE(std::string(e.what()).find(std::string("renamed to ") + new_key), std::string::npos) << e.what();
+    }
+    set_param(sc, new_key, "1");  // the new key is a parameter
+    EXPECT_EQ(get_param(sc, new_key), "1");
+  }
 }
 
 TEST(Params, OverridesApplyInOrder) {

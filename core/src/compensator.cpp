@@ -59,7 +59,7 @@ Compensator::Compensator(const Scenario& sc)
   validate(sc);
   // Half a period of the body on the pinned spring: the stance time of an ideal hop,
   // used until the first stance has been measured.
-  predicted_stance_s_ = std::numbers::pi * std::sqrt(hopper_.body_mass_kg / std::max(hopper_.spring_k_n_per_m, 1e-12));
+  predicted_stance_s_ = std::numbers::pi * std::sqrt(hopper_.body_mass_kg / std::max(hopper_.spring_k_N_per_m, 1e-12));
 }
 
 Actuation Compensator::update(const Observation& obs) {
@@ -85,7 +85,7 @@ Actuation Compensator::control_tick(const Observation& obs) {
     case HopEvent::touchdown:
       touchdown_time_s_ = obs.time_s;
       window_started_ = false;
-      tele_.pre_couple_nm = 0.0;
+      tele_.pre_couple_N_m = 0.0;
       break;
     case HopEvent::liftoff:
       // The stance that ended predicts the next one.
@@ -95,7 +95,7 @@ Actuation Compensator::control_tick(const Observation& obs) {
     case HopEvent::bounce:
       ++tele_.bounces;
       window_started_ = false;
-      tele_.pre_couple_nm = 0.0;
+      tele_.pre_couple_N_m = 0.0;
       break;
     default:
       break;
@@ -146,7 +146,7 @@ Actuation Compensator::stance_command(const Observation& obs) {
   const HopperState& s = obs.state;
   // Eq. (14): F = −γ·v_horiz on the body, through the actuator pair (the reaction goes
   // through the foot into the ground).
-  Vec2 force{-def_.gamma_kg_s * s.body_vel_m_s.x, 0.0};
+  Vec2 force{-def_.gamma_kg_per_s * s.body_vel_m_s.x, 0.0};
   if (def_.mode == ControlMode::both) {
     // Step 2, eqs. (12)–(13): over the last t_s of the predicted stance, a constant
     // couple τ = ΔL_pre/t_s with ΔL_pre = −L⁻ − ΔL_impact(next landing): cancel the
@@ -160,11 +160,11 @@ Actuation Compensator::stance_command(const Observation& obs) {
       // touchdown velocity predicted at liftoff (the estimate eq. (11) used), so it
       // depends on the compensator's model alone, not on how the foot bounced.
       const double dl_impact = inertia0 * tele_.ab.a_rad_s;
-      tele_.pre_couple_nm = (-l_now - dl_impact) / def_.stance_window_s;
+      tele_.pre_couple_N_m = (-l_now - dl_impact) / def_.stance_window_s;
     }
     if (window_started_) {
       const Vec2 d = s.body_pos_m - s.foot_pos_m;
-      force += (tele_.pre_couple_nm / norm(d)) * leg_normal(d);
+      force += (tele_.pre_couple_N_m / norm(d)) * leg_normal(d);
     }
   }
   ++tele_.stance_ticks;
@@ -197,8 +197,8 @@ Vec2 Compensator::within_friction_cone(const HopperState& s, Vec2 force) {
 
 Actuation Compensator::limit(Vec2 force) {
   const double mag = norm(force);
-  if (mag > hopper_.max_force_n && mag > 0.0) {
-    force *= hopper_.max_force_n / mag;
+  if (mag > hopper_.max_force_N && mag > 0.0) {
+    force *= hopper_.max_force_N / mag;
     ++tele_.force_limited_ticks;
   }
   return {force};

@@ -51,7 +51,7 @@ struct ScalarOps {
 struct ModelConsts {
   const CoreModel& m;
   bool eq1() const { return m.integrator == Integrator::paper_eq1; }
-  double neg_k() const { return -m.hopper.spring_k_n_per_m; }
+  double neg_k() const { return -m.hopper.spring_k_N_per_m; }
   double d0() const { return m.hopper.rest_length_m; }
   double mb() const { return m.hopper.body_mass_kg; }
   double mf() const { return m.hopper.foot_mass_kg; }

@@ -9,7 +9,7 @@ namespace hopslope {
 HopCycleDef hop_cycle_def(const Scenario& sc) {
   HopCycleDef d;
   // A quarter of the body's half-period on the leg spring (see hop_cycle.hpp).
-  d.bounce_max_s = 0.25 * std::numbers::pi * std::sqrt(sc.hopper.body_mass_kg / sc.hopper.spring_k_n_per_m);
+  d.bounce_max_s = 0.25 * std::numbers::pi * std::sqrt(sc.hopper.body_mass_kg / sc.hopper.spring_k_N_per_m);
   d.fall_tilt_rad = deg_to_rad(sc.sim.fall_tilt_deg);
   d.body_radius_m = sc.hopper.body_radius_m;
   d.slope = Slope::from_degrees(sc.ground.slope_deg);

@@ -1,6 +1,7 @@
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "hopslope/params.hpp"
 
@@ -22,9 +23,9 @@ const std::vector<Row>& rows() {
       {{"foot_mass_kg", "kg", "foot mass m_f"}, HOPSLOPE_FIELD(hopper.foot_mass_kg)},
       {{"body_radius_m", "m", "body collision sphere radius (rigid engines; fall test)"}, HOPSLOPE_FIELD(hopper.body_radius_m)},
       {{"foot_radius_m", "m", "foot sphere radius rho"}, HOPSLOPE_FIELD(hopper.foot_radius_m)},
-      {{"spring_k_n_per_m", "N/m", "leg spring stiffness k"}, HOPSLOPE_FIELD(hopper.spring_k_n_per_m)},
+      {{"spring_k_N_per_m", "N/m", "leg spring stiffness k"}, HOPSLOPE_FIELD(hopper.spring_k_N_per_m)},
       {{"rest_length_m", "m", "leg spring rest length d0"}, HOPSLOPE_FIELD(hopper.rest_length_m)},
-      {{"max_force_n", "N", "actuator limit |P| <= max_force_n"}, HOPSLOPE_FIELD(hopper.max_force_n)},
+      {{"max_force_N", "N", "actuator limit |P| <= max_force_N"}, HOPSLOPE_FIELD(hopper.max_force_N)},
       {{"slope_deg", "deg", "slope angle phi, uphill is +x, in [0, 90)"}, HOPSLOPE_FIELD(ground.slope_deg)},
       {{"mu_static", "1", "static friction coefficient (rigid engines' default Coulomb mu)"}, HOPSLOPE_FIELD(ground.mu_static)},
       {{"mu_kinetic", "1", "kinetic friction coefficient, <= mu_static"}, HOPSLOPE_FIELD(ground.mu_kinetic)},
@@ -40,7 +41,7 @@ const std::vector<Row>& rows() {
       {{"integrator", "-", "core integrator: paper_eq1 | semi_implicit_euler"}, nullptr},
       {{"decimation", "samples", "trajectory CSV keeps every Nth sample (integer >= 1)"}, nullptr},
       {{"control", "-", "compensator mode: none | step1 | damping | both"}, nullptr},
-      {{"gamma_kg_s", "kg/s", "eq. (14) reactivity gamma"}, HOPSLOPE_FIELD(control.gamma_kg_s)},
+      {{"gamma_kg_per_s", "kg/s", "eq. (14) reactivity gamma"}, HOPSLOPE_FIELD(control.gamma_kg_per_s)},
       {{"stance_window_s", "s", "eq. (13) pre-takeoff window t_s"}, HOPSLOPE_FIELD(control.stance_window_s)},
       {{"touchdown_angle_deg", "deg", "eq. (6) desired touchdown leg angle alpha_d (world; 0 = vertical)"}, HOPSLOPE_FIELD(control.touchdown_angle_deg)},
       {{"control_rate_hz", "Hz", "compensator rate, zero-order hold (0 = every sample)"}, HOPSLOPE_FIELD(control.rate_hz)},
@@ -68,22 +69,21 @@ double parse_number(const std::string& key, const std::string& text) {
   return v;
 }
 
-std::string fmt(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
+// Keys renamed when the unit suffixes became SI symbols (docs/definition.md, "Names"):
+// an old scenario file or --set gets the new name instead of "unknown parameter".
+constexpr std::pair<const char*, const char*> kRenamedKeys[] = {
+    {"spring_k_n_per_m", "spring_k_N_per_m"}, {"max_force_n", "max_force_N"}, {"gamma_kg_s", "gamma_kg_per_s"}};
 
 void require_finite(const char* key, double v) {
-  if (!std::isfinite(v)) throw ParamError(key, "must be a finite number (got " + fmt(v) + ")");
+  if (!std::isfinite(v)) throw ParamError(key, "must be a finite number (got " + format_double(v) + ")");
 }
 void require_positive(const char* key, double v) {
   require_finite(key, v);
-  if (!(v > 0.0)) throw ParamError(key, "must be > 0 (got " + fmt(v) + ")");
+  if (!(v > 0.0)) throw ParamError(key, "must be > 0 (got " + format_double(v) + ")");
 }
 void require_non_negative(const char* key, double v) {
   require_finite(key, v);
-  if (!(v >= 0.0)) throw ParamError(key, "must be >= 0 (got " + fmt(v) + ")");
+  if (!(v >= 0.0)) throw ParamError(key, "must be >= 0 (got " + format_double(v) + ")");
 }
 
 }  // namespace
@@ -147,7 +147,15 @@ void set_param(Scenario& s, const std::string& key, const std::string& value) {
       return;
     }
   }
+  for (const auto& [old_key, new_key] : kRenamedKeys)
+    if (key == old_key) throw ParamError(key, std::string("renamed to ") + new_key);
   throw ParamError(key, "unknown parameter (see 'hopslope params')");
+}
+
+std::string format_double(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
 }
 
 std::string get_param(const Scenario& s, const std::string& key) {
@@ -156,9 +164,9 @@ std::string get_param(const Scenario& s, const std::string& key) {
   if (key == "impact_model") return to_string(s.control.impact_model);
   if (key == "decimation") return std::to_string(s.sim.trajectory_decimation);
   for (const Row& r : rows())
-    if (key == r.info.key && r.field != nullptr) return fmt(*r.field(const_cast<Scenario&>(s)));
+    if (key == r.info.key && r.field != nullptr) return format_double(*r.field(const_cast<Scenario&>(s)));
   const auto it = s.engine_options.find(key);
-  if (it != s.engine_options.end()) return fmt(it->second);
+  if (it != s.engine_options.end()) return format_double(it->second);
   throw ParamError(key, "unknown parameter");
 }
 
@@ -171,7 +179,7 @@ namespace {
 void require_range(const char* key, double v, double lo, double hi, const char* unit) {
   require_finite(key, v);
   if (!(v >= lo && v <= hi)) {
-    throw ParamError(key, "must be in [" + fmt(lo) + ", " + fmt(hi) + "] " + unit + " (got " + fmt(v) + ")");
+    throw ParamError(key, "must be in [" + format_double(lo) + ", " + format_double(hi) + "] " + unit + " (got " + format_double(v) + ")");
   }
 }
 
@@ -187,25 +195,25 @@ void validate(const Scenario& s) {
   require_range("body_radius_m", h.body_radius_m, 1e-4, 1.0, "m");
   require_positive("foot_radius_m", h.foot_radius_m);
   require_range("foot_radius_m", h.foot_radius_m, 1e-4, 1.0, "m");
-  require_non_negative("spring_k_n_per_m", h.spring_k_n_per_m);
-  require_range("spring_k_n_per_m", h.spring_k_n_per_m, 0.0, 1e7, "N/m");
+  require_non_negative("spring_k_N_per_m", h.spring_k_N_per_m);
+  require_range("spring_k_N_per_m", h.spring_k_N_per_m, 0.0, 1e7, "N/m");
   require_positive("rest_length_m", h.rest_length_m);
   require_range("rest_length_m", h.rest_length_m, 1e-3, 10.0, "m");
   if (h.rest_length_m <= h.body_radius_m + h.foot_radius_m)
     throw ParamError("rest_length_m", "must exceed body_radius_m + foot_radius_m so the spheres do not overlap");
-  require_non_negative("max_force_n", h.max_force_n);
-  require_range("max_force_n", h.max_force_n, 0.0, 1e5, "N");
+  require_non_negative("max_force_N", h.max_force_N);
+  require_range("max_force_N", h.max_force_N, 0.0, 1e5, "N");
   const GroundDef& g = s.ground;
   require_finite("slope_deg", g.slope_deg);
   if (!(g.slope_deg >= 0.0 && g.slope_deg < 90.0))
-    throw ParamError("slope_deg", "must be in [0, 90) degrees (got " + fmt(g.slope_deg) + ")");
+    throw ParamError("slope_deg", "must be in [0, 90) degrees (got " + format_double(g.slope_deg) + ")");
   require_non_negative("mu_static", g.mu_static);
   require_range("mu_static", g.mu_static, 0.0, 10.0, "");
   require_non_negative("mu_kinetic", g.mu_kinetic);
   if (g.mu_kinetic > g.mu_static)
-    throw ParamError("mu_kinetic", "must not exceed mu_static (" + fmt(g.mu_kinetic) + " > " + fmt(g.mu_static) + ")");
+    throw ParamError("mu_kinetic", "must not exceed mu_static (" + format_double(g.mu_kinetic) + " > " + format_double(g.mu_static) + ")");
   require_non_negative("restitution", g.restitution);
-  if (g.restitution > 1.0) throw ParamError("restitution", "must be in [0, 1] (got " + fmt(g.restitution) + ")");
+  if (g.restitution > 1.0) throw ParamError("restitution", "must be in [0, 1] (got " + format_double(g.restitution) + ")");
   require_finite("drop_height_m", s.initial.drop_height_m);
   if (s.initial.drop_height_m < h.foot_radius_m)
     throw ParamError("drop_height_m", "must be >= foot_radius_m so the foot starts on or above the slope");
@@ -221,16 +229,16 @@ void validate(const Scenario& s) {
   require_positive("duration_s", s.sim.duration_s);
   require_range("duration_s", s.sim.duration_s, 0.0, 1e5, "s");
   if (std::llround(s.sim.duration_s / s.sim.dt_s) < 1)
-    throw ParamError("duration_s", "is shorter than one sample (dt_s = " + fmt(s.sim.dt_s) + " s): nothing would run");
+    throw ParamError("duration_s", "is shorter than one sample (dt_s = " + format_double(s.sim.dt_s) + " s): nothing would run");
   if (s.sim.duration_s / s.sim.dt_s > kMaxSamples)
-    throw ParamError("duration_s", "more than " + fmt(kMaxSamples) + " samples (duration_s / dt_s)");
+    throw ParamError("duration_s", "more than " + format_double(kMaxSamples) + " samples (duration_s / dt_s)");
   require_positive("gravity_m_s2", s.sim.gravity_m_s2);
   require_range("gravity_m_s2", s.sim.gravity_m_s2, 1e-12, 1e3, "m/s^2");
   require_positive("fall_tilt_deg", s.sim.fall_tilt_deg);
   if (s.sim.fall_tilt_deg > 90.0) throw ParamError("fall_tilt_deg", "must be in (0, 90] degrees");
   const ControlDef& c = s.control;
-  require_non_negative("gamma_kg_s", c.gamma_kg_s);
-  require_range("gamma_kg_s", c.gamma_kg_s, 0.0, 1e4, "kg/s");
+  require_non_negative("gamma_kg_per_s", c.gamma_kg_per_s);
+  require_range("gamma_kg_per_s", c.gamma_kg_per_s, 0.0, 1e4, "kg/s");
   require_positive("stance_window_s", c.stance_window_s);
   require_range("stance_window_s", c.stance_window_s, 1e-6, 10.0, "s");
   require_finite("touchdown_angle_deg", c.touchdown_angle_deg);
@@ -248,7 +256,7 @@ void validate(const Scenario& s) {
   require_non_negative("assumed_mu", c.assumed_mu);
   require_range("assumed_mu", c.assumed_mu, 0.0, 10.0, "");
   require_positive("friction_use", c.friction_use);
-  if (c.friction_use > 1.0) throw ParamError("friction_use", "must be in (0, 1] (got " + fmt(c.friction_use) + ")");
+  if (c.friction_use > 1.0) throw ParamError("friction_use", "must be in (0, 1] (got " + format_double(c.friction_use) + ")");
   require_range("friction_use", c.friction_use, 1e-6, 1.0, "");
   for (const auto& [key, value] : s.engine_options) {
     if (!std::isfinite(value)) throw ParamError(key, "must be a finite number");

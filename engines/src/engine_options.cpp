@@ -26,10 +26,4 @@ void check_engine_options(const Scenario& sc, std::string_view prefix,
   }
 }
 
-std::string format_double(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
 }  // namespace hopslope

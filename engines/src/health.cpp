@@ -30,7 +30,7 @@ HealthMonitor::HealthMonitor(const Scenario& sc, const Observation& first)
     : hopper_(sc.hopper),
       gravity_(sc.sim.gravity_m_s2),
       dt_s_(sc.sim.dt_s),
-      energy0_j_(mechanical_energy_j(sc.hopper, sc.sim.gravity_m_s2, first.state)),
+      energy0_j_(mechanical_energy_J(sc.hopper, sc.sim.gravity_m_s2, first.state)),
       energy_scale_j_(0.0),
       penetration_limit_m_(sc.hopper.foot_radius_m),
       prev_(first.state),
@@ -88,12 +88,12 @@ bool HealthMonitor::check(long long sample, const Observation& obs, const Contac
   const Vec2 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev_.body_vel_m_s - prev_.foot_vel_m_s));
   work_j_ += dot(applied.force_on_body_N, rel_vel) * dt_s_;
   prev_ = s;
-  const double excess = mechanical_energy_j(hopper_, gravity_, s) - energy0_j_ - work_j_;
+  const double excess = mechanical_energy_J(hopper_, gravity_, s) - energy0_j_ - work_j_;
   if (!std::isfinite(excess)) return fail(RunStatus::diverged, "energy is not finite", sample, obs.time_s);
   max_excess_j_ = std::max(max_excess_j_, excess);
-  if (excess > energy_allowance_j()) {
+  if (excess > energy_allowance_J()) {
     return fail(RunStatus::diverged, "energy rose beyond what the actuator's work explains (E - E0 - W > allowance, J)",
-                sample, obs.time_s, excess, energy_allowance_j());
+                sample, obs.time_s, excess, energy_allowance_J());
   }
 
   max_penetration_m_ = std::max(max_penetration_m_, contact.penetration_m);

@@ -20,7 +20,7 @@ MetricsAccumulator::MetricsAccumulator(const Scenario& sc, const Observation& fi
   const auto cap = static_cast<std::size_t>(sc.sim.duration_s / 0.01) + 16;
   m_.apex_heights_m.reserve(cap);
   m_.stance_durations_s.reserve(cap);
-  m_.energy_initial_j = mechanical_energy_j(hopper_, gravity_, first.state);
+  m_.energy_initial_J = mechanical_energy_J(hopper_, gravity_, first.state);
   m_.bounce_limit_s = cycle_.def().bounce_max_s;
   if (cycle_.in_contact()) {
     first_contact_foot_ = last_contact_foot_ = first.state.foot_pos_m;
@@ -86,11 +86,11 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   const Vec2 p = applied.force_on_body_N;
   const Vec2 d = prev_.state.body_pos_m - prev_.state.foot_pos_m;
   const double pmag = norm(p);
-  m_.peak_force_n = std::max(m_.peak_force_n, pmag);
-  m_.peak_couple_nm = std::max(m_.peak_couple_nm, std::abs(cross(d, p)));
+  m_.peak_force_N = std::max(m_.peak_force_N, pmag);
+  m_.peak_couple_N_m = std::max(m_.peak_couple_N_m, std::abs(cross(d, p)));
   const Vec2 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev_.state.body_vel_m_s - prev_.state.foot_vel_m_s));
-  m_.actuator_work_j += dot(p, rel_vel) * dt_s_;
-  m_.actuator_impulse_ns += pmag * dt_s_;
+  m_.actuator_work_J += dot(p, rel_vel) * dt_s_;
+  m_.actuator_impulse_N_s += pmag * dt_s_;
 
   const double tilt = std::abs(leg_angle_rad(s) + slope_.phi_rad);
   m_.max_tilt_from_normal_deg = std::max(m_.max_tilt_from_normal_deg, rad_to_deg(tilt));
@@ -116,7 +116,7 @@ RunMetrics MetricsAccumulator::finish(const Observation& last) {
   m_.contacts = cycle_.contacts();
   m_.longest_bounce_s = cycle_.longest_bounce_s();
   m_.sim_time_s = last.time_s;
-  m_.energy_final_j = mechanical_energy_j(hopper_, gravity_, last.state);
+  m_.energy_final_J = mechanical_energy_J(hopper_, gravity_, last.state);
   return m_;
 }
 

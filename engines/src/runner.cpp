@@ -89,8 +89,8 @@ RunResult run_scenario(const Scenario& sc, const std::string& engine_name, const
   // The metrics end at the last sample that passed every check.
   r.metrics = metrics.finish(r.status == RunStatus::ok ? engine->observe() : health.last_healthy());
   r.control = comp.telemetry();
-  r.energy_allowance_j = health.energy_allowance_j();
-  r.max_energy_excess_j = health.max_energy_excess_j();
+  r.energy_allowance_J = health.energy_allowance_J();
+  r.max_energy_excess_J = health.max_energy_excess_J();
   r.max_penetration_m = health.max_penetration_m();
   r.penetration_limit_m = health.penetration_limit_m();
   return r;

@@ -80,14 +80,14 @@ TEST_P(Conformance, FreeFlightSpringFrequencyAndEnergy) {
   ASSERT_GE(crossings.size(), 5u);
   const double measured = 2.0 * std::numbers::pi * static_cast<double>(crossings.size() - 1) /
                           (crossings.back() - crossings.front());
-  const double exact = std::sqrt(h.spring_k_n_per_m * (h.body_mass_kg + h.foot_mass_kg) / (h.body_mass_kg * h.foot_mass_kg));
+  const double exact = std::sqrt(h.spring_k_N_per_m * (h.body_mass_kg + h.foot_mass_kg) / (h.body_mass_kg * h.foot_mass_kg));
   EXPECT_NEAR(measured / exact, 1.0, GetParam().tol.spring_omega_rel) << "omega " << measured << " vs " << exact;
 
-  const double e0 = mechanical_energy_j(h, sc.sim.gravity_m_s2, s.obs.front().state);
+  const double e0 = mechanical_energy_J(h, sc.sim.gravity_m_s2, s.obs.front().state);
   double worst = 0.0;
-  for (const Observation& o : s.obs) worst = std::max(worst, std::abs(mechanical_energy_j(h, sc.sim.gravity_m_s2, o.state) - e0));
+  for (const Observation& o : s.obs) worst = std::max(worst, std::abs(mechanical_energy_J(h, sc.sim.gravity_m_s2, o.state) - e0));
   // Relative to the energy that moves: the oscillation's plus the fall's kinetic energy.
-  const double scale = 0.5 * h.spring_k_n_per_m * 0.01 * 0.01 +
+  const double scale = 0.5 * h.spring_k_N_per_m * 0.01 * 0.01 +
                        0.5 * (h.body_mass_kg + h.foot_mass_kg) * std::pow(sc.sim.gravity_m_s2 * sc.sim.duration_s, 2);
   EXPECT_LE(worst / scale, GetParam().tol.flight_energy_rel);
   RecordProperty("spring_omega_rel_error", format_double(measured / exact - 1.0));
@@ -121,10 +121,10 @@ TEST_P(Conformance, FlatDropTouchdownTimeAndStanceDuration) {
   // Body on the pinned spring: u = z_b − z_eq, z_eq = d0 − m_b g/k measured from the
   // foot; u0 = m_b g/k, u̇0 = −v; the foot lifts when the spring pulls up more than its
   // weight, u = (m_b + m_f) g/k.
-  const double w = std::sqrt(h.spring_k_n_per_m / h.body_mass_kg);
+  const double w = std::sqrt(h.spring_k_N_per_m / h.body_mass_kg);
   const double v = g * td_exact;
-  const double u0 = h.body_mass_kg * g / h.spring_k_n_per_m;
-  const double u_lo = (h.body_mass_kg + h.foot_mass_kg) * g / h.spring_k_n_per_m;
+  const double u0 = h.body_mass_kg * g / h.spring_k_N_per_m;
+  const double u_lo = (h.body_mass_kg + h.foot_mass_kg) * g / h.spring_k_N_per_m;
   auto u = [&](double t) { return u0 * std::cos(w * t) - (v / w) * std::sin(w * t); };
   // After the first minimum (t = quarter period or so) u rises through u_lo once.
   double lo = std::numbers::pi / (2.0 * w), hi = 2.0 * std::numbers::pi / w;
@@ -143,7 +143,7 @@ TEST_P(Conformance, FlatDropTouchdownTimeAndStanceDuration) {
 // The foot starts `clearance_m` vertically above the slope, at rest (default: resting, 1 µm clear).
 Scenario foot_alone(double mu, double clearance_m = 1e-6) {
   Scenario sc = base();
-  set(sc, "spring_k_n_per_m", 0.0);
+  set(sc, "spring_k_N_per_m", 0.0);
   set(sc, "rest_length_m", 0.4);
   set(sc, "tilt_deg", 0.0);
   set(sc, "mu_static", mu);

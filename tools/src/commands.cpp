@@ -170,10 +170,10 @@ int cmd_run(const RunArgs& a) {
             << "  foot slip path, net         " << format_length(m.foot_slip_path_m) << ", "
             << format_length(m.foot_slip_net_m) << "\n"
             << "  peak foot penetration       " << format_length(m.peak_penetration_m) << "\n"
-            << "  peak actuator force, couple " << sci(m.peak_force_n) << " N, " << sci(m.peak_couple_nm) << " N m\n"
-            << "  actuator work, impulse      " << sci(m.actuator_work_j) << " J, " << sci(m.actuator_impulse_ns)
+            << "  peak actuator force, couple " << sci(m.peak_force_N) << " N, " << sci(m.peak_couple_N_m) << " N m\n"
+            << "  actuator work, impulse      " << sci(m.actuator_work_J) << " J, " << sci(m.actuator_impulse_N_s)
             << " N s\n"
-            << "  energy initial -> final     " << fixed(m.energy_initial_j, 6) << " J -> " << fixed(m.energy_final_j, 6)
+            << "  energy initial -> final     " << fixed(m.energy_initial_J, 6) << " J -> " << fixed(m.energy_final_J, 6)
             << " J\n"
             << "  max leg tilt from normal    " << fixed(m.max_tilt_from_normal_deg, 3) << " deg\n"
             << "  steps, simulated time       " << m.steps << ", " << fixed(m.sim_time_s, 6) << " s\n"
@@ -270,7 +270,7 @@ int cmd_paper(const PaperArgs& a) {
     std::snprintf(line, sizeof line, "  %-6s  %-12s  %-15s  %-11s  %4d  %-11s  %-9s  %-11s  %s\n", rows[i].label.c_str(),
                   format_length(rows[i].paper).c_str(), drift_cell(res[i]).c_str(),
                   res[i].status == RunStatus::ok ? format_length(m.max_abs_drift_m).c_str() : "-", m.hops, fell_text(m).c_str(),
-                  (sci(m.peak_force_n) + " N").c_str(), (sci(m.peak_couple_nm) + " N m").c_str(), rows[i].title.c_str());
+                  (sci(m.peak_force_N) + " N").c_str(), (sci(m.peak_couple_N_m) + " N m").c_str(), rows[i].title.c_str());
     t << line;
   }
   t << "\n  reductions against the same alpha0 without control (paper: step1 -97 %, both -99.9 %; (b)->(c) -99.9 %):\n";
@@ -396,7 +396,7 @@ int cmd_compare(const CompareArgs& a) {
                   res[i].engine.c_str(), req[i].label.c_str(), drift_cell(res[i]).c_str(),
                   (i % 3 == 0 ? std::string("-") : pct_cell(res[i], res[i - i % 3])).c_str(), m.hops, fell_text(m).c_str(),
                   format_length(m.foot_slip_path_m).c_str(), format_length(m.peak_penetration_m).c_str(),
-                  (sci(m.peak_force_n) + " N").c_str(), (sci(m.peak_couple_nm) + " Nm").c_str(),
+                  (sci(m.peak_force_N) + " N").c_str(), (sci(m.peak_couple_N_m) + " Nm").c_str(),
                   sci(res[i].steps_per_s).c_str(),
                   res[i].status == RunStatus::ok ? format_length(m.max_abs_drift_m).c_str() : "-");
     t << line;

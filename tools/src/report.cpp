@@ -12,7 +12,7 @@ namespace hopslope {
 using nlohmann::json;
 
 namespace {
-std::string num(double v) { return format_double(v); }
+
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 }  // namespace
 
@@ -60,12 +60,12 @@ json run_json(const RunResult& r) {
   j["foot_slip_net_m"] = m.foot_slip_net_m;
   j["foot_skip_path_m"] = m.foot_skip_path_m;
   j["peak_penetration_m"] = m.peak_penetration_m;
-  j["peak_force_n"] = m.peak_force_n;
-  j["peak_couple_nm"] = m.peak_couple_nm;
-  j["actuator_work_j"] = m.actuator_work_j;
-  j["actuator_impulse_ns"] = m.actuator_impulse_ns;
-  j["energy_initial_j"] = m.energy_initial_j;
-  j["energy_final_j"] = m.energy_final_j;
+  j["peak_force_N"] = m.peak_force_N;
+  j["peak_couple_N_m"] = m.peak_couple_N_m;
+  j["actuator_work_J"] = m.actuator_work_J;
+  j["actuator_impulse_N_s"] = m.actuator_impulse_N_s;
+  j["energy_initial_J"] = m.energy_initial_J;
+  j["energy_final_J"] = m.energy_final_J;
   j["max_tilt_from_normal_deg"] = m.max_tilt_from_normal_deg;
   j["tilt_deg"] = r.scenario.initial.tilt_deg;
   const CompensatorTelemetry& c = r.control;
@@ -93,26 +93,26 @@ json run_json(const RunResult& r) {
   j["status_sample"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_sample);
   j["status_time_s"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_time_s);
   j["status_reason"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_reason);
-  j["health"] = {{"energy_allowance_j", r.energy_allowance_j},
-                 {"max_energy_excess_j", r.max_energy_excess_j},
+  j["health"] = {{"energy_allowance_J", r.energy_allowance_J},
+                 {"max_energy_excess_J", r.max_energy_excess_J},
                  {"max_penetration_m", r.max_penetration_m},
                  {"penetration_limit_m", r.penetration_limit_m}};
   if (r.status != RunStatus::ok)
-    for (const char* k : {"drift_m", "com_drift_m", "max_abs_drift_m", "along_slope_m", "foot_travel_m"})
+    for (const char* k : {"drift_m", "com_drift_m", "max_abs_drift_m", "foot_travel_m"})
       if (j.contains(k)) j[k] = nullptr;
   return j;
 }
 
 std::string trajectory_csv(const RunResult& r) {
   std::ostringstream o;
-  o << "t_s,body_x_m,body_z_m,foot_x_m,foot_z_m,body_vx_m_s,body_vz_m_s,leg_angle_deg,stance,force_x_n,force_z_n,"
-       "normal_force_n,drift_m\n";
+  o << "t_s,body_x_m,body_z_m,foot_x_m,foot_z_m,body_vx_m_s,body_vz_m_s,leg_angle_deg,stance,force_x_N,force_z_N,"
+       "normal_force_N,drift_m\n";
   const double x0 = r.trajectory.empty() ? 0.0 : r.trajectory.front().body_pos_m.x;
   for (const TrajectorySample& s : r.trajectory) {
-    o << num(s.t_s) << ',' << num(s.body_pos_m.x) << ',' << num(s.body_pos_m.z) << ',' << num(s.foot_pos_m.x) << ','
-      << num(s.foot_pos_m.z) << ',' << num(s.body_vel_m_s.x) << ',' << num(s.body_vel_m_s.z) << ','
-      << num(rad_to_deg(s.leg_angle_rad)) << ',' << s.stance << ',' << num(s.force_on_body_N.x) << ','
-      << num(s.force_on_body_N.z) << ',' << num(s.normal_force_N) << ',' << num(s.body_pos_m.x - x0) << '\n';
+    o << format_double(s.t_s) << ',' << format_double(s.body_pos_m.x) << ',' << format_double(s.body_pos_m.z) << ',' << format_double(s.foot_pos_m.x) << ','
+      << format_double(s.foot_pos_m.z) << ',' << format_double(s.body_vel_m_s.x) << ',' << format_double(s.body_vel_m_s.z) << ','
+      << format_double(rad_to_deg(s.leg_angle_rad)) << ',' << s.stance << ',' << format_double(s.force_on_body_N.x) << ','
+      << format_double(s.force_on_body_N.z) << ',' << format_double(s.normal_force_N) << ',' << format_double(s.body_pos_m.x - x0) << '\n';
   }
   return o.str();
 }
@@ -120,17 +120,17 @@ std::string trajectory_csv(const RunResult& r) {
 std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<std::string>& labels) {
   std::ostringstream o;
   o << "label,engine,scenario,control,tilt_deg,drift_m,com_drift_m,max_abs_drift_m,hops,fell,fall_time_s,foot_slip_path_m,"
-       "peak_penetration_m,peak_force_n,peak_couple_nm,actuator_work_j,steps,sim_time_s,wall_s,steps_per_s,status\n";
+       "peak_penetration_m,peak_force_N,peak_couple_N_m,actuator_work_J,steps,sim_time_s,wall_s,steps_per_s,status\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunResult& r = runs[i];
     const RunMetrics& m = r.metrics;
     const bool ok = r.status == RunStatus::ok;  // no drift for a run that did not end healthy
     o << csv_field(i < labels.size() ? labels[i] : "") << ',' << csv_field(r.engine) << ',' << csv_field(r.scenario.name) << ','
-      << to_string(r.scenario.control.mode) << ',' << num(r.scenario.initial.tilt_deg) << ',' << (ok ? num(m.drift_m) : "") << ',' << (ok ? num(m.com_drift_m) : "") << ','
-      << (ok ? num(m.max_abs_drift_m) : "") << ',' << m.hops << ',' << (m.fell ? 1 : 0) << ','
-      << (m.fell ? num(m.fall_time_s) : std::string()) << ',' << num(m.foot_slip_path_m) << ',' << num(m.peak_penetration_m)
-      << ',' << num(m.peak_force_n) << ',' << num(m.peak_couple_nm) << ',' << num(m.actuator_work_j) << ','
-      << m.steps << ',' << num(m.sim_time_s) << ',' << num(r.wall_s) << ',' << num(r.steps_per_s) << ',' << to_string(r.status) << '\n';
+      << to_string(r.scenario.control.mode) << ',' << format_double(r.scenario.initial.tilt_deg) << ',' << (ok ? format_double(m.drift_m) : "") << ',' << (ok ? format_double(m.com_drift_m) : "") << ','
+      << (ok ? format_double(m.max_abs_drift_m) : "") << ',' << m.hops << ',' << (m.fell ? 1 : 0) << ','
+      << (m.fell ? format_double(m.fall_time_s) : std::string()) << ',' << format_double(m.foot_slip_path_m) << ',' << format_double(m.peak_penetration_m)
+      << ',' << format_double(m.peak_force_N) << ',' << format_double(m.peak_couple_N_m) << ',' << format_double(m.actuator_work_J) << ','
+      << m.steps << ',' << format_double(m.sim_time_s) << ',' << format_double(r.wall_s) << ',' << format_double(r.steps_per_s) << ',' << to_string(r.status) << '\n';
   }
   return o.str();
 }

@@ -40,14 +40,14 @@ struct CompensatorTelemetry {
   double alpha0_rad = 0.0;         // takeoff angle of the current flight
   double flight_time_s = 0.0;      // T of eqs. (7)–(8), predicted at takeoff
   ImpactCoefficients ab;           // A(phi), B(phi) used for the current flight
-  double pre_couple_nm = 0.0;     // eq. (13) torque held in the current stance window
+  double pre_couple_N_m = 0.0;     // eq. (13) torque held in the current stance window
   double friction_scale = 1.0;     // last stance command's scale from the friction-cone limit
   int flights = 0;                 // flights planned: the start, then one per liftoff of a stance
   int bounces = 0;                 // contacts the hop cycle called bounces (no re-plan)
   long long stance_ticks = 0;      // ticks with a stance command (modes damping, both)
   long long cone_scaled_ticks = 0; // ... of which the friction-cone limit scaled down (0 < k < 1)
   long long cone_zeroed_ticks = 0; // ... of which it zeroed (k = 0)
-  long long force_limited_ticks = 0;  // ticks whose command was clipped to max_force_n
+  long long force_limited_ticks = 0;  // ticks whose command was clipped to max_force_N
 };
 
 // Whether the compensator could act as its mode asks, and why not. Derived from the

@@ -66,7 +66,7 @@ inline InternalForces internal_forces(const HopperDef& h, const HopperState& s, 
   const Vec2 d = s.body_pos_m - s.foot_pos_m;
   const double len = norm(d);
   Vec2 spring_on_body{};
-  if (len > 0.0) spring_on_body = (-h.spring_k_n_per_m * (len - h.rest_length_m) / len) * d;
+  if (len > 0.0) spring_on_body = (-h.spring_k_N_per_m * (len - h.rest_length_m) / len) * d;
   return {spring_on_body + a.force_on_body_N, -spring_on_body - a.force_on_body_N};
 }
 
@@ -111,13 +111,13 @@ inline double leg_rate_rad_s(const HopperState& s) {
 }
 
 // Mechanical energy: kinetic + gravitational (z = 0 datum) + spring.
-inline double mechanical_energy_j(const HopperDef& h, double g, const HopperState& s) {
+inline double mechanical_energy_J(const HopperDef& h, double g, const HopperState& s) {
   const Vec2 d = s.body_pos_m - s.foot_pos_m;
   const double stretch = norm(d) - h.rest_length_m;
   return 0.5 * h.body_mass_kg * dot(s.body_vel_m_s, s.body_vel_m_s) +
          0.5 * h.foot_mass_kg * dot(s.foot_vel_m_s, s.foot_vel_m_s) +
          g * (h.body_mass_kg * s.body_pos_m.z + h.foot_mass_kg * s.foot_pos_m.z) +
-         0.5 * h.spring_k_n_per_m * stretch * stretch;
+         0.5 * h.spring_k_N_per_m * stretch * stretch;
 }
 
 // docs/definition.md §4 initial state: at rest; foot centre drop_height_m vertically above the surface

@@ -25,9 +25,9 @@ struct HopperDef {
   double foot_mass_kg = 0.005;
   double body_radius_m = 0.01;     // collision sphere of the body in rigid-body engines; fall test
   double foot_radius_m = 0.005;
-  double spring_k_n_per_m = 500.0;
+  double spring_k_N_per_m = 500.0;
   double rest_length_m = 0.10;
-  double max_force_n = 2.0;        // actuator limit |P| <= max_force_n
+  double max_force_N = 2.0;        // actuator limit |P| <= max_force_N
 };
 
 struct GroundDef {
@@ -62,7 +62,7 @@ enum class ImpactModel { sticking, normal };
 // where it gives one; docs/model.md says where each other default comes from.
 struct ControlDef {
   ControlMode mode = ControlMode::none;
-  double gamma_kg_s = 7.0;             // eq. (14) reactivity
+  double gamma_kg_per_s = 7.0;             // eq. (14) reactivity
   double stance_window_s = 0.02;       // t_s of eq. (13)
   double touchdown_angle_deg = 0.0;    // alpha_d of eq. (6) as a world angle (0 = vertical leg)
   double rate_hz = 0.0;                // 0: every sample; else zero-order hold at this rate
@@ -115,6 +115,10 @@ const std::vector<ParamInfo>& param_table();
 void set_param(Scenario& s, const std::string& key, const std::string& value);
 // The parameter's current value as text (numbers with full round-trip precision).
 std::string get_param(const Scenario& s, const std::string& key);
+
+// Shortest text that reads back as the same double (std::to_chars). The one number
+// formatter of every file hopslope writes.
+std::string format_double(double v);
 
 const char* to_string(ControlMode m);
 const char* to_string(ImpactModel m);

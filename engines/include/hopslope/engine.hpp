@@ -83,6 +83,5 @@ void check_engine_settings_in_run(const Scenario& sc, const std::vector<std::str
 double engine_option(const Scenario& sc, std::string_view prefix, std::string_view key, double fallback);
 void check_engine_options(const Scenario& sc, std::string_view prefix,
                           const std::vector<std::string_view>& known);
-std::string format_double(double v);  // shortest round-trip text
 
 }  // namespace hopslope

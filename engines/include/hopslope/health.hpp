@@ -51,10 +51,10 @@ class HealthMonitor {
   // What failed, in words (built after the run; allocates).
   std::string reason() const;
 
-  double energy_scale_j() const { return energy_scale_j_; }
-  double energy_allowance_j() const { return kEnergyAllowance * energy_scale_j_; }
+  double energy_scale_J() const { return energy_scale_j_; }
+  double energy_allowance_J() const { return kEnergyAllowance * energy_scale_j_; }
   // Largest E(t) − E0 − W(t) seen so far, and its ratio to E_scale.
-  double max_energy_excess_j() const { return max_excess_j_; }
+  double max_energy_excess_J() const { return max_excess_j_; }
   double max_penetration_m() const { return max_penetration_m_; }
   double penetration_limit_m() const { return penetration_limit_m_; }
 

@@ -43,12 +43,12 @@ struct RunMetrics {
   std::vector<double> stance_durations_s; // each stance that ended in a liftoff
   double shortest_flight_s = -1.0;   // shortest real flight (liftoff → next stance); -1: none completed
   double peak_penetration_m = 0.0;
-  double peak_force_n = 0.0;         // max |P|
-  double peak_couple_nm = 0.0;      // max |d × P| (hip couple)
-  double actuator_work_j = 0.0;      // ∫ P·(v_b − v_f) dt
-  double actuator_impulse_ns = 0.0; // ∫ |P| dt
-  double energy_initial_j = 0.0;
-  double energy_final_j = 0.0;
+  double peak_force_N = 0.0;         // max |P|
+  double peak_couple_N_m = 0.0;      // max |d × P| (hip couple)
+  double actuator_work_J = 0.0;      // ∫ P·(v_b − v_f) dt
+  double actuator_impulse_N_s = 0.0; // ∫ |P| dt
+  double energy_initial_J = 0.0;
+  double energy_final_J = 0.0;
   double max_tilt_from_normal_deg = 0.0;  // max |alpha + phi|
 };
 

@@ -48,8 +48,8 @@ struct RunResult {
   long long status_sample = -1;
   double status_time_s = 0.0;
   std::string status_reason;
-  double energy_allowance_j = 0.0;    // the health bound on E − E0 − W
-  double max_energy_excess_j = 0.0;   // the largest E − E0 − W of the run
+  double energy_allowance_J = 0.0;    // the health bound on E − E0 − W
+  double max_energy_excess_J = 0.0;   // the largest E − E0 − W of the run
   double max_penetration_m = 0.0;     // as checked against penetration_limit_m
   double penetration_limit_m = 0.0;
   double wall_s = 0.0;
