@@ -100,9 +100,13 @@ TEST(Params, ScenarioLoadErrors) {
   EXPECT_THROW(load_scenario("/nonexistent/file.json"), ParamError);
   EXPECT_THROW(load_scenario("paper"), ParamError);  // a set, not a scenario
   const ScenarioSet set = load_scenario_set("paper");
-  ASSERT_EQ(set.runs.size(), 3u);
+  ASSERT_EQ(set.runs.size(), 7u);  // (a), (b), (c), then slope30 under none, step1, both, both*
   EXPECT_EQ(set.runs[0].scenario.initial.tilt_deg, 0.0);
   EXPECT_EQ(set.runs[2].scenario.control.mode, ControlMode::damping);
+  EXPECT_EQ(set.runs[5].label, "both");
+  EXPECT_EQ(set.runs[5].scenario.control.mode, ControlMode::both);
+  EXPECT_EQ(set.runs[6].scenario.control.eq11_flight_weight, 0.0);
+  EXPECT_EQ(set.runs[4].paper_drift_m, 0.0225);  // the paper's step-1 drift
 }
 
 TEST(Params, EngineOptionsAreCheckedByTheirEngine) {

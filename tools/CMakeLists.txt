@@ -2,6 +2,7 @@ add_library(hopslope_tools
   src/report.cpp
   src/output.cpp
   src/batch.cpp
+  src/run_plan.cpp
   src/commands.cpp
   src/cmd_bench.cpp
 )

@@ -13,6 +13,38 @@ using nlohmann::json;
 
 namespace {
 
+std::string pct(double reduced, double base) {
+  if (!(std::abs(base) > 0.0) || !std::isfinite(reduced)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.2f %%", 100.0 * (std::abs(reduced) - std::abs(base)) / std::abs(base));
+  return buf;
+}
+
+std::string fixed(double v, int prec) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
+  return buf;
+}
+
+std::string sci(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+std::string fell_text(const RunMetrics& m) { return m.fell ? "yes @" + fixed(m.fall_time_s, 3) + "s" : "no"; }
+
+// A run that did not end healthy: "diverged @1.234s" (the drift columns show this instead
+// of a number).
+std::string status_cell(const RunResult& r) { return std::string(to_string(r.status)) + " @" + fixed(r.status_time_s, 3) + "s"; }
+std::string drift_cell(const RunResult& r) {
+  return r.status == RunStatus::ok ? format_length(r.metrics.drift_m) : status_cell(r);
+}
+std::string pct_cell(const RunResult& r, const RunResult& base) {
+  if (r.status != RunStatus::ok || base.status != RunStatus::ok) return "n/a";
+  return pct(r.metrics.drift_m, base.metrics.drift_m);
+}
+
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 }  // namespace
 
@@ -157,6 +189,242 @@ std::string format_length(double meters) {
   else if (a >= 1e-9) std::snprintf(buf, sizeof buf, "%.3g nm", meters * 1e9);
   else std::snprintf(buf, sizeof buf, "%.2g m", meters);
   return buf;
+}
+
+// ---- hopslope run ----
+
+std::string run_text(const RunResult& r, const std::string& written) {
+  const Scenario& sc = r.scenario;
+  const RunMetrics& m = r.metrics;
+  const bool ok = r.status == RunStatus::ok;
+  std::ostringstream o;
+  o << "hopslope run: engine " << r.engine << ", scenario " << sc.name << ", control " << to_string(sc.control.mode)
+    << ", alpha0 " << format_double(sc.initial.tilt_deg) << " deg, " << sc.ground.slope_deg << " deg slope\n";
+  if (!ok) {
+    o << "  status                      " << to_string(r.status) << " at t = " << fixed(r.status_time_s, 6)
+      << " s, sample " << r.status_sample << ": " << r.status_reason << "\n"
+      << "  (no drift is reported for this run; the numbers below stop at the last healthy sample)\n";
+  }
+  o << "  drift (x_b(end) - x_b(0))   " << (ok ? format_length(m.drift_m) : drift_cell(r)) << "  ("
+    << (ok ? format_double(m.drift_m) : std::string("-")) << " m)\n"
+    << "  centre-of-mass drift        " << (ok ? format_length(m.com_drift_m) : std::string("-")) << "\n"
+    << "  foot travel along slope     " << format_length(m.foot_travel_m) << "  (first to last contact)\n"
+    << "  max |drift| during the run  " << format_length(m.max_abs_drift_m) << "\n"
+    << "  hops / stances / bounces    " << m.hops << " / " << m.stances << " / " << m.bounces << "  (longest bounce "
+    << sci(m.longest_bounce_s) << " s; bounce limit " << sci(m.bounce_limit_s) << " s)\n"
+    << "  fell                        " << (m.fell ? "yes, at " + fixed(m.fall_time_s, 4) + " s: " + m.fall_reason : "no")
+    << "\n"
+    << "  foot slip path, net         " << format_length(m.foot_slip_path_m) << ", " << format_length(m.foot_slip_net_m)
+    << "\n"
+    << "  peak foot penetration       " << format_length(m.peak_penetration_m) << "\n"
+    << "  peak actuator force, couple " << sci(m.peak_force_N) << " N, " << sci(m.peak_couple_N_m) << " N m\n"
+    << "  actuator work, impulse      " << sci(m.actuator_work_J) << " J, " << sci(m.actuator_impulse_N_s) << " N s\n"
+    << "  energy initial -> final     " << fixed(m.energy_initial_J, 6) << " J -> " << fixed(m.energy_final_J, 6)
+    << " J\n"
+    << "  max leg tilt from normal    " << fixed(m.max_tilt_from_normal_deg, 3) << " deg\n"
+    << "  steps, simulated time       " << m.steps << ", " << fixed(m.sim_time_s, 6) << " s\n"
+    << "  wall time, steps/s          " << fixed(r.wall_s, 3) << " s, " << sci(r.steps_per_s) << "\n";
+  if (sc.control.mode != ControlMode::none) {
+    const CompensatorTelemetry& c = r.control;
+    o << "  compensator                 " << c.flights << " flights planned, " << c.bounces
+      << " bounces ignored; stance commands " << c.stance_ticks << " ticks, cone-scaled " << c.cone_scaled_ticks
+      << ", zeroed " << c.cone_zeroed_ticks << "; force-limited " << c.force_limited_ticks << " ticks\n";
+    const std::string blocked = compensator_blocked_reason(c, sc.control, sc.ground.slope_deg);
+    if (!blocked.empty()) o << "  compensator could not act:  " << blocked << "\n";
+  }
+  if (!written.empty()) o << "  wrote                       " << written << "\n";
+  return o.str();
+}
+
+// ---- hopslope compare ----
+
+std::vector<std::pair<std::string, RunKey>> CompareRuns::labelled_runs() const {
+  std::vector<std::pair<std::string, RunKey>> v;
+  for (const std::string& e : engines)
+    for (ControlMode mode : kModes) v.emplace_back(to_string(mode), mode_run(e, mode));
+  for (const std::string& e : engines)
+    for (double t : tilts_deg) v.emplace_back("none a0=" + format_double(t), tilt_run(e, t));
+  for (const std::string& e : mu_k_engines)
+    for (ControlMode mode : kMuKModes) v.emplace_back(std::string(to_string(mode)) + " mu_k", mu_k_run(e, mode));
+  return v;
+}
+
+std::string compare_text(const CompareRuns& c, const RunPlan& plan) {
+  const Scenario& sc = c.scenario;
+  std::ostringstream t;
+  t << "hopslope compare: scenario " << sc.name << ", alpha0 = " << format_double(sc.initial.tilt_deg) << " deg, "
+    << format_double(sc.sim.duration_s) << " s at " << sci(1.0 / sc.sim.dt_s) << " Hz\n"
+    << "  the paper (one MATLAB run, idealised contact): none ~79 cm, step 1 ~2.25 cm (-97 %), both ~13 um "
+       "(-99.9 %); 'hopslope paper' runs its own section V cases\n\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "  %-8s %-6s %-10s %-9s %4s %-11s %-10s %-10s %-11s %-12s %-9s %s\n", "engine", "mode",
+                "drift", "vs none", "hops", "fell", "foot slip", "peak pen", "peak F", "peak couple", "steps/s",
+                "max|drift|");
+  t << line;
+  for (const std::string& e : c.engines) {
+    const RunResult& base = plan.result(c.mode_run(e, ControlMode::none));
+    for (ControlMode mode : CompareRuns::kModes) {
+      const RunResult& r = plan.result(c.mode_run(e, mode));
+      const RunMetrics& m = r.metrics;
+      std::snprintf(line, sizeof line, "  %-8s %-6s %-10s %-9s %4d %-11s %-10s %-10s %-11s %-12s %-9s %s\n",
+                    r.engine.c_str(), to_string(mode), drift_cell(r).c_str(),
+                    (mode == ControlMode::none ? std::string("-") : pct_cell(r, base)).c_str(), m.hops,
+                    fell_text(m).c_str(), format_length(m.foot_slip_path_m).c_str(),
+                    format_length(m.peak_penetration_m).c_str(), (sci(m.peak_force_N) + " N").c_str(),
+                    (sci(m.peak_couple_N_m) + " Nm").c_str(), sci(r.steps_per_s).c_str(),
+                    r.status == RunStatus::ok ? format_length(m.max_abs_drift_m).c_str() : "-");
+      t << line;
+    }
+  }
+  for (const std::string& e : c.engines)
+    for (ControlMode mode : CompareRuns::kModes) {
+      const RunResult& r = plan.result(c.mode_run(e, mode));
+      const std::string blocked = compensator_blocked_reason(r.control, r.scenario.control, r.scenario.ground.slope_deg);
+      if (!blocked.empty()) t << "  note: " << r.engine << " " << to_string(mode) << ": " << blocked << "\n";
+    }
+  t << "\n  no-control drift against alpha0 (deg); F = fell (time)\n  engine  ";
+  for (double tl : c.tilts_deg) {
+    std::snprintf(line, sizeof line, " %16s", format_double(tl).c_str());
+    t << line;
+  }
+  t << "\n";
+  for (const std::string& e : c.engines) {
+    std::snprintf(line, sizeof line, "  %-8s", e.c_str());
+    t << line;
+    for (double tl : c.tilts_deg) {
+      const RunResult& rk = plan.result(c.tilt_run(e, tl));
+      const RunMetrics& m = rk.metrics;
+      std::string cell = drift_cell(rk);
+      if (m.fell && rk.status == RunStatus::ok) cell += " F" + fixed(m.fall_time_s, 2);
+      std::snprintf(line, sizeof line, " %16s", cell.c_str());
+      t << line;
+    }
+    t << "\n";
+  }
+  if (!c.mu_k_engines.empty()) {
+    t << "\n  rigid engines with their one Coulomb mu = mu_kinetic (" << format_double(sc.ground.mu_kinetic)
+      << " < tan phi) instead of mu_static (<engine>.use_kinetic_mu=1)\n";
+    for (const std::string& e : c.mu_k_engines)
+      for (ControlMode mode : CompareRuns::kMuKModes) {
+        const RunResult& r = plan.result(c.mu_k_run(e, mode));
+        const RunMetrics& m = r.metrics;
+        std::snprintf(line, sizeof line, "  %-8s %-8s drift %-10s hops %d, fell %s, foot slip %s\n", r.engine.c_str(),
+                      (std::string(to_string(mode)) + " mu_k").c_str(), drift_cell(r).c_str(), m.hops,
+                      fell_text(m).c_str(), format_length(m.foot_slip_path_m).c_str());
+        t << line;
+      }
+  }
+  const auto runs = c.labelled_runs();
+  bool all_ok = true;
+  for (const auto& [label, key] : runs) all_ok = all_ok && plan.result(key).status == RunStatus::ok;
+  if (!all_ok) {
+    t << "\n  runs that did not end healthy (no drift is reported for them; see docs/results.md, \"Numerical health\")\n";
+    for (const auto& [label, key] : runs) {
+      const RunResult& r = plan.result(key);
+      if (r.status == RunStatus::ok) continue;
+      t << "  " << r.engine << " " << label << ": " << to_string(r.status) << " at t = " << format_double(r.status_time_s)
+        << " s (sample " << r.status_sample << "): " << r.status_reason << "\n";
+    }
+  }
+  return t.str();
+}
+
+std::string compare_markdown(const CompareRuns& c, const RunPlan& plan, const std::string& command_line,
+                             const std::string& text) {
+  std::ostringstream md;
+  md << "# hopslope compare\n\nCommand: `" << command_line << "`\n\n```\n" << text << "```\n\n";
+  md << "![x-z paths](paths.png)\n\n![drift against time](drift.png)\n\n## Engine settings\n\n";
+  for (const std::string& e : c.engines) {
+    md << "### " << e << "\n\n| setting | value | note |\n|---|---|---|\n";
+    for (const EngineSetting& s : plan.result(c.mode_run(e, ControlMode::none)).settings)
+      md << "| `" << s.key << "` | " << s.value << " | " << s.note << " |\n";
+    md << "\n";
+  }
+  md << "## Parameters\n\n| key | value |\n|---|---|\n";
+  const json params = params_json(c.scenario);
+  for (const auto& [k, v] : params.items()) md << "| `" << k << "` | " << v.dump() << " |\n";
+  md << "\nEvery number above comes from the runs in `runs.json` (one object per run, the keys of "
+        "`hopslope run --json`). Trajectories are in `traj_<engine>_<mode>.csv`.\n";
+  return md.str();
+}
+
+// ---- hopslope paper ----
+
+const PaperRow* PaperRuns::row(const std::string& label) const {
+  for (const PaperRow& r : rows)
+    if (r.label == label) return &r;
+  return nullptr;
+}
+
+json paper_json(const PaperRuns& p, const RunPlan& plan) {
+  json j;
+  j["engine"] = p.engine;
+  j["tilts_deg"] = p.tilts_deg;
+  j["runs"] = json::array();
+  for (const PaperRow& row : p.rows) {
+    json rj = run_json(plan.result(row.key));
+    rj["label"] = row.label;
+    rj["title"] = row.title;
+    rj["paper_drift_m"] = row.paper_drift_m;
+    json sens = json::array();
+    for (double t : p.tilts_deg) {
+      const RunResult& s = plan.result(PaperRuns::tilt_run(row, t));
+      const bool ok = s.status == RunStatus::ok;
+      sens.push_back({{"tilt_deg", t}, {"drift_m", ok ? json(s.metrics.drift_m) : json(nullptr)},
+                      {"fell", s.metrics.fell}, {"hops", s.metrics.hops}, {"status", to_string(s.status)}});
+    }
+    rj["sensitivity"] = sens;
+    j["runs"].push_back(rj);
+  }
+  return j;
+}
+
+std::string paper_text(const PaperRuns& p, const RunPlan& plan) {
+  std::ostringstream t;
+  t << "hopslope paper: the paper's section V on engine '" << p.engine << "' (3 s, 200 kHz unless overridden)\n\n";
+  t << "  run     paper drift   hopslope drift   max|drift|   hops  fell         peak F     peak couple  what\n";
+  for (const PaperRow& row : p.rows) {
+    const RunResult& r = plan.result(row.key);
+    const RunMetrics& m = r.metrics;
+    char line[512];
+    std::snprintf(line, sizeof line, "  %-6s  %-12s  %-15s  %-11s  %4d  %-11s  %-9s  %-11s  %s\n", row.label.c_str(),
+                  format_length(row.paper_drift_m).c_str(), drift_cell(r).c_str(),
+                  r.status == RunStatus::ok ? format_length(m.max_abs_drift_m).c_str() : "-", m.hops,
+                  fell_text(m).c_str(), (sci(m.peak_force_N) + " N").c_str(), (sci(m.peak_couple_N_m) + " N m").c_str(),
+                  row.title.c_str());
+    t << line;
+  }
+  // The reductions the paper states, each against its own baseline row; "n/a" where the
+  // scenario set lacks a row.
+  const auto reduction = [&](const char* label, const char* base) {
+    const PaperRow* r = p.row(label);
+    const PaperRow* b = p.row(base);
+    return r != nullptr && b != nullptr ? pct_cell(plan.result(r->key), plan.result(b->key)) : std::string("n/a");
+  };
+  t << "\n  reductions against the same alpha0 without control (paper: step1 -97 %, both -99.9 %; (b)->(c) -99.9 %):\n";
+  t << "    step1 vs none: " << reduction("step1", "none") << "    both vs none: " << reduction("both", "none")
+    << "    (c) vs (b): " << reduction("(c)", "(b)") << "\n";
+  t << "\n  sensitivity: drift after 3 s against the initial tilt alpha0 (deg); F = fell\n  run   ";
+  for (double tl : p.tilts_deg) {
+    char c[32];
+    std::snprintf(c, sizeof c, " %11s", format_double(tl).c_str());
+    t << c;
+  }
+  t << "\n";
+  for (const PaperRow& row : p.rows) {
+    char c[32];
+    std::snprintf(c, sizeof c, "  %-6s", row.label.c_str());
+    t << c;
+    for (double tl : p.tilts_deg) {
+      const RunResult& rk = plan.result(PaperRuns::tilt_run(row, tl));
+      const std::string cell = rk.status == RunStatus::ok ? format_length(rk.metrics.drift_m) + (rk.metrics.fell ? "F" : "")
+                                                          : std::string(to_string(rk.status));
+      std::snprintf(c, sizeof c, " %11s", cell.c_str());
+      t << c;
+    }
+    t << "\n";
+  }
+  return t.str();
 }
 
 }  // namespace hopslope

@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hopslope/run_plan.hpp"
 #include "hopslope/runner.hpp"
 
 namespace hopslope {
@@ -17,6 +18,57 @@ std::string trajectory_csv(const RunResult& r);
 std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<std::string>& labels);
 
 std::string format_length(double meters);  // "79.0 cm", "2.25 cm", "13.0 um"
+
+// ---- The readable reports of the commands: text tables and Markdown. ----
+
+// `hopslope run`: the metrics of one run as lines of text. `written` lists the files of
+// --out (empty: none).
+std::string run_text(const RunResult& r, const std::string& written);
+
+// The runs `hopslope compare` plans and its report reads, by key.
+struct CompareRuns {
+  Scenario scenario;                   // as given (alpha0, control, ...)
+  std::vector<std::string> engines;
+  std::vector<double> tilts_deg;       // the no-control alpha0 sweep
+  std::vector<std::string> mu_k_engines;  // engines that also run with their mu = mu_kinetic
+  static constexpr ControlMode kModes[] = {ControlMode::none, ControlMode::step1, ControlMode::both};
+  static constexpr ControlMode kMuKModes[] = {ControlMode::none, ControlMode::both};
+
+  RunKey mode_run(const std::string& engine, ControlMode mode) const {
+    return {engine, mode, scenario.initial.tilt_deg, ""};
+  }
+  RunKey tilt_run(const std::string& engine, double tilt_deg) const { return {engine, ControlMode::none, tilt_deg, ""}; }
+  RunKey mu_k_run(const std::string& engine, ControlMode mode) const {
+    return {engine, mode, scenario.initial.tilt_deg, "mu_k"};
+  }
+  // Every run of the report with its label, in the order of runs.json and summary.csv.
+  std::vector<std::pair<std::string, RunKey>> labelled_runs() const;
+};
+std::string compare_text(const CompareRuns& c, const RunPlan& plan);
+// report.md: the command line, the text, the plots, every engine setting and parameter.
+std::string compare_markdown(const CompareRuns& c, const RunPlan& plan, const std::string& command_line,
+                             const std::string& text);
+
+// The runs of `hopslope paper`: the scenario set's rows (each with the paper's drift) and
+// the alpha0 sweep of each row.
+struct PaperRow {
+  std::string label, title;
+  double paper_drift_m = 0.0;
+  RunKey key;
+};
+struct PaperRuns {
+  std::string engine;
+  std::vector<PaperRow> rows;
+  std::vector<double> tilts_deg;
+  static RunKey tilt_run(const PaperRow& row, double tilt_deg) {
+    RunKey k = row.key;
+    k.tilt_deg = tilt_deg;
+    return k;
+  }
+  const PaperRow* row(const std::string& label) const;
+};
+std::string paper_text(const PaperRuns& p, const RunPlan& plan);
+nlohmann::json paper_json(const PaperRuns& p, const RunPlan& plan);
 
 // One CSV field as RFC 4180 writes it: quoted (quotes doubled) when it holds a comma, a
 // quote or a line break.
