@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "hopslope/bench_cases.hpp"
 #include "hopslope/hopper.hpp"
 #include "hopslope/params.hpp"
 #include "hopslope/scenario_io.hpp"
@@ -18,9 +19,6 @@ inline Scenario slope30(const std::string& control = "none") {
   validate(sc);
   return sc;
 }
-
-// Samples of the first flight only: the 0.60 m drop touches down at about 0.348 s.
-constexpr long long kFlightSteps = 60000;  // 0.3 s at 5 us
 
 inline void set_rate_counters(benchmark::State& state, double steps, double dt_s) {
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);

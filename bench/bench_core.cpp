@@ -44,17 +44,13 @@ void core_batch(benchmark::State& state, SimdIsa isa, std::size_t lanes, int thr
     state.SkipWithError("ISA not supported by this CPU");
     return;
   }
-  Scenario sc = slope30();
+  const Scenario sc = slope30();
   const CoreModel m = make_core_model(sc);
   CoreBatch batch(m, lanes);
-  std::vector<CoreState> start;
-  for (std::size_t i = 0; i < lanes; ++i) {
-    sc.initial.tilt_deg = 0.001 * static_cast<double>(i);
-    start.push_back(make_core_state(m, sc));
-  }
+  const std::vector<CoreState> start = alpha0_sweep_states(m, sc, lanes);
   for (auto _ : state) {
     state.PauseTiming();
-    for (std::size_t i = 0; i < lanes; ++i) batch.set_state(i, start[i]);
+    load_states(batch, start);
     state.ResumeTiming();
     batch.run(steps, threads, isa);
   }

@@ -5,6 +5,7 @@
 // each with the compensator off (none) and on (both).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bench_common.hpp"
 #include "hopslope/runner.hpp"
@@ -12,17 +13,14 @@
 namespace hopslope::bench {
 namespace {
 
-void engine_run(benchmark::State& state, const std::string& engine, const std::string& control, bool flight_only) {
-  const Scenario sc = slope30(control);
-  const long long steps = flight_only ? kFlightSteps : sample_count(sc);
+void engine_run(benchmark::State& state, const EngineCase& c) {
+  const Scenario sc = slope30();
   double taken = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
-    std::unique_ptr<Engine> e = create_engine(engine, sc);
-    Compensator comp(sc);
-    MetricsAccumulator metrics(sc, e->observe());
+    EngineCaseRun run(sc, c);
     state.ResumeTiming();
-    taken += static_cast<double>(run_loop(*e, comp, metrics, steps, RunOptions{}, nullptr, 1));
+    taken += static_cast<double>(run.run());
   }
   set_rate_counters(state, taken, sc.sim.dt_s);
 }
@@ -30,15 +28,11 @@ void engine_run(benchmark::State& state, const std::string& engine, const std::s
 }  // namespace
 
 void register_engine_benchmarks() {
-  for (const EngineInfo& info : engine_registry()) {
-    const std::string e = info.name;
-    for (const char* control : {"none", "both"})
-      for (bool flight : {true, false}) {
-        const std::string name = "engine/" + e + "/" + (flight ? "flight" : "whole") + "/" + control;
-        benchmark::RegisterBenchmark(name.c_str(), engine_run, e, std::string(control), flight)
-            ->Unit(benchmark::kMillisecond)
-            ->MinTime(0.2);
-      }
+  std::vector<std::string> engines;
+  for (const EngineInfo& info : engine_registry()) engines.emplace_back(info.name);
+  for (const EngineCase& c : engine_cases(engines)) {
+    const std::string name = "engine/" + c.engine + "/" + c.name();
+    benchmark::RegisterBenchmark(name.c_str(), engine_run, c)->Unit(benchmark::kMillisecond)->MinTime(0.2);
   }
 }
 

@@ -77,7 +77,7 @@ function(hopslope_raw_bench name source)
     target_include_directories(${target} SYSTEM PRIVATE ${RAW_INCLUDES})
   endif()
   target_compile_definitions(${target} PRIVATE ${RAW_DEFINES})
-  target_link_libraries(${target} PRIVATE ${RAW_LIBS} hopslope_engine_iface hopslope_scenarios benchmark::benchmark
+  target_link_libraries(${target} PRIVATE ${RAW_LIBS} hopslope_engine_iface hopslope_bench_cases hopslope_scenarios benchmark::benchmark
     hopslope_warnings)
   foreach(lib ${RAW_LIBS})
     target_link_libraries(${target} INTERFACE $<LINK_ONLY:${lib}>)

@@ -55,7 +55,8 @@ add_test(NAME reliability_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reliability_te
   $<TARGET_FILE:scenario_fuzz>)
 set_tests_properties(reliability_cli PROPERTIES TIMEOUT 600)
 
-# The tools' own pieces: the run plan.
-add_executable(tools_tests run_plan_test.cpp)
-target_link_libraries(tools_tests PRIVATE hopslope_tools GTest::gtest GTest::gtest_main hopslope_warnings)
+# The tools' own pieces: the run plan, the benchmark cases' accuracy study.
+add_executable(tools_tests run_plan_test.cpp bench_cases_test.cpp)
+target_link_libraries(tools_tests PRIVATE hopslope_tools hopslope_bench_cases GTest::gtest GTest::gtest_main
+  hopslope_warnings)
 gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)

@@ -8,7 +8,7 @@ add_library(hopslope_tools
 )
 target_include_directories(hopslope_tools PUBLIC include)
 find_package(Threads REQUIRED)
-target_link_libraries(hopslope_tools PUBLIC hopslope_engine_api hopslope_scenarios nlohmann_json::nlohmann_json
+target_link_libraries(hopslope_tools PUBLIC hopslope_engine_api hopslope_bench_cases hopslope_scenarios nlohmann_json::nlohmann_json
   Threads::Threads PRIVATE hopslope_warnings)
 
 add_executable(hopslope hopslope_main.cpp)

@@ -3,21 +3,20 @@
 // off and on, first flight only and the whole run; the core's fast paths; and, with
 // --accuracy, speed against accuracy over dt from 5 us to 1 ms (error against the
 // engine's own finest-dt run and against core). Timings are wall-clock on this machine,
-// one run at a time (never in parallel, so runs do not slow each other).
-#include <sys/utsname.h>
-
+// one run at a time (never in parallel, so runs do not slow each other). A front end:
+// the cases, their setup and the accuracy study are the benchmark suite's own
+// (bench/cases, hopslope/bench_cases.hpp); this file times them and writes the tables.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
-#include <map>
 #include <optional>
 #include <sstream>
 #include <thread>
 
+#include "hopslope/bench_cases.hpp"
 #include "hopslope/commands.hpp"
 #include "hopslope/core_batch.hpp"
 #include "hopslope/engine.hpp"
@@ -32,41 +31,32 @@ using nlohmann::json;
 
 namespace {
 
-constexpr long long kFlightSteps = 60000;  // 0.3 s at 5 us: the first touchdown is at ~0.348 s
+using bench::seconds_since;
 
 struct Row {
   std::string engine, kase;
-  long long steps = 0;
-  double dt_s = 0.0, wall_s = 0.0;
-  double steps_per_s() const { return wall_s > 0.0 ? static_cast<double>(steps) / wall_s : 0.0; }
+  bench::Timing timing;
+  double dt_s = 0.0;
+  double steps_per_s() const { return timing.steps_per_s(); }
   double rtf() const { return steps_per_s() * dt_s; }
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// Keeps the faster of two timings (the best of `repeat`).
+void keep_best(bench::Timing& best, long long steps, double wall_s, bool first) {
+  if (first || static_cast<double>(steps) / wall_s > best.steps_per_s()) best = {steps, wall_s};
 }
 
-// One run of the runner's loop; the engine is created before the clock starts.
-Row time_engine(const std::string& engine, const Scenario& sc, bool flight_only, int repeat,
-                const std::atomic<int>* stop) {
-  Row r{engine, std::string(flight_only ? "flight/" : "whole/") + to_string(sc.control.mode), 0, sc.sim.dt_s, 0.0};
-  const long long steps = flight_only ? std::min(kFlightSteps, sample_count(sc)) : sample_count(sc);
+// One engine case of the benchmark suite; the engine is created before the clock starts.
+Row time_engine(const Scenario& sc, const bench::EngineCase& c, int repeat, const std::atomic<int>* stop) {
+  Row r{c.engine, c.name(), {}, sc.sim.dt_s};
   for (int k = 0; k < repeat; ++k) {
-    std::unique_ptr<Engine> e = create_engine(engine, sc);
-    Compensator comp(sc);
-    MetricsAccumulator metrics(sc, e->observe());
-    HealthMonitor health(sc, e->observe());
-    RunOptions opts;
-    opts.stop = stop;
+    bench::EngineCaseRun run(sc, c);
     const auto t0 = std::chrono::steady_clock::now();
-    const long long taken = run_loop(*e, comp, metrics, steps, opts, nullptr, 1, &health);
+    const long long taken = run.run(stop);
     const double wall = seconds_since(t0);
     throw_if_stopped(stop);
-    if (health.status() != RunStatus::ok) r.kase += std::string(" (") + to_string(health.status()) + ")";
-    if (k == 0 || static_cast<double>(taken) / wall > r.steps_per_s()) {
-      r.steps = taken;
-      r.wall_s = wall;
-    }
+    if (k == 0 && run.status() != RunStatus::ok) r.kase += std::string(" (") + to_string(run.status()) + ")";
+    keep_best(r.timing, taken, wall, k == 0);
   }
   return r;
 }
@@ -75,37 +65,32 @@ Row time_engine(const std::string& engine, const Scenario& sc, bool flight_only,
 std::vector<Row> time_core_fast(const Scenario& base, int repeat) {
   std::vector<Row> rows;
   Scenario sc = base;
-  set_param(sc, "control", "none");
+  sc.control.mode = ControlMode::none;
   const CoreModel m = make_core_model(sc);
   const long long steps = sample_count(sc);
-  Row single{"core", "core_run/whole/none (one hopper, no compensator, no metrics)", steps, sc.sim.dt_s, 0.0};
+  Row single{"core", "core_run/whole/none (one hopper, no compensator, no metrics)", {}, sc.sim.dt_s};
   for (int k = 0; k < repeat; ++k) {
-    CoreState st = make_core_state(m, sc);
     const auto t0 = std::chrono::steady_clock::now();
-    core_run(m, st, Actuation{}, steps);
-    const double w = seconds_since(t0);
-    if (k == 0 || w < single.wall_s) single.wall_s = w;
-    if (!std::isfinite(st.s.body_pos_m.x)) single.kase += " (non-finite!)";
+    const CoreState st = bench::core_run_case(m, sc, steps);
+    keep_best(single.timing, steps, seconds_since(t0), k == 0);
+    if (k == 0 && !std::isfinite(st.s.body_pos_m.x)) single.kase += " (non-finite!)";
   }
   rows.push_back(single);
   constexpr std::size_t kLanes = 1024;
   constexpr long long kBatchSteps = 20000;
+  const std::vector<CoreState> start = bench::alpha0_sweep_states(m, sc, kLanes);
   const int hw = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   for (int threads : {1, hw}) {
     CoreBatch batch(m, kLanes);
     Row r{"core",
           std::string("batch/") + to_string(best_simd_isa()) + "/" + std::to_string(threads) + " threads/" +
               std::to_string(kLanes) + " hoppers (hopper-steps)",
-          kBatchSteps * static_cast<long long>(kLanes), sc.sim.dt_s, 0.0};
+          {}, sc.sim.dt_s};
     for (int k = 0; k < repeat; ++k) {
-      for (std::size_t i = 0; i < kLanes; ++i) {
-        sc.initial.tilt_deg = 0.001 * static_cast<double>(i);
-        batch.set_state(i, make_core_state(m, sc));
-      }
+      bench::load_states(batch, start);
       const auto t0 = std::chrono::steady_clock::now();
       batch.run(kBatchSteps, threads);
-      const double w = seconds_since(t0);
-      if (k == 0 || w < r.wall_s) r.wall_s = w;
+      keep_best(r.timing, kBatchSteps * static_cast<long long>(kLanes), seconds_since(t0), k == 0);
     }
     rows.push_back(r);
     if (hw == 1) break;
@@ -113,105 +98,10 @@ std::vector<Row> time_core_fast(const Scenario& base, int repeat) {
   return rows;
 }
 
-// ---- Speed against accuracy. ----
-struct AccuracyRow {
-  std::string engine;
-  double dt_s = 0.0;
-  double steps_per_s = 0.0, rtf = 0.0;
-  double err_self_rms_m = NAN, err_self_max_m = NAN, err_core_rms_m = NAN, err_core_max_m = NAN;
-  double drift_m = 0.0;
-  bool fell = false;
-  RunStatus status = RunStatus::ok;
-  int compared = 0;  // 1 ms samples compared
-};
-
-// Body position every 1 ms, keyed by the millisecond.
-std::map<long long, Vec2> body_path(const RunResult& r) {
-  std::map<long long, Vec2> p;
-  for (const TrajectorySample& s : r.trajectory) {
-    const double ms = s.t_s * 1e3;
-    const long long k = std::llround(ms);
-    if (std::abs(ms - static_cast<double>(k)) < 1e-6) p[k] = s.body_pos_m;
-  }
-  return p;
-}
-
-void path_error(const std::map<long long, Vec2>& a, const std::map<long long, Vec2>& ref, double& rms, double& mx,
-                int& n) {
-  double sum = 0.0;
-  mx = 0.0;
-  n = 0;
-  for (const auto& [k, p] : a) {
-    const auto it = ref.find(k);
-    if (it == ref.end()) continue;
-    const double e = norm(p - it->second);
-    sum += e * e;
-    mx = std::max(mx, e);
-    ++n;
-  }
-  rms = n > 0 ? std::sqrt(sum / n) : NAN;
-  if (n == 0) mx = NAN;
-}
-
-std::vector<AccuracyRow> accuracy_sweep(const std::vector<std::string>& engines, const Scenario& base,
-                                        const std::vector<double>& dts, bool progress, const std::atomic<int>* stop) {
-  std::vector<AccuracyRow> rows;
-  std::map<std::string, std::map<long long, Vec2>> finest;
-  std::map<long long, Vec2> core_ref;
-  auto run_at = [&](const std::string& e, double dt) {
-    Scenario sc = base;
-    sc.sim.dt_s = dt;
-    sc.sim.trajectory_decimation = static_cast<int>(std::max(1LL, std::llround(1e-3 / dt)));
-    validate(sc);
-    RunOptions o;
-    o.record_trajectory = true;
-    o.stop = stop;
-    if (progress) std::fprintf(stderr, "hopslope bench: accuracy %s dt=%s\n", e.c_str(), format_double(dt).c_str());
-    RunResult r = run_scenario(sc, e, o);
-    throw_if_stopped(stop);
-    return r;
-  };
-  const double dt_min = *std::min_element(dts.begin(), dts.end());
-  if (find_engine("core") != nullptr) core_ref = body_path(run_at("core", dt_min));
-  for (const std::string& e : engines) {
-    std::vector<double> sorted = dts;
-    std::sort(sorted.begin(), sorted.end());
-    for (double dt : sorted) {
-      const RunResult r = run_at(e, dt);
-      const auto path = body_path(r);
-      if (dt == sorted.front()) finest[e] = path;
-      AccuracyRow a;
-      a.engine = e;
-      a.dt_s = dt;
-      a.steps_per_s = r.steps_per_s;
-      a.rtf = r.steps_per_s * dt;
-      a.status = r.status;
-      a.drift_m = r.status == RunStatus::ok ? r.metrics.drift_m : NAN;  // no drift for a run that diverged
-      a.fell = r.metrics.fell;
-      path_error(path, finest[e], a.err_self_rms_m, a.err_self_max_m, a.compared);
-      int n = 0;
-      if (!core_ref.empty()) path_error(path, core_ref, a.err_core_rms_m, a.err_core_max_m, n);
-      rows.push_back(a);
-    }
-  }
-  return rows;
-}
-
 std::string machine_text() {
-  std::ostringstream m;
-  std::ifstream cpu("/proc/cpuinfo");
-  std::string line, model = "unknown";
-  while (std::getline(cpu, line))
-    if (line.rfind("model name", 0) == 0) {
-      model = line.substr(line.find(':') + 2);
-      break;
-    }
-  utsname u{};
-  uname(&u);
-  m << "cpu," << csv_field(model) << "\nlogical_cpus," << std::thread::hardware_concurrency() << "\nkernel," << u.sysname << " "
-    << u.release << "\nmachine," << u.machine << "\ncompiler,GCC " << __VERSION__ << "\nsimd_batch_isa,"
-    << to_string(best_simd_isa()) << "\n";
-  return m.str();
+  std::string m;
+  for (const auto& [key, value] : bench::machine_info()) m += key + "," + csv_field(value) + "\n";
+  return m;
 }
 
 std::string num(double v) {
@@ -237,33 +127,33 @@ int cmd_bench(const BenchArgs& a) {
   const bool progress = !a.common.json;
 
   std::vector<Row> rows;
-  for (const std::string& e : engines)
-    for (const char* mode : {"none", "both"})
-      for (bool flight : {true, false}) {
-        Scenario s = sc;
-        set_param(s, "control", mode);
-        if (progress) std::fprintf(stderr, "hopslope bench: %s %s %s\n", e.c_str(), flight ? "flight" : "whole", mode);
-        rows.push_back(time_engine(e, s, flight, repeat, a.common.stop));
-      }
+  for (const bench::EngineCase& c : bench::engine_cases(engines)) {
+    if (progress) std::fprintf(stderr, "hopslope bench: %s %s\n", c.engine.c_str(), c.name().c_str());
+    rows.push_back(time_engine(sc, c, repeat, a.common.stop));
+  }
   if (std::find(engines.begin(), engines.end(), "core") != engines.end()) {
     const std::vector<Row> fast = time_core_fast(sc, repeat);
     rows.insert(rows.end(), fast.begin(), fast.end());
   }
 
-  std::vector<AccuracyRow> acc;
+  std::vector<bench::AccuracyRow> acc;
   if (a.accuracy) {
     Scenario s = load_scenario(a.common.scenario);
     set_param(s, "control", "both");  // a stable run: errors measure the integrator, not the instability
     set_param(s, "duration_s", "1.0");
     apply_overrides(s, a.common.sets);
-    acc = accuracy_sweep(engines, s, a.dts_s, progress, a.common.stop);
+    const auto on_run = [&](const std::string& e, double dt) {
+      if (progress) std::fprintf(stderr, "hopslope bench: accuracy %s dt=%s\n", e.c_str(), format_double(dt).c_str());
+    };
+    acc = bench::accuracy_study(engines, s, a.dts_s, on_run, a.common.stop);
+    throw_if_stopped(a.common.stop);
   }
 
   json arr = json::array();
   for (const Row& r : rows)
-    arr.push_back({{"engine", r.engine}, {"case", r.kase}, {"steps", r.steps}, {"dt_s", r.dt_s}, {"wall_s", r.wall_s},
+    arr.push_back({{"engine", r.engine}, {"case", r.kase}, {"steps", r.timing.steps}, {"dt_s", r.dt_s}, {"wall_s", r.timing.wall_s},
                    {"steps_per_s", r.steps_per_s()}, {"realtime_factor", r.rtf()}});
-  for (const AccuracyRow& r : acc)
+  for (const bench::AccuracyRow& r : acc)
     arr.push_back({{"engine", r.engine}, {"case", "accuracy/dt=" + format_double(r.dt_s)}, {"dt_s", r.dt_s},
                    {"steps_per_s", r.steps_per_s}, {"realtime_factor", r.rtf},
                    {"err_self_rms_m", r.err_self_rms_m}, {"err_self_max_m", r.err_self_max_m},
@@ -281,10 +171,10 @@ int cmd_bench(const BenchArgs& a) {
   csv << "engine,case,steps,dt_s,wall_s,steps_per_s,realtime_factor\n";
   for (const Row& r : rows) {
     std::snprintf(line, sizeof line, "  %-8s %-62s %10lld %10.4f %12.4g %10.4g\n", r.engine.c_str(), r.kase.c_str(),
-                  r.steps, r.wall_s, r.steps_per_s(), r.rtf());
+                  r.timing.steps, r.timing.wall_s, r.steps_per_s(), r.rtf());
     t << line;
-    csv << r.engine << ",\"" << r.kase << "\"," << r.steps << "," << format_double(r.dt_s) << ","
-        << format_double(r.wall_s) << "," << format_double(r.steps_per_s()) << "," << format_double(r.rtf()) << "\n";
+    csv << r.engine << ",\"" << r.kase << "\"," << r.timing.steps << "," << format_double(r.dt_s) << ","
+        << format_double(r.timing.wall_s) << "," << format_double(r.steps_per_s()) << "," << format_double(r.rtf()) << "\n";
   }
   if (!acc.empty()) {
     t << "\n  speed against accuracy: control both, 1 s; body position error every 1 ms, RMS (max), against the\n"
@@ -294,7 +184,7 @@ int cmd_bench(const BenchArgs& a) {
     t << line;
     acsv << "engine,dt_s,steps_per_s,realtime_factor,err_self_rms_m,err_self_max_m,err_core_rms_m,err_core_max_m,"
             "drift_m,fell,samples_compared\n";
-    for (const AccuracyRow& r : acc) {
+    for (const bench::AccuracyRow& r : acc) {
       std::snprintf(line, sizeof line, "  %-8s %9.2g %10.4g %9.4g %22s %22s %10.4g %5s\n", r.engine.c_str(), r.dt_s,
                     r.steps_per_s, r.rtf, (num(r.err_self_rms_m) + " (" + num(r.err_self_max_m) + ")").c_str(),
                     (num(r.err_core_rms_m) + " (" + num(r.err_core_max_m) + ")").c_str(), r.drift_m,
@@ -313,11 +203,8 @@ int cmd_bench(const BenchArgs& a) {
     out->write("bench.txt", t.str());
     if (!acc.empty()) {
       out->write("accuracy.csv", acsv.str());
-      if (a.common.plots) {
-        run_helper({python_interpreter(), helper_script("plot_accuracy.py"), out->staging_path() + "/accuracy.csv",
-                    out->staging_path() + "/accuracy.png"},
-                   a.common.stop, "plots");
-      }
+      run_plot_script(a.common, "plot_accuracy.py",
+                      {out->staging_path() + "/accuracy.csv", out->staging_path() + "/accuracy.png"});
     }
     out->publish();
   }

@@ -74,21 +74,12 @@ void throw_if_interrupted(const RunPlan& plan, const CommonArgs& c) {
     if (r.status == RunStatus::interrupted) throw Interrupted(c.stop != nullptr ? c.stop->load() : 0);
 }
 
-// The one plot launcher: tools/plot.py (or another script of share/hopslope) writes into
-// the temporary folder, so the plots are part of the one published result.
-void make_plots(ResultFolder& out, const CommonArgs& c, const std::string& script, std::vector<std::string> args) {
-  if (!c.plots) return;
-  std::vector<std::string> argv{python_interpreter(), helper_script(script)};
-  argv.insert(argv.end(), args.begin(), args.end());
-  run_helper(argv, c.stop, "plots");
-}
-
 // tools/plot.py KIND --out STAGING --slope-deg PHI CSV...
 void plot_trajectories(ResultFolder& out, const CommonArgs& c, const char* kind, double slope_deg,
                        const std::vector<std::string>& csv_files) {
   std::vector<std::string> args{kind, "--out", out.staging_path(), "--slope-deg", format_double(slope_deg)};
   for (const std::string& f : csv_files) args.push_back(out.staging_path() + "/" + f);
-  make_plots(out, c, "plot.py", args);
+  run_plot_script(c, "plot.py", args);
 }
 
 int jobs_of(const CommonArgs& c) { return c.jobs > 0 ? c.jobs : default_jobs(); }
@@ -115,6 +106,16 @@ bool engine_offers(const std::string& engine, const std::string& key, Scenario s
 }
 
 }  // namespace
+
+// The one plot launcher: a script of share/hopslope (tools/plot.py, bench/plot_accuracy.py)
+// writes into the temporary result folder, so the plots are part of the one published
+// result. Nothing with --no-plots.
+void run_plot_script(const CommonArgs& c, const std::string& script, const std::vector<std::string>& args) {
+  if (!c.plots) return;
+  std::vector<std::string> argv{python_interpreter(), helper_script(script)};
+  argv.insert(argv.end(), args.begin(), args.end());
+  run_helper(argv, c.stop, "plots");
+}
 
 int cmd_run(const RunArgs& a) {
   Scenario sc = load_scenario(a.common.scenario);
@@ -223,6 +224,10 @@ int cmd_compare(const CompareArgs& a) {
   // or a bad setting offers nothing here and fails in prepare_output().
   for (const std::string& e : c.engines)
     if (engine_offers(e, "use_kinetic_mu", sc)) c.mu_k_engines.push_back(e);
+
+  for (const ScenarioRun& r : load_scenario_set("paper").runs)
+    for (ControlMode mode : CompareRuns::kModes)
+      if (r.label == to_string(mode)) c.paper_drift_m.emplace_back(mode, r.paper_drift_m);
 
   RunPlan plan;
   for (const std::string& e : c.engines)

@@ -254,8 +254,9 @@ std::string compare_text(const CompareRuns& c, const RunPlan& plan) {
   std::ostringstream t;
   t << "hopslope compare: scenario " << sc.name << ", alpha0 = " << format_double(sc.initial.tilt_deg) << " deg, "
     << format_double(sc.sim.duration_s) << " s at " << sci(1.0 / sc.sim.dt_s) << " Hz\n"
-    << "  the paper (one MATLAB run, idealised contact): none ~79 cm, step 1 ~2.25 cm (-97 %), both ~13 um "
-       "(-99.9 %); 'hopslope paper' runs its own section V cases\n\n";
+    << "  the paper (one MATLAB run, idealised contact):";
+  for (const auto& [mode, drift] : c.paper_drift_m) t << " " << to_string(mode) << " ~" << format_length(drift) << ",";
+  t << " 'hopslope paper' runs its own section V cases\n\n";
   char line[512];
   std::snprintf(line, sizeof line, "  %-8s %-6s %-10s %-9s %4s %-11s %-10s %-10s %-11s %-12s %-9s %s\n", "engine", "mode",
                 "drift", "vs none", "hops", "fell", "foot slip", "peak pen", "peak F", "peak couple", "steps/s",

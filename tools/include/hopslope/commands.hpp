@@ -51,6 +51,9 @@ struct BenchArgs {
 };
 int cmd_bench(const BenchArgs& a);
 
+// Runs a plot script of share/hopslope with `args` (no shell), unless --no-plots.
+void run_plot_script(const CommonArgs& c, const std::string& script, const std::vector<std::string>& args);
+
 int cmd_params();
 int cmd_engines();
 

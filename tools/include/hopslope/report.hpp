@@ -31,6 +31,7 @@ struct CompareRuns {
   std::vector<std::string> engines;
   std::vector<double> tilts_deg;       // the no-control alpha0 sweep
   std::vector<std::string> mu_k_engines;  // engines that also run with their mu = mu_kinetic
+  std::vector<std::pair<ControlMode, double>> paper_drift_m;  // the paper's drift per mode (scenarios/paper.json)
   static constexpr ControlMode kModes[] = {ControlMode::none, ControlMode::step1, ControlMode::both};
   static constexpr ControlMode kMuKModes[] = {ControlMode::none, ControlMode::both};
 
