@@ -21,6 +21,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev              # command line, JSON
   python3 python3-matplotlib                   # plots (tools/plot.py runs on /usr/bin/python3)
   clang libclang-rt-14-dev                     # libFuzzer: the scenario-parser fuzz run of ./setup.sh test
+  parallel                                     # GNU parallel: the sharded-sweep test
+  slurm-wlm munge                              # ./setup.sh test-cluster: a one-node Slurm cluster
 )
 
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -41,8 +43,20 @@ install_missing() {
     sudo=sudo
   fi
   export DEBIAN_FRONTEND=noninteractive
-  $sudo apt-get update -q
-  $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+  # No package may start a daemon while it is installed (slurm-wlm and munge would start
+  # slurmctld, slurmd and munged on a machine with an init system): a policy-rc.d that
+  # refuses every start (exit 101, Debian's invoke-rc.d contract) is in place for the
+  # install and removed after it, unless the machine already has one of its own.
+  local policy=/usr/sbin/policy-rc.d own_policy=0
+  if [ ! -e "$policy" ]; then
+    printf '#!/bin/sh\nexit 101\n' | $sudo tee "$policy" > /dev/null
+    $sudo chmod 755 "$policy"
+    own_policy=1
+  fi
+  local rc=0
+  { $sudo apt-get update -q && $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"; } || rc=$?
+  if [ "$own_policy" -eq 1 ]; then $sudo rm -f "$policy"; fi
+  [ "$rc" -eq 0 ] || exit "$rc"
 }
 
 # The scenario parser under libFuzzer with ASan/UBSan (tests/fuzz/): 10 000 inputs from the

@@ -5,19 +5,24 @@ add_library(hopslope_tools
   src/run_plan.cpp
   src/commands.cpp
   src/cmd_bench.cpp
+  src/sweep_spec.cpp
+  src/sweep_run.cpp
+  src/sweep_core_lanes.cpp
 )
 target_include_directories(hopslope_tools PUBLIC include)
 find_package(Threads REQUIRED)
 target_link_libraries(hopslope_tools PUBLIC hopslope_engine_api hopslope_bench_cases hopslope_scenarios nlohmann_json::nlohmann_json
   Threads::Threads PRIVATE hopslope_warnings)
+target_link_libraries(hopslope_tools PUBLIC hopslope_core)
+target_compile_definitions(hopslope_tools PRIVATE HOPSLOPE_VERSION="${PROJECT_VERSION}")
 
-add_executable(hopslope hopslope_main.cpp)
+add_executable(hopslope hopslope_main.cpp src/sweep_cli.cpp)
 target_link_libraries(hopslope PRIVATE hopslope_tools CLI11::CLI11 hopslope_warnings)
 
 # The plot scripts live at <bindir>/../share/hopslope/ both in the build tree (copied
 # here) and after `cmake --install`: the binary finds them relative to itself and runs
 # them with an argument vector, never through a shell.
-set(HOPSLOPE_HELPER_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/plot.py ${PROJECT_SOURCE_DIR}/bench/plot_accuracy.py)
+set(HOPSLOPE_HELPER_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/plot.py ${CMAKE_CURRENT_SOURCE_DIR}/sweep_plot.py ${PROJECT_SOURCE_DIR}/bench/plot_accuracy.py)
 foreach(_script ${HOPSLOPE_HELPER_SCRIPTS})
   get_filename_component(_name ${_script} NAME)
   configure_file(${_script} ${PROJECT_BINARY_DIR}/share/hopslope/${_name} COPYONLY)

@@ -18,6 +18,7 @@
 #include "hopslope/commands.hpp"
 #include "hopslope/output.hpp"
 #include "hopslope/params.hpp"
+#include "hopslope/sweep_cli.hpp"
 
 namespace {
 
@@ -258,6 +259,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
 
   CLI::App* params_cmd = app.add_subcommand("params", "list every scenario parameter with its unit and slope30 value");
   CLI::App* engines_cmd = app.add_subcommand("engines", "list the engines built into this binary");
+  const auto sweep_cli = hopslope::sweep::add_sweep_command(app);
 
   try {
     app.parse(argc, argv);
@@ -273,6 +275,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
     if (*bench_cmd) return cli::cmd_bench(bench);
     if (*params_cmd) return cli::cmd_params();
     if (*engines_cmd) return cli::cmd_engines();
+    if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, rc)) return rc;
   } catch (const hopslope::ParamError& e) {
     std::cerr << "hopslope: bad input: " << one_line(e.what()) << "\n";
     return 2;

@@ -316,6 +316,11 @@ void CoreBatch::run(long long steps, int threads, SimdIsa isa) {
   if (threads <= 0) threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   const std::size_t groups = padded_ / kMaxGroup;
   const std::size_t n_threads = std::min<std::size_t>(static_cast<std::size_t>(threads), groups);
+  if (n_threads <= 1) {  // on the caller's thread, without a pool (nothing allocated: a sample at a time is cheap)
+    run_range(0, padded_, steps, isa);
+    for (long long& s : sample_) s += steps;
+    return;
+  }
   std::vector<std::thread> pool;
   pool.reserve(n_threads);
   for (std::size_t t = 1; t < n_threads; ++t) {

@@ -1,0 +1,75 @@
+// The sweep's core batch path: every lane of run_core_lanes() (CoreBatch + a compensator,
+// metrics and health monitor per lane) gives the RunResult of run_scenario(sc, "core"), bit
+// for bit: the whole run JSON (every metric, the compensator telemetry, the health
+// numbers, the status) is compared as text, where doubles are written to round-trip.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "hopslope/report.hpp"
+#include "hopslope/scenario_io.hpp"
+#include "hopslope/sweep_core_lanes.hpp"
+
+namespace hopslope {
+namespace {
+
+std::string result_text(const RunResult& r) {
+  nlohmann::json j = run_json(r);
+  j.erase("wall_s");
+  j.erase("steps_per_s");
+  return j.dump();
+}
+
+Scenario make(const std::vector<std::string>& sets) {
+  Scenario sc = load_scenario("slope30");
+  apply_overrides(sc, sets);
+  return sc;
+}
+
+void expect_lanes_equal_single_runs(const std::vector<Scenario>& cases, SimdIsa isa) {
+  std::vector<const Scenario*> lanes;
+  for (const Scenario& sc : cases) lanes.push_back(&sc);
+  const std::vector<RunResult> batch = run_core_lanes(lanes, nullptr, isa);
+  ASSERT_EQ(batch.size(), cases.size());
+  int fell = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const RunResult single = run_scenario(cases[i], "core");
+    EXPECT_EQ(result_text(batch[i]), result_text(single)) << "lane " << i;
+    EXPECT_EQ(batch[i].metrics.steps, single.metrics.steps) << "lane " << i;
+    fell += single.metrics.fell ? 1 : 0;
+  }
+  // The cases are chosen so that some lanes end early (a fall) while others go on.
+  EXPECT_GT(fell, 0);
+  EXPECT_LT(fell, static_cast<int>(cases.size()));
+}
+
+TEST(SweepCoreLanes, EveryModeTiltAndGainEqualsSingleRuns) {
+  std::vector<Scenario> cases;
+  for (const char* mode : {"none", "step1", "damping", "both"})
+    for (const char* tilt : {"0.006", "2"})
+      cases.push_back(make({"duration_s=0.9", std::string("control=") + mode, std::string("tilt_deg=") + tilt}));
+  cases.push_back(make({"duration_s=0.9", "control=both", "gamma_kg_s=15", "tilt_deg=1"}));
+  cases.push_back(make({"duration_s=0.9", "control=both", "control_rate_hz=1000", "tilt_deg=0.5"}));
+  cases.push_back(make({"duration_s=0.5", "control=step1", "drop_height_m=0.4"}));  // a shorter lane
+  expect_lanes_equal_single_runs(cases, SimdIsa::best);
+}
+
+TEST(SweepCoreLanes, ScalarKernelAndAnotherModelEqualSingleRuns) {
+  std::vector<Scenario> cases;
+  for (const char* mode : {"none", "both"})
+    for (const char* tilt : {"0", "0.006", "3"})
+      cases.push_back(make({"duration_s=1.2", "dt_s=2e-5", "slope_deg=20", "mu_static=0.8",
+                            std::string("control=") + mode, std::string("tilt_deg=") + tilt}));
+  expect_lanes_equal_single_runs(cases, SimdIsa::scalar);
+}
+
+TEST(SweepCoreLanes, LanesOfDifferentModelsAreRefused) {
+  const Scenario a = make({"duration_s=0.1"});
+  const Scenario b = make({"duration_s=0.1", "slope_deg=20"});
+  EXPECT_THROW(run_core_lanes({&a, &b}), ParamError);
+  EXPECT_EQ(core_model_key(a), core_model_key(make({"duration_s=0.2", "tilt_deg=1", "control=both"})));
+}
+
+}  // namespace
+}  // namespace hopslope

@@ -1,0 +1,27 @@
+#pragma once
+// Many core-model runs at once through the batch kernel (CoreBatch), each lane with its own
+// compensator, metrics and health monitor: the same per-sample sequence as run_scenario()
+// (update, check the command, step, observe, check, add), so every lane's RunResult equals
+// run_scenario(sc, "core") bit for bit, except wall_s and steps_per_s, which a batch does
+// not measure per lane (tests/sweep_core_lanes_test.cpp checks the equality).
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "hopslope/core_batch.hpp"
+#include "hopslope/runner.hpp"
+
+namespace hopslope {
+
+// The part of a scenario that the core's CoreModel is built from: lanes can share one
+// batch when their keys are equal (everything but the initial state, the compensator, the
+// duration, the fall test and the trajectory decimation).
+std::string core_model_key(const Scenario& sc);
+
+// Runs every scenario on the core model, one lane each, on the calling thread. All
+// scenarios must have the same core_model_key() (ParamError otherwise). `stop`: as in
+// RunOptions (the remaining lanes end with status interrupted).
+std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes, const std::atomic<int>* stop = nullptr,
+                                      SimdIsa isa = SimdIsa::best);
+
+}  // namespace hopslope

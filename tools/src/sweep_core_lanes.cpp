@@ -1,0 +1,149 @@
+// Core-model runs as lanes of one CoreBatch, each with its own compensator (see
+// sweep_core_lanes.hpp). The per-lane bookkeeping is run_scenario()'s, in the same order.
+#include "hopslope/sweep_core_lanes.hpp"
+
+#include <memory>
+#include <optional>
+
+#include "hopslope/report.hpp"
+
+namespace hopslope {
+
+std::string core_model_key(const Scenario& sc) {
+  nlohmann::json p = params_json(sc);
+  for (const char* k : {"drop_height_m", "tilt_deg", "foot_x_m", "leg_stretch_m", "duration_s", "fall_tilt_deg",
+                        "decimation", "control", "gamma_kg_s", "stance_window_s", "touchdown_angle_deg",
+                        "control_rate_hz", "servo_time_s", "min_horizon_s", "eq11_flight_weight", "arrive_early_s",
+                        "assumed_mu", "friction_use", "impact_model"})
+    p.erase(k);
+  return p.dump();
+}
+
+namespace {
+
+struct LaneRun {
+  const Scenario* sc = nullptr;
+  std::unique_ptr<Engine> engine;  // the core engine of this scenario: its settings, its fault()
+  std::optional<Compensator> comp;
+  std::optional<MetricsAccumulator> metrics;
+  std::optional<HealthMonitor> health;
+  CoreState start;
+  Observation obs;
+  Actuation act{};
+  long long steps = 0;
+  bool live = false;
+};
+
+ContactReport core_contact(const CoreModel& m, const CoreState& st) {
+  ContactReport r;
+  r.normal_force_N = st.normal_force_N;
+  const double c = m.slope.clearance(st.s.foot_pos_m, m.hopper.foot_radius_m);
+  r.penetration_m = c < 0.0 ? -c : 0.0;
+  r.body_touched_ground = m.slope.clearance(st.s.body_pos_m, m.hopper.body_radius_m) <= 0.0;
+  return r;
+}
+
+// run_scenario()'s ending: status, metrics to the last healthy sample, telemetry, health.
+void finish_lane(LaneRun& L, RunResult& r) {
+  r.engine = "core";
+  r.scenario = *L.sc;
+  r.settings = L.engine->settings();
+  const HealthMonitor& h = *L.health;
+  if (h.status() != RunStatus::ok) {
+    r.status = h.status();
+    r.status_sample = h.failed_sample();
+    r.status_time_s = h.failed_time_s();
+    r.status_reason = h.reason();
+  }
+  r.metrics = L.metrics->finish(r.status == RunStatus::ok ? L.obs : h.last_healthy());
+  r.control = L.comp->telemetry();
+  r.energy_allowance_j = h.energy_allowance_j();
+  r.max_energy_excess_j = h.max_energy_excess_j();
+  r.max_penetration_m = h.max_penetration_m();
+  r.penetration_limit_m = h.penetration_limit_m();
+  L.live = false;
+}
+
+}  // namespace
+
+std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes, const std::atomic<int>* stop,
+                                      SimdIsa isa) {
+  std::vector<RunResult> results(lanes.size());
+  if (lanes.empty()) return results;
+  const std::string key = core_model_key(*lanes.front());
+  for (const Scenario* sc : lanes) {
+    validate(*sc);
+    if (core_model_key(*sc) != key) throw ParamError("lanes", "the scenarios of one core batch must share one model");
+  }
+  const CoreModel model = make_core_model(*lanes.front());
+  CoreBatch batch(model, lanes.size());
+  std::vector<LaneRun> run(lanes.size());
+  std::size_t live = 0;
+  long long longest = 0;
+  for (std::size_t i = 0; i < lanes.size(); ++i) {
+    LaneRun& L = run[i];
+    L.sc = lanes[i];
+    L.engine = create_engine("core", *L.sc);
+    L.comp.emplace(*L.sc);
+    L.start = make_core_state(model, *L.sc);
+    L.obs = {L.start.time_s, L.start.s, L.start.phase};
+    L.metrics.emplace(*L.sc, L.obs);
+    L.health.emplace(*L.sc, L.obs);
+    L.steps = sample_count(*L.sc);
+    batch.set_state(i, L.start);
+    L.live = true;
+    if (L.health->status() != RunStatus::ok || L.steps <= 0) {
+      finish_lane(L, results[i]);
+      continue;
+    }
+    ++live;
+    longest = std::max(longest, L.steps);
+  }
+  constexpr long long kStopMask = kStopCheckSamples - 1;
+  const Actuation zero{};
+  // A finished lane goes back to its start with no force and keeps stepping unseen: a
+  // harmless, finite state (no NaN or subnormal slow paths) until the batch ends.
+  auto retire = [&](std::size_t i) {
+    batch.set_state(i, run[i].start);
+    batch.set_actuation(i, zero);
+    --live;
+  };
+  for (long long n = 0; live > 0 && n < longest;) {
+    for (std::size_t i = 0; i < run.size(); ++i) {
+      LaneRun& L = run[i];
+      if (!L.live) continue;
+      L.act = L.comp->update(L.obs);
+      if (!L.health->check_command(n + 1, L.obs.time_s, L.act)) {
+        finish_lane(L, results[i]);
+        retire(i);
+        continue;
+      }
+      batch.set_actuation(i, L.act);
+    }
+    if (live == 0) break;
+    batch.run(1, 1, isa);
+    ++n;
+    const bool check_stop = (n & kStopMask) == 0 && stop != nullptr && stop->load(std::memory_order_relaxed) != 0;
+    for (std::size_t i = 0; i < run.size(); ++i) {
+      LaneRun& L = run[i];
+      if (!L.live) continue;
+      const CoreState st = batch.state(i);
+      L.obs = {st.time_s, st.s, st.phase};
+      const ContactReport contact = core_contact(model, st);
+      bool end = !L.health->check(n, L.obs, contact, L.act, *L.engine);
+      if (!end) end = !L.metrics->add(L.obs, contact, L.act);
+      if (!end && check_stop) {  // run_loop checks the stop flag before its loop condition
+        L.health->interrupt(n, L.obs.time_s);
+        end = true;
+      }
+      if (!end && n >= L.steps) end = true;
+      if (end) {
+        finish_lane(L, results[i]);
+        retire(i);
+      }
+    }
+  }
+  return results;
+}
+
+}  // namespace hopslope

@@ -1,0 +1,872 @@
+// hopslope sweep: the runner, the durable record logs, merge, results and maps.
+//
+// A sweep folder (--out DIR) holds
+//   sweep.json                   the plan: every case's index, id, engine and axis values
+//   records-K-of-N.jsonl         one line per finished case of shard K/N, appended with one
+//                                write and fsynced before the case counts as done
+//   results/                     (unsharded runs) the merged results, published whole
+// A line that is not complete (a kill in the middle of a write) is not a record: resume
+// cuts it off and runs that case again.
+#include "hopslope/sweep_run.hpp"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "hopslope/batch.hpp"
+#include "hopslope/engine.hpp"
+#include "hopslope/output.hpp"
+#include "hopslope/report.hpp"
+#include "hopslope/sweep_core_lanes.hpp"
+
+namespace hopslope::sweep {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kFormat = "hopslope-sweep-1";
+
+std::string errno_text(int err) { return std::strerror(err); }
+
+// ---- The plan as a manifest. ----
+json manifest_json(const Plan& p) {
+  json cases = json::array();
+  for (const Case& c : p.cases) cases.push_back(json::array({c.index, c.id, c.coords}));
+  return {{"format", kFormat},
+          {"version", program_version()},
+          {"name", p.name},
+          {"question", p.question},
+          {"plan_id", p.plan_id},
+          {"spec_text", p.spec_text},
+          {"axes", p.axis_keys},
+          {"plot_x", p.plot_x},
+          {"plot_y", p.plot_y},
+          {"cases", cases}};
+}
+
+// What merge and plot need of a plan, read back from a manifest.
+struct Manifest {
+  std::string name, question, plan_id, spec_text, version, plot_x, plot_y;
+  std::vector<std::string> axes;
+  struct Row {
+    long long index;
+    std::string id;
+    std::vector<std::string> coords;
+  };
+  std::vector<Row> cases;
+  std::string text;  // as written
+};
+
+Manifest manifest_of(const Plan& p) {
+  Manifest m;
+  m.name = p.name;
+  m.question = p.question;
+  m.plan_id = p.plan_id;
+  m.spec_text = p.spec_text;
+  m.version = program_version();
+  m.plot_x = p.plot_x;
+  m.plot_y = p.plot_y;
+  m.axes = p.axis_keys;
+  for (const Case& c : p.cases) m.cases.push_back({c.index, c.id, c.coords});
+  m.text = manifest_json(p).dump() + "\n";
+  return m;
+}
+
+bool read_whole(const std::string& path, std::string& out) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) return false;
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return false;
+  }
+  out.clear();
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return true;
+}
+
+Manifest read_manifest(const std::string& dir) {
+  const std::string path = dir + "/sweep.json";
+  std::string text;
+  if (!read_whole(path, text)) throw ParamError(dir, "not a sweep folder (no readable sweep.json)");
+  Manifest m;
+  try {
+    const json j = json::parse(text);
+    if (j.value("format", "") != kFormat) throw ParamError(dir, "sweep.json is not a " + std::string(kFormat) + " manifest");
+    m.name = j.at("name");
+    m.question = j.at("question");
+    m.plan_id = j.at("plan_id");
+    m.spec_text = j.at("spec_text");
+    m.version = j.at("version");
+    m.plot_x = j.at("plot_x");
+    m.plot_y = j.at("plot_y");
+    m.axes = j.at("axes").get<std::vector<std::string>>();
+    for (const json& c : j.at("cases")) m.cases.push_back({c.at(0), c.at(1), c.at(2).get<std::vector<std::string>>()});
+  } catch (const json::exception& e) {
+    throw ParamError(dir, std::string("sweep.json is damaged: ") + e.what());
+  }
+  m.text = text;
+  return m;
+}
+
+// ---- Records. ----
+std::string record_line(const std::string& id, const RunResult& r) {
+  json res = run_json(r);
+  res.erase("wall_s");       // timings are not results: they differ run to run
+  res.erase("steps_per_s");
+  return json{{"id", id}, {"result", res}}.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+std::string failed_line(const std::string& id, const std::string& engine, const std::string& why) {
+  return json{{"id", id},
+              {"result",
+               {{"engine", engine}, {"status", "failed"}, {"status_reason", why}, {"drift_m", nullptr}}}}
+             .dump(-1, ' ', false, json::error_handler_t::replace) +
+         "\n";
+}
+
+bool is_record_file(const std::string& n) {
+  return n.size() > 14 && n.compare(0, 8, "records-") == 0 && n.compare(n.size() - 6, 6, ".jsonl") == 0;
+}
+
+std::vector<std::string> record_files(const std::string& dir) {
+  std::vector<std::string> out;
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return out;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string n = e->d_name;
+    if (is_record_file(n)) out.push_back(n);
+  }
+  ::closedir(d);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The complete records of one log: (id, line without its newline); `valid_bytes` is the
+// length of the prefix that holds only complete records.
+std::vector<std::pair<std::string, std::string>> parse_records(const std::string& text, std::size_t* valid_bytes) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::size_t pos = 0, valid = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;  // a torn last line
+    const std::string line = text.substr(pos, nl - pos);
+    pos = nl + 1;
+    try {
+      const json j = json::parse(line);
+      if (!j.is_object() || !j.contains("id") || !j["id"].is_string() || !j.contains("result")) break;
+      out.emplace_back(j["id"].get<std::string>(), line);
+    } catch (const json::exception&) {
+      break;  // a damaged line: nothing after it is trusted
+    }
+    valid = pos;
+  }
+  if (valid_bytes != nullptr) *valid_bytes = valid;
+  return out;
+}
+
+struct RecordSet {
+  std::map<std::string, std::string> by_id;  // id -> record line
+  long long duplicates = 0;
+  std::vector<std::string> conflicts;        // ids with two different records
+};
+
+void collect_records(const std::string& dir, RecordSet& rs) {
+  for (const std::string& f : record_files(dir)) {
+    std::string text;
+    if (!read_whole(dir + "/" + f, text)) throw OutputError("cannot read '" + dir + "/" + f + "': " + errno_text(errno));
+    for (auto& [id, line] : parse_records(text, nullptr)) {
+      const auto [it, fresh] = rs.by_id.emplace(id, line);
+      if (fresh) continue;
+      ++rs.duplicates;
+      if (it->second != line) rs.conflicts.push_back(id);
+    }
+  }
+}
+
+// An append-only log, flock()ed while this process writes it.
+class RecordLog {
+ public:
+  RecordLog(const std::string& dir, int k, int n) {
+    name_ = "records-" + std::to_string(k) + "-of-" + std::to_string(n) + ".jsonl";
+    path_ = dir + "/" + name_;
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw OutputError("cannot open '" + path_ + "': " + errno_text(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw OutputError("'" + path_ + "' is being written by another hopslope sweep (the same shard); nothing run");
+    }
+    // Cut off a torn last line left by a kill.
+    std::string text;
+    if (!read_whole(path_, text)) throw OutputError("cannot read '" + path_ + "'");
+    std::size_t valid = 0;
+    parse_records(text, &valid);
+    if (valid != text.size() && ::ftruncate(fd_, static_cast<off_t>(valid)) != 0)
+      throw OutputError("cannot truncate '" + path_ + "': " + errno_text(errno));
+  }
+  ~RecordLog() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  RecordLog(const RecordLog&) = delete;
+  RecordLog& operator=(const RecordLog&) = delete;
+
+  // One write, then fsync: a record is complete on disk, or it is a torn line.
+  void append(const std::string& lines) {
+    std::string_view data = lines;
+    while (!data.empty()) {
+      const ssize_t n = ::write(fd_, data.data(), data.size());
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw OutputError("writing '" + path_ + "' failed: " + errno_text(errno));
+      data.remove_prefix(static_cast<std::size_t>(n));
+    }
+    if (::fdatasync(fd_) != 0) throw OutputError("fsync of '" + path_ + "' failed: " + errno_text(errno));
+  }
+
+ private:
+  std::string name_, path_;
+  int fd_ = -1;
+};
+
+void fsync_dir(const std::string& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+// Writes `text` as DIR/NAME through a temporary file and a rename (never half a file).
+void write_atomic(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string tmp = dir + "/." + name + "." + std::to_string(::getpid()) + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw OutputError("cannot create '" + tmp + "': " + errno_text(errno));
+  std::string_view data = text;
+  bool ok = true;
+  while (ok && !data.empty()) {
+    const ssize_t n = ::write(fd, data.data(), data.size());
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) data.remove_prefix(static_cast<std::size_t>(n));
+  }
+  ok = ok && ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!ok || ::rename(tmp.c_str(), (dir + "/" + name).c_str()) != 0) {
+    ::unlink(tmp.c_str());
+    throw OutputError("cannot write '" + dir + "/" + name + "': " + errno_text(ok ? errno : err));
+  }
+  fsync_dir(dir);
+}
+
+// ---- Results: rows in plan order, CSV, JSONL, report. ----
+struct Row {
+  const Manifest::Row* c;
+  json result;  // null: missing
+};
+
+std::vector<Row> rows_of(const Manifest& m, const RecordSet& rs) {
+  std::vector<Row> rows;
+  rows.reserve(m.cases.size());
+  for (const Manifest::Row& c : m.cases) {
+    const auto it = rs.by_id.find(c.id);
+    rows.push_back({&c, it == rs.by_id.end() ? json(nullptr) : json::parse(it->second).at("result")});
+  }
+  return rows;
+}
+
+std::string jsonl_text(const Manifest& m, const std::vector<Row>& rows) {
+  std::string out;
+  for (const Row& r : rows) {
+    json axes = json::object();
+    for (std::size_t a = 0; a < m.axes.size(); ++a) axes[m.axes[a]] = r.c->coords[a];
+    json j = {{"case", r.c->index}, {"id", r.c->id}, {"axes", axes}};
+    j["result"] = r.result.is_null() ? json{{"status", "missing"}} : r.result;
+    out += j.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+  }
+  return out;
+}
+
+std::string field(const json& j) {
+  if (j.is_null()) return "";
+  if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
+  if (j.is_number_integer()) return std::to_string(j.get<long long>());
+  if (j.is_number()) return format_double(j.get<double>());
+  if (j.is_string()) return csv_field(j.get<std::string>());
+  return csv_field(j.dump());
+}
+
+json get(const json& r, const char* key) { return r.is_object() && r.contains(key) ? r[key] : json(nullptr); }
+
+const char* kCsvColumns[] = {"status",       "drift_m",     "fell",          "fall_time_s",   "hops",
+                             "max_abs_drift_m", "com_drift_m", "foot_slip_path_m", "status_time_s", "status_reason"};
+
+std::string csv_text(const Manifest& m, const std::vector<Row>& rows) {
+  // Appended piece by piece (GCC 12 warns falsely about `"," + std::string`).
+  std::string out = "case,id";
+  const auto put = [&out](const std::string& f) {
+    out.push_back(',');
+    out.append(f);
+  };
+  for (const std::string& a : m.axes) put(csv_field(a));
+  for (const char* c : kCsvColumns) put(c);
+  put("abs_drift_m");
+  put("compensator_could_act");
+  out.push_back('\n');
+  for (const Row& r : rows) {
+    out.append(std::to_string(r.c->index));
+    put(r.c->id);
+    for (const std::string& v : r.c->coords) put(csv_field(v));
+    for (const char* c : kCsvColumns) {
+      if (std::strcmp(c, "status") == 0 && r.result.is_null()) put("missing");
+      else put(field(get(r.result, c)));
+    }
+    const json d = get(r.result, "drift_m");
+    put(d.is_number() ? format_double(std::abs(d.get<double>())) : std::string());
+    put(field(get(get(r.result, "compensator"), "could_act")));
+    out.push_back('\n');
+  }
+  return out;
+}
+
+std::string status_of(const json& result) {
+  if (result.is_null()) return "missing";
+  const std::string s = result.value("status", "failed");
+  if (s != "ok") return s;
+  return result.value("fell", false) ? "fell" : "held";
+}
+
+std::string len(double m) { return format_length(m); }
+
+std::string report_md(const Manifest& m, const std::vector<Row>& rows) {
+  std::string o = "# Sweep `" + m.name + "`\n\n";
+  if (!m.question.empty()) o += "**Question.** " + m.question + "\n\n";
+  o += "Plan " + m.plan_id + ", " + std::to_string(m.cases.size()) + " cases, hopslope " + m.version +
+       ". Axes (outermost first): ";
+  for (std::size_t a = 0; a < m.axes.size(); ++a) o += (a ? ", " : "") + std::string("`") + m.axes[a] + "`";
+  o += ".\n\nA case *held* when the run ended healthy without a fall; *fell* when the robot fell (its drift is up "
+       "to the fall); *diverged*, *engine_error* or *failed* when the run did not end healthy (no drift reported).\n\n";
+  // Per engine x control: counts and drift statistics.
+  const auto col = [&](const std::string& k) {
+    for (std::size_t a = 0; a < m.axes.size(); ++a)
+      if (m.axes[a] == k) return static_cast<int>(a);
+    return -1;
+  };
+  const int ce = col("engine"), cc = col("control");
+  struct Agg {
+    long long n = 0, held = 0, fell = 0, bad = 0, missing = 0;
+    std::vector<double> held_drift;
+  };
+  std::map<std::pair<std::string, std::string>, Agg> agg;
+  std::vector<std::pair<std::string, std::string>> order;
+  for (const Row& r : rows) {
+    const std::string e = ce >= 0 ? r.c->coords[static_cast<std::size_t>(ce)] : get(r.result, "engine").dump();
+    const std::string c = cc >= 0 ? r.c->coords[static_cast<std::size_t>(cc)] : "(scenario)";
+    const auto key = std::make_pair(e, c);
+    if (agg.find(key) == agg.end()) order.push_back(key);
+    Agg& a = agg[key];
+    ++a.n;
+    const std::string s = status_of(r.result);
+    if (s == "held") {
+      ++a.held;
+      a.held_drift.push_back(std::abs(r.result.value("drift_m", 0.0)));
+    } else if (s == "fell") {
+      ++a.fell;
+    } else if (s == "missing") {
+      ++a.missing;
+    } else {
+      ++a.bad;
+    }
+  }
+  o += "## Hold, fall, divergence per engine and control mode\n\n"
+       "| engine | control | cases | held | fell | diverged/failed | missing | median \\|drift\\| (held) | max "
+       "\\|drift\\| (held) |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& key : order) {
+    Agg& a = agg[key];
+    std::sort(a.held_drift.begin(), a.held_drift.end());
+    const std::string med = a.held_drift.empty() ? "-" : len(a.held_drift[a.held_drift.size() / 2]);
+    const std::string mx = a.held_drift.empty() ? "-" : len(a.held_drift.back());
+    o += "| " + key.first + " | " + key.second + " | " + std::to_string(a.n) + " | " + std::to_string(a.held) + " | " +
+         std::to_string(a.fell) + " | " + std::to_string(a.bad) + " | " + std::to_string(a.missing) + " | " + med +
+         " | " + mx + " |\n";
+  }
+  // Every setting: the parameters of the first case with those that vary marked, and
+  // every engine setting seen.
+  o += "\n## Settings\n\nParameters of case 0; the axes vary the marked ones (results.jsonl has every case's "
+       "full parameters).\n\n| parameter | value |\n|---|---|\n";
+  const Row* first = nullptr;
+  for (const Row& r : rows)
+    if (!r.result.is_null() && r.result.contains("params")) {
+      first = &r;
+      break;
+    }
+  std::set<std::string> axis_set(m.axes.begin(), m.axes.end());
+  if (first != nullptr)
+    for (const auto& [k, v] : first->result["params"].items())
+      o += "| `" + k + "` | " + (axis_set.count(k) ? "*axis*" : (v.is_string() ? v.get<std::string>() : v.dump())) +
+           " |\n";
+  o += "\n### Engine settings (every value seen in the sweep)\n\n| engine | setting | value(s) |\n|---|---|---|\n";
+  std::map<std::pair<std::string, std::string>, std::set<std::string>> settings;
+  for (const Row& r : rows) {
+    if (r.result.is_null() || !r.result.contains("engine_settings")) continue;
+    const std::string e = r.result.value("engine", "?");
+    for (const auto& [k, v] : r.result["engine_settings"].items()) settings[{e, k}].insert(v.value("value", ""));
+  }
+  for (const auto& [k, vals] : settings) {
+    std::string vs;
+    int shown = 0;
+    for (const std::string& v : vals) {
+      if (++shown > 8) {
+        vs += ", ... (" + std::to_string(vals.size()) + " values)";
+        break;
+      }
+      vs += (vs.empty() ? "" : ", ") + v;
+    }
+    o += "| " + k.first + " | `" + k.second + "` | " + vs + " |\n";
+  }
+  o += "\n## Runs that did not end healthy\n\n";
+  int listed = 0;
+  for (const Row& r : rows) {
+    const std::string s = status_of(r.result);
+    if (s == "held" || s == "fell") continue;
+    if (listed == 0) o += "| case | axes | status | reason |\n|---:|---|---|---|\n";
+    if (++listed > 100) {
+      o += "\n(more in results.csv)\n";
+      break;
+    }
+    std::string ax;
+    for (std::size_t a = 0; a < m.axes.size(); ++a) ax += (a ? ", " : "") + m.axes[a] + "=" + r.c->coords[a];
+    std::string reason = r.result.is_null() ? "" : r.result.value("status_reason", "");
+    for (char& ch : reason)
+      if (ch == '|' || ch == '\n') ch = ' ';
+    o += "| " + std::to_string(r.c->index) + " | " + ax + " | " + s + " | " + reason + " |\n";
+  }
+  if (listed == 0) o += "None.\n";
+  o += "\n## Maps\n\n`drift_maps.png` (|drift| per engine and mode, log colour; x: fell, D: diverged or failed), "
+       "`hold_fall_boundary.png` (every engine's hold/fall boundary on one plot per mode), "
+       "`engine_disagreement.png` (spread of drift across engines per cell). With more than two axes the "
+       "others are aggregated: a cell shows the largest |drift| over them and is marked fallen if any case fell.\n\n"
+       "## The spec\n\n```json\n" + m.spec_text + (m.spec_text.empty() || m.spec_text.back() == '\n' ? "" : "\n") +
+       "```\n";
+  return o;
+}
+
+// Publishes OUT whole: results, manifest, report and (unless plots is false) the maps.
+void publish_results(const std::string& out_dir, const Manifest& m, const std::vector<Row>& rows, bool plots,
+                     std::string plot_x, std::string plot_y, const std::atomic<int>* stop) {
+  ResultFolder out(out_dir, stop);
+  out.write("sweep.json", m.text);
+  out.write("results.jsonl", jsonl_text(m, rows));
+  out.write("results.csv", csv_text(m, rows));
+  out.write("report.md", report_md(m, rows));
+  if (plots) {
+    if (plot_x.empty()) plot_x = m.plot_x;
+    if (plot_y.empty()) plot_y = m.plot_y;
+    std::vector<std::string> argv{python_interpreter(), helper_script("sweep_plot.py"), out.staging_path()};
+    if (!plot_x.empty()) argv.insert(argv.end(), {"--x", plot_x});
+    if (!plot_y.empty()) argv.insert(argv.end(), {"--y", plot_y});
+    run_helper(argv, stop, "sweep maps");
+  }
+  out.publish();
+}
+
+void check_plot_axes(const Manifest& m, const std::string& x, const std::string& y) {
+  for (const std::string* k : {&x, &y})
+    if (!k->empty() && std::find(m.axes.begin(), m.axes.end(), *k) == m.axes.end()) {
+      std::string list;
+      for (const std::string& a : m.axes) list += (list.empty() ? "" : ", ") + a;
+      throw ParamError(k == &x ? "--x" : "--y", "'" + *k + "' is not an axis of this sweep (axes: " + list + ")");
+    }
+}
+
+// ---- Progress. ----
+class Progress {
+ public:
+  Progress(long long total, bool enabled) : total_(total), enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0) {
+    t0_ = last_ = std::chrono::steady_clock::now();
+  }
+  void add(long long cases, double steps, bool force = false) {
+    done_ += cases;
+    steps_ += steps;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!enabled_ || (!force && since < (tty_ ? 0.5 : 10.0))) return;
+    last_ = now;
+    print(false);
+  }
+  void end() {
+    if (enabled_) print(true);
+  }
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+  double steps() const { return steps_; }
+
+ private:
+  void print(bool final_line) {
+    const double t = elapsed();
+    const double rate = t > 0 ? static_cast<double>(done_) / t : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0.0;
+    char eta_s[32];
+    std::snprintf(eta_s, sizeof eta_s, "%dm%02ds", static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
+    std::fprintf(stderr, "%ssweep: %lld/%lld cases, %.3g cases/s, %s %s, %.3g hopper-steps/s%s", tty_ ? "\r" : "",
+                 done_, total_, rate, final_line ? "wall" : "ETA",
+                 final_line ? (std::to_string(static_cast<long long>(std::round(t))) + " s").c_str() : eta_s,
+                 t > 0 ? steps_ / t : 0.0, (tty_ && !final_line) ? "   " : "\n");
+    std::fflush(stderr);
+  }
+  long long total_, done_ = 0;
+  double steps_ = 0;
+  bool enabled_, tty_;
+  std::chrono::steady_clock::time_point t0_, last_;
+};
+
+// ---- Running the missing cases of a shard. ----
+struct Unit {
+  std::vector<const Case*> cases;  // core: lanes of one batch; else one case
+  double cost = 0;
+};
+
+constexpr std::size_t kMaxLanes = 64;
+
+std::vector<Unit> make_units(const std::vector<const Case*>& todo, int jobs) {
+  std::vector<Unit> units;
+  std::map<std::string, std::vector<const Case*>> core_groups;
+  for (const Case* c : todo) {
+    if (c->engine == "core") core_groups[core_model_key(c->scenario)].push_back(c);
+    else units.push_back({{c}, 4.0 * static_cast<double>(sample_count(c->scenario))});
+  }
+  for (auto& [key, cases] : core_groups) {
+    // Lanes per batch: at most kMaxLanes, and small enough that every job gets work.
+    const std::size_t per = std::clamp<std::size_t>((cases.size() + static_cast<std::size_t>(jobs) - 1) /
+                                                        static_cast<std::size_t>(jobs),
+                                                    1, kMaxLanes);
+    for (std::size_t i = 0; i < cases.size(); i += per) {
+      Unit u;
+      for (std::size_t j = i; j < std::min(cases.size(), i + per); ++j) {
+        u.cases.push_back(cases[j]);
+        u.cost += static_cast<double>(sample_count(cases[j]->scenario));
+      }
+      units.push_back(std::move(u));
+    }
+  }
+  // The most expensive first, so that the last unit to finish is a short one.
+  std::stable_sort(units.begin(), units.end(), [](const Unit& a, const Unit& b) { return a.cost > b.cost; });
+  return units;
+}
+
+// Runs `todo`; each finished case goes to `sink` (a record line, its id, its samples).
+template <class Sink>
+void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic<int>* stop, Sink&& sink) {
+  const std::vector<Unit> units = make_units(todo, jobs);
+  std::atomic<std::size_t> next{0};
+  std::mutex mu;
+  std::exception_ptr error;
+  auto worker = [&] {
+    std::vector<std::pair<const Case*, std::string>> lines;
+    for (;;) {
+      const std::size_t u = next.fetch_add(1);
+      if (u >= units.size()) return;
+      if (stop != nullptr && stop->load() != 0) return;
+      const Unit& unit = units[u];
+      lines.clear();
+      double steps = 0;
+      try {
+        std::vector<RunResult> res;
+        if (unit.cases.front()->engine == "core") {
+          std::vector<const Scenario*> lanes;
+          for (const Case* c : unit.cases) lanes.push_back(&c->scenario);
+          res = run_core_lanes(lanes, stop);
+        } else {
+          RunOptions opts;
+          opts.stop = stop;
+          res.push_back(run_scenario(unit.cases.front()->scenario, unit.cases.front()->engine, opts));
+        }
+        for (std::size_t i = 0; i < res.size(); ++i) {
+          if (res[i].status == RunStatus::interrupted) continue;  // not a result: resume runs it again
+          steps += static_cast<double>(res[i].metrics.steps);
+          lines.emplace_back(unit.cases[i], record_line(unit.cases[i]->id, res[i]));
+        }
+      } catch (const std::bad_alloc&) {
+        const std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        next.store(units.size());
+        return;
+      } catch (const std::exception& e) {
+        // A case that throws is a result too: recorded as failed, with the reason.
+        lines.clear();
+        for (const Case* c : unit.cases) lines.emplace_back(c, failed_line(c->id, c->engine, e.what()));
+      }
+      try {
+        const std::lock_guard<std::mutex> lock(mu);
+        sink(lines, steps);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        next.store(units.size());
+        return;
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(units.size())));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  throw_if_stopped(stop);
+}
+
+bool dir_exists(const std::string& p) {
+  struct stat st {};
+  return ::lstat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+void make_dirs(const std::string& p) {
+  std::string cur;
+  std::size_t i = 0;
+  while (i <= p.size()) {
+    const std::size_t s = p.find('/', i);
+    cur = p.substr(0, s == std::string::npos ? p.size() : s);
+    if (!cur.empty() && ::mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST)
+      throw ParamError("--out", "cannot create '" + cur + "': " + errno_text(errno));
+    if (s == std::string::npos) break;
+    i = s + 1;
+  }
+}
+
+std::string summary_table(const Manifest& m, const std::vector<Row>& rows) {
+  // The report's first table, as text.
+  const std::string md = report_md(m, rows);
+  const std::size_t a = md.find("| engine |");
+  const std::size_t b = md.find("\n\n", a);
+  return a == std::string::npos ? std::string() : md.substr(a, b - a) + "\n";
+}
+
+}  // namespace
+
+void parse_shard(const std::string& text, int& k, int& n) {
+  const std::size_t slash = text.find('/');
+  auto num = [&](const std::string& s) {
+    if (s.empty() || s.size() > 7 || s.find_first_not_of("0123456789") != std::string::npos)
+      throw ParamError("--shard", "must be K/N with 1 <= K <= N (got '" + text + "')");
+    return std::stoi(s);
+  };
+  if (slash == std::string::npos) throw ParamError("--shard", "must be K/N with 1 <= K <= N (got '" + text + "')");
+  k = num(text.substr(0, slash));
+  n = num(text.substr(slash + 1));
+  if (k < 1 || n < 1 || k > n) throw ParamError("--shard", "must be K/N with 1 <= K <= N (got '" + text + "')");
+}
+
+int cmd_sweep(SweepArgs a) {
+  if (!a.shard_text.empty()) parse_shard(a.shard_text, a.shard_k, a.shard_n);
+  if (a.resume && a.out.empty()) throw ParamError("--resume", "needs --out DIR (the sweep folder to resume)");
+  if (a.shard_n > 1 && a.out.empty()) throw ParamError("--shard", "needs --out DIR (merge the shards' folders)");
+  const Spec spec = load_spec(a.spec, a.engines);
+  const Plan plan = make_plan(spec, a.yes);
+  const Manifest man = manifest_of(plan);
+  check_plot_axes(man, a.plot_x, a.plot_y);
+  const int jobs = a.jobs > 0 ? a.jobs : default_jobs();
+
+  // This shard's cases: those whose index is K-1 modulo N; a case that repeats an earlier
+  // one (same id: an engine-setting axis of another engine) is run once, by the shard of
+  // its first index.
+  std::set<std::string> seen;
+  std::vector<const Case*> mine;
+  for (const Case& c : plan.cases) {
+    if (!seen.insert(c.id).second) continue;
+    if (c.index % a.shard_n == a.shard_k - 1) mine.push_back(&c);
+  }
+
+  RecordSet have;
+  std::unique_ptr<RecordLog> log;
+  if (!a.out.empty()) {
+    struct stat st {};
+    if (::lstat(a.out.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
+      throw ParamError("--out", "'" + a.out + "' is not a folder");
+    if (dir_exists(a.out)) {
+      std::string text;
+      if (read_whole(a.out + "/sweep.json", text)) {
+        const Manifest old = read_manifest(a.out);
+        if (old.plan_id != plan.plan_id)
+          throw ParamError("--out", "'" + a.out + "' holds another sweep (plan " + old.plan_id + ", this one " +
+                                        plan.plan_id + "); give another folder");
+      } else {
+        DIR* d = ::opendir(a.out.c_str());
+        bool empty = true;
+        while (const dirent* e = d != nullptr ? ::readdir(d) : nullptr)
+          if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) empty = false;
+        if (d != nullptr) ::closedir(d);
+        if (!empty) throw ParamError("--out", "'" + a.out + "' is neither empty nor a sweep folder");
+      }
+      collect_records(a.out, have);
+      if (!have.by_id.empty() && !a.resume) {
+        std::size_t in_shard = 0;
+        for (const Case* c : mine) in_shard += have.by_id.count(c->id);
+        if (in_shard > 0)
+          throw ParamError("--out", "'" + a.out + "' already holds " + std::to_string(in_shard) +
+                                        " records of this shard; add --resume to run only the missing cases");
+      }
+    }
+    make_dirs(a.out);
+    std::string existing;
+    if (!read_whole(a.out + "/sweep.json", existing)) write_atomic(a.out, "sweep.json", man.text);
+    log = std::make_unique<RecordLog>(a.out, a.shard_k, a.shard_n);
+    collect_records(a.out, have);  // again, under the lock (another shard may have written)
+  }
+
+  std::vector<const Case*> todo;
+  for (const Case* c : mine)
+    if (have.by_id.count(c->id) == 0) todo.push_back(c);
+  const bool progress = !a.json || isatty(STDERR_FILENO) != 0;
+  if (progress)
+    std::fprintf(stderr, "sweep %s: %zu cases in the plan, %zu in shard %d/%d, %zu to run, %d jobs\n",
+                 plan.name.c_str(), plan.cases.size(), mine.size(), a.shard_k, a.shard_n, todo.size(), jobs);
+  Progress prog(static_cast<long long>(todo.size()), progress);
+  RecordSet fresh;  // without --out: the results in memory
+  run_cases(todo, jobs, a.stop, [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
+    std::string block;
+    for (const auto& [c, line] : lines) block += line;
+    if (log) log->append(block);
+    for (const auto& [c, line] : lines) fresh.by_id.emplace(c->id, line.substr(0, line.size() - 1));
+    prog.add(static_cast<long long>(lines.size()), steps);
+  });
+  prog.end();
+
+  RecordSet all;
+  if (!a.out.empty()) collect_records(a.out, all);
+  else all = fresh;
+  const std::vector<Row> rows = rows_of(man, all);
+  long long missing = 0;
+  for (const Row& r : rows) missing += r.result.is_null() ? 1 : 0;
+  if (!a.out.empty() && a.shard_n == 1 && missing == 0)
+    publish_results(a.out + "/results", man, rows, a.plots, a.plot_x, a.plot_y, a.stop);
+  if (a.json) {
+    json j = {{"name", plan.name}, {"plan_id", plan.plan_id}, {"cases", plan.cases.size()},
+              {"shard", std::to_string(a.shard_k) + "/" + std::to_string(a.shard_n)},
+              {"missing", missing}};
+    if (a.out.empty()) {
+      json res = json::array();
+      std::string lines = jsonl_text(man, rows);
+      std::size_t p = 0;
+      while (p < lines.size()) {
+        const std::size_t nl = lines.find('\n', p);
+        res.push_back(json::parse(lines.substr(p, nl - p)));
+        p = nl + 1;
+      }
+      j["results"] = res;
+    } else {
+      j["out"] = a.out;
+    }
+    std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
+  } else {
+    std::cout << summary_table(man, rows);
+    if (!a.out.empty()) {
+      if (a.shard_n == 1 && missing == 0) std::cout << "results: " << a.out << "/results/\n";
+      else
+        std::cout << "shard " << a.shard_k << "/" << a.shard_n << " done (" << missing
+                  << " cases of the plan are in other shards or missing); combine with: hopslope sweep merge DIR... "
+                     "--out OUT\n";
+    }
+  }
+  return 0;
+}
+
+int cmd_sweep_merge(const MergeArgs& a) {
+  if (a.dirs.empty()) throw ParamError("merge", "needs at least one sweep folder");
+  if (a.out.empty()) throw ParamError("--out", "merge needs --out OUT (the merged results folder)");
+  Manifest man;
+  RecordSet rs;
+  for (std::size_t i = 0; i < a.dirs.size(); ++i) {
+    Manifest m = read_manifest(a.dirs[i]);
+    if (i == 0) man = std::move(m);
+    else if (m.plan_id != man.plan_id)
+      throw ParamError(a.dirs[i], "holds plan " + m.plan_id + ", not " + man.plan_id + " of '" + a.dirs[0] +
+                                      "': folders of different sweeps cannot be merged");
+  }
+  check_plot_axes(man, a.plot_x, a.plot_y);
+  for (const std::string& d : a.dirs) collect_records(d, rs);
+  if (!rs.conflicts.empty())
+    throw OutputError("case " + rs.conflicts.front() + " has two different records (" +
+                      std::to_string(rs.conflicts.size()) +
+                      " such cases): the folders were written by different builds or a run is not deterministic; "
+                      "nothing written");
+  const std::vector<Row> rows = rows_of(man, rs);
+  std::set<std::string> missing_ids;
+  for (const Row& r : rows)
+    if (r.result.is_null()) missing_ids.insert(r.c->id);
+  std::set<std::string> plan_ids;
+  for (const Manifest::Row& c : man.cases) plan_ids.insert(c.id);
+  long long unknown = 0;
+  for (const auto& [id, line] : rs.by_id) unknown += plan_ids.count(id) == 0 ? 1 : 0;
+  std::fprintf(stderr, "sweep merge: %zu cases in the plan (%zu distinct), %zu records, %lld duplicates, %zu missing%s\n",
+               man.cases.size(), plan_ids.size(), rs.by_id.size(), rs.duplicates, missing_ids.size(),
+               unknown > 0 ? (", " + std::to_string(unknown) + " records not of this plan (ignored)").c_str() : "");
+  if (!missing_ids.empty()) {
+    std::string list;
+    int shown = 0;
+    for (const Row& r : rows)
+      if (r.result.is_null() && shown++ < 10) list += (list.empty() ? "" : ", ") + std::to_string(r.c->index);
+    std::fprintf(stderr, "sweep merge: missing cases (first 10 by index): %s\n", list.c_str());
+    if (!a.allow_missing) {
+      std::fputs("sweep merge: nothing written; run the missing shards (--resume) or add --allow-missing\n", stderr);
+      return 1;
+    }
+  }
+  publish_results(a.out, man, rows, a.plots, a.plot_x, a.plot_y, a.stop);
+  std::cout << summary_table(man, rows) << "results: " << a.out << "/\n";
+  return 0;
+}
+
+int cmd_sweep_plot(const PlotArgs& a) {
+  std::string dir = a.dir;
+  std::string probe;
+  if (!read_whole(dir + "/results.jsonl", probe) && read_whole(dir + "/results/results.jsonl", probe))
+    dir += "/results";
+  const Manifest man = read_manifest(dir);
+  check_plot_axes(man, a.plot_x, a.plot_y);
+  std::string text;
+  if (!read_whole(dir + "/results.jsonl", text)) throw ParamError(a.dir, "no results.jsonl (merge the sweep first)");
+  RecordSet rs;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;
+    try {
+      const json j = json::parse(text.substr(pos, nl - pos));
+      if (j.at("result").value("status", "") != "missing")
+        rs.by_id.emplace(j.at("id").get<std::string>(), json{{"id", j["id"]}, {"result", j["result"]}}.dump());
+    } catch (const json::exception& e) {
+      throw ParamError(dir + "/results.jsonl", std::string("damaged: ") + e.what());
+    }
+    pos = nl + 1;
+  }
+  publish_results(dir, man, rows_of(man, rs), true, a.plot_x, a.plot_y, a.stop);
+  std::cout << "maps: " << dir << "/\n";
+  return 0;
+}
+
+}  // namespace hopslope::sweep
