@@ -5,7 +5,11 @@
 #                         hopslope compare on the paper's scenario -> table + out/compare/
 #   ./setup.sh test       install what is missing, build with warnings as errors and run every
 #                         test; then the same under the address/UB sanitizers; then the
-#                         scenario parser under libFuzzer (clang, ASan/UBSan), 10 000 inputs
+#                         scenario parser under libFuzzer (clang, ASan/UBSan), 10 000 inputs;
+#                         then the one-node Slurm sweep test (test-cluster), skipped with a
+#                         message when Slurm is not installed or this is not root
+#   ./setup.sh test-cluster  a one-node Slurm cluster (munged, slurmctld, slurmd as root):
+#                         a sharded sweep as a job array + a merge job; stops its daemons
 #   ./setup.sh build      install what is missing and build (Release) only
 #   ./setup.sh deps       install what is missing only
 #
@@ -75,6 +79,22 @@ fuzz() {
   echo "setup: fuzz: $(grep -m1 '^Done' build/fuzz/last_run.log)"
 }
 
+# The Slurm integration test (tools/cluster/test_cluster.sh) on the release binary.
+cluster_test() {  # cluster_test PRESET (the binary of that build)
+  tools/cluster/test_cluster.sh "build/$1/tools/hopslope"
+}
+
+# In ./setup.sh test: the cluster test when it can run here, else a line saying it was skipped.
+cluster_test_or_skip() {
+  if ! command -v slurmctld > /dev/null || ! command -v munged > /dev/null; then
+    echo "setup: SKIPPED the Slurm cluster test: slurm-wlm or munge is not installed"
+  elif [ "$(id -u)" -ne 0 ]; then
+    echo "setup: SKIPPED the Slurm cluster test: it starts munged and slurmd, which needs root (run ./setup.sh test-cluster as root)"
+  else
+    cluster_test ci                            # the binary the ci tests just ran
+  fi
+}
+
 build() {  # build PRESET
   cmake --preset "$1" > /dev/null
   cmake --build --preset "$1" -j "$jobs"
@@ -102,12 +122,18 @@ case "$mode" in
     build asan                                 # Debug, address + undefined-behaviour sanitizers
     ctest --preset asan -j "$jobs"
     fuzz                                       # libFuzzer + ASan/UBSan on the scenario parser
+    cluster_test_or_skip                       # one-node Slurm: job array + merge (root only)
+    ;;
+  test-cluster)
+    install_missing
+    build release
+    cluster_test release
     ;;
   -h|--help|help)
-    sed -n '2,12p' "$0"
+    sed -n '2,17p' "$0"
     ;;
   *)
-    echo "setup: unknown mode '$mode' (run | test | build | deps | help)" >&2
+    echo "setup: unknown mode '$mode' (run | test | test-cluster | build | deps | help)" >&2
     exit 2
     ;;
 esac
