@@ -31,6 +31,7 @@ inline void set_rate_counters(benchmark::State& state, double steps, double dt_s
 
 void register_core_benchmarks();
 void register_engine_benchmarks();
+void register_sweep_benchmarks();  // bench_sweep.cpp: the sweep's core lanes
 // Generated (bench/raw_registry.cpp.in): calls register_raw_<name>() of every engine
 // folder's <name>_raw_bench.cpp that was built.
 void register_raw_benchmarks();

@@ -5,6 +5,7 @@
 int main(int argc, char** argv) {
   namespace b = hopslope::bench;
   b::register_core_benchmarks();
+  b::register_sweep_benchmarks();
   b::register_engine_benchmarks();
   b::register_raw_benchmarks();  // generated: every engine's raw loop that was built
   benchmark::Initialize(&argc, argv);

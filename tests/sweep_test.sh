@@ -25,6 +25,15 @@ cat > "$tmp/small.json" <<SPEC
 }
 SPEC
 
+# --help is complete.
+"$bin" sweep --help > "$tmp/help.txt" 2>&1
+check "sweep --help exits 0" test $? -eq 0
+for opt in --engines --jobs --shard --out --resume --json --yes --no-plots --x --y merge plot; do
+  check "sweep --help lists $opt" grep -q -- "$opt" "$tmp/help.txt"
+done
+"$bin" sweep merge --help > /dev/null 2>&1
+check "sweep merge --help exits 0" test $? -eq 0
+
 # ---- Bad specs. ----
 bad_spec() {  # bad_spec NAME EXPECTED_WORD [extra args]; the spec is in $tmp/bad.json
   local name=$1 word=$2; shift 2
