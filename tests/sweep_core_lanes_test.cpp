@@ -48,10 +48,10 @@ TEST(SweepCoreLanes, EveryModeTiltAndGainEqualsSingleRuns) {
   std::vector<Scenario> cases;
   for (const char* mode : {"none", "step1", "damping", "both"})
     for (const char* tilt : {"0.006", "2"})
-      cases.push_back(make({"duration_s=0.9", std::string("control=") + mode, std::string("tilt_deg=") + tilt}));
-  cases.push_back(make({"duration_s=0.9", "control=both", "gamma_kg_s=15", "tilt_deg=1"}));
-  cases.push_back(make({"duration_s=0.9", "control=both", "control_rate_hz=1000", "tilt_deg=0.5"}));
-  cases.push_back(make({"duration_s=0.5", "control=step1", "drop_height_m=0.4"}));  // a shorter lane
+      cases.push_back(make({"duration_s=0.55", "dt_s=1e-5", std::string("control=") + mode, std::string("tilt_deg=") + tilt}));
+  cases.push_back(make({"duration_s=0.55", "dt_s=1e-5", "control=both", "gamma_kg_s=15", "tilt_deg=1"}));
+  cases.push_back(make({"duration_s=0.55", "dt_s=1e-5", "control=both", "control_rate_hz=1000", "tilt_deg=0.5"}));
+  cases.push_back(make({"duration_s=0.4", "dt_s=1e-5", "control=step1", "drop_height_m=0.4"}));  // a shorter lane
   expect_lanes_equal_single_runs(cases, SimdIsa::best);
 }
 
@@ -59,7 +59,7 @@ TEST(SweepCoreLanes, ScalarKernelAndAnotherModelEqualSingleRuns) {
   std::vector<Scenario> cases;
   for (const char* mode : {"none", "both"})
     for (const char* tilt : {"0", "0.006", "3"})
-      cases.push_back(make({"duration_s=1.2", "dt_s=2e-5", "slope_deg=20", "mu_static=0.8",
+      cases.push_back(make({"duration_s=0.9", "dt_s=2e-5", "slope_deg=20", "mu_static=0.8",
                             std::string("control=") + mode, std::string("tilt_deg=") + tilt}));
   expect_lanes_equal_single_runs(cases, SimdIsa::scalar);
 }

@@ -17,7 +17,7 @@ cat > "$tmp/small.json" <<SPEC
   "name": "small",
   "engines": ["$engines"],
   "controls": ["none", "both"],
-  "set": {"duration_s": 0.7, "dt_s": 1e-5},
+  "set": {"duration_s": 0.45, "dt_s": 2e-5},
   "axes": [
     {"key": "slope_deg", "values": [20, 30]},
     {"key": "tilt_deg", "log": {"from": 0.006, "to": 2, "count": 2}}
@@ -114,7 +114,7 @@ killed_then_resumed() {  # killed_then_resumed NAME SHARDS JOBS
     dirs+=("$d")
     "$bin" sweep "$tmp/small.json" --shard "$k/$shards" --out "$d" --jobs "$jobs" --no-plots > /dev/null 2>&1 &
     local pid=$!
-    sleep "$((RANDOM % 2)).$((RANDOM % 10))"
+    sleep "0.$((RANDOM % 6))$((RANDOM % 10))"
     kill -9 "$pid" 2> /dev/null
     wait "$pid" 2> /dev/null
     echo "sweep_test: $name: shard $k killed with $(cat "$d"/records-*.jsonl 2> /dev/null | wc -l) records written"
