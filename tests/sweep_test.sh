@@ -130,6 +130,18 @@ killed_then_resumed "kill+resume, 1 shard, --jobs 2" 1 2
 killed_then_resumed "kill+resume, 2 shards, --jobs 1" 2 1
 killed_then_resumed "kill+resume, 4 shards, --jobs 2" 4 2
 
+# SIGINT: the sweep stops (130, or 0 if it had finished), its finished cases stay recorded.
+"$bin" sweep "$tmp/small.json" --out "$tmp/int" --jobs 2 --no-plots > /dev/null 2> "$tmp/int.err" &
+pid=$!
+sleep 0.3
+kill -INT "$pid" 2> /dev/null
+wait "$pid"
+rc=$?
+check "SIGINT: exit 130 or 0 (got $rc)" test $rc -eq 130 -o $rc -eq 0
+"$bin" sweep "$tmp/small.json" --out "$tmp/int" --resume --no-plots > /dev/null 2> "$tmp/stderr"
+check "SIGINT: resume exits 0" test $? -eq 0
+same_results "SIGINT then resume" "$tmp/int/results"
+
 # A torn last record (a kill inside a write) is cut off and that case runs again.
 cp -r "$tmp/ref" "$tmp/torn"
 rm -rf "$tmp/torn/results"

@@ -715,11 +715,27 @@ int cmd_sweep(SweepArgs a) {
           throw ParamError("--out", "'" + a.out + "' holds another sweep (plan " + old.plan_id + ", this one " +
                                         plan.plan_id + "); give another folder");
       } else {
+        // Empty, or only what a sweep killed before its manifest was in place leaves: the
+        // manifest's temporary file (removed here) and empty record logs.
         DIR* d = ::opendir(a.out.c_str());
         bool empty = true;
-        while (const dirent* e = d != nullptr ? ::readdir(d) : nullptr)
-          if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) empty = false;
+        std::vector<std::string> stale;
+        while (const dirent* e = d != nullptr ? ::readdir(d) : nullptr) {
+          const std::string n = e->d_name;
+          if (n == "." || n == "..") continue;
+          if (n.rfind(".sweep.json.", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0) {
+            stale.push_back(n);
+            continue;
+          }
+          struct stat fst {};
+          if (is_record_file(n) && ::lstat((a.out + "/" + n).c_str(), &fst) == 0 && S_ISREG(fst.st_mode) &&
+              fst.st_size == 0)
+            continue;
+          empty = false;
+        }
         if (d != nullptr) ::closedir(d);
+        if (empty)
+          for (const std::string& n : stale) ::unlink((a.out + "/" + n).c_str());
         if (!empty) throw ParamError("--out", "'" + a.out + "' is neither empty nor a sweep folder");
       }
       collect_records(a.out, have);
