@@ -49,7 +49,7 @@ TEST(SweepCoreLanes, EveryModeTiltAndGainEqualsSingleRuns) {
   for (const char* mode : {"none", "step1", "damping", "both"})
     for (const char* tilt : {"0.006", "2"})
       cases.push_back(make({"duration_s=0.55", "dt_s=1e-5", std::string("control=") + mode, std::string("tilt_deg=") + tilt}));
-  cases.push_back(make({"duration_s=0.55", "dt_s=1e-5", "control=both", "gamma_kg_s=15", "tilt_deg=1"}));
+  cases.push_back(make({"duration_s=0.55", "dt_s=1e-5", "control=both", "gamma_kg_per_s=15", "tilt_deg=1"}));
   cases.push_back(make({"duration_s=0.55", "dt_s=1e-5", "control=both", "control_rate_hz=1000", "tilt_deg=0.5"}));
   cases.push_back(make({"duration_s=0.4", "dt_s=1e-5", "control=step1", "drop_height_m=0.4"}));  // a shorter lane
   expect_lanes_equal_single_runs(cases, SimdIsa::best);
@@ -68,7 +68,7 @@ TEST(SweepCoreLanes, LanesOfDifferentModelsAreRefused) {
   const Scenario a = make({"duration_s=0.1"});
   const Scenario b = make({"duration_s=0.1", "slope_deg=20"});
   EXPECT_THROW(run_core_lanes({&a, &b}), ParamError);
-  EXPECT_EQ(core_model_key(a), core_model_key(make({"duration_s=0.2", "tilt_deg=1", "control=both"})));
+  EXPECT_EQ(core_model_key(a), core_model_key(make({"duration_s=0.2", "tilt_deg=1", "control=both", "gamma_kg_per_s=3"})));
 }
 
 }  // namespace

@@ -4,18 +4,26 @@
 
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "hopslope/report.hpp"
 
 namespace hopslope {
 
 std::string core_model_key(const Scenario& sc) {
+  // The parameters a CoreModel is not built from (make_core_model reads the hopper, the
+  // ground, dt, gravity and the integrator); each must be a key of the parameter table, so
+  // that a renamed key fails here instead of silently splitting batches.
+  static const char* const kNotInModel[] = {
+      "drop_height_m",   "tilt_deg",         "foot_x_m",           "leg_stretch_m",   "duration_s",
+      "fall_tilt_deg",   "decimation",       "control",            "gamma_kg_per_s",  "stance_window_s",
+      "touchdown_angle_deg", "control_rate_hz", "servo_time_s",    "min_horizon_s",   "eq11_flight_weight",
+      "arrive_early_s",  "assumed_mu",       "friction_use",       "impact_model"};
   nlohmann::json p = params_json(sc);
-  for (const char* k : {"drop_height_m", "tilt_deg", "foot_x_m", "leg_stretch_m", "duration_s", "fall_tilt_deg",
-                        "decimation", "control", "gamma_kg_s", "stance_window_s", "touchdown_angle_deg",
-                        "control_rate_hz", "servo_time_s", "min_horizon_s", "eq11_flight_weight", "arrive_early_s",
-                        "assumed_mu", "friction_use", "impact_model"})
+  for (const char* k : kNotInModel) {
+    if (!p.contains(k)) throw std::logic_error(std::string("core_model_key: '") + k + "' is not a parameter key");
     p.erase(k);
+  }
   return p.dump();
 }
 
@@ -57,8 +65,8 @@ void finish_lane(LaneRun& L, RunResult& r) {
   }
   r.metrics = L.metrics->finish(r.status == RunStatus::ok ? L.obs : h.last_healthy());
   r.control = L.comp->telemetry();
-  r.energy_allowance_j = h.energy_allowance_j();
-  r.max_energy_excess_j = h.max_energy_excess_j();
+  r.energy_allowance_J = h.energy_allowance_J();
+  r.max_energy_excess_J = h.max_energy_excess_J();
   r.max_penetration_m = h.max_penetration_m();
   r.penetration_limit_m = h.penetration_limit_m();
   L.live = false;
