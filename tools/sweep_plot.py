@@ -117,7 +117,7 @@ def main():
 
     ex, ey = cell_edges(xs, logx), cell_edges(ys, bool(logy))
     fig, axs = plt.subplots(len(engines), len(modes), figsize=(2.6 * len(modes) + 1.2, 2.1 * len(engines) + 0.6),
-                            squeeze=False, sharex=True, sharey=True)
+                            squeeze=False, sharex=True, sharey=True, layout="constrained")
     mesh = None
     for i, e in enumerate(engines):
         for j, m in enumerate(modes):
@@ -144,7 +144,8 @@ def main():
 
     # Hold/fall boundary: per mode, a contour of the held fraction at 1/2 for every engine.
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    fig, axs = plt.subplots(1, len(modes), figsize=(3.2 * len(modes), 3.0), squeeze=False, sharey=True)
+    fig, axs = plt.subplots(1, len(modes), figsize=(3.2 * len(modes), 3.2), squeeze=False, sharey=True,
+                            layout="constrained")
     for j, m in enumerate(modes):
         ax = axs[0][j]
         for i, e in enumerate(engines):
@@ -154,7 +155,9 @@ def main():
             col = colours[i % len(colours)]
             if y and len(xs) > 1 and len(ys) > 1:
                 try:
-                    ax.contour(xs, ys, z, levels=[0.5], colors=[col], linewidths=1.5)
+                    # Wider and solid first, narrower and dashed after: coinciding boundaries stay visible.
+                    ax.contour(xs, ys, z, levels=[0.5], colors=[col], linewidths=[3.5 - 0.8 * i],
+                               linestyles=[["solid", "dashed", "dashdot", "dotted"][i % 4]])
                 except (ValueError, TypeError):
                     pass
             held = [(xs[xi], ys[yi]) for (xi, yi), (d, f, b) in cells.get((e, m), {}).items()
@@ -162,18 +165,18 @@ def main():
             if held:
                 ax.scatter([p[0] for p in held], [p[1] for p in held], s=6 + 3 * i, marker="o", facecolors="none",
                            edgecolors=col, linewidths=0.6)
-            ax.plot([], [], color=col, label=e)
+            ax.plot([], [], color=col, lw=3.5 - 0.8 * i, ls=["solid", "dashed", "dashdot", "dotted"][i % 4], label=e)
         setup(ax)
         ax.set_title(f"control {m}", fontsize=9)
         if j == 0:
             ax.legend(fontsize=7, loc="best")
-    fig.suptitle("hold/fall boundary per engine (circles: held cells; line: held/fell boundary)", fontsize=9)
-    fig.tight_layout()
+    fig.suptitle("hold/fall boundary per engine (circles: held cells; lines: held/fell boundary)", fontsize=9)
     fig.savefig(os.path.join(a.folder, "hold_fall_boundary.png"), dpi=80)
     plt.close(fig)
 
     # Engine disagreement: log10 of the spread of |drift| across engines per cell.
-    fig, axs = plt.subplots(1, len(modes), figsize=(3.2 * len(modes) + 1, 3.0), squeeze=False, sharey=True)
+    fig, axs = plt.subplots(1, len(modes), figsize=(3.2 * len(modes) + 1, 3.2), squeeze=False, sharey=True,
+                            layout="constrained")
     mesh = None
     for j, m in enumerate(modes):
         ax = axs[0][j]

@@ -5,6 +5,8 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -143,7 +145,11 @@ std::vector<std::string> range_values(const json& r, bool log, const SpecError& 
     const double f = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);
     double v = log ? a * std::pow(b / a, f) : a + (b - a) * f;
     if (i == count - 1 && count > 1) v = b;  // the end point exactly as written
-    out.push_back(format_double(v));
+    // Rounded to 15 significant digits, so that lin 0.3..1.0 in 8 steps gives 0.4 rather
+    // than the 0.39999999999999997 of the arithmetic: the value a reader expects, exactly.
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.15g", v);
+    out.push_back(format_double(std::strtod(buf, nullptr)));
   }
   return out;
 }
