@@ -2,6 +2,7 @@
 # Knows nothing of any engine SDK.
 add_library(hopslope_core
   src/params.cpp
+  src/model.cpp
   src/core_model.cpp
   src/core_batch.cpp
   src/compensator.cpp

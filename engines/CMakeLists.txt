@@ -5,7 +5,7 @@
 # hopslope_engine(<name> <option-default> <description>)
 #   - option HOPSLOPE_ENGINE_<NAME> (ON/OFF, default as given)
 #   - add_subdirectory(<name>), which must define target hopslope_engine_<name> and
-#     a factory `std::unique_ptr<hopslope::Engine> hopslope::make_<name>_engine(const Scenario&)`
+#     a factory `std::unique_ptr<hopslope::Engine> hopslope::make_<name>_engine(hopslope::ModelPtr)`
 #     and may call hopslope_conformance_test(<name> <source>) for its conformance test.
 #   - If the folder's CMakeLists sets HOPSLOPE_ENGINE_<NAME>_AVAILABLE to FALSE in the
 #     parent scope (SDK not found), the engine is skipped with a message.
@@ -100,7 +100,7 @@ if(_n GREATER 0)
   foreach(_i RANGE ${_last})
     list(GET HOPSLOPE_REGISTERED_ENGINES ${_i} _name)
     list(GET HOPSLOPE_ENGINE_DESCRIPTIONS ${_i} _desc)
-    string(APPEND _decls "std::unique_ptr<Engine> make_${_name}_engine(const Scenario& sc);\n")
+    string(APPEND _decls "std::unique_ptr<Engine> make_${_name}_engine(ModelPtr model);\n")
     string(APPEND _rows "      {\"${_name}\", \"${_desc}\", &make_${_name}_engine},\n")
   endforeach()
 endif()

@@ -175,7 +175,7 @@ TEST(Health, OdeInternalErrorIsAnExceptionNotAnAbort) {
   Scenario sc = load_scenario("slope30");
   sc.hopper.body_mass_kg = 1e308;  // refused by validate(); the factory is called directly
   try {
-    ode->create(sc);
+    ode->create(make_model_unvalidated_for_tests(sc));
     ADD_FAILURE() << "ODE accepted an infinite inertia";
   } catch (const ParamError& e) {
     ADD_FAILURE() << e.what();

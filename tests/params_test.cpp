@@ -87,8 +87,9 @@ TEST(Params, EveryKeyRoundTripsThroughText) {
   for (const ParamInfo& p : param_table()) EXPECT_EQ(get_param(copy, p.key), get_param(sc, p.key)) << p.key;
 }
 
-TEST(Params, Slope30FileListsEveryParameterAtItsStructDefault) {
-  // The definition structs' defaults are the paper's robot; slope30.json spells them out.
+TEST(Params, Slope30FileIsTheDefaultsWithItsTilt) {
+  // The definition structs' defaults are the paper's robot; slope30.json lists only what
+  // differs from them: the start tilt.
   const Scenario from_file = load_scenario("slope30");
   Scenario defaults;
   set_param(defaults, "tilt_deg", "0.006");  // the paper's alpha0 for slope30

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
 
 namespace hopslope {
 
@@ -48,15 +49,15 @@ double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, do
   return std::max(0.0, (vn + std::sqrt(disc)) / gn);
 }
 
-Compensator::Compensator(const Scenario& sc)
-    : def_(sc.control),
-      hopper_(sc.hopper),
-      slope_(Slope::from_degrees(sc.ground.slope_deg)),
-      gravity_m_s2_(sc.sim.gravity_m_s2),
-      restitution_(sc.ground.restitution),
-      control_period_s_(sc.control.rate_hz > 0.0 ? 1.0 / sc.control.rate_hz : 0.0),
-      cycle_(hop_cycle_def(sc)) {
-  validate(sc);
+Compensator::Compensator(ModelPtr model)
+    : model_(std::move(model)),
+      def_(model_->control()),
+      hopper_(model_->hopper()),
+      slope_(model_->slope()),
+      gravity_m_s2_(model_->gravity_m_s2()),
+      restitution_(model_->ground().restitution),
+      control_period_s_(def_.rate_hz > 0.0 ? 1.0 / def_.rate_hz : 0.0),
+      cycle_(hop_cycle_def(model_->scenario())) {
   // Half a period of the body on the pinned spring: the stance time of an ideal hop,
   // used until the first stance has been measured.
   predicted_stance_s_ = std::numbers::pi * std::sqrt(hopper_.body_mass_kg / std::max(hopper_.spring_k_N_per_m, 1e-12));

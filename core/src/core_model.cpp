@@ -6,27 +6,17 @@
 
 namespace hopslope {
 
-CoreModel make_core_model(const Scenario& sc) {
-  validate(sc);
-  if (sc.ground.restitution != 0.0)
-    throw ParamError("restitution", "the core impact (paper eq. 4) is perfectly plastic; only 0 is supported");
-  CoreModel m;
-  m.hopper = sc.hopper;
-  m.slope = Slope::from_degrees(sc.ground.slope_deg);
-  m.dt_s = sc.sim.dt_s;
-  m.gravity_m_s2 = sc.sim.gravity_m_s2;
-  m.mu_static = sc.ground.mu_static;
-  m.mu_kinetic = sc.ground.mu_kinetic;
-  m.integrator = sc.sim.integrator;
-  return m;
+CoreModel make_core_model(const Model& model) {
+  if (model.ground().restitution != 0.0) throw ParamError("restitution", kCoreNoRestitution);
+  return {model.hopper(),          model.slope(),           model.dt_s(), model.gravity_m_s2(),
+          model.ground().mu_static, model.ground().mu_kinetic, model.sim().integrator};
 }
 
-CoreState make_core_state(const CoreModel& /*m*/, const Scenario& sc) {
+CoreState make_core_state(const Model& model) {
   // Every run starts in flight: a foot that starts on the slope enters stance when the
-  // touchdown rule fires in the first sample. (The model argument keeps the signature of
-  // the model/state pair; the initial state depends on the scenario only.)
+  // touchdown rule fires in the first sample.
   CoreState st;
-  st.s = initial_state(sc);
+  st.s = model.start();
   return st;
 }
 

@@ -158,6 +158,20 @@ std::string format_double(double v) {
   return std::string(buf, res.ptr);
 }
 
+bool set_number_param(Scenario& s, const std::string& key, double value) {
+  if (key.find('.') != std::string::npos) {
+    s.engine_options[key] = value;
+    return true;
+  }
+  for (const Row& r : rows()) {
+    if (key == r.info.key && r.field != nullptr) {
+      *r.field(s) = value;
+      return true;
+    }
+  }
+  return false;
+}
+
 std::string get_param(const Scenario& s, const std::string& key) {
   if (key == "integrator") return to_string(s.sim.integrator);
   if (key == "control") return to_string(s.control.mode);

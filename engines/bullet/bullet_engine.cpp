@@ -22,6 +22,7 @@
 #include <mutex>
 #include <new>
 #include <type_traits>
+#include <utility>
 
 #include "bullet_solver.hpp"
 #include "hopslope/engine.hpp"
@@ -48,7 +49,7 @@ struct BulletSettings {
   bool arrival_friction_cap = true;    // HopperSolver: friction of an arriving speculative point
 };
 
-BulletSettings read_settings(const Scenario& sc) {
+BulletSettings read_settings(const Model& sc) {
   check_engine_options(sc, kPrefix,
                        {"use_kinetic_mu", "solver_iterations", "erp", "split_impulse", "split_threshold_m",
                         "warmstart_factor", "friction_directions", "margin_m",
@@ -134,30 +135,31 @@ struct CheckedBulletAllocation {
 
 class BulletEngine final : public Engine {
  public:
-  explicit BulletEngine(const Scenario& sc)
-      : set_(read_settings(sc)),
-        hopper_(sc.hopper),
-        slope_(Slope::from_degrees(sc.ground.slope_deg)),
-        dt_s_(sc.sim.dt_s),
+  explicit BulletEngine(ModelPtr model)
+      : model_(std::move(model)),
+        set_(read_settings(*model_)),
+        hopper_(model_->hopper()),
+        slope_(model_->slope()),
+        dt_s_(model_->dt_s()),
         dispatcher_(&config_, set_.breaking_threshold_m, set_.processing_threshold_m),
         solver_(set_.arrival_friction_cap),
         plane_shape_(btVector3(slope_.normal.x, 0.0, slope_.normal.z), 0.0),
-        body_shape_(sc.hopper.body_radius_m),
-        foot_shape_(sc.hopper.foot_radius_m),
+        body_shape_(hopper_.body_radius_m),
+        foot_shape_(hopper_.foot_radius_m),
         ground_(btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, &plane_shape_)),
-        body_(btRigidBody::btRigidBodyConstructionInfo(sc.hopper.body_mass_kg, nullptr, &body_shape_,
-                                                       inertia(body_shape_, sc.hopper.body_mass_kg))),
-        foot_(btRigidBody::btRigidBodyConstructionInfo(sc.hopper.foot_mass_kg, nullptr, &foot_shape_,
-                                                       inertia(foot_shape_, sc.hopper.foot_mass_kg))),
+        body_(btRigidBody::btRigidBodyConstructionInfo(hopper_.body_mass_kg, nullptr, &body_shape_,
+                                                       inertia(body_shape_, hopper_.body_mass_kg))),
+        foot_(btRigidBody::btRigidBodyConstructionInfo(hopper_.foot_mass_kg, nullptr, &foot_shape_,
+                                                       inertia(foot_shape_, hopper_.foot_mass_kg))),
         world_(&dispatcher_, &broadphase_, &solver_, &config_) {
-    if (sc.ground.restitution != 0.0) {
+    if (model_->ground().restitution != 0.0) {
       // Bullet's restitution acts only above m_restitutionVelocityThreshold and interacts
       // with speculative contacts; slope30 needs 0, so anything else is refused.
       throw ParamError("restitution", "the bullet adapter supports only 0 (plastic contact, like the core)");
     }
-    mu_ = set_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static;
+    mu_ = set_.use_kinetic_mu ? model_->ground().mu_kinetic : model_->ground().mu_static;
 
-    world_.setGravity(btVector3(0.0, 0.0, -sc.sim.gravity_m_s2));
+    world_.setGravity(btVector3(0.0, 0.0, -model_->gravity_m_s2()));
     btContactSolverInfo& info = world_.getSolverInfo();
     info.m_numIterations = set_.solver_iterations;
     info.m_erp = set_.erp;
@@ -191,8 +193,7 @@ class BulletEngine final : public Engine {
     world_.addRigidBody(&foot_, kGroupFoot, kGroupGround);
 
     prime();
-    const HopperState s0 = initial_state(sc);
-    set_state(s0);
+    set_state(model_->start());
   }
 
   ~BulletEngine() override {
@@ -415,9 +416,10 @@ class BulletEngine final : public Engine {
   }
 
   CheckedBulletAllocation checked_allocation_;  // first: before any Bullet object
+  ModelPtr model_;
   BulletSettings set_;
-  HopperDef hopper_;
-  Slope slope_;
+  const HopperDef& hopper_;
+  const Slope& slope_;
   double dt_s_;
   double mu_ = 0.0;
   // Bullet objects; the world is declared last so that it is destroyed first.
@@ -441,6 +443,6 @@ class BulletEngine final : public Engine {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_bullet_engine(const Scenario& sc) { return std::make_unique<BulletEngine>(sc); }
+std::unique_ptr<Engine> make_bullet_engine(ModelPtr model) { return std::make_unique<BulletEngine>(std::move(model)); }
 
 }  // namespace hopslope

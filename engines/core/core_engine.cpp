@@ -10,8 +10,8 @@ namespace {
 
 class CoreEngine final : public Engine {
  public:
-  explicit CoreEngine(const Scenario& sc) : model_(make_core_model(sc)), state_(make_core_state(model_, sc)) {
-    check_engine_options(sc, "core", {});
+  explicit CoreEngine(const Model& m) : model_(make_core_model(m)), state_(make_core_state(m)) {
+    check_engine_options(m, "core", {});
   }
 
   std::string_view name() const override { return "core"; }
@@ -67,6 +67,7 @@ class CoreEngine final : public Engine {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_core_engine(const Scenario& sc) { return std::make_unique<CoreEngine>(sc); }
+// The core copies its few constants into CoreModel and keeps nothing else of the model.
+std::unique_ptr<Engine> make_core_engine(ModelPtr model) { return std::make_unique<CoreEngine>(*model); }
 
 }  // namespace hopslope

@@ -117,7 +117,7 @@ struct MujocoSettings {
   bool warmstart = true;
 };
 
-int option_int(const Scenario& sc, std::string_view key, int fallback, int lo, int hi) {
+int option_int(const Model& sc, std::string_view key, int fallback, int lo, int hi) {
   const double v = engine_option(sc, "mujoco", key, fallback);
   if (!(v >= lo && v <= hi) || v != std::floor(v)) {
     throw ParamError("mujoco." + std::string(key),
@@ -126,7 +126,7 @@ int option_int(const Scenario& sc, std::string_view key, int fallback, int lo, i
   return static_cast<int>(v);
 }
 
-double option_pos(const Scenario& sc, std::string_view key, double fallback, bool allow_zero) {
+double option_pos(const Model& sc, std::string_view key, double fallback, bool allow_zero) {
   const double v = engine_option(sc, "mujoco", key, fallback);
   if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
     throw ParamError("mujoco." + std::string(key), allow_zero ? "must be >= 0" : "must be > 0");
@@ -134,7 +134,7 @@ double option_pos(const Scenario& sc, std::string_view key, double fallback, boo
   return v;
 }
 
-MujocoSettings read_settings(const Scenario& sc) {
+MujocoSettings read_settings(const Model& sc) {
   check_engine_options(sc, "mujoco",
                        {"use_kinetic_mu", "elliptic_cone", "integrator", "solref_timeconst", "solref_dampratio",
                         "solref_stiffness", "solref_damping", "solimp_dmin", "solimp_dmax", "solimp_width",
@@ -143,7 +143,7 @@ MujocoSettings read_settings(const Scenario& sc) {
   s.use_kinetic_mu = option_int(sc, "use_kinetic_mu", 0, 0, 1) == 1;
   s.elliptic_cone = option_int(sc, "elliptic_cone", 1, 0, 1) == 1;
   s.integrator = option_int(sc, "integrator", mjINT_EULER, mjINT_EULER, mjINT_IMPLICIT);
-  const double dt = sc.sim.dt_s;
+  const double dt = sc.dt_s();
   s.solref_timeconst_s = option_pos(sc, "solref_timeconst", 4.0 * dt, false);
   if (s.solref_timeconst_s < 2.0 * dt * (1.0 - 1e-12)) {
     // MuJoCo's refsafe rule would silently replace it by 2 dt; say so instead.
@@ -207,9 +207,9 @@ std::string fmt(double v) { return format_double(v); }
 
 // The MJCF text. Bodies sit at the world origin: each slide joint's qpos is then the
 // centre's world coordinate itself (qpos0 = 0), so no offsets enter the state.
-std::string make_mjcf(const Scenario& sc, const MujocoSettings& s, double mu) {
-  const HopperDef& h = sc.hopper;
-  const double phi = deg_to_rad(sc.ground.slope_deg);
+std::string make_mjcf(const Model& sc, const MujocoSettings& s, double mu) {
+  const HopperDef& h = sc.hopper();
+  const double phi = deg_to_rad(sc.ground().slope_deg);
   // Rotation by -phi about y maps the plane's local +z to (-sin phi, 0, cos phi) = n:
   // the surface z = x tan(phi), rising toward +x. Checked in the constructor.
   const double qw = std::cos(-phi / 2.0);
@@ -221,7 +221,7 @@ std::string make_mjcf(const Scenario& sc, const MujocoSettings& s, double mu) {
   std::ostringstream x;
   x << "<mujoco model=\"hopslope\">\n"
     << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n"
-    << "  <option timestep=\"" << fmt(sc.sim.dt_s) << "\" gravity=\"0 0 " << fmt(-sc.sim.gravity_m_s2) << "\""
+    << "  <option timestep=\"" << fmt(sc.dt_s()) << "\" gravity=\"0 0 " << fmt(-sc.gravity_m_s2()) << "\""
     << " integrator=\"" << integrator_name(s.integrator) << "\" cone=\"" << (s.elliptic_cone ? "elliptic" : "pyramidal")
     << "\" impratio=\"" << fmt(s.impratio) << "\" solver=\"" << solver_name(s.solver) << "\" iterations=\""
     << s.iterations << "\" tolerance=\"" << fmt(s.tolerance) << "\" noslip_iterations=\"" << s.noslip_iterations
@@ -284,25 +284,25 @@ std::unique_ptr<mjModel, ModelDeleter> load_model(const std::string& xml) {
 
 class MujocoEngine final : public Engine {
  public:
-  explicit MujocoEngine(const Scenario& sc)
-      : hopper_(sc.hopper), slope_(Slope::from_degrees(sc.ground.slope_deg)),
-        set_(read_settings(sc)), mu_(set_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static) {
-    if (sc.ground.restitution != 0.0) {
+  explicit MujocoEngine(ModelPtr model)
+      : model_(std::move(model)), hopper_(model_->hopper()), slope_(model_->slope()),
+        set_(read_settings(*model_)), mu_(set_.use_kinetic_mu ? model_->ground().mu_kinetic : model_->ground().mu_static) {
+    if (model_->ground().restitution != 0.0) {
       throw ParamError("restitution", "mujoco has no restitution coefficient; only 0 is supported "
                                              "(the contact is an overdamped soft constraint)");
     }
     install_mujoco_hooks();
-    model_ = load_model(make_mjcf(sc, set_, mu_));
-    if (!guarded(fault_, [&] { data_.reset(mj_makeData(model_.get())); }) || !data_) {
+    mjmodel_ = load_model(make_mjcf(*model_, set_, mu_));
+    if (!guarded(fault_, [&] { data_.reset(mj_makeData(mjmodel_.get())); }) || !data_) {
       throw std::runtime_error(std::string("mujoco: mj_makeData failed: ") + fault_.message);
     }
-    mjModel* m = model_.get();
+    mjModel* m = mjmodel_.get();
     if (m->nq != 4 || m->nv != 4 || m->na != 0) throw std::runtime_error("mujoco: unexpected model size");
     plane_geom_ = mj_name2id(m, mjOBJ_GEOM, "slope");
     body_geom_ = mj_name2id(m, mjOBJ_GEOM, "body");
     foot_geom_ = mj_name2id(m, mjOBJ_GEOM, "foot");
 
-    const HopperState s0 = initial_state(sc);
+    const HopperState& s0 = model_->start();
     mjData* d = data_.get();
     d->qpos[0] = s0.body_pos_m.x;
     d->qpos[1] = s0.body_pos_m.z;
@@ -327,7 +327,7 @@ class MujocoEngine final : public Engine {
 
   void step(const Actuation& act) override {
     if (fault_.raised) return;  // the runner stops at the first fault; never step past it
-    const mjModel* m = model_.get();
+    const mjModel* m = mjmodel_.get();
     mjData* d = data_.get();
     const InternalForces f = internal_forces(hopper_, state(), act);
     d->qfrc_applied[0] = f.on_body_N.x;
@@ -404,7 +404,7 @@ class MujocoEngine final : public Engine {
   }
 
   std::vector<EngineSetting> settings() const override {
-    const mjModel* m = model_.get();
+    const mjModel* m = mjmodel_.get();
     const mjtNum* sr = m->geom_solref + mjNREF * foot_geom_;
     const mjtNum* si = m->geom_solimp + mjNIMP * foot_geom_;
     std::vector<EngineSetting> out = {
@@ -441,11 +441,12 @@ class MujocoEngine final : public Engine {
     return {{q[0], q[1]}, {v[0], v[1]}, {q[2], q[3]}, {v[2], v[3]}};
   }
 
-  HopperDef hopper_;
-  Slope slope_;
+  ModelPtr model_;
+  const HopperDef& hopper_;
+  const Slope& slope_;
   MujocoSettings set_;
   double mu_;
-  std::unique_ptr<mjModel, ModelDeleter> model_;
+  std::unique_ptr<mjModel, ModelDeleter> mjmodel_;
   std::unique_ptr<mjData, DataDeleter> data_;
   int plane_geom_ = -1;
   int body_geom_ = -1;
@@ -458,6 +459,6 @@ class MujocoEngine final : public Engine {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_mujoco_engine(const Scenario& sc) { return std::make_unique<MujocoEngine>(sc); }
+std::unique_ptr<Engine> make_mujoco_engine(ModelPtr model) { return std::make_unique<MujocoEngine>(std::move(model)); }
 
 }  // namespace hopslope

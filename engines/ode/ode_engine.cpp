@@ -150,20 +150,20 @@ struct OdeOptions {
   int iterations = 50;
 };
 
-bool read_flag(const Scenario& sc, std::string_view key, bool fallback) {
+bool read_flag(const Model& sc, std::string_view key, bool fallback) {
   const double v = engine_option(sc, kPrefix, key, fallback ? 1.0 : 0.0);
   if (v != 0.0 && v != 1.0) throw ParamError("ode." + std::string(key), "must be 0 or 1");
   return v == 1.0;
 }
 
-double read_range(const Scenario& sc, std::string_view key, double fallback, double lo, double hi) {
+double read_range(const Model& sc, std::string_view key, double fallback, double lo, double hi) {
   const double v = engine_option(sc, kPrefix, key, fallback);
   if (!(v >= lo && v <= hi))
     throw ParamError("ode." + std::string(key), "must be in [" + format_double(lo) + ", " + format_double(hi) + "]");
   return v;
 }
 
-OdeOptions read_options(const Scenario& sc) {
+OdeOptions read_options(const Model& sc) {
   check_engine_options(sc, kPrefix,
                        {"use_kinetic_mu", "erp", "cfm", "max_correcting_vel", "surface_layer", "quickstep", "iterations"});
   OdeOptions o;
@@ -181,19 +181,20 @@ OdeOptions read_options(const Scenario& sc) {
 
 class OdeEngine final : public Engine {
  public:
-  explicit OdeEngine(const Scenario& sc)
-      : hopper_(sc.hopper),
-        slope_(Slope::from_degrees(sc.ground.slope_deg)),
-        dt_s_(sc.sim.dt_s),
-        opt_(read_options(sc)),
-        mu_(opt_.use_kinetic_mu ? sc.ground.mu_kinetic : sc.ground.mu_static),
-        restitution_(sc.ground.restitution) {
+  explicit OdeEngine(ModelPtr model)
+      : model_(std::move(model)),
+        hopper_(model_->hopper()),
+        slope_(model_->slope()),
+        dt_s_(model_->dt_s()),
+        opt_(read_options(*model_)),
+        mu_(opt_.use_kinetic_mu ? model_->ground().mu_kinetic : model_->ground().mu_static),
+        restitution_(model_->ground().restitution) {
     const std::lock_guard<std::mutex> lock(ode_global_mutex());
     // A guarded call jumps over the frames between it and ODE's report: no object with a
     // destructor may live in them (the snapshot for prime_memory() is made outside).
     bool built = false;
     try {
-      built = guarded(fault_, [&] { build(sc); });
+      built = guarded(fault_, [&] { build(); });
       if (built) {
         const EngineSnapshot start = save();
         built = guarded(fault_, [&] { prime_memory(start); });
@@ -251,7 +252,7 @@ class OdeEngine final : public Engine {
 
  private:
   // Everything ODE-side of the constructor, run as one guarded call.
-  void build(const Scenario& sc) {
+  void build() {
     world_ = dWorldCreate();
     // A threading object of its own (ODE's default one is shared by all worlds and
     // "likely to crash" when two worlds step in parallel, objects.h). Self-threaded:
@@ -259,7 +260,7 @@ class OdeEngine final : public Engine {
     threading_ = dThreadingAllocateSelfThreadedImplementation();
     if (threading_ == nullptr) throw std::runtime_error("ode: dThreadingAllocateSelfThreadedImplementation failed");
     dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
-    dWorldSetGravity(world_, 0.0, -sc.sim.gravity_m_s2, 0.0);
+    dWorldSetGravity(world_, 0.0, -model_->gravity_m_s2(), 0.0);
     // Set before any joint is made: joint motors copy the world CFM when created.
     dWorldSetERP(world_, opt_.erp);
     dWorldSetCFM(world_, opt_.cfm);
@@ -276,7 +277,7 @@ class OdeEngine final : public Engine {
     dGeomSetCollideBits(plane_, kSphereCategory);
     contacts_ = dJointGroupCreate(0);
 
-    const HopperState s0 = initial_state(sc);
+    const HopperState& s0 = model_->start();
     make_sphere(kBody, hopper_.body_mass_kg, hopper_.body_radius_m, s0.body_pos_m);
     make_sphere(kFoot, hopper_.foot_mass_kg, hopper_.foot_radius_m, s0.foot_pos_m);
 
@@ -495,8 +496,9 @@ class OdeEngine final : public Engine {
 
   OdeLibrary library_;  // first member: ODE is initialised before and closed after the rest
   OdeFault fault_;
-  HopperDef hopper_;
-  Slope slope_;
+  ModelPtr model_;
+  const HopperDef& hopper_;
+  const Slope& slope_;
   double dt_s_;
   OdeOptions opt_;
   double mu_;
@@ -523,6 +525,6 @@ class OdeEngine final : public Engine {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_ode_engine(const Scenario& sc) { return std::make_unique<OdeEngine>(sc); }
+std::unique_ptr<Engine> make_ode_engine(ModelPtr model) { return std::make_unique<OdeEngine>(std::move(model)); }
 
 }  // namespace hopslope

@@ -1,4 +1,5 @@
 #include <string>
+#include <utility>
 
 #include "hopslope/engine.hpp"
 
@@ -12,20 +13,26 @@ const EngineInfo* find_engine(std::string_view name) {
 
 std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc) {
   const EngineInfo* info = find_engine(name);
+  // An unknown engine is named before the scenario is checked, as it always was.
+  if (info == nullptr) return create_engine(name, ModelPtr());
+  return create_engine(name, make_model(sc));
+}
+
+std::unique_ptr<Engine> create_engine(std::string_view name, ModelPtr model) {
+  const EngineInfo* info = find_engine(name);
   if (info == nullptr) {
     std::string list;
     for (const EngineInfo& e : engine_registry()) list += (list.empty() ? "" : ", ") + std::string(e.name);
     throw ParamError("engine", "unknown or not built: '" + std::string(name) + "' (built: " + list + ")");
   }
-  validate(sc);
   // Every engine option must belong to a built engine (a typo in the prefix is an error);
   // the engine named here checks its own keys when it is created.
-  for (const auto& [key, value] : sc.engine_options) {
+  for (const auto& [key, value] : model->scenario().engine_options) {
     const std::string prefix = key.substr(0, key.find('.'));
     if (find_engine(prefix) == nullptr)
       throw ParamError(key, "no engine '" + prefix + "' is built into this binary");
   }
-  return info->create(sc);
+  return info->create(std::move(model));
 }
 
 void check_engine_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines) {

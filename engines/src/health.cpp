@@ -26,19 +26,19 @@ bool finite(const HopperState& s) {
 
 }  // namespace
 
-HealthMonitor::HealthMonitor(const Scenario& sc, const Observation& first)
-    : hopper_(sc.hopper),
-      gravity_(sc.sim.gravity_m_s2),
-      dt_s_(sc.sim.dt_s),
-      energy0_j_(mechanical_energy_J(sc.hopper, sc.sim.gravity_m_s2, first.state)),
+HealthMonitor::HealthMonitor(const ModelPtr& model, const Observation& first)
+    : hopper_(model->hopper()),
+      gravity_(model->gravity_m_s2()),
+      dt_s_(model->dt_s()),
+      energy0_j_(mechanical_energy_J(hopper_, gravity_, first.state)),
       energy_scale_j_(0.0),
-      penetration_limit_m_(sc.hopper.foot_radius_m),
+      penetration_limit_m_(hopper_.foot_radius_m),
       prev_(first.state),
       last_ok_(first) {
   // The energy the robot has above the slope point under its starting foot: E0 less the
   // potential energy of the whole robot at that surface height.
   const double total_mass = hopper_.body_mass_kg + hopper_.foot_mass_kg;
-  const double surface_z = first.state.foot_pos_m.x * std::tan(deg_to_rad(sc.ground.slope_deg));
+  const double surface_z = first.state.foot_pos_m.x * std::tan(model->slope().phi_rad);
   energy_scale_j_ = std::max(energy0_j_ - total_mass * gravity_ * surface_z,
                              total_mass * gravity_ * hopper_.foot_radius_m);
   if (!finite(first.state) || !std::isfinite(energy0_j_)) {

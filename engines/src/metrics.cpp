@@ -2,22 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace hopslope {
 
-MetricsAccumulator::MetricsAccumulator(const Scenario& sc, const Observation& first)
-    : hopper_(sc.hopper),
-      slope_(Slope::from_degrees(sc.ground.slope_deg)),
-      dt_s_(sc.sim.dt_s),
-      gravity_(sc.sim.gravity_m_s2),
-      cycle_(hop_cycle_def(sc)),
+MetricsAccumulator::MetricsAccumulator(ModelPtr model, const Observation& first)
+    : model_(std::move(model)),
+      hopper_(model_->hopper()),
+      slope_(model_->slope()),
+      dt_s_(model_->dt_s()),
+      gravity_(model_->gravity_m_s2()),
+      cycle_(hop_cycle_def(model_->scenario())),
       prev_(first),
       body_start_(first.state.body_pos_m),
-      com_start_(com_pos(sc.hopper, first.state)) {
+      com_start_(com_pos(hopper_, first.state)) {
   cycle_.update(first);
   // A hop lasts at least a stance of ~pi·sqrt(m_b/k); reserve for far more hops than
   // can happen so the step loop never reallocates.
-  const auto cap = static_cast<std::size_t>(sc.sim.duration_s / 0.01) + 16;
+  const auto cap = static_cast<std::size_t>(model_->sim().duration_s / 0.01) + 16;
   m_.apex_heights_m.reserve(cap);
   m_.stance_durations_s.reserve(cap);
   m_.energy_initial_J = mechanical_energy_J(hopper_, gravity_, first.state);

@@ -41,19 +41,24 @@ long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metric
 }
 
 RunResult run_scenario(const Scenario& sc, const std::string& engine_name, const RunOptions& opts) {
-  validate(sc);
-  std::unique_ptr<Engine> engine = create_engine(engine_name, sc);
-  Compensator comp(sc);
+  // An unknown engine is named before the scenario is checked.
+  if (find_engine(engine_name) == nullptr) create_engine(engine_name, ModelPtr());
+  return run_model(make_model(sc), engine_name, opts);
+}
+
+RunResult run_model(const ModelPtr& model, const std::string& engine_name, const RunOptions& opts) {
+  std::unique_ptr<Engine> engine = create_engine(engine_name, model);
+  Compensator comp(model);
   const Observation first = engine->observe();
-  MetricsAccumulator metrics(sc, first);
-  HealthMonitor health(sc, first);
-  const long long steps = sample_count(sc);
+  MetricsAccumulator metrics(model, first);
+  HealthMonitor health(model, first);
+  const long long steps = model->samples();
 
   RunResult r;
   r.engine = engine_name;
-  r.scenario = sc;
+  r.scenario = model->scenario();
   r.settings = engine->settings();
-  const int decimation = sc.sim.trajectory_decimation;
+  const int decimation = model->sim().trajectory_decimation;
   if (opts.record_trajectory) {
     r.trajectory.reserve(static_cast<std::size_t>(steps / decimation) + 3);
     r.trajectory.push_back({first.time_s, first.state.body_pos_m, first.state.foot_pos_m, first.state.body_vel_m_s,

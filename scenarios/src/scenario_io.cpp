@@ -236,14 +236,19 @@ std::string string_field(const json& j, const char* key, const std::string& fall
   return v.get<std::string>();
 }
 
-std::string value_text(const std::string& key, const json& v, const std::string& where) {
+// One "key": value of a 'params' object. A number goes into its field as the double the
+// parser read; a string (an enumerated value, or a number written as text) and a number
+// for a key that takes no plain number go through set_param()'s text path, which names
+// the key and why for anything it refuses.
+void set_value(Scenario& sc, const std::string& key, const json& v, const std::string& where) {
   if (v.is_string()) {
     const auto& s = v.get_ref<const std::string&>();
     if (has_control_char(s)) throw ParamError(printable(key), "value contains a control character in " + where);
-    return s;
+    set_param(sc, key, s);
+    return;
   }
-  if (v.is_number()) return v.dump();
-  throw ParamError(printable(key), "must be a number or a string in " + where);
+  if (!v.is_number()) throw ParamError(printable(key), "must be a number or a string in " + where);
+  if (!set_number_param(sc, key, v.get<double>())) set_param(sc, key, v.dump());
 }
 
 void apply_params(Scenario& sc, const json& params, const std::string& where) {
@@ -251,7 +256,7 @@ void apply_params(Scenario& sc, const json& params, const std::string& where) {
   for (const auto& [key, value] : params.items()) {
     if (key.empty()) throw ParamError("params", "an empty key is not a parameter name (" + where + ")");
     if (has_control_char(key)) throw ParamError(printable(key), "is not a parameter name (" + where + ")");
-    set_param(sc, key, value_text(key, value, where));
+    set_value(sc, key, value, where);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include "hopslope/hop_cycle.hpp"
 #include "hopslope/hopper.hpp"
+#include "hopslope/model.hpp"
 #include "hopslope/params.hpp"
 
 namespace hopslope {
@@ -59,7 +60,10 @@ std::string compensator_blocked_reason(const CompensatorTelemetry& t, const Cont
 
 class Compensator {
  public:
-  explicit Compensator(const Scenario& sc);
+  // Holds the model (shared, read-only) for its whole life.
+  explicit Compensator(ModelPtr model);
+  // Compiles `sc` first (make_model: validates it).
+  explicit Compensator(const Scenario& sc) : Compensator(make_model(sc)) {}
 
   // Call once per sample, before the engine steps. Runs the control law at
   // control.rate_hz (every sample when 0) and holds the command in between.
@@ -75,10 +79,11 @@ class Compensator {
   Actuation limit(Vec2 force);
   Vec2 within_friction_cone(const HopperState& s, Vec2 force);
 
-  // Configuration (const after construction).
-  ControlDef def_;
-  HopperDef hopper_;
-  Slope slope_;
+  // Configuration: the model, and the parts of it read here.
+  ModelPtr model_;
+  const ControlDef& def_;
+  const HopperDef& hopper_;
+  const Slope& slope_;
   double gravity_m_s2_;
   double restitution_;
   double control_period_s_;

@@ -4,23 +4,32 @@
 // written once, in core/src/core_kernel.hpp, and shared by core_step(),
 // core_accelerations(), core_run() and CoreBatch (core_batch.hpp).
 #include "hopslope/hopper.hpp"
+#include "hopslope/model.hpp"
 #include "hopslope/params.hpp"
 
 namespace hopslope {
 
+// The core's compiled constants, read off the Model (no defaults of its own: every field
+// is the model's value). A plain copy, so that the step reads them from one place.
 struct CoreModel {
   HopperDef hopper;
   Slope slope;
-  double dt_s = 5e-6;
-  double gravity_m_s2 = 9.81;
-  double mu_static = 0.6;
-  double mu_kinetic = 0.42;
-  Integrator integrator = Integrator::paper_eq1;
+  double dt_s;
+  double gravity_m_s2;
+  double mu_static;
+  double mu_kinetic;
+  Integrator integrator;
 };
 
-// Built from a validated scenario. Throws ParamError for settings the core cannot
-// represent (restitution other than 0: eq. (4) is a perfectly plastic impact).
-CoreModel make_core_model(const Scenario& sc);
+// Why the core refuses a restitution other than 0 (its one message, also the registry's).
+inline constexpr const char* kCoreNoRestitution =
+    "the core impact (paper eq. 4) is perfectly plastic; only 0 is supported";
+
+// From the compiled model. Throws ParamError for settings the core cannot represent
+// (restitution other than 0: eq. (4) is a perfectly plastic impact).
+CoreModel make_core_model(const Model& m);
+// The same from a scenario, compiled first (make_model validates it).
+inline CoreModel make_core_model(const Scenario& sc) { return make_core_model(*make_model(sc)); }
 
 struct CoreState {
   HopperState s;
@@ -33,7 +42,9 @@ struct CoreState {
   bool sliding = false;         // the foot slid during the last sample
 };
 
-CoreState make_core_state(const CoreModel& m, const Scenario& sc);
+// The start of a run: the model's initial state, in flight.
+CoreState make_core_state(const Model& m);
+inline CoreState make_core_state(const CoreModel& /*core*/, const Scenario& sc) { return make_core_state(*make_model(sc)); }
 
 // Accelerations of both masses at one sample, with what the contact stage decided.
 struct CoreAccel {

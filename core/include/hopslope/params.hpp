@@ -1,7 +1,10 @@
 #pragma once
 // Definition structs for one hopslope run. Every field carries its unit in its
-// name; defaults are the paper's robot and the `slope30` scenario (docs/definition.md §2, §4).
-// A Scenario is validated once, when it is created (validate()), never in a step.
+// name. The member initialisers below are the one place of every default: the paper's
+// robot and section V's set-up (docs/definition.md §2, §4); a default-constructed Scenario
+// is the default definition, and a scenario file lists only what differs from it
+// (scenarios/slope30.json: the 0.006° start tilt). A Scenario is validated once, when it
+// is compiled into a Model (model.hpp, make_model()), never in a step.
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -113,6 +116,10 @@ const std::vector<ParamInfo>& param_table();
 // Sets one parameter from text. Throws ParamError for an unknown key or a value
 // that does not parse. Engine keys ("bullet.x") are stored in engine_options.
 void set_param(Scenario& s, const std::string& key, const std::string& value);
+// Sets one numeric parameter from a number as it is (no text in between): the numeric keys
+// of the table and engine keys ("bullet.x"). Returns false, setting nothing, for any other
+// key (an enumerated one, "decimation", an unknown key): give those to set_param().
+bool set_number_param(Scenario& s, const std::string& key, double value);
 // The parameter's current value as text (numbers with full round-trip precision).
 std::string get_param(const Scenario& s, const std::string& key);
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hopslope/hopper.hpp"
+#include "hopslope/model.hpp"
 #include "hopslope/params.hpp"
 
 namespace hopslope {
@@ -63,25 +64,28 @@ class Engine {
 struct EngineInfo {
   const char* name;
   const char* description;
-  // Creates the engine for a validated scenario; throws ParamError for a bad
-  // "<name>.<key>" engine option.
-  std::unique_ptr<Engine> (*create)(const Scenario& sc);
+  // Creates the engine for a compiled model (it keeps the pointer); throws ParamError for
+  // a bad "<name>.<key>" engine option.
+  std::unique_ptr<Engine> (*create)(ModelPtr model);
 };
 
 // The engines compiled in, in registration order (core first).
 const std::vector<EngineInfo>& engine_registry();
 // nullptr if not built.
 const EngineInfo* find_engine(std::string_view name);
-// Throws ParamError("engine", ...) listing the built engines if `name` is unknown.
+// Throws ParamError("engine", ...) listing the built engines if `name` is unknown, and
+// ParamError(key, ...) for an engine setting of an engine that is not built.
+std::unique_ptr<Engine> create_engine(std::string_view name, ModelPtr model);
+// The same from a scenario, compiled first (make_model validates it).
 std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc);
 // Throws ParamError(key, ...) for an engine setting ("<engine>.<key>") of an engine that
 // is not among `engines`, the engines of this run: it would be silently ignored.
 void check_engine_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines);
 
-// Helper for adapters: reads "<prefix>.<key>" from sc.engine_options or returns the
-// default; check_engine_options() rejects keys with this prefix that are not in `known`.
-double engine_option(const Scenario& sc, std::string_view prefix, std::string_view key, double fallback);
-void check_engine_options(const Scenario& sc, std::string_view prefix,
+// Helper for adapters: reads "<prefix>.<key>" from the model's engine options or returns
+// the default; check_engine_options() rejects keys with this prefix that are not in `known`.
+double engine_option(const Model& model, std::string_view prefix, std::string_view key, double fallback);
+void check_engine_options(const Model& model, std::string_view prefix,
                           const std::vector<std::string_view>& known);
 
 }  // namespace hopslope

@@ -54,7 +54,9 @@ struct RunMetrics {
 
 class MetricsAccumulator {
  public:
-  MetricsAccumulator(const Scenario& sc, const Observation& first);
+  // Holds the model (shared, read-only) for its whole life.
+  MetricsAccumulator(ModelPtr model, const Observation& first);
+  MetricsAccumulator(const Scenario& sc, const Observation& first) : MetricsAccumulator(make_model(sc), first) {}
   // After each step: the state after it, the actuation that was applied during it.
   // Returns false once the robot has fallen (the run stops there).
   bool add(const Observation& obs, const ContactReport& contact, const Actuation& applied);
@@ -63,8 +65,9 @@ class MetricsAccumulator {
   const Observation& last_observation() const { return prev_; }
 
  private:
-  HopperDef hopper_;
-  Slope slope_;
+  ModelPtr model_;
+  const HopperDef& hopper_;
+  const Slope& slope_;
   double dt_s_;
   double gravity_;
   HopCycle cycle_;

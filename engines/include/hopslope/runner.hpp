@@ -57,8 +57,12 @@ struct RunResult {
   std::vector<TrajectorySample> trajectory;
 };
 
-// Throws ParamError for a bad scenario or engine option.
+// Throws ParamError for a bad scenario or engine option. Compiles the scenario once
+// (make_model) and runs it: run_model().
 RunResult run_scenario(const Scenario& sc, const std::string& engine, const RunOptions& opts = {});
+// One run of a compiled model: the engine, the compensator, the metrics and the health
+// monitor all take `model`; nothing re-reads or re-validates the scenario.
+RunResult run_model(const ModelPtr& model, const std::string& engine, const RunOptions& opts = {});
 
 // The loop itself, for callers that hold an engine already (tests, benchmarks):
 // steps `steps` samples with the compensator; returns the number of steps taken

@@ -1,0 +1,29 @@
+#include "hopslope/model.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace hopslope {
+
+ModelPtr make_model(const Scenario& sc) {
+  validate(sc);
+  return std::make_shared<const Model>(Model::Key{}, sc);
+}
+
+ModelPtr make_model_unvalidated_for_tests(const Scenario& sc) { return std::make_shared<const Model>(Model::Key{}, sc); }
+
+Model::Model(Key, const Scenario& sc)
+    : sc_(sc),
+      slope_(Slope::from_degrees(sc.ground.slope_deg)),
+      start_(initial_state(sc)),
+      samples_(std::llround(sc.sim.duration_s / sc.sim.dt_s)) {}
+
+const double* Model::engine_option(std::string_view engine, std::string_view key) const {
+  std::string full;
+  full.reserve(engine.size() + 1 + key.size());
+  full.append(engine).append(".").append(key);
+  const auto it = sc_.engine_options.find(full);
+  return it == sc_.engine_options.end() ? nullptr : &it->second;
+}
+
+}  // namespace hopslope
