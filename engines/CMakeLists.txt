@@ -4,8 +4,9 @@
 #
 # hopslope_engine(<name> <option-default> <description>)
 #   - option HOPSLOPE_ENGINE_<NAME> (ON/OFF, default as given)
-#   - add_subdirectory(<name>), which must define target hopslope_engine_<name> and
-#     a factory `std::unique_ptr<hopslope::Engine> hopslope::make_<name>_engine(hopslope::ModelPtr)`
+#   - add_subdirectory(<name>), which must define target hopslope_engine_<name>, a factory
+#     `std::unique_ptr<hopslope::Engine> hopslope::make_<name>_engine(hopslope::ModelPtr)` and
+#     its declaration `hopslope::EngineCapabilities hopslope::<name>_engine_capabilities()`
 #     and may call hopslope_conformance_test(<name> <source>) for its conformance test.
 #   - If the folder's CMakeLists sets HOPSLOPE_ENGINE_<NAME>_AVAILABLE to FALSE in the
 #     parent scope (SDK not found), the engine is skipped with a message.
@@ -101,7 +102,8 @@ if(_n GREATER 0)
     list(GET HOPSLOPE_REGISTERED_ENGINES ${_i} _name)
     list(GET HOPSLOPE_ENGINE_DESCRIPTIONS ${_i} _desc)
     string(APPEND _decls "std::unique_ptr<Engine> make_${_name}_engine(ModelPtr model);\n")
-    string(APPEND _rows "      {\"${_name}\", \"${_desc}\", &make_${_name}_engine},\n")
+    string(APPEND _decls "EngineCapabilities ${_name}_engine_capabilities();\n")
+    string(APPEND _rows "      {\"${_name}\", \"${_desc}\", ${_name}_engine_capabilities(), &make_${_name}_engine},\n")
   endforeach()
 endif()
 configure_file(src/engine_registry_generated.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp @ONLY)

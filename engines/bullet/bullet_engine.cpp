@@ -152,11 +152,6 @@ class BulletEngine final : public Engine {
         foot_(btRigidBody::btRigidBodyConstructionInfo(hopper_.foot_mass_kg, nullptr, &foot_shape_,
                                                        inertia(foot_shape_, hopper_.foot_mass_kg))),
         world_(&dispatcher_, &broadphase_, &solver_, &config_) {
-    if (model_->ground().restitution != 0.0) {
-      // Bullet's restitution acts only above m_restitutionVelocityThreshold and interacts
-      // with speculative contacts; slope30 needs 0, so anything else is refused.
-      throw ParamError("restitution", "the bullet adapter supports only 0 (plastic contact, like the core)");
-    }
     mu_ = set_.use_kinetic_mu ? model_->ground().mu_kinetic : model_->ground().mu_static;
 
     world_.setGravity(btVector3(0.0, 0.0, -model_->gravity_m_s2()));
@@ -442,6 +437,13 @@ class BulletEngine final : public Engine {
 };
 
 }  // namespace
+
+EngineCapabilities bullet_engine_capabilities() {
+  // Bullet's restitution acts only above m_restitutionVelocityThreshold and interacts
+  // with speculative contacts; slope30 needs 0, so anything else is refused.
+  return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, false,
+          "the bullet adapter supports only 0 (plastic contact, like the core)"};
+}
 
 std::unique_ptr<Engine> make_bullet_engine(ModelPtr model) { return std::make_unique<BulletEngine>(std::move(model)); }
 

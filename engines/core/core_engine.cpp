@@ -68,6 +68,11 @@ class CoreEngine final : public Engine {
 }  // namespace
 
 // The core copies its few constants into CoreModel and keeps nothing else of the model.
+EngineCapabilities core_engine_capabilities() {
+  // The integrator is the scenario's own (sim.integrator); paper_eq1 by default.
+  return {Integrator::paper_eq1, FrictionModel::static_and_kinetic, false, kCoreNoRestitution};
+}
+
 std::unique_ptr<Engine> make_core_engine(ModelPtr model) { return std::make_unique<CoreEngine>(*model); }
 
 }  // namespace hopslope

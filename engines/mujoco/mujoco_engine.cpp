@@ -287,10 +287,6 @@ class MujocoEngine final : public Engine {
   explicit MujocoEngine(ModelPtr model)
       : model_(std::move(model)), hopper_(model_->hopper()), slope_(model_->slope()),
         set_(read_settings(*model_)), mu_(set_.use_kinetic_mu ? model_->ground().mu_kinetic : model_->ground().mu_static) {
-    if (model_->ground().restitution != 0.0) {
-      throw ParamError("restitution", "mujoco has no restitution coefficient; only 0 is supported "
-                                             "(the contact is an overdamped soft constraint)");
-    }
     install_mujoco_hooks();
     mjmodel_ = load_model(make_mjcf(*model_, set_, mu_));
     if (!guarded(fault_, [&] { data_.reset(mj_makeData(mjmodel_.get())); }) || !data_) {
@@ -458,6 +454,13 @@ class MujocoEngine final : public Engine {
 };
 
 }  // namespace
+
+EngineCapabilities mujoco_engine_capabilities() {
+  // mujoco.integrator = 0 (Euler, the default) is semi-implicit; 1 (RK4) and 2 (implicit)
+  // are none of core's.
+  return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, false,
+          "mujoco has no restitution coefficient; only 0 is supported (the contact is an overdamped soft constraint)"};
+}
 
 std::unique_ptr<Engine> make_mujoco_engine(ModelPtr model) { return std::make_unique<MujocoEngine>(std::move(model)); }
 

@@ -525,6 +525,11 @@ class OdeEngine final : public Engine {
 
 }  // namespace
 
+EngineCapabilities ode_engine_capabilities() {
+  // Restitution: dContactBounce with bounce_vel 0.
+  return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, true, ""};
+}
+
 std::unique_ptr<Engine> make_ode_engine(ModelPtr model) { return std::make_unique<OdeEngine>(std::move(model)); }
 
 }  // namespace hopslope

@@ -32,6 +32,8 @@ std::unique_ptr<Engine> create_engine(std::string_view name, ModelPtr model) {
     if (find_engine(prefix) == nullptr)
       throw ParamError(key, "no engine '" + prefix + "' is built into this binary");
   }
+  const EngineCapabilities& caps = info->capabilities;
+  if (!caps.restitution && model->ground().restitution != 0.0) throw ParamError("restitution", caps.no_restitution_why);
   return info->create(std::move(model));
 }
 

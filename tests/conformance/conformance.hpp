@@ -44,8 +44,8 @@ struct ConformanceTolerances {
   double pre_touchdown_vs_core_m = 1e-6;
   // slope30: the same, against core run with the integrator this engine uses (below),
   // so that only the rebuilt scene and the contact detection are compared: the 1e-6 m target.
+  // (The integrator is the engine's declared EngineCapabilities::integrator.)
   double pre_touchdown_same_integrator_m = 1e-6;
-  const char* integrator = "paper_eq1";  // core's integrator closest to this engine's
   // save(), 5000 steps, restore(), the same 5000 steps: max position difference.
   // 0 means bitwise: the snapshot holds everything the step reads.
   double restore_repeat_m = 0.0;
@@ -66,8 +66,7 @@ inline ConformanceTolerances semi_implicit_euler_tolerances() {
   t.flight_energy_rel = 2e-4;
   // g·dt·t/2 = 8.54e-6 m at slope30's first touchdown, t = 0.348 s (+17 %).
   t.pre_touchdown_vs_core_m = 1e-5;
-  // Against core run with the same integrator the scene alone is compared: the 1e-6 m.
-  t.integrator = "semi_implicit_euler";
+  // Against core run with the same integrator the scene alone is compared: 1e-6 m.
   return t;
 }
 

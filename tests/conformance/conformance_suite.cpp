@@ -270,9 +270,10 @@ double worst_gap_before_touchdown(const std::string& engine_name, const char* co
 
 TEST_P(Conformance, MatchesCoreWithTheSameIntegratorBeforeFirstTouchdown) {
   long long steps = 0;
-  const double worst = worst_gap_before_touchdown(GetParam().engine, GetParam().tol.integrator, &steps);
+  const char* integrator = to_string(find_engine(GetParam().engine)->capabilities.integrator);
+  const double worst = worst_gap_before_touchdown(GetParam().engine, integrator, &steps);
   EXPECT_GT(steps, 60000) << "touchdown came too early";
-  EXPECT_LE(worst, GetParam().tol.pre_touchdown_same_integrator_m) << "core integrator " << GetParam().tol.integrator;
+  EXPECT_LE(worst, GetParam().tol.pre_touchdown_same_integrator_m) << "core integrator " << integrator;
   RecordProperty("pre_touchdown_vs_core_same_integrator_m", format_double(worst));
 }
 
@@ -327,6 +328,43 @@ TEST_P(Conformance, ReportsItsSettings) {
   for (const EngineSetting& s : settings) {
     EXPECT_EQ(s.key.rfind(GetParam().engine + ".", 0), 0u) << s.key << " should start with the engine name";
     EXPECT_FALSE(s.value.empty()) << s.key;
+  }
+}
+
+// The declared capabilities are what the engine does: a restitution other than 0 is
+// accepted exactly when declared, and a single-Coulomb engine offers use_kinetic_mu (and
+// uses mu_kinetic with it), a static/kinetic one does not.
+TEST_P(Conformance, DeclaredCapabilitiesHold) {
+  const EngineCapabilities& caps = find_engine(GetParam().engine)->capabilities;
+  Scenario bouncy = base();
+  set(bouncy, "restitution", 0.3);
+  if (caps.restitution) {
+    EXPECT_NO_THROW(create_engine(GetParam().engine, bouncy));
+  } else {
+    try {
+      create_engine(GetParam().engine, bouncy);
+      ADD_FAILURE() << "restitution 0.3 accepted though not declared";
+    } catch (const ParamError& e) {
+      EXPECT_EQ(e.key(), "restitution");
+      EXPECT_NE(std::string(e.what()).find(caps.no_restitution_why), std::string::npos) << e.what();
+    }
+  }
+  Scenario kinetic = base();
+  set_param(kinetic, GetParam().engine + ".use_kinetic_mu", "1");
+  if (caps.friction == FrictionModel::single_coulomb) {
+    // Foot alone on the slope with mu_static above tan(phi) and mu_kinetic below it:
+    // it holds with the default coefficient and slides with use_kinetic_mu.
+    Scenario hold = foot_alone(0.7);
+    set(hold, "mu_kinetic", 0.3);
+    Scenario slide = hold;
+    set_param(slide, GetParam().engine + ".use_kinetic_mu", "1");
+    auto a = create_engine(GetParam().engine, hold);
+    auto b = create_engine(GetParam().engine, slide);
+    double t = 0.0;
+    EXPECT_LE(std::abs(slide_distance(*a, hold, 0.005, 0.05, &t)), 1e-6) << "mu_static 0.7 should hold";
+    EXPECT_LT(slide_distance(*b, slide, 0.005, 0.05, &t), -1e-3) << "mu_kinetic 0.3 should slide";
+  } else {
+    EXPECT_THROW(create_engine(GetParam().engine, kinetic), ParamError);
   }
 }
 

@@ -93,18 +93,6 @@ std::string file_part(std::string label) {
   return label;
 }
 
-// Whether `engine` offers the setting "<engine>.<key>" (value 1): today found by creating
-// the engine with it.
-bool engine_offers(const std::string& engine, const std::string& key, Scenario sc) {
-  set_param(sc, engine + "." + key, "1");
-  try {
-    create_engine(engine, sc);
-  } catch (const ParamError&) {
-    return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 // The one plot launcher: a script of share/hopslope (tools/plot.py, bench/plot_accuracy.py)
@@ -220,10 +208,12 @@ int cmd_compare(const CompareArgs& a) {
     for (std::size_t k = 0; k < i; ++k)
       if (c.engines[i] == c.engines[k]) throw ParamError("--engines", "'" + c.engines[i] + "' is named twice");
   // docs/definition.md §6: rigid engines use one Coulomb coefficient, mu_static by default; report
-  // runs with mu_kinetic too (engines that offer "<engine>.use_kinetic_mu"). An unknown engine
-  // or a bad setting offers nothing here and fails in prepare_output().
-  for (const std::string& e : c.engines)
-    if (engine_offers(e, "use_kinetic_mu", sc)) c.mu_k_engines.push_back(e);
+  // runs with mu_kinetic too: the engines that declare one Coulomb mu (EngineCapabilities),
+  // which offer "<engine>.use_kinetic_mu". An unknown engine fails in prepare_output().
+  for (const std::string& e : c.engines) {
+    const EngineInfo* info = find_engine(e);
+    if (info != nullptr && info->capabilities.friction == FrictionModel::single_coulomb) c.mu_k_engines.push_back(e);
+  }
 
   for (const ScenarioRun& r : load_scenario_set("paper").runs)
     for (ControlMode mode : CompareRuns::kModes)

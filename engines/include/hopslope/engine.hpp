@@ -60,10 +60,31 @@ class Engine {
   virtual std::string_view fault() const { return {}; }
 };
 
+// ---- What an engine offers, declared by its adapter (never found by trying). ----
+enum class FrictionModel {
+  static_and_kinetic,  // mu_static holds, mu_kinetic slides (core)
+  // One Coulomb coefficient: mu_static, or mu_kinetic with the engine setting
+  // "<engine>.use_kinetic_mu" = 1, which every such engine offers (rigid engines).
+  single_coulomb,
+};
+
+struct EngineCapabilities {
+  // The core integrator closest to this engine's own at its default settings: with it,
+  // core and the engine differ in the scene and contact only (the conformance suite's
+  // pre-touchdown match).
+  Integrator integrator;
+  FrictionModel friction;
+  // Whether a restitution other than 0 is modelled; if not, creating the engine with one
+  // is refused with `no_restitution_why` (a ParamError on "restitution").
+  bool restitution;
+  const char* no_restitution_why;
+};
+
 // ---- Registry: every engine built into this binary. ----
 struct EngineInfo {
   const char* name;
   const char* description;
+  EngineCapabilities capabilities;
   // Creates the engine for a compiled model (it keeps the pointer); throws ParamError for
   // a bad "<name>.<key>" engine option.
   std::unique_ptr<Engine> (*create)(ModelPtr model);
