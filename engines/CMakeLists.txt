@@ -12,7 +12,7 @@
 #     parent scope (SDK not found), the engine is skipped with a message.
 
 # The interface every adapter links: engine.hpp and its option helpers.
-add_library(hopslope_engine_iface src/engine_options.cpp)
+add_library(hopslope_engine_iface src/engine_options.cpp src/snapshot.cpp src/rigid_engine.cpp)
 target_include_directories(hopslope_engine_iface PUBLIC include)
 target_link_libraries(hopslope_engine_iface PUBLIC hopslope_core PRIVATE hopslope_warnings)
 

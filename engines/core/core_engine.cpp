@@ -4,6 +4,8 @@
 
 #include "hopslope/core_model.hpp"
 #include "hopslope/engine.hpp"
+#include "hopslope/engine_options.hpp"
+#include "hopslope/snapshot.hpp"
 
 namespace hopslope {
 namespace {
@@ -11,7 +13,7 @@ namespace {
 class CoreEngine final : public Engine {
  public:
   explicit CoreEngine(const Model& m) : model_(make_core_model(m)), state_(make_core_state(m)) {
-    check_engine_options(m, "core", {});
+    const EngineOptions no_options("core", {}, m);  // core has no settings: any "core.*" key is refused
   }
 
   std::string_view name() const override { return "core"; }
@@ -32,24 +34,27 @@ class CoreEngine final : public Engine {
     return r;
   }
 
+  // The one snapshot format (snapshot.hpp): the header, then the state and the phase.
   EngineSnapshot save() const override {
     const HopperState& s = state_.s;
-    return {state_.time_s,
-            {s.body_pos_m.x, s.body_pos_m.z, s.body_vel_m_s.x, s.body_vel_m_s.z, s.foot_pos_m.x, s.foot_pos_m.z,
-             s.foot_vel_m_s.x, s.foot_vel_m_s.z, state_.phase == ContactPhase::stance ? 1.0 : 0.0,
-             static_cast<double>(state_.sample), state_.normal_force_N}};
+    SnapshotWriter w("core", model_.dt_s, {state_.sample, state_.normal_force_N, false}, 9);
+    w.put({s.body_pos_m.x, s.body_pos_m.z, s.body_vel_m_s.x, s.body_vel_m_s.z, s.foot_pos_m.x, s.foot_pos_m.z,
+           s.foot_vel_m_s.x, s.foot_vel_m_s.z, state_.phase == ContactPhase::stance ? 1.0 : 0.0});
+    return w.finish();
   }
 
   void restore(const EngineSnapshot& snap) override {
-    const auto& d = snap.data;
+    SnapshotReader r(snap, "core", model_.dt_s);
+    const double* d = r.take(9);
+    r.finish();
     HopperState& s = state_.s;
     s.body_pos_m = {d[0], d[1]};
     s.body_vel_m_s = {d[2], d[3]};
     s.foot_pos_m = {d[4], d[5]};
     s.foot_vel_m_s = {d[6], d[7]};
     state_.phase = d[8] != 0.0 ? ContactPhase::stance : ContactPhase::flight;
-    state_.sample = static_cast<long long>(d[9]);
-    state_.normal_force_N = d[10];
+    state_.sample = r.header().sample;
+    state_.normal_force_N = r.header().foot_normal_N;
     state_.time_s = snap.time_s;
   }
 

@@ -1,28 +1,74 @@
-#include <algorithm>
-#include <charconv>
+// EngineOptions: an engine's declarative option table (engine_options.hpp).
+#include "hopslope/engine_options.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <string>
 
-#include "hopslope/engine.hpp"
-
 namespace hopslope {
+namespace {
 
-double engine_option(const Model& model, std::string_view prefix, std::string_view key, double fallback) {
-  const double* v = model.engine_option(prefix, key);
-  return v == nullptr ? fallback : *v;
+std::string bounds_text(const OptionSpec& o) {
+  const std::string unit = *o.unit != '\0' ? std::string(" ") + o.unit : std::string();
+  if (o.type == OptionType::flag) return "must be 0 or 1";
+  const std::string what = o.type == OptionType::integer ? "an integer " : "";
+  if (std::isinf(o.hi)) return "must be " + what + (o.lo_open ? "> " : ">= ") + format_double(o.lo) + unit;
+  return "must be " + what + "in " + (o.lo_open ? "(" : "[") + format_double(o.lo) + ", " + format_double(o.hi) + "]" +
+         unit;
 }
 
-void check_engine_options(const Model& model, std::string_view prefix,
-                          const std::vector<std::string_view>& known) {
-  const std::string pre = std::string(prefix) + ".";
+bool within(const OptionSpec& o, double v) {
+  if (o.type == OptionType::flag) return v == 0.0 || v == 1.0;
+  if (!(o.lo_open ? v > o.lo : v >= o.lo) || !(v <= o.hi)) return false;
+  return o.type != OptionType::integer || v == std::floor(v);
+}
+
+}  // namespace
+
+EngineOptions::EngineOptions(std::string_view engine, std::span<const OptionSpec> table, const Model& model)
+    : engine_(engine), table_(table.begin(), table.end()) {
+  const std::string pre = engine_ + ".";
   for (const auto& [key, value] : model.scenario().engine_options) {
     if (key.rfind(pre, 0) != 0) continue;
     const std::string_view rest = std::string_view(key).substr(pre.size());
-    if (std::find(known.begin(), known.end(), rest) == known.end()) {
+    bool known = false;
+    for (const OptionSpec& o : table_) known = known || rest == o.key;
+    if (!known) {
       std::string list;
-      for (auto k : known) list += (list.empty() ? "" : ", ") + pre + std::string(k);
-      throw ParamError(key, "unknown " + std::string(prefix) + " setting (known: " + list + ")");
+      for (const OptionSpec& o : table_) list += (list.empty() ? "" : ", ") + pre + o.key;
+      throw ParamError(key, "unknown " + engine_ + " setting (known: " + list + ")");
     }
   }
+  values_.reserve(table_.size());
+  for (const OptionSpec& o : table_) {
+    const double* set = model.engine_option(engine_, o.key);
+    const double v = set != nullptr ? *set : (o.per_dt ? o.fallback * model.dt_s() : o.fallback);
+    if (set != nullptr && !within(o, v)) throw ParamError(pre + o.key, bounds_text(o));
+    values_.push_back(v);
+  }
+}
+
+double EngineOptions::number(std::string_view key) const {
+  for (std::size_t i = 0; i < table_.size(); ++i)
+    if (key == table_[i].key) return values_[i];
+  throw std::logic_error("engine option '" + engine_ + "." + std::string(key) + "' is not in the engine's table");
+}
+
+std::vector<EngineSetting> EngineOptions::settings() const {
+  std::vector<EngineSetting> out;
+  for (std::size_t i = 0; i < table_.size(); ++i) {
+    const OptionSpec& o = table_[i];
+    std::string value = format_double(values_[i]);
+    if (o.names != nullptr) {
+      std::string_view names = o.names;
+      for (int n = static_cast<int>(values_[i]); n > 0 && names.find(' ') != std::string_view::npos; --n)
+        names.remove_prefix(names.find(' ') + 1);
+      value = std::string(names.substr(0, names.find(' ')));
+    }
+    out.push_back({engine_ + "." + o.key, std::move(value), o.note});
+  }
+  return out;
 }
 
 }  // namespace hopslope

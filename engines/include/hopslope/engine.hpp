@@ -103,10 +103,6 @@ std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc)
 // is not among `engines`, the engines of this run: it would be silently ignored.
 void check_engine_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines);
 
-// Helper for adapters: reads "<prefix>.<key>" from the model's engine options or returns
-// the default; check_engine_options() rejects keys with this prefix that are not in `known`.
-double engine_option(const Model& model, std::string_view prefix, std::string_view key, double fallback);
-void check_engine_options(const Model& model, std::string_view prefix,
-                          const std::vector<std::string_view>& known);
+// An engine's settings are a table of rows (engine_options.hpp: EngineOptions).
 
 }  // namespace hopslope

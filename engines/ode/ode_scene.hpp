@@ -1,0 +1,224 @@
+#pragma once
+// The hopper's scene in ODE, built once here for the adapter (ode_engine.cpp) and its raw
+// benchmark loop (ode_raw_bench.cpp): the option table, the world, the two spheres with
+// their Plane2D joints, the slope plane, the contact template, the priming steps and one
+// sample's step. Private to engines/ode/. ENGINE.md documents every setting.
+//
+// Frame: ODE's Plane2D joint keeps a body in ODE's z = 0 plane, so hopslope's (x, z) is
+// ODE's (X, Y) with gravity along -Y. The Plane2D joint removes rotation about X and Y; its
+// angular motor (target 0, unbounded force) removes rotation about Z: the spheres cannot
+// roll. Contact: the slope is a static dCreatePlane geom; each step a simple space is
+// collided, the near callback makes one dContact joint per sphere touching the plane in a
+// joint group emptied before the next collision; one friction row along the slope's
+// tangent, mu as a Coulomb coefficient (dContactApprox1).
+#include <ode/ode.h>
+
+#include <limits>
+#include <stdexcept>
+
+#include "hopslope/rigid_engine.hpp"
+
+static_assert(sizeof(dReal) == sizeof(double), "hopslope needs ODE built for double precision (dDOUBLE)");
+
+namespace hopslope::ode {
+
+inline constexpr OptionSpec kOptions[] = {
+    kUseKineticMu,
+    {"erp", 0.2, 0, 1, OptionType::number, "", "world ERP and contact soft_erp"},
+    {"cfm", 1e-10, 0, 1, OptionType::number, "", "world CFM and contact soft_cfm: contact creep cfm*N m/s"},
+    {"max_correcting_vel", 0, 0, std::numeric_limits<double>::infinity(), OptionType::number, "m/s",
+     "m/s, cap on the ERP push-out of a contact (0: penetration is never pushed out)"},
+    {"surface_layer", 0, 0, 0.01, OptionType::number, "m", "m, penetration left uncorrected"},
+    {"quickstep", 0, 0, 1, OptionType::flag, "", "0: dWorldStep, 1: dWorldQuickStep"},
+    {"iterations", 50, 1, 100000, OptionType::integer, "", "QuickStep sweeps (unused by dWorldStep)"},
+};
+
+constexpr int kBody = 0, kFoot = 1;
+// The spheres collide with the slope only, never with each other (the leg is a spring).
+constexpr unsigned long kSphereCategory = 1UL, kSlopeCategory = 2UL;
+constexpr std::size_t kBodyStateSize = 13;  // position 3, quaternion 4, linear 3, angular 3
+
+struct Scene {
+  dWorldID world = nullptr;
+  dThreadingImplementationID threading = nullptr;
+  dSpaceID space = nullptr;
+  dGeomID plane = nullptr;
+  dJointGroupID contacts = nullptr;
+  dBodyID body[2] = {nullptr, nullptr};
+  dGeomID geom[2] = {nullptr, nullptr};
+  dContact contact[2] = {};
+  dJointFeedback feedback[2] = {};
+  bool touching[2] = {false, false};
+  Slope slope;
+  double dt_s = 0.0;
+  bool quickstep = false;
+
+  // Everything ODE-side; the adapter runs it as one guarded call. Then prime().
+  void build(const Model& m, const EngineOptions& o, double mu) {
+    slope = m.slope();
+    dt_s = m.dt_s();
+    quickstep = o.flag("quickstep");
+    world = dWorldCreate();
+    // A threading object of its own (ODE's default one is shared by all worlds and "likely
+    // to crash" when two worlds step in parallel). Self-threaded: runs in the caller.
+    threading = dThreadingAllocateSelfThreadedImplementation();
+    if (threading == nullptr) throw std::runtime_error("ode: dThreadingAllocateSelfThreadedImplementation failed");
+    dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading), threading);
+    dWorldSetGravity(world, 0.0, -m.gravity_m_s2(), 0.0);
+    // Set before any joint is made: joint motors copy the world CFM when created.
+    dWorldSetERP(world, o.number("erp"));
+    dWorldSetCFM(world, o.number("cfm"));
+    dWorldSetContactMaxCorrectingVel(world, o.number("max_correcting_vel"));
+    dWorldSetContactSurfaceLayer(world, o.number("surface_layer"));
+    dWorldSetQuickStepNumIterations(world, o.integer("iterations"));
+    dWorldSetAutoDisableFlag(world, 0);
+    dWorldSetLinearDamping(world, 0.0);
+    dWorldSetAngularDamping(world, 0.0);
+    space = dSimpleSpaceCreate(nullptr);
+    plane = dCreatePlane(space, slope.normal.x, slope.normal.z, 0.0, 0.0);
+    dGeomSetCategoryBits(plane, kSlopeCategory);
+    dGeomSetCollideBits(plane, kSphereCategory);
+    contacts = dJointGroupCreate(0);
+    const HopperDef& h = m.hopper();
+    make_sphere(kBody, h.body_mass_kg, h.body_radius_m, m.start().body_pos_m);
+    make_sphere(kFoot, h.foot_mass_kg, h.foot_radius_m, m.start().foot_pos_m);
+    // The contact template: everything but the geometry is fixed for the whole run.
+    for (dContact& c : contact) {
+      c = dContact{};
+      c.surface.mode = dContactApprox1 | dContactMu2 | dContactFDir1 | dContactSoftERP | dContactSoftCFM;
+      c.surface.mu = mu;
+      c.surface.mu2 = 0.0;  // no friction row out of the motion plane (Plane2D holds it)
+      c.surface.soft_erp = o.number("erp");
+      c.surface.soft_cfm = o.number("cfm");
+      if (m.ground().restitution > 0.0) {
+        c.surface.mode |= dContactBounce;
+        c.surface.bounce = m.ground().restitution;
+        c.surface.bounce_vel = 0.0;
+      }
+      c.fdir1[0] = slope.tangent.x;
+      c.fdir1[1] = slope.tangent.z;
+      c.fdir1[2] = 0.0;
+    }
+  }
+
+  // One contact joint per body, made with the body deep in the slope, and one step of each
+  // stepper: allocates the joint group's arena and both steppers' working memory for the
+  // largest system this model has (ENGINE.md, "allocation"); then the state is put back.
+  void prime() {
+    dReal saved[2][kBodyStateSize];
+    for (int i = 0; i < 2; ++i) save_body(i, saved[i]);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int i = 0; i < 2; ++i) {
+        dContact c = contact[i];
+        c.geom.pos[0] = c.geom.pos[1] = c.geom.pos[2] = 0.0;
+        c.geom.normal[0] = slope.normal.x;
+        c.geom.normal[1] = slope.normal.z;
+        c.geom.normal[2] = 0.0;
+        c.geom.depth = 0.0;
+        c.geom.g1 = geom[i];
+        c.geom.g2 = plane;
+        const dJointID j = dJointCreateContact(world, contacts, &c);
+        dJointAttach(j, body[i], nullptr);
+        dJointSetFeedback(j, &feedback[i]);
+      }
+      if (pass == 0) dWorldStep(world, dt_s);
+      else dWorldQuickStep(world, dt_s);
+      dJointGroupEmpty(contacts);
+      for (int i = 0; i < 2; ++i) restore_body(i, saved[i]);
+    }
+    feedback[kBody] = feedback[kFoot] = dJointFeedback{};
+  }
+
+  // One sample under the leg's forces. With QuickStep, `seed` is this run's own seed of
+  // ODE's one global generator (the caller holds the lock that makes the swap atomic).
+  void step(const InternalForces& f, unsigned long* seed) {
+    dBodyAddForce(body[kBody], f.on_body_N.x, f.on_body_N.z, 0.0);
+    dBodyAddForce(body[kFoot], f.on_foot_N.x, f.on_foot_N.z, 0.0);
+    dJointGroupEmpty(contacts);
+    touching[kBody] = touching[kFoot] = false;
+    feedback[kBody] = feedback[kFoot] = dJointFeedback{};
+    dSpaceCollide(space, this, &Scene::near_callback);
+    if (quickstep) {
+      dRandSetSeed(*seed);
+      dWorldQuickStep(world, dt_s);
+      *seed = dRandGetSeed();
+    } else {
+      dWorldStep(world, dt_s);
+    }
+  }
+
+  // The ground's force on the foot along n over the last step (0 without a contact).
+  double foot_normal_N() const {
+    const dJointFeedback& fb = feedback[kFoot];
+    return touching[kFoot] ? fb.f1[0] * slope.normal.x + fb.f1[1] * slope.normal.z : 0.0;
+  }
+
+  HopperState state() const {
+    const dReal* bp = dBodyGetPosition(body[kBody]);
+    const dReal* bv = dBodyGetLinearVel(body[kBody]);
+    const dReal* fp = dBodyGetPosition(body[kFoot]);
+    const dReal* fv = dBodyGetLinearVel(body[kFoot]);
+    return {{bp[0], bp[1]}, {bv[0], bv[1]}, {fp[0], fp[1]}, {fv[0], fv[1]}};
+  }
+
+  void save_body(int i, dReal* d) const {
+    const dReal* p = dBodyGetPosition(body[i]);
+    const dReal* q = dBodyGetQuaternion(body[i]);
+    const dReal* v = dBodyGetLinearVel(body[i]);
+    const dReal* w = dBodyGetAngularVel(body[i]);
+    const dReal all[kBodyStateSize] = {p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], w[0], w[1], w[2]};
+    for (std::size_t k = 0; k < kBodyStateSize; ++k) d[k] = all[k];
+  }
+  void restore_body(int i, const dReal* d) {
+    dBodySetPosition(body[i], d[0], d[1], d[2]);
+    const dQuaternion q{d[3], d[4], d[5], d[6]};
+    dBodySetQuaternion(body[i], q);
+    dBodySetLinearVel(body[i], d[7], d[8], d[9]);
+    dBodySetAngularVel(body[i], d[10], d[11], d[12]);
+  }
+
+  // Destroys what exists, each call through `guard` (the adapter's: after an ODE error,
+  // ODE's teardown may fail a check; what cannot be freed then is left).
+  template <class Guard>
+  void destroy(Guard&& guard) {
+    if (contacts != nullptr) guard([&] { dJointGroupDestroy(contacts); });
+    if (space != nullptr) guard([&] { dSpaceDestroy(space); });  // and its geoms
+    if (world != nullptr) {
+      guard([&] { dWorldSetStepThreadingImplementation(world, nullptr, nullptr); });
+      guard([&] { dWorldDestroy(world); });  // and the bodies and Plane2D joints
+    }
+    if (threading != nullptr) guard([&] { dThreadingFreeImplementation(threading); });
+  }
+
+ private:
+  void make_sphere(int i, double mass_kg, double radius_m, Vec2 pos) {
+    body[i] = dBodyCreate(world);
+    dMass m;
+    dMassSetSphereTotal(&m, mass_kg, radius_m);
+    dBodySetMass(body[i], &m);
+    dBodySetPosition(body[i], pos.x, pos.z, 0.0);
+    geom[i] = dCreateSphere(space, radius_m);
+    dGeomSetBody(geom[i], body[i]);
+    dGeomSetCategoryBits(geom[i], kSphereCategory);
+    dGeomSetCollideBits(geom[i], kSlopeCategory);
+    const dJointID j = dJointCreatePlane2D(world, nullptr);
+    dJointAttach(j, body[i], nullptr);
+    dJointSetPlane2DAngleParam(j, dParamVel, 0.0);
+    dJointSetPlane2DAngleParam(j, dParamFMax, dInfinity);
+  }
+
+  static void near_callback(void* data, dGeomID o1, dGeomID o2) {
+    auto* self = static_cast<Scene*>(data);
+    const dGeomID sphere = o1 == self->plane ? o2 : o1;
+    const int i = sphere == self->geom[kBody] ? kBody : kFoot;
+    dContact& c = self->contact[i];
+    // Always (sphere, plane): the normal then points out of the slope, into the sphere.
+    if (dCollide(sphere, self->plane, 1, &c.geom, sizeof(dContact)) == 0) return;
+    const dJointID j = dJointCreateContact(self->world, self->contacts, &c);
+    dJointAttach(j, self->body[i], nullptr);
+    dJointSetFeedback(j, &self->feedback[i]);
+    self->touching[i] = true;
+  }
+};
+
+}  // namespace hopslope::ode
