@@ -49,6 +49,10 @@ constexpr long long kMixedSteps = 100000;
 HopperState interface_run(const std::string& engine, long long steps, bool full);
 // Registers overhead/<engine>/iface_step/<scene> and overhead/<engine>/iface_full/<scene>.
 void register_interface_overhead(const std::string& engine);
+// Registers overhead/<engine>/raw/{flight,mixed} for an engine folder's raw loop
+// (`raw_run(steps)`: the adapter's scene stepped straight against the SDK, final state out)
+// with the counter same_state_as_adapter, and the engine's interface overhead.
+void register_raw_loop(const std::string& engine, HopperState (*raw_run)(long long steps));
 // Counter `same_state_as_adapter`: 1 if `raw` equals the adapter's final state bit for bit.
 void check_same_state(benchmark::State& state, const std::string& engine, long long steps, const HopperState& raw);
 

@@ -78,6 +78,25 @@ void register_interface_overhead(const std::string& engine) {
     }
 }
 
+namespace {
+
+void raw_bench(benchmark::State& state, const std::string& engine, HopperState (*raw_run)(long long), long long steps) {
+  HopperState last{};
+  for (auto _ : state) last = raw_run(steps);
+  set_rate_counters(state, static_cast<double>(steps) * static_cast<double>(state.iterations()), slope30().sim.dt_s);
+  check_same_state(state, engine, steps, last);
+}
+
+}  // namespace
+
+void register_raw_loop(const std::string& engine, HopperState (*raw_run)(long long)) {
+  for (long long steps : {kFlightSteps, kMixedSteps}) {
+    const std::string name = "overhead/" + engine + "/raw/" + (steps == kFlightSteps ? "flight" : "mixed");
+    benchmark::RegisterBenchmark(name.c_str(), raw_bench, engine, raw_run, steps)->Unit(benchmark::kMillisecond)->MinTime(0.3);
+  }
+  register_interface_overhead(engine);
+}
+
 void check_same_state(benchmark::State& state, const std::string& engine, long long steps, const HopperState& raw) {
   const HopperState a = interface_run(engine, steps, false);
   const bool same = a.body_pos_m == raw.body_pos_m && a.body_vel_m_s == raw.body_vel_m_s &&

@@ -45,6 +45,33 @@ macro(hopslope_engine name default description)
   endif()
 endmacro()
 
+# hopslope_engine_unavailable(<name> <why>): in an engine folder whose SDK is missing or
+# unusable: says why, marks the engine skipped and leaves the folder's CMakeLists.
+macro(hopslope_engine_unavailable name why)
+  message(STATUS "hopslope: ${why}")
+  string(TOUPPER ${name} _unavailable)
+  set(HOPSLOPE_ENGINE_${_unavailable}_AVAILABLE FALSE PARENT_SCOPE)
+  return()
+endmacro()
+
+# hopslope_double_precision_check(<result-var> <imported-target> <source> [DEFINES ...])
+#   Builds and runs <source> against <imported-target> (with the DEFINES): <result-var> is
+#   TRUE when it exits 0. Each SDK's folder passes a program that checks that its headers
+#   and its library agree on double precision (a float library behind double headers
+#   corrupts every struct silently).
+function(hopslope_double_precision_check var target source)
+  cmake_parse_arguments(DP "" "" "DEFINES" ${ARGN})
+  include(CheckCXXSourceRuns)
+  include(CMakePushCheckState)
+  cmake_push_check_state(RESET)
+  set(CMAKE_REQUIRED_LIBRARIES ${target})
+  set(CMAKE_REQUIRED_DEFINITIONS ${DP_DEFINES})
+  set(CMAKE_REQUIRED_QUIET ON)
+  check_cxx_source_runs("${source}" ${var})
+  cmake_pop_check_state()
+  set(${var} "${${var}}" PARENT_SCOPE)
+endfunction()
+
 # The conformance suite source, shared by every engine's conformance test.
 set(HOPSLOPE_CONFORMANCE_SUITE ${PROJECT_SOURCE_DIR}/tests/conformance/conformance_suite.cpp)
 function(hopslope_conformance_test name source)

@@ -2,21 +2,12 @@
 # bullet-float64: the *-float64 libraries and Cflags -DBT_USE_DOUBLE_PRECISION).
 pkg_check_modules(BULLET IMPORTED_TARGET bullet-float64)
 if(NOT BULLET_FOUND)
-  message(STATUS "hopslope: Bullet not found by pkg-config (module 'bullet-float64')")
-  set(HOPSLOPE_ENGINE_BULLET_AVAILABLE FALSE PARENT_SCOPE)
-  return()
+  hopslope_engine_unavailable(bullet "Bullet not found by pkg-config (module 'bullet-float64')")
 endif()
 
-# The headers compiled with BT_USE_DOUBLE_PRECISION and the library must agree: a float
-# library behind double headers corrupts every struct silently. Call a function compiled
-# into the library (btSphereShape::calculateLocalInertia) and check its double result.
-include(CheckCXXSourceRuns)
-include(CMakePushCheckState)
-cmake_push_check_state(RESET)
-set(CMAKE_REQUIRED_LIBRARIES PkgConfig::BULLET)
-set(CMAKE_REQUIRED_DEFINITIONS -DBT_USE_DOUBLE_PRECISION)
-set(CMAKE_REQUIRED_QUIET ON)
-check_cxx_source_runs([=[
+# Headers (compiled with BT_USE_DOUBLE_PRECISION) and library must agree: call a function
+# compiled into the library (btSphereShape::calculateLocalInertia) and check its double result.
+hopslope_double_precision_check(HOPSLOPE_BULLET_IS_DOUBLE PkgConfig::BULLET [=[
 #include <btBulletCollisionCommon.h>
 static_assert(sizeof(btScalar) == sizeof(double), "not double precision");
 int main() {
@@ -26,12 +17,9 @@ int main() {
   const double d = inertia.x() - 0.2;
   return (d < 1e-15 && d > -1e-15 && inertia.y() == inertia.x()) ? 0 : 1;
 }
-]=] HOPSLOPE_BULLET_IS_DOUBLE)
-cmake_pop_check_state()
+]=] DEFINES -DBT_USE_DOUBLE_PRECISION)
 if(NOT HOPSLOPE_BULLET_IS_DOUBLE)
-  message(STATUS "hopslope: Bullet ${BULLET_VERSION} found but it is not a working double-precision build")
-  set(HOPSLOPE_ENGINE_BULLET_AVAILABLE FALSE PARENT_SCOPE)
-  return()
+  hopslope_engine_unavailable(bullet "Bullet ${BULLET_VERSION} found but it is not a working double-precision build")
 endif()
 message(STATUS "hopslope: Bullet ${BULLET_VERSION} (double precision)")
 

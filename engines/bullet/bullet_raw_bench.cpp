@@ -19,19 +19,8 @@ HopperState raw_run(long long steps) {
   return scene.state();
 }
 
-void raw_bench(benchmark::State& state, long long steps) {
-  HopperState last{};
-  for (auto _ : state) last = raw_run(steps);
-  set_rate_counters(state, static_cast<double>(steps) * static_cast<double>(state.iterations()), 5e-6);
-  check_same_state(state, "bullet", steps, last);
-}
-
 }  // namespace
 
-void register_raw_bullet() {
-  benchmark::RegisterBenchmark("overhead/bullet/raw/flight", raw_bench, kFlightSteps)->Unit(benchmark::kMillisecond)->MinTime(0.3);
-  benchmark::RegisterBenchmark("overhead/bullet/raw/mixed", raw_bench, kMixedSteps)->Unit(benchmark::kMillisecond)->MinTime(0.3);
-  register_interface_overhead("bullet");
-}
+void register_raw_bullet() { register_raw_loop("bullet", &raw_run); }
 
 }  // namespace hopslope::bench

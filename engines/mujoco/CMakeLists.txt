@@ -6,8 +6,7 @@
 find_path(HOPSLOPE_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(HOPSLOPE_MUJOCO_LIBRARY NAMES mujoco)
 if(NOT HOPSLOPE_MUJOCO_INCLUDE_DIR OR NOT HOPSLOPE_MUJOCO_LIBRARY)
-  set(HOPSLOPE_ENGINE_MUJOCO_AVAILABLE FALSE PARENT_SCOPE)
-  return()
+  hopslope_engine_unavailable(mujoco "MuJoCo not found (mujoco/mujoco.h, libmujoco)")
 endif()
 
 add_library(hopslope_engine_mujoco STATIC mujoco_engine.cpp)

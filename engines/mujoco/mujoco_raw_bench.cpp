@@ -40,19 +40,8 @@ HopperState raw_run(long long steps) {
   return mujoco::state(d);
 }
 
-void raw_bench(benchmark::State& state, long long steps) {
-  HopperState last{};
-  for (auto _ : state) last = raw_run(steps);
-  set_rate_counters(state, static_cast<double>(steps) * static_cast<double>(state.iterations()), 5e-6);
-  check_same_state(state, "mujoco", steps, last);
-}
-
 }  // namespace
 
-void register_raw_mujoco() {
-  benchmark::RegisterBenchmark("overhead/mujoco/raw/flight", raw_bench, kFlightSteps)->Unit(benchmark::kMillisecond)->MinTime(0.3);
-  benchmark::RegisterBenchmark("overhead/mujoco/raw/mixed", raw_bench, kMixedSteps)->Unit(benchmark::kMillisecond)->MinTime(0.3);
-  register_interface_overhead("mujoco");
-}
+void register_raw_mujoco() { register_raw_loop("mujoco", &raw_run); }
 
 }  // namespace hopslope::bench

@@ -2,27 +2,18 @@
 # Debian's libode-dev, pkg-config name `ode`, whose .pc file says precision=dDOUBLE.
 pkg_check_modules(ODE IMPORTED_TARGET ode)
 if(NOT ODE_FOUND)
-  message(STATUS "hopslope: ODE not found by pkg-config (module 'ode')")
-  set(HOPSLOPE_ENGINE_ODE_AVAILABLE FALSE PARENT_SCOPE)
-  return()
+  hopslope_engine_unavailable(ode "ODE not found by pkg-config (module 'ode')")
 endif()
 
 # 1) What the package says it was built with.
 pkg_get_variable(ODE_PRECISION ode precision)
 if(ODE_PRECISION AND NOT ODE_PRECISION STREQUAL "dDOUBLE")
-  message(STATUS "hopslope: ODE ${ODE_VERSION} is the ${ODE_PRECISION} build; the adapter needs dDOUBLE")
-  set(HOPSLOPE_ENGINE_ODE_AVAILABLE FALSE PARENT_SCOPE)
-  return()
+  hopslope_engine_unavailable(ode "ODE ${ODE_VERSION} is the ${ODE_PRECISION} build; the adapter needs dDOUBLE")
 endif()
 
 # 2) What the headers and the library agree on: dReal is double with these compile flags
 #    and dInitODE2 links, and the library itself reports ODE_double_precision.
-include(CheckCXXSourceRuns)
-include(CMakePushCheckState)
-cmake_push_check_state(RESET)
-set(CMAKE_REQUIRED_LIBRARIES PkgConfig::ODE)
-set(CMAKE_REQUIRED_QUIET ON)
-check_cxx_source_runs([=[
+hopslope_double_precision_check(HOPSLOPE_ODE_IS_DOUBLE PkgConfig::ODE [=[
 #include <ode/ode.h>
 static_assert(sizeof(dReal) == sizeof(double), "not dDOUBLE");
 int main() {
@@ -31,12 +22,9 @@ int main() {
   dCloseODE();
   return ok ? 0 : 2;
 }
-]=] HOPSLOPE_ODE_IS_DOUBLE)
-cmake_pop_check_state()
+]=])
 if(NOT HOPSLOPE_ODE_IS_DOUBLE)
-  message(STATUS "hopslope: ODE ${ODE_VERSION} found but it is not a working double-precision (dDOUBLE) build")
-  set(HOPSLOPE_ENGINE_ODE_AVAILABLE FALSE PARENT_SCOPE)
-  return()
+  hopslope_engine_unavailable(ode "ODE ${ODE_VERSION} found but it is not a working double-precision (dDOUBLE) build")
 endif()
 message(STATUS "hopslope: ODE ${ODE_VERSION} (dDOUBLE)")
 

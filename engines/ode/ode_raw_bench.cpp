@@ -30,19 +30,8 @@ HopperState raw_run(long long steps) {
   return out;
 }
 
-void raw_bench(benchmark::State& state, long long steps) {
-  HopperState last{};
-  for (auto _ : state) last = raw_run(steps);
-  set_rate_counters(state, static_cast<double>(steps) * static_cast<double>(state.iterations()), 5e-6);
-  check_same_state(state, "ode", steps, last);
-}
-
 }  // namespace
 
-void register_raw_ode() {
-  benchmark::RegisterBenchmark("overhead/ode/raw/flight", raw_bench, kFlightSteps)->Unit(benchmark::kMillisecond)->MinTime(0.3);
-  benchmark::RegisterBenchmark("overhead/ode/raw/mixed", raw_bench, kMixedSteps)->Unit(benchmark::kMillisecond)->MinTime(0.3);
-  register_interface_overhead("ode");
-}
+void register_raw_ode() { register_raw_loop("ode", &raw_run); }
 
 }  // namespace hopslope::bench
