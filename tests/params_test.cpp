@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hopslope/engine.hpp"
+#include "hopslope/model.hpp"
 #include "hopslope/scenario_io.hpp"
 
 namespace hopslope {
@@ -94,6 +95,34 @@ TEST(Params, Slope30FileIsTheDefaultsWithItsTilt) {
   Scenario defaults;
   set_param(defaults, "tilt_deg", "0.006");  // the paper's alpha0 for slope30
   for (const ParamInfo& p : param_table()) EXPECT_EQ(get_param(from_file, p.key), get_param(defaults, p.key)) << p.key;
+}
+
+TEST(Model, ValidatesOnceAndDerivesWhatEveryConsumerReads) {
+  Scenario bad = load_scenario("slope30");
+  bad.hopper.body_mass_kg = -1.0;
+  EXPECT_THROW(make_model(bad), ParamError);
+  const Scenario sc = load_scenario("slope30");
+  const ModelPtr m = make_model(sc);
+  EXPECT_EQ(m->samples(), 600000);
+  EXPECT_EQ(m->slope().phi_rad, Slope::from_degrees(30.0).phi_rad);
+  EXPECT_EQ(m->start().body_pos_m, initial_state(sc).body_pos_m);
+  EXPECT_EQ(m->engine_option("ode", "erp"), nullptr);
+  Scenario with = sc;
+  set_param(with, "ode.erp", "0.5");
+  ASSERT_NE(make_model(with)->engine_option("ode", "erp"), nullptr);
+  EXPECT_EQ(*make_model(with)->engine_option("ode", "erp"), 0.5);
+}
+
+TEST(Params, ScenarioFileNumbersAreTheParsedDoubles) {
+  // A number in a file reaches its field as the double the JSON parser read.
+  const Scenario sc = parse_scenario("t", R"({"params": {"dt_s": 0.1e-5, "tilt_deg": 1e-300, "ode.erp": 0.30000000000000004}})");
+  EXPECT_EQ(sc.sim.dt_s, 1e-6);
+  EXPECT_EQ(sc.initial.tilt_deg, 1e-300);
+  EXPECT_EQ(sc.engine_options.at("ode.erp"), 0.30000000000000004);
+  // Numbers for keys that take no plain number keep their messages.
+  EXPECT_THROW(parse_scenario("t", R"({"params": {"control": 1}})"), ParamError);
+  EXPECT_THROW(parse_scenario("t", R"({"params": {"decimation": 2.5}})"), ParamError);
+  EXPECT_EQ(parse_scenario("t", R"({"params": {"decimation": 7}})").sim.trajectory_decimation, 7);
 }
 
 TEST(Params, ScenarioLoadErrors) {

@@ -12,6 +12,7 @@
 #include "conformance.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "hopslope/snapshot.hpp"
 
 namespace hopslope::testing {
 namespace {
@@ -302,6 +303,32 @@ TEST_P(Conformance, SaveRestoreRepeatsTheRun) {
   EXPECT_LE(norm(first.state.body_pos_m - second.state.body_pos_m), GetParam().tol.restore_repeat_m);
   EXPECT_LE(norm(first.state.foot_pos_m - second.state.foot_pos_m), GetParam().tol.restore_repeat_m);
   EXPECT_EQ(first.time_s, second.time_s);
+}
+
+// ---- One snapshot format: anything else is refused with SnapshotError. ----
+TEST_P(Conformance, RestoreRefusesABadSnapshot) {
+  const Scenario sc = base();
+  auto engine = create_engine(GetParam().engine, sc);
+  for (int i = 0; i < 100; ++i) engine->step({});
+  const EngineSnapshot good = engine->save();
+  EngineSnapshot truncated = good;
+  truncated.data.pop_back();
+  EXPECT_THROW(engine->restore(truncated), SnapshotError);
+  EngineSnapshot padded = good;
+  padded.data.push_back(0.0);
+  EXPECT_THROW(engine->restore(padded), SnapshotError);
+  EngineSnapshot late = good;
+  late.time_s += sc.sim.dt_s;
+  EXPECT_THROW(engine->restore(late), SnapshotError);
+  EXPECT_THROW(engine->restore(EngineSnapshot{}), SnapshotError);
+  // Another engine's snapshot (core's for a rigid engine, bullet's for core).
+  const char* other = GetParam().engine == "core" ? "bullet" : "core";
+  if (find_engine(other) != nullptr) {
+    EXPECT_THROW(engine->restore(create_engine(other, sc)->save()), SnapshotError);
+  }
+  // The engine is unchanged by the refused restores and takes its own snapshot.
+  engine->restore(good);
+  EXPECT_EQ(engine->observe().time_s, good.time_s);
 }
 
 // ---- Determinism: two fresh engines, same inputs, bitwise-equal states. ----
