@@ -10,6 +10,7 @@ MetricsAccumulator::MetricsAccumulator(ModelPtr model, const Observation& first)
     : model_(std::move(model)),
       hopper_(model_->hopper()),
       slope_(model_->slope()),
+      tan_phi_(std::tan(slope_.phi_rad)),
       dt_s_(model_->dt_s()),
       gravity_(model_->gravity_m_s2()),
       cycle_(hop_cycle_def(model_->scenario())),
@@ -37,7 +38,7 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   const bool was_in_contact = cycle_.in_contact();
   const HopEvent ev = cycle_.update(obs, contact.body_touched_ground);
   const bool in_contact = cycle_.in_contact();
-  const double height = s.body_pos_m.z - s.body_pos_m.x * std::tan(slope_.phi_rad);
+  const double height = s.body_pos_m.z - s.body_pos_m.x * tan_phi_;
 
   // Apex heights and flight lengths of real flights: a liftoff opens one, the contact
   // that turns out to be the next stance closes it (bounces inside it do not).

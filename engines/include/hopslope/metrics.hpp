@@ -68,6 +68,7 @@ class MetricsAccumulator {
   ModelPtr model_;
   const HopperDef& hopper_;
   const Slope& slope_;
+  double tan_phi_;                   // tan(phi), once: the height above the slope is read every sample
   double dt_s_;
   double gravity_;
   HopCycle cycle_;
