@@ -35,10 +35,51 @@ add_subdirectory(core)
 add_subdirectory(scenarios)
 add_subdirectory(engines)
 add_subdirectory(bench/cases)
+add_subdirectory(conformance)
 add_subdirectory(tools)
+
+# ---- Engine plugins (hopslope/plugin.hpp): the same function in the tree and in the
+# installed package. In the tree, plugins land in the build's lib/hopslope/plugins, the
+# folder build/<preset>/tools/hopslope searches by name, and are not installed.
+add_library(hopslope::core ALIAS hopslope_core)
+add_library(hopslope::engine_iface ALIAS hopslope_engine_iface)
+include(cmake/HopslopeEnginePlugin.cmake)
+set(HOPSLOPE_PLUGIN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/hopslope/plugins)
+set(HOPSLOPE_PLUGIN_NO_INSTALL ON)
+# The example plugin, also built out of tree against the installed package (tests/install_test.sh).
+add_subdirectory(examples/core-plugin)
+unset(HOPSLOPE_PLUGIN_NO_INSTALL)
+
 if(HOPSLOPE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(HOPSLOPE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# ---- cmake --install: the binary and its plot scripts (tools/), the public headers, the
+# libraries a plugin links and the CMake package (find_package(hopslope CONFIG)). ----
+# Plugins link the static libraries into a shared object: position-independent code,
+# without semantic interposition so that nothing is lost to it in the binary itself.
+foreach(_lib hopslope_core hopslope_engine_iface)
+  set_target_properties(${_lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${_lib} PRIVATE -fno-semantic-interposition)
+endforeach()
+set_target_properties(hopslope_core PROPERTIES EXPORT_NAME core)
+set_target_properties(hopslope_engine_iface PROPERTIES EXPORT_NAME engine_iface)
+install(TARGETS hopslope_core hopslope_engine_iface hopslope_warnings EXPORT hopslopeTargets
+  ARCHIVE DESTINATION lib INCLUDES DESTINATION include)
+install(DIRECTORY core/include/hopslope engines/include/hopslope conformance/include/hopslope
+  DESTINATION include FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${PROJECT_BINARY_DIR}/include/hopslope/version.hpp DESTINATION include/hopslope)
+install(EXPORT hopslopeTargets NAMESPACE hopslope:: DESTINATION lib/cmake/hopslope)
+include(CMakePackageConfigHelpers)
+set(CMAKE_INSTALL_BINDIR bin)
+set(HOPSLOPE_PLUGIN_ABI_VERSION 1)
+file(STRINGS engines/include/hopslope/plugin.hpp _abi REGEX "^#define HOPSLOPE_PLUGIN_ABI_VERSION ")
+string(REGEX REPLACE ".* ([0-9]+)u$" "\\1" HOPSLOPE_PLUGIN_ABI_VERSION "${_abi}")
+configure_package_config_file(cmake/hopslopeConfig.cmake.in ${PROJECT_BINARY_DIR}/hopslopeConfig.cmake
+  INSTALL_DESTINATION lib/cmake/hopslope PATH_VARS CMAKE_INSTALL_BINDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/hopslopeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/hopslopeConfig.cmake ${PROJECT_BINARY_DIR}/hopslopeConfigVersion.cmake
+  cmake/HopslopeEnginePlugin.cmake DESTINATION lib/cmake/hopslope)

@@ -20,3 +20,13 @@ foreach(_name ${_raw})
   string(APPEND HOPSLOPE_RAW_CALLS "  register_raw_${_name}();\n")
 endforeach()
 configure_file(raw_registry.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/raw_registry.cpp @ONLY)
+
+# The plugin ABI's cost: built-in core against the same physics loaded as a plugin
+# (examples/core-plugin), interleaved in one run (bench_plugin.cpp).
+add_executable(hopslope_bench_plugin bench_plugin.cpp)
+target_include_directories(hopslope_bench_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hopslope_bench_plugin PRIVATE hopslope_engine_api hopslope_bench_cases hopslope_scenarios benchmark::benchmark
+  hopslope_warnings)
+target_compile_definitions(hopslope_bench_plugin PRIVATE
+  HOPSLOPE_BENCH_PLUGIN="$<TARGET_FILE:hopslope_plugin_core_plugin>")
+add_dependencies(hopslope_bench_plugin hopslope_plugin_core_plugin)

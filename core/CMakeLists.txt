@@ -8,5 +8,6 @@ add_library(hopslope_core
   src/compensator.cpp
   src/hop_cycle.cpp
 )
-target_include_directories(hopslope_core PUBLIC include)
+target_include_directories(hopslope_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
 target_link_libraries(hopslope_core PRIVATE hopslope_warnings)

@@ -6,14 +6,18 @@
 #   - option HOPSLOPE_ENGINE_<NAME> (ON/OFF, default as given)
 #   - add_subdirectory(<name>), which must define target hopslope_engine_<name>, a factory
 #     `std::unique_ptr<hopslope::Engine> hopslope::make_<name>_engine(hopslope::ModelPtr)` and
-#     its declaration `hopslope::EngineCapabilities hopslope::<name>_engine_capabilities()`
-#     and may call hopslope_conformance_test(<name> <source>) for its conformance test.
+#     its declaration `hopslope::EngineCapabilities hopslope::<name>_engine_capabilities()`,
+#     the tolerances it declares for the conformance suite,
+#     `hopslope::ConformanceTolerances hopslope::<name>_conformance_tolerances()`, and
+#     should call hopslope_conformance_test(<name> [<source>]) for its conformance test.
 #   - If the folder's CMakeLists sets HOPSLOPE_ENGINE_<NAME>_AVAILABLE to FALSE in the
 #     parent scope (SDK not found), the engine is skipped with a message.
 
 # The interface every adapter links: engine.hpp and its option helpers.
 add_library(hopslope_engine_iface src/engine_options.cpp src/snapshot.cpp src/rigid_engine.cpp)
-target_include_directories(hopslope_engine_iface PUBLIC include)
+configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/include/hopslope/version.hpp @ONLY)
+target_include_directories(hopslope_engine_iface PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hopslope_engine_iface PUBLIC hopslope_core PRIVATE hopslope_warnings)
 
 # The registry, the runner and the metrics: links every enabled adapter.
@@ -23,8 +27,9 @@ add_library(hopslope_engine_api
   src/runner.cpp
   src/health.cpp
   src/metrics.cpp
+  src/plugin_loader.cpp
 )
-target_link_libraries(hopslope_engine_api PUBLIC hopslope_engine_iface PRIVATE hopslope_warnings)
+target_link_libraries(hopslope_engine_api PUBLIC hopslope_engine_iface PRIVATE ${CMAKE_DL_LIBS} hopslope_warnings)
 
 set(HOPSLOPE_REGISTERED_ENGINES "")
 set(HOPSLOPE_ENGINE_DESCRIPTIONS "")
@@ -72,14 +77,14 @@ function(hopslope_double_precision_check var target source)
   set(${var} "${${var}}" PARENT_SCOPE)
 endfunction()
 
-# The conformance suite source, shared by every engine's conformance test.
-set(HOPSLOPE_CONFORMANCE_SUITE ${PROJECT_SOURCE_DIR}/tests/conformance/conformance_suite.cpp)
+# The conformance suite's GoogleTest front end (the checks are the hopslope_conformance
+# library, conformance/), one binary per engine: the cases and the engine's instantiation.
+set(HOPSLOPE_CONFORMANCE_SUITE ${PROJECT_SOURCE_DIR}/tests/conformance/conformance_gtest.cpp)
 function(hopslope_conformance_test name source)
   if(HOPSLOPE_BUILD_TESTS)
     add_executable(conformance_${name} ${HOPSLOPE_CONFORMANCE_SUITE} ${source})
-    # The conformance suite source and its per-engine instantiation, one binary per engine.
     target_include_directories(conformance_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/conformance)
-    target_link_libraries(conformance_${name} PRIVATE hopslope_engine_api hopslope_scenarios
+    target_link_libraries(conformance_${name} PRIVATE hopslope_conformance hopslope_engine_api hopslope_scenarios
       GTest::gtest GTest::gtest_main hopslope_warnings)
     gtest_discover_tests(conformance_${name} DISCOVERY_TIMEOUT 60)
   endif()
@@ -130,7 +135,9 @@ if(_n GREATER 0)
     list(GET HOPSLOPE_ENGINE_DESCRIPTIONS ${_i} _desc)
     string(APPEND _decls "std::unique_ptr<Engine> make_${_name}_engine(ModelPtr model);\n")
     string(APPEND _decls "EngineCapabilities ${_name}_engine_capabilities();\n")
-    string(APPEND _rows "      {\"${_name}\", \"${_desc}\", ${_name}_engine_capabilities(), &make_${_name}_engine},\n")
+    string(APPEND _decls "ConformanceTolerances ${_name}_conformance_tolerances();\n")
+    string(APPEND _rows "      {\"${_name}\", \"${_desc}\", ${_name}_engine_capabilities(), &make_${_name}_engine,\n")
+    string(APPEND _rows "       ${_name}_conformance_tolerances()},\n")
   endforeach()
 endif()
 configure_file(src/engine_registry_generated.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp @ONLY)

@@ -69,3 +69,21 @@ target_link_libraries(sweep_tests PRIVATE hopslope_tools GTest::gtest GTest::gte
 gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)
+
+# Engine plugins: the loader's refusals (each one message, exit 2, nothing written) with
+# deliberately broken plugins built here, and the example plugin through every command.
+foreach(_variant broken_abi broken_layout no_entry throwing clash frozen)
+  hopslope_add_engine_plugin(${_variant} SOURCES plugins/broken_plugin.cpp
+    OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins NO_INSTALL)
+  string(TOUPPER ${_variant} _define)
+  target_compile_definitions(hopslope_plugin_${_variant} PRIVATE ${_define})
+endforeach()
+add_test(NAME plugin_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:hopslope>
+  ${CMAKE_CURRENT_BINARY_DIR}/plugins $<TARGET_FILE:hopslope_plugin_core_plugin>)
+set_tests_properties(plugin_cli PROPERTIES TIMEOUT 300)
+
+# cmake --install, then the example plugin built out of tree against the installed package
+# and loaded by the installed binary (tests/install_test.sh).
+add_test(NAME install_sdk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CXX_COMPILER} "${CMAKE_BUILD_TYPE}" "${CMAKE_CXX_FLAGS}")
+set_tests_properties(install_sdk PROPERTIES TIMEOUT 300)

@@ -8,10 +8,12 @@ add_library(hopslope_tools
   src/sweep_spec.cpp
   src/sweep_run.cpp
   src/sweep_core_lanes.cpp
+  src/cmd_conformance.cpp
+  src/plugins.cpp
 )
 target_include_directories(hopslope_tools PUBLIC include)
 find_package(Threads REQUIRED)
-target_link_libraries(hopslope_tools PUBLIC hopslope_engine_api hopslope_bench_cases hopslope_scenarios nlohmann_json::nlohmann_json
+target_link_libraries(hopslope_tools PUBLIC hopslope_engine_api hopslope_bench_cases hopslope_conformance hopslope_scenarios nlohmann_json::nlohmann_json
   Threads::Threads PRIVATE hopslope_warnings)
 target_link_libraries(hopslope_tools PUBLIC hopslope_core)
 target_compile_definitions(hopslope_tools PRIVATE HOPSLOPE_VERSION="${PROJECT_VERSION}")

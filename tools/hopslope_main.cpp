@@ -157,6 +157,13 @@ bool standard_fds_open() {
   return stdout_open;
 }
 
+void add_plugin_option(CLI::App* app, hopslope::cli::CommonArgs& c) {
+  app->add_option("--plugin", c.plugins,
+                  "load an engine plugin (a shared library built against an installed hopslope): a path, or a name "
+                  "looked up as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, then <prefix>/lib/hopslope/plugins "
+                  "(repeatable). An engine named with --engine(s) that is not built in is looked up there too.");
+}
+
 void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario = true, bool with_jobs = true) {
   app->add_flag("--yes", c.yes, "run even when a run has more than 1e8 samples (duration_s / dt_s)");
   if (with_scenario)
@@ -166,6 +173,7 @@ void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario 
                   "override a parameter, key=value (repeatable; 'hopslope params' lists every key; "
                   "engine settings are <engine>.<key>=value)");
   app->add_flag("--json", c.json, "print machine-readable JSON on stdout instead of the table");
+  add_plugin_option(app, c);
   app->add_option("--out", c.out, "directory for JSON, CSV, Markdown and PNG output (created if missing)");
   app->add_flag("!--no-plots", c.plots, "with --out: do not run the plotting script");
   if (with_jobs)
@@ -257,8 +265,24 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   bench_cmd->footer("With --out DIR: throughput.csv, machine.csv, bench.txt and, with --accuracy, accuracy.csv and "
                     "accuracy.png (bench/plot_accuracy.py).");
 
+  cli::ConformanceArgs conf;
+  CLI::App* conf_cmd = app.add_subcommand(
+      "conformance",
+      "run the engine conformance suite (the checks the ctest tests run: free flight, flat drop, the foot on the "
+      "slope, the match with core before touchdown, save/restore, determinism, declared capabilities) on one "
+      "engine, built in or from --plugin, with the tolerances the engine declares; exit 1 if a check fails");
+  conf_cmd->add_option("--engine", conf.engine, "engine to check (default: the engine of the one --plugin)");
+  conf_cmd->add_option("--check", conf.checks, "run only this check (repeatable; default: all)");
+  conf_cmd->add_flag("--json", conf.common.json, "print one JSON object on stdout instead of the table");
+  add_plugin_option(conf_cmd, conf.common);
+  conf_cmd->footer("Each check prints its measures, each with its tolerance: a measure passes when |value| <= tolerance. "
+                   "Exit status: 0 every check passed, 1 a check failed, 2 bad input (an unknown engine, a plugin "
+                   "that cannot be loaded).");
+
   CLI::App* params_cmd = app.add_subcommand("params", "list every scenario parameter with its unit and slope30 value");
-  CLI::App* engines_cmd = app.add_subcommand("engines", "list the engines built into this binary");
+  cli::CommonArgs engines_args;
+  CLI::App* engines_cmd = app.add_subcommand("engines", "list the engines built into this binary (and those of --plugin)");
+  add_plugin_option(engines_cmd, engines_args);
   const auto sweep_cli = hopslope::sweep::add_sweep_command(app);
 
   try {
@@ -267,14 +291,37 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  for (cli::CommonArgs* c : {&run.common, &paper.common, &compare.common, &bench.common}) c->stop = stop;
+  for (cli::CommonArgs* c : {&run.common, &paper.common, &compare.common, &bench.common, &conf.common}) c->stop = stop;
+  // The engines of this command: the built-in ones and the plugins it names, owned here
+  // and passed down (CommonArgs::engines); plugin libraries stay loaded until exit.
+  hopslope::EngineSet engines = hopslope::EngineSet::builtin();
+  hopslope::PluginSet plugins;
+  plugins.set_install_plugin_dir(cli::install_plugin_dir());
   try {
+    struct Use {
+      CLI::App* cmd;
+      cli::CommonArgs* common;
+      std::vector<std::string> wanted;  // engines named on the command line
+    };
+    for (const Use& u : {Use{run_cmd, &run.common, {run.engine}}, Use{paper_cmd, &paper.common, {paper.engine}},
+                         Use{compare_cmd, &compare.common, compare.engines}, Use{bench_cmd, &bench.common, bench.engines},
+                         Use{conf_cmd, &conf.common, {conf.engine}}, Use{engines_cmd, &engines_args, {}}}) {
+      if (!*u.cmd) continue;
+      const std::vector<std::string> loaded = cli::load_plugins(u.common->plugins, u.wanted, plugins, engines);
+      u.common->engines = &engines;
+      if (u.cmd == conf_cmd && conf.engine.empty()) {
+        if (conf.common.plugins.size() != 1)
+          throw hopslope::ParamError("--engine", "name the engine to check (--engine E, or exactly one --plugin P)");
+        conf.engine = loaded.front();
+      }
+    }
     if (*run_cmd) return cli::cmd_run(run);
     if (*paper_cmd) return cli::cmd_paper(paper);
     if (*compare_cmd) return cli::cmd_compare(compare);
     if (*bench_cmd) return cli::cmd_bench(bench);
     if (*params_cmd) return cli::cmd_params();
-    if (*engines_cmd) return cli::cmd_engines();
+    if (*conf_cmd) return cli::cmd_conformance(conf);
+    if (*engines_cmd) return cli::cmd_engines(engines_args);
     if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, rc)) return rc;
   } catch (const hopslope::ParamError& e) {
     std::cerr << "hopslope: bad input: " << one_line(e.what()) << "\n";

@@ -29,10 +29,10 @@ Scenario with_control(Scenario sc, ControlMode mode) {
 }
 }  // namespace
 
-EngineCaseRun::EngineCaseRun(const Scenario& base, const EngineCase& c)
+EngineCaseRun::EngineCaseRun(const Scenario& base, const EngineCase& c, const EngineSet* engines)
     : sc_(with_control(base, c.control)),
       steps_(c.flight_only ? std::min(kFlightSteps, sample_count(sc_)) : sample_count(sc_)),
-      engine_(create_engine(c.engine, sc_)),
+      engine_((engines != nullptr ? *engines : EngineSet::builtin()).create(c.engine, sc_)),
       comp_(sc_),
       metrics_(sc_, engine_->observe()),
       health_(sc_, engine_->observe()) {}
@@ -103,7 +103,8 @@ void path_error(const std::map<long long, Vec2>& a, const std::map<long long, Ve
 std::vector<AccuracyRow> accuracy_study(const std::vector<std::string>& engines, const Scenario& base,
                                         const std::vector<double>& dts_s,
                                         const std::function<void(const std::string&, double)>& on_run,
-                                        const std::atomic<int>* stop) {
+                                        const std::atomic<int>* stop, const EngineSet* engine_set) {
+  const EngineSet& es = engine_set != nullptr ? *engine_set : EngineSet::builtin();
   std::vector<AccuracyRow> rows;
   if (dts_s.empty()) return rows;
   std::vector<double> sorted = dts_s;
@@ -117,11 +118,12 @@ std::vector<AccuracyRow> accuracy_study(const std::vector<std::string>& engines,
     RunOptions o;
     o.record_trajectory = true;
     o.stop = stop;
+    o.engines = &es;
     if (on_run) on_run(e, dt);
     return run_scenario(sc, e, o);
   };
   std::map<long long, Vec2> core_ref;
-  if (find_engine("core") != nullptr) core_ref = body_path(run_at("core", sorted.front()));
+  if (es.find("core") != nullptr) core_ref = body_path(run_at("core", sorted.front()));
   for (const std::string& e : engines) {
     std::map<long long, Vec2> finest;
     for (double dt : sorted) {

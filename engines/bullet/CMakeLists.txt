@@ -23,7 +23,7 @@ if(NOT HOPSLOPE_BULLET_IS_DOUBLE)
 endif()
 message(STATUS "hopslope: Bullet ${BULLET_VERSION} (double precision)")
 
-add_library(hopslope_engine_bullet STATIC bullet_engine.cpp)
+add_library(hopslope_engine_bullet STATIC bullet_engine.cpp bullet_tolerances.cpp)
 # PkgConfig::BULLET carries the include path (as a system include: Bullet's headers are
 # not -Wshadow/-Wconversion clean), the libraries and -DBT_USE_DOUBLE_PRECISION from the
 # .pc Cflags. All PRIVATE: no Bullet header, library or define reaches any dependant.

@@ -1,39 +1,17 @@
-// The docs/definition.md §7 conformance suite against the Bullet adapter, with Bullet's tolerances.
+// The docs/definition.md §7 conformance suite against the Bullet adapter, with the tolerances it declares (bullet_tolerances.cpp).
 // Bullet integrates semi-implicit Euler, so the integrator's analytic tolerances come from
-// semi_implicit_euler_tolerances() (conformance.hpp); before the first touchdown the
+// semi_implicit_euler_tolerances() (conformance_tolerances.hpp); before the first touchdown the
 // adapter is bitwise identical to core with integrator=semi_implicit_euler. Measured
 // values are in engines/bullet/ENGINE.md ("Conformance") and docs/results.md.
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "conformance.hpp"
+#include "conformance_gtest.hpp"
 #include "hopslope/engine.hpp"
 
 namespace hopslope::testing {
-namespace {
-
-ConformanceTolerances bullet_tolerances() {
-  ConformanceTolerances t = semi_implicit_euler_tolerances();
-  // The rest keep the suite's defaults; measured: spring frequency 1.10e-7 (≈ (ω·dt)²/24);
-  // touchdown −2.44e-6 s (half a sample early: the speculative contact stops the foot
-  // exactly at the surface, and the integrator leads by g·dt·t/2); stance duration
-  // 1.80e-4; hold slip 0 m; slide accel 2.0e-13. The contact is rigid and non-penetrating,
-  // its normal and friction impulses are solved exactly (one isolated contact per sphere),
-  // and Coulomb's mu = foot mu × ground 1.
-  // save()/restore() copies the contact manifolds too: the repeat is bitwise.
-  t.restore_repeat_m = 0.0;
-  // Landing inside the cone: the defaults (1e-9 m, rounding) stand; measured 0 and 0. The
-  // speculative contact stops the foot within its touchdown sample, and the arrival friction
-  // cap (bullet_solver.hpp) makes it stop where its path meets the slope, whatever mu.
-  t.landing_stop_m = 1e-9;
-  t.landing_mu_shift_m = 1e-9;
-  return t;
-}
-
-}  // namespace
-
-INSTANTIATE_TEST_SUITE_P(Bullet, Conformance, ::testing::Values(ConformanceCase{"bullet", bullet_tolerances()}),
+INSTANTIATE_TEST_SUITE_P(Bullet, Conformance, ::testing::Values(ConformanceCase{"bullet"}),
                          CaseName);
 
 // Without the cap, Bullet bounds friction by mu times the speculative step's partial normal
@@ -47,9 +25,9 @@ TEST(BulletLanding, WithoutTheArrivalFrictionCapTheLandingPointDependsOnMu) {
   const FootLanding b = land_foot_on_slope("bullet", 0.8, plain);
   ASSERT_GE(a.touchdown_s, 0.0);
   ASSERT_GE(b.touchdown_s, 0.0);
-  EXPECT_GT(b.rest_along_m - a.rest_along_m, 100.0 * bullet_tolerances().landing_mu_shift_m)
+  EXPECT_GT(b.rest_along_m - a.rest_along_m, 100.0 * find_engine("bullet")->conformance.landing_mu_shift_m)
       << "higher mu should stop the foot further uphill";
-  EXPECT_LE(a.moved_after_touchdown_m, bullet_tolerances().landing_stop_m) << "it still sticks once landed";
+  EXPECT_LE(a.moved_after_touchdown_m, find_engine("bullet")->conformance.landing_stop_m) << "it still sticks once landed";
   RecordProperty("landing_mu_shift_without_cap_m", format_double(b.rest_along_m - a.rest_along_m));
 }
 

@@ -1,3 +1,3 @@
-add_library(hopslope_engine_core STATIC core_engine.cpp)
+add_library(hopslope_engine_core STATIC core_engine.cpp core_tolerances.cpp)
 target_link_libraries(hopslope_engine_core PRIVATE hopslope_engine_iface hopslope_warnings)
 hopslope_conformance_test(core core_conformance_test.cpp)

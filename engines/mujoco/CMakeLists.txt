@@ -9,7 +9,7 @@ if(NOT HOPSLOPE_MUJOCO_INCLUDE_DIR OR NOT HOPSLOPE_MUJOCO_LIBRARY)
   hopslope_engine_unavailable(mujoco "MuJoCo not found (mujoco/mujoco.h, libmujoco)")
 endif()
 
-add_library(hopslope_engine_mujoco STATIC mujoco_engine.cpp)
+add_library(hopslope_engine_mujoco STATIC mujoco_engine.cpp mujoco_tolerances.cpp)
 target_include_directories(hopslope_engine_mujoco SYSTEM PRIVATE ${HOPSLOPE_MUJOCO_INCLUDE_DIR})
 target_link_libraries(hopslope_engine_mujoco PRIVATE hopslope_engine_iface hopslope_warnings
   ${HOPSLOPE_MUJOCO_LIBRARY})

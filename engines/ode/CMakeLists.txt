@@ -28,7 +28,7 @@ if(NOT HOPSLOPE_ODE_IS_DOUBLE)
 endif()
 message(STATUS "hopslope: ODE ${ODE_VERSION} (dDOUBLE)")
 
-add_library(hopslope_engine_ode STATIC ode_engine.cpp)
+add_library(hopslope_engine_ode STATIC ode_engine.cpp ode_tolerances.cpp)
 target_link_libraries(hopslope_engine_ode PRIVATE hopslope_engine_iface hopslope_warnings PkgConfig::ODE)
 hopslope_conformance_test(ode ode_conformance_test.cpp)
 hopslope_raw_bench(ode ode_raw_bench.cpp LIBS PkgConfig::ODE)

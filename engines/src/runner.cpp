@@ -42,12 +42,14 @@ long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metric
 
 RunResult run_scenario(const Scenario& sc, const std::string& engine_name, const RunOptions& opts) {
   // An unknown engine is named before the scenario is checked.
-  if (find_engine(engine_name) == nullptr) create_engine(engine_name, ModelPtr());
+  const EngineSet& engines = opts.engines != nullptr ? *opts.engines : EngineSet::builtin();
+  if (engines.find(engine_name) == nullptr) engines.create(engine_name, ModelPtr());
   return run_model(make_model(sc), engine_name, opts);
 }
 
 RunResult run_model(const ModelPtr& model, const std::string& engine_name, const RunOptions& opts) {
-  std::unique_ptr<Engine> engine = create_engine(engine_name, model);
+  const EngineSet& engines = opts.engines != nullptr ? *opts.engines : EngineSet::builtin();
+  std::unique_ptr<Engine> engine = engines.create(engine_name, model);
   Compensator comp(model);
   const Observation first = engine->observe();
   MetricsAccumulator metrics(model, first);

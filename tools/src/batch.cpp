@@ -15,7 +15,7 @@ int default_jobs() {
 }
 
 std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int jobs, bool progress,
-                                const std::atomic<int>* stop) {
+                                const std::atomic<int>* stop, const EngineSet* engines) {
   std::vector<RunResult> results(requests.size());
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
@@ -29,6 +29,7 @@ std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int job
         RunOptions opts;
         opts.record_trajectory = requests[i].record_trajectory;
         opts.stop = stop;
+        opts.engines = engines;
         results[i] = run_scenario(requests[i].scenario, requests[i].engine, opts);
         const std::size_t k = done.fetch_add(1) + 1;
         if (progress) {

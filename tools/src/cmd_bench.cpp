@@ -47,10 +47,11 @@ void keep_best(bench::Timing& best, long long steps, double wall_s, bool first) 
 }
 
 // One engine case of the benchmark suite; the engine is created before the clock starts.
-Row time_engine(const Scenario& sc, const bench::EngineCase& c, int repeat, const std::atomic<int>* stop) {
+Row time_engine(const EngineSet& es, const Scenario& sc, const bench::EngineCase& c, int repeat,
+                const std::atomic<int>* stop) {
   Row r{c.engine, c.name(), {}, sc.sim.dt_s};
   for (int k = 0; k < repeat; ++k) {
-    bench::EngineCaseRun run(sc, c);
+    bench::EngineCaseRun run(sc, c, &es);
     const auto t0 = std::chrono::steady_clock::now();
     const long long taken = run.run(stop);
     const double wall = seconds_since(t0);
@@ -113,13 +114,14 @@ std::string num(double v) {
 }  // namespace
 
 int cmd_bench(const BenchArgs& a) {
+  const EngineSet& es = engines_of(a.common);
   Scenario sc = load_scenario(a.common.scenario);
   apply_overrides(sc, a.common.sets);
   std::vector<std::string> engines = a.engines;
   if (engines.empty())
-    for (const EngineInfo& e : engine_registry()) engines.emplace_back(e.name);
-  for (const std::string& e : engines) create_engine(e, sc);  // unknown engine or bad option: exit 2 now
-  check_engine_settings_in_run(sc, engines);
+    for (const EngineInfo& e : es.engines()) engines.emplace_back(e.name);
+  for (const std::string& e : engines) es.create(e, sc);  // unknown engine or bad option: exit 2 now
+  es.check_settings_in_run(sc, engines);
   // Bench runs one case at a time (timings); the result folder is opened before the first.
   std::optional<ResultFolder> out;
   if (!a.common.out.empty()) out.emplace(a.common.out, a.common.stop);
@@ -129,7 +131,7 @@ int cmd_bench(const BenchArgs& a) {
   std::vector<Row> rows;
   for (const bench::EngineCase& c : bench::engine_cases(engines)) {
     if (progress) std::fprintf(stderr, "hopslope bench: %s %s\n", c.engine.c_str(), c.name().c_str());
-    rows.push_back(time_engine(sc, c, repeat, a.common.stop));
+    rows.push_back(time_engine(es, sc, c, repeat, a.common.stop));
   }
   if (std::find(engines.begin(), engines.end(), "core") != engines.end()) {
     const std::vector<Row> fast = time_core_fast(sc, repeat);
@@ -145,7 +147,7 @@ int cmd_bench(const BenchArgs& a) {
     const auto on_run = [&](const std::string& e, double dt) {
       if (progress) std::fprintf(stderr, "hopslope bench: accuracy %s dt=%s\n", e.c_str(), format_double(dt).c_str());
     };
-    acc = bench::accuracy_study(engines, s, a.dts_s, on_run, a.common.stop);
+    acc = bench::accuracy_study(engines, s, a.dts_s, on_run, a.common.stop, &es);
     throw_if_stopped(a.common.stop);
   }
 

@@ -54,13 +54,14 @@ void check_run_size(const Scenario& sc, const CommonArgs& c, bool records_trajec
 // taken, its temporary folder created), so that a folder that cannot be written, or one
 // another hopslope is writing, fails before the runs instead of after them.
 std::unique_ptr<ResultFolder> prepare_output(const CommonArgs& c, const RunPlan& plan) {
+  const EngineSet& es = engines_of(c);
   std::vector<std::string> engines;
   for (const RunRequest& r : plan.requests()) {
     if (std::find(engines.begin(), engines.end(), r.engine) != engines.end()) continue;
     engines.push_back(r.engine);
-    create_engine(r.engine, r.scenario);  // throws for an unknown engine (listing them) or a bad setting
+    es.create(r.engine, r.scenario);  // throws for an unknown engine (listing them) or a bad setting
   }
-  for (const RunRequest& r : plan.requests()) check_engine_settings_in_run(r.scenario, engines);
+  for (const RunRequest& r : plan.requests()) es.check_settings_in_run(r.scenario, engines);
   for (const RunRequest& r : plan.requests()) check_run_size(r.scenario, c, r.record_trajectory);
   return c.out.empty() ? nullptr : std::make_unique<ResultFolder>(c.out, c.stop);
 }
@@ -117,6 +118,7 @@ int cmd_run(const RunArgs& a) {
   RunOptions opts;
   opts.record_trajectory = out != nullptr;
   opts.stop = a.common.stop;
+  opts.engines = &engines_of(a.common);
   if (isatty(STDERR_FILENO) != 0) {
     opts.progress = [&](double f) { std::fprintf(stderr, "\rhopslope: %s %3.0f %%", a.engine.c_str(), 100.0 * f); };
   }
@@ -168,7 +170,7 @@ int cmd_paper(const PaperArgs& a) {
       plan.add({a.engine, sc.control.mode, t, r.label}, sc);
     }
   const std::unique_ptr<ResultFolder> out = prepare_output(a.common, plan);
-  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop);
+  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop, &engines_of(a.common));
   throw_if_interrupted(plan, a.common);
 
   const json j = paper_json(p, plan);
@@ -203,7 +205,7 @@ int cmd_compare(const CompareArgs& a) {
   c.engines = a.engines;
   c.tilts_deg = a.tilts_deg;
   if (c.engines.empty())
-    for (const EngineInfo& e : engine_registry()) c.engines.emplace_back(e.name);
+    for (const EngineInfo& e : engines_of(a.common).engines()) c.engines.emplace_back(e.name);
   for (std::size_t i = 0; i < c.engines.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
       if (c.engines[i] == c.engines[k]) throw ParamError("--engines", "'" + c.engines[i] + "' is named twice");
@@ -211,7 +213,7 @@ int cmd_compare(const CompareArgs& a) {
   // runs with mu_kinetic too: the engines that declare one Coulomb mu (EngineCapabilities),
   // which offer "<engine>.use_kinetic_mu". An unknown engine fails in prepare_output().
   for (const std::string& e : c.engines) {
-    const EngineInfo* info = find_engine(e);
+    const EngineInfo* info = engines_of(a.common).find(e);
     if (info != nullptr && info->capabilities.friction == FrictionModel::single_coulomb) c.mu_k_engines.push_back(e);
   }
 
@@ -242,7 +244,7 @@ int cmd_compare(const CompareArgs& a) {
       plan.add(c.mu_k_run(e, mode), s);
     }
   const std::unique_ptr<ResultFolder> out = prepare_output(a.common, plan);
-  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop);
+  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop, &engines_of(a.common));
   throw_if_interrupted(plan, a.common);
 
   json arr = json::array();
@@ -304,10 +306,12 @@ int cmd_params() {
   return 0;
 }
 
-int cmd_engines() {
+int cmd_engines(const CommonArgs& c) {
+  const EngineSet& es = engines_of(c);
   char line[512];
-  for (const EngineInfo& e : engine_registry()) {
-    std::snprintf(line, sizeof line, "%-8s %s\n", e.name, e.description);
+  for (const EngineInfo& e : es.engines()) {
+    const std::string& from = es.origin(e.name);
+    std::snprintf(line, sizeof line, "%-8s %s%s\n", e.name, e.description, from.empty() ? "" : (" [plugin " + from + "]").c_str());
     std::cout << line;
   }
   return 0;

@@ -38,8 +38,8 @@ void RunPlan::add(const RunKey& key, const Scenario& sc, bool record_trajectory)
   fingerprints_.push_back(std::move(fp));
 }
 
-void RunPlan::run(int jobs, bool progress, const std::atomic<int>* stop) {
-  results_ = run_many(requests_, jobs, progress, stop);
+void RunPlan::run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines) {
+  results_ = run_many(requests_, jobs, progress, stop, engines);
 }
 
 const RunResult& RunPlan::result(const RunKey& key) const {

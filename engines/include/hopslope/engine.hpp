@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hopslope/conformance_tolerances.hpp"
 #include "hopslope/hopper.hpp"
 #include "hopslope/model.hpp"
 #include "hopslope/params.hpp"
@@ -88,19 +89,51 @@ struct EngineInfo {
   // Creates the engine for a compiled model (it keeps the pointer); throws ParamError for
   // a bad "<name>.<key>" engine option.
   std::unique_ptr<Engine> (*create)(ModelPtr model);
+  // What the conformance suite holds this engine to (conformance_tolerances.hpp).
+  ConformanceTolerances conformance;
 };
 
 // The engines compiled in, in registration order (core first).
 const std::vector<EngineInfo>& engine_registry();
+
+// A set of engines: the built-in ones, then those loaded from plugins (plugin.hpp,
+// PluginSet). Immutable once built; a command gets the one main() made and passes it down.
+class EngineSet {
+ public:
+  // The engines compiled into this binary.
+  static const EngineSet& builtin();
+  EngineSet() = default;
+  explicit EngineSet(const std::vector<EngineInfo>& engines);
+
+  // Adds an engine; `origin` is where it came from (a plugin's path), shown in messages.
+  // Throws ParamError(origin_key, ...) if its name is taken or not a valid engine name.
+  void add(const EngineInfo& info, const std::string& origin, const std::string& origin_key);
+
+  const std::vector<EngineInfo>& engines() const { return engines_; }
+  // nullptr if not in the set.
+  const EngineInfo* find(std::string_view name) const;
+  // "" for a built-in engine, else the plugin file it came from.
+  const std::string& origin(std::string_view name) const;
+  // Throws ParamError("engine", ...) listing the engines if `name` is unknown, and
+  // ParamError(key, ...) for an engine setting of an engine not in the set. A plugin's
+  // factory that throws anything else is reported as ParamError("--plugin", ...).
+  std::unique_ptr<Engine> create(std::string_view name, ModelPtr model) const;
+  // The same from a scenario, compiled first (make_model validates it).
+  std::unique_ptr<Engine> create(std::string_view name, const Scenario& sc) const;
+  // Throws ParamError(key, ...) for an engine setting ("<engine>.<key>") of an engine that
+  // is not among `engines`, the engines of this run: it would be silently ignored.
+  void check_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines) const;
+
+ private:
+  std::vector<EngineInfo> engines_;
+  std::vector<std::string> origins_;
+};
+
+// The built-in set's find/create/check (tests, benchmarks):
 // nullptr if not built.
 const EngineInfo* find_engine(std::string_view name);
-// Throws ParamError("engine", ...) listing the built engines if `name` is unknown, and
-// ParamError(key, ...) for an engine setting of an engine that is not built.
 std::unique_ptr<Engine> create_engine(std::string_view name, ModelPtr model);
-// The same from a scenario, compiled first (make_model validates it).
 std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc);
-// Throws ParamError(key, ...) for an engine setting ("<engine>.<key>") of an engine that
-// is not among `engines`, the engines of this run: it would be silently ignored.
 void check_engine_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines);
 
 // An engine's settings are a table of rows (engine_options.hpp: EngineOptions).

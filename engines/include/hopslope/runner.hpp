@@ -31,6 +31,9 @@ struct RunOptions {
   // When set, read every kStopCheckSamples samples: non-zero (the signal number) stops
   // the run with status `interrupted`.
   const std::atomic<int>* stop = nullptr;
+  // The engines to create the run's engine from (built-in and plugins); nullptr = the
+  // built-in ones (EngineSet::builtin()).
+  const EngineSet* engines = nullptr;
 };
 
 inline constexpr long long kStopCheckSamples = 4096;

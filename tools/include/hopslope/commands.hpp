@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "hopslope/engine.hpp"
+#include "hopslope/plugin.hpp"
+
 namespace hopslope::cli {
 
 struct CommonArgs {
@@ -17,7 +20,14 @@ struct CommonArgs {
   int jobs = 0;                   // 0 = all cores
   bool yes = false;               // --yes: run more than kMaxSamplesUnconfirmed samples
   const std::atomic<int>* stop = nullptr;  // set by SIGINT/SIGTERM (the signal number)
+  // The built-in engines and those loaded with --plugin (main() owns them); nullptr = built-in.
+  const EngineSet* engines = nullptr;
+  std::vector<std::string> plugins;         // --plugin, as given (main() loads them)
 };
+
+inline const EngineSet& engines_of(const CommonArgs& c) {
+  return c.engines != nullptr ? *c.engines : EngineSet::builtin();
+}
 
 struct RunArgs {
   CommonArgs common;
@@ -54,7 +64,24 @@ int cmd_bench(const BenchArgs& a);
 // Runs a plot script of share/hopslope with `args` (no shell), unless --no-plots.
 void run_plot_script(const CommonArgs& c, const std::string& script, const std::vector<std::string>& args);
 
+// hopslope conformance: the conformance suite (hopslope/conformance.hpp) on one engine,
+// built in or from a plugin, with the tolerances it declares (tools/src/cmd_conformance.cpp).
+struct ConformanceArgs {
+  CommonArgs common;
+  std::string engine;                // empty: the engine of the one --plugin
+  std::vector<std::string> checks;   // empty = all
+};
+int cmd_conformance(const ConformanceArgs& a);
+
+// The plugin folder of this binary's install: <bindir>/../lib/hopslope/plugins.
+std::string install_plugin_dir();
+// Loads each of `specs` (--plugin) into `plugins` and `engines`, then, for each engine
+// name in `wanted` that is neither built in nor loaded, libhopslope_<name>.so from the
+// search path if there is one. Returns the engines loaded, in order. Throws ParamError.
+std::vector<std::string> load_plugins(const std::vector<std::string>& specs, const std::vector<std::string>& wanted,
+                                      PluginSet& plugins, EngineSet& engines);
+
 int cmd_params();
-int cmd_engines();
+int cmd_engines(const CommonArgs& c);
 
 }  // namespace hopslope::cli

@@ -46,7 +46,8 @@ class RunPlan {
   const std::vector<RunKey>& keys() const { return keys_; }
 
   // Runs every planned run once (run_many: `jobs` threads, a progress line per run).
-  void run(int jobs, bool progress, const std::atomic<int>* stop);
+  // Engines from `engines` (nullptr: the built-in ones).
+  void run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines = nullptr);
   bool done() const { return results_.size() == requests_.size() && !requests_.empty(); }
 
   // The result of a planned run, after run(). Throws std::logic_error naming the key if

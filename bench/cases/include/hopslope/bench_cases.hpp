@@ -36,7 +36,8 @@ std::vector<EngineCase> engine_cases(const std::vector<std::string>& engines);
 // built by the constructor, so that a timing covers run() only.
 class EngineCaseRun {
  public:
-  EngineCaseRun(const Scenario& base, const EngineCase& c);  // base with c.control
+  // base with c.control; the engine from `engines` (nullptr: the built-in ones).
+  EngineCaseRun(const Scenario& base, const EngineCase& c, const EngineSet* engines = nullptr);
   // The runner's loop for the case's samples; returns the samples taken (fewer if the
   // robot fell, a health check failed or `stop` was raised).
   long long run(const std::atomic<int>* stop = nullptr);
@@ -83,11 +84,12 @@ struct AccuracyRow {
 // reference, when core is built), recording the body every 1 ms. `on_run(engine, dt)` is
 // called before each run (a progress line); may be empty. Rows per engine, dt ascending.
 // Throws ParamError for a dt that `base` cannot take. Once `stop` is raised it returns
-// the rows finished so far (the caller checks `stop`).
+// the rows finished so far (the caller checks `stop`). Engines come from `engine_set`
+// (nullptr: the built-in ones).
 std::vector<AccuracyRow> accuracy_study(const std::vector<std::string>& engines, const Scenario& base,
                                         const std::vector<double>& dts_s,
                                         const std::function<void(const std::string&, double)>& on_run,
-                                        const std::atomic<int>* stop);
+                                        const std::atomic<int>* stop, const EngineSet* engine_set = nullptr);
 
 // This machine, as key/value pairs (cpu, logical_cpus, kernel, machine, compiler, SIMD).
 std::vector<std::pair<std::string, std::string>> machine_info();

@@ -1,23 +1,13 @@
 #pragma once
-// The engine conformance suite (docs/definition.md §7), run against every built engine.
-// Each engine's folder instantiates it once with that engine's own tolerances:
-//
-//   #include "conformance.hpp"
-//   namespace hopslope::testing {
-//   INSTANTIATE_TEST_SUITE_P(Bullet, Conformance,
-//       ::testing::Values(ConformanceCase{"bullet", {/* tolerances */}}), CaseName);
-//   }
+// The tolerances an engine declares for the conformance suite (docs/definition.md §7;
+// conformance/include/hopslope/conformance.hpp runs it). Every adapter returns its own
+// from <name>_conformance_tolerances() (a plugin: in its EngineInfo), so that the ctest
+// tests and `hopslope conformance` hold it to the same numbers.
 //
 // Every tolerance is absolute in the unit named by its field, or relative where it says
-// "_rel". Write down, beside each value, why the engine needs it (docs/engines.md too).
-#include <gtest/gtest.h>
+// "_rel". Write down, beside each value, why the engine needs it.
 
-#include <ostream>
-#include <string>
-#include <utility>
-#include <vector>
-
-namespace hopslope::testing {
+namespace hopslope {
 
 struct ConformanceTolerances {
   // Free flight (no contact): centre of mass against the exact parabola over 0.2 s.
@@ -70,28 +60,4 @@ inline ConformanceTolerances semi_implicit_euler_tolerances() {
   return t;
 }
 
-// The foot alone dropped onto the slope with Coulomb mu (conformance_suite.cpp; each
-// "set" is a parameter or engine setting for that run, as for --set).
-struct FootLanding {
-  double touchdown_s = -1.0;              // time of the first sample in stance; < 0: never landed
-  double moved_after_touchdown_m = 0.0;   // max |along-slope displacement| over 0.05 s after it
-  double rest_along_m = 0.0;              // along-slope position 0.05 s after it
-  bool stayed_in_stance = false;
-};
-FootLanding land_foot_on_slope(const std::string& engine, double mu,
-                               const std::vector<std::pair<std::string, std::string>>& set = {});
-
-struct ConformanceCase {
-  std::string engine;
-  ConformanceTolerances tol;
-};
-
-inline void PrintTo(const ConformanceCase& c, std::ostream* os) { *os << c.engine; }
-
-class Conformance : public ::testing::TestWithParam<ConformanceCase> {};
-
-inline std::string CaseName(const ::testing::TestParamInfo<ConformanceCase>& info) {
-  return info.param.engine;
-}
-
-}  // namespace hopslope::testing
+}  // namespace hopslope

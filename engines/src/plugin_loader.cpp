@@ -1,0 +1,112 @@
+// Loading engine plugins (plugin.hpp): dlopen(RTLD_NOW | RTLD_LOCAL), the entry point, the
+// ABI check, and the engine added to an EngineSet. Paths are only ever passed to dlopen
+// and stat, never to a shell.
+#include <dlfcn.h>
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hopslope/plugin.hpp"
+
+namespace hopslope {
+namespace {
+
+bool is_regular_file(const std::string& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string last_dl_error() {
+  const char* e = ::dlerror();
+  return e == nullptr ? "unknown error" : e;
+}
+
+}  // namespace
+
+std::vector<std::string> PluginSet::search_path(const std::string& install_plugin_dir) {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("HOPSLOPE_PLUGIN_PATH"); env != nullptr) {
+    std::string s = env;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+      const std::size_t end = s.find(':', start);
+      const std::string d = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      if (!d.empty()) dirs.push_back(d);
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+  }
+  if (!install_plugin_dir.empty()) dirs.push_back(install_plugin_dir);
+  return dirs;
+}
+
+std::string PluginSet::find_in_search_path(const std::string& name) const {
+  if (name.empty() || name.find('/') != std::string::npos) return "";
+  for (const std::string& d : search_path(install_dir_))
+    for (const std::string& f : {"libhopslope_" + name + ".so", name})
+      if (is_regular_file(d + "/" + f)) return d + "/" + f;
+  return "";
+}
+
+std::string PluginSet::load(const std::string& spec, EngineSet& engines, const std::string& key) {
+  if (spec.empty()) throw ParamError(key, "empty plugin path");
+  std::string path;
+  if (spec.find('/') != std::string::npos || is_regular_file(spec)) {
+    path = spec;
+  } else {
+    path = find_in_search_path(spec);
+    if (path.empty()) {
+      std::string dirs;
+      for (const std::string& d : search_path(install_dir_)) dirs += (dirs.empty() ? "" : ":") + d;
+      throw ParamError(key, "no plugin '" + spec + "' (no file of that name here, and no libhopslope_" + spec +
+                                ".so in the plugin search path: " + (dirs.empty() ? "empty" : dirs) +
+                                "; HOPSLOPE_PLUGIN_PATH adds folders)");
+    }
+  }
+  if (!is_regular_file(path)) {
+    const int err = errno;
+    throw ParamError(key, "'" + path + "': " + (err != 0 ? std::strerror(err) : "not a regular file"));
+  }
+  // dlopen() searches the library path for a name without '/': always give it one.
+  std::error_code ec;
+  const std::string abs = std::filesystem::absolute(path, ec).lexically_normal().string();
+  const std::string file = ec ? path : abs;
+  for (const std::string& p : paths_)
+    if (p == file) throw ParamError(key, "'" + path + "' is loaded twice");
+
+  ::dlerror();
+  void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) throw ParamError(key, "'" + path + "' is not a loadable shared library: " + last_dl_error());
+  // From here the library stays loaded, refused or not (see plugin.hpp: never dlclose()d).
+  handles_.push_back(handle);
+
+  ::dlerror();
+  void* sym = ::dlsym(handle, HOPSLOPE_PLUGIN_ENTRY_NAME);
+  if (sym == nullptr)
+    throw ParamError(key, "'" + path + "' is not a hopslope engine plugin: it has no entry point '" +
+                              HOPSLOPE_PLUGIN_ENTRY_NAME + "' (HOPSLOPE_ENGINE_PLUGIN() defines it)");
+  using EntryFn = const PluginEntry* (*)();
+  const auto entry_fn = reinterpret_cast<EntryFn>(sym);
+  const PluginEntry* entry = entry_fn();
+  if (entry == nullptr) throw ParamError(key, "'" + path + "': its entry point returned nothing");
+  if (entry->abi_version != HOPSLOPE_PLUGIN_ABI_VERSION)
+    throw ParamError(key, "'" + path + "' was built for hopslope plugin ABI " + std::to_string(entry->abi_version) +
+                              ", this hopslope " + HOPSLOPE_VERSION_STRING + " has ABI " +
+                              std::to_string(HOPSLOPE_PLUGIN_ABI_VERSION) +
+                              ": rebuild the plugin against this hopslope's installed package");
+  if (entry->layout != plugin_layout())
+    throw ParamError(key, "'" + path + "' was built with hopslope headers whose types differ from this hopslope " +
+                              HOPSLOPE_VERSION_STRING + "'s (ABI " + std::to_string(HOPSLOPE_PLUGIN_ABI_VERSION) +
+                              ", layout fingerprint differs): rebuild the plugin against this hopslope's installed package");
+  if (entry->engine == nullptr) throw ParamError(key, "'" + path + "': its entry point gives no engine");
+  engines.add(*entry->engine, path, key);
+  paths_.push_back(file);
+  return entry->engine->name;
+}
+
+}  // namespace hopslope

@@ -1,0 +1,79 @@
+// Deliberately broken engine plugins for tests/plugin_test.sh, one per compile definition:
+//   BROKEN_ABI      the entry point reports another plugin ABI version
+//   BROKEN_LAYOUT   the entry point reports another layout fingerprint
+//   NO_ENTRY        no entry point at all (a shared library, but not a plugin)
+//   THROWING        a valid plugin whose factory throws (an SDK that fails to start)
+//   CLASH           a valid plugin whose engine is named like a built-in one ("core")
+//   FROZEN          a valid plugin whose engine never moves: it loads, and fails conformance
+#include <memory>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
+
+#include "hopslope/engine_options.hpp"
+#include "hopslope/plugin.hpp"
+
+namespace {
+
+// An engine that stays where it starts (FROZEN): a loadable plugin that is not conforming.
+class FrozenEngine final : public hopslope::Engine {
+ public:
+  explicit FrozenEngine(const hopslope::Model& m) : obs_{0.0, m.start(), hopslope::ContactPhase::flight} {
+    const hopslope::EngineOptions no_options("frozen", {}, m);
+  }
+  std::string_view name() const override { return "frozen"; }
+  void step(const hopslope::Actuation&) override { obs_.time_s += 5e-6; }
+  hopslope::Observation observe() const override { return obs_; }
+  hopslope::ContactReport contact() const override { return {}; }
+  hopslope::EngineSnapshot save() const override { return {obs_.time_s, {}}; }
+  void restore(const hopslope::EngineSnapshot& s) override { obs_.time_s = s.time_s; }
+  std::vector<hopslope::EngineSetting> settings() const override { return {{"frozen.model", "does not move", ""}}; }
+
+ private:
+  hopslope::Observation obs_;
+};
+
+std::unique_ptr<hopslope::Engine> make_engine([[maybe_unused]] hopslope::ModelPtr model) {
+#ifdef FROZEN
+  return std::make_unique<FrozenEngine>(*model);
+#endif
+#ifdef THROWING
+  throw std::runtime_error("simulated failure: the engine library could not start");
+#else
+  return nullptr;  // never called: the other plugins are refused when loaded
+#endif
+}
+
+constexpr const char* kName =
+#if defined(CLASH)
+    "core";
+#elif defined(FROZEN)
+    "frozen";
+#else
+    "broken";
+#endif
+
+hopslope::EngineInfo info() {
+  return {kName, "a deliberately broken plugin (tests)",
+          {hopslope::Integrator::paper_eq1, hopslope::FrictionModel::static_and_kinetic, false, "not modelled"},
+          &make_engine, hopslope::ConformanceTolerances{}};
+}
+
+}  // namespace
+
+#if defined(NO_ENTRY)
+extern "C" __attribute__((visibility("default"))) int hopslope_not_the_entry_point() { return 1; }
+#elif defined(BROKEN_ABI) || defined(BROKEN_LAYOUT)
+extern "C" __attribute__((visibility("default"))) const hopslope::PluginEntry* hopslope_engine_plugin() {
+  static const hopslope::EngineInfo engine = info();
+#ifdef BROKEN_ABI
+  static const hopslope::PluginEntry entry{HOPSLOPE_PLUGIN_ABI_VERSION + 1u, 0u, hopslope::plugin_layout(), "9.9.9", &engine};
+#else
+  static const hopslope::PluginEntry entry{HOPSLOPE_PLUGIN_ABI_VERSION, 0u, hopslope::plugin_layout() + 1u,
+                                           HOPSLOPE_VERSION_STRING, &engine};
+#endif
+  return &entry;
+}
+#else
+HOPSLOPE_ENGINE_PLUGIN(info())
+#endif
