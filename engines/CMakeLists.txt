@@ -25,6 +25,7 @@ add_library(hopslope_engine_api
   src/engine_registry.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp
   src/runner.cpp
+  src/sensing.cpp
   src/health.cpp
   src/metrics.cpp
   src/plugin_loader.cpp

@@ -8,6 +8,7 @@ add_executable(core_tests
   compensator_engines_test.cpp
   params_test.cpp
   determinism_test.cpp
+  sensing_test.cpp
   allocation_test.cpp
   alloc_counter.cpp
 )

@@ -49,5 +49,28 @@ TEST(Allocation, StepLoopAllocatesNothingOnAnyEngine) {
   }
 }
 
+// With the sensing layer on (every knob, delays included) the loop still allocates nothing:
+// its ring buffers are allocated when it is built.
+TEST(Allocation, StepLoopWithSensingLayerAllocatesNothing) {
+  if (!testing::allocation_counting_enabled()) GTEST_SKIP() << "sanitizer build";
+  Scenario sc = load_scenario("slope30");
+  apply_overrides(sc, {"control=both", "sense_pos_noise_m=1e-5", "sense_vel_noise_m_s=1e-3",
+                       "sense_leg_angle_noise_deg=0.01", "sense_leg_rate_noise_deg_per_s=0.1", "contact_miss_prob=1e-4",
+                       "contact_false_prob=1e-5", "sense_delay_s=2e-4", "sense_pos_quantum_m=1e-7",
+                       "sense_vel_quantum_m_s=1e-5", "actuator_delay_s=1e-4", "actuator_bandwidth_Hz=500",
+                       "actuator_quantum_N=1e-4", "seed=7"});
+  auto engine = create_engine("core", sc);
+  Compensator comp(sc);
+  MetricsAccumulator metrics(sc, engine->observe());
+  HealthMonitor health(sc, engine->observe());
+  SensingLayer sensing(sc.sensing, sc.sim.dt_s);
+  ASSERT_EQ(sensing.sense_delay_samples(), 40);
+  const long long before = testing::allocation_count();
+  const long long steps = run_loop(*engine, comp, metrics, 90000, {}, nullptr, 1, &health, &sensing);
+  const long long allocated = testing::allocation_count() - before;
+  EXPECT_EQ(allocated, 0) << allocated << " allocations in " << steps << " steps";
+  EXPECT_GT(steps, 1000);
+}
+
 }  // namespace
 }  // namespace hopslope

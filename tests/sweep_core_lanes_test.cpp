@@ -73,3 +73,30 @@ TEST(SweepCoreLanes, LanesOfDifferentModelsAreRefused) {
 
 }  // namespace
 }  // namespace hopslope
+
+namespace hopslope {
+namespace {
+
+// Lanes with the sensing layer on (noise, contact errors, delays, lag, quantisation, each
+// lane its own seed) still equal their single runs: each lane has its own layer.
+TEST(SweepCoreLanes, SensingLayerLanesEqualSingleRuns) {
+  std::vector<Scenario> cases;
+  const std::vector<std::string> base{"duration_s=0.55", "dt_s=1e-5"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), base.begin(), base.end());
+    return make(extra);
+  };
+  cases.push_back(with({"control=both", "sense_pos_noise_m=1e-4", "seed=1"}));
+  cases.push_back(with({"control=both", "sense_pos_noise_m=1e-4", "seed=2"}));
+  cases.push_back(with({"control=both", "sense_vel_noise_m_s=0.01", "sense_leg_angle_noise_deg=0.2",
+                        "sense_leg_rate_noise_deg_per_s=5", "seed=3"}));
+  cases.push_back(with({"control=step1", "contact_miss_prob=0.01", "contact_false_prob=0.001", "seed=4"}));
+  cases.push_back(with({"control=both", "sense_delay_s=1e-3", "actuator_delay_s=5e-4", "actuator_bandwidth_Hz=200"}));
+  cases.push_back(with({"control=both", "sense_pos_quantum_m=1e-5", "sense_vel_quantum_m_s=1e-3", "actuator_quantum_N=0.01"}));
+  cases.push_back(with({"control=none", "tilt_deg=2", "sense_pos_noise_m=1e-3", "seed=5"}));  // falls
+  cases.push_back(with({"control=both", "tilt_deg=0.5"}));  // the layer off, in the same batch
+  expect_lanes_equal_single_runs(cases, SimdIsa::best);
+}
+
+}  // namespace
+}  // namespace hopslope

@@ -52,6 +52,19 @@ const std::vector<Row>& rows() {
       {{"assumed_mu", "1", "friction coefficient the compensator assumes when limiting its stance force"}, HOPSLOPE_FIELD(control.assumed_mu)},
       {{"friction_use", "1", "fraction of the assumed friction cone the stance command may use, (0, 1]"}, HOPSLOPE_FIELD(control.friction_use)},
       {{"impact_model", "-", "A(phi), B(phi) from: sticking (eq. 4, default) | normal (eq. 10)"}, nullptr},
+      {{"sense_pos_noise_m", "m", "sensing: noise sigma on each axis of the observed body and foot positions"}, HOPSLOPE_FIELD(sensing.pos_noise_m)},
+      {{"sense_vel_noise_m_s", "m/s", "sensing: noise sigma on each axis of the observed body and foot velocities"}, HOPSLOPE_FIELD(sensing.vel_noise_m_s)},
+      {{"sense_leg_angle_noise_deg", "deg", "sensing: noise sigma of the observed leg angle (body turned about the foot)"}, HOPSLOPE_FIELD(sensing.leg_angle_noise_deg)},
+      {{"sense_leg_rate_noise_deg_per_s", "deg/s", "sensing: noise sigma of the observed leg angular rate"}, HOPSLOPE_FIELD(sensing.leg_rate_noise_deg_per_s)},
+      {{"contact_miss_prob", "1", "sensing: per-sample probability that a true stance reads as flight"}, HOPSLOPE_FIELD(sensing.contact_miss_prob)},
+      {{"contact_false_prob", "1", "sensing: per-sample probability that a true flight reads as stance"}, HOPSLOPE_FIELD(sensing.contact_false_prob)},
+      {{"sense_delay_s", "s", "sensing: measurement delay, rounded to whole samples"}, HOPSLOPE_FIELD(sensing.delay_s)},
+      {{"sense_pos_quantum_m", "m", "sensing: observed positions rounded to multiples of this (0 = off)"}, HOPSLOPE_FIELD(sensing.pos_quantum_m)},
+      {{"sense_vel_quantum_m_s", "m/s", "sensing: observed velocities rounded to multiples of this (0 = off)"}, HOPSLOPE_FIELD(sensing.vel_quantum_m_s)},
+      {{"actuator_delay_s", "s", "actuation: command latency, rounded to whole samples"}, HOPSLOPE_FIELD(sensing.actuator_delay_s)},
+      {{"actuator_bandwidth_Hz", "Hz", "actuation: first-order lag cut-off frequency (0 = no lag)"}, HOPSLOPE_FIELD(sensing.actuator_bandwidth_Hz)},
+      {{"actuator_quantum_N", "N", "actuation: command components rounded to multiples of this (0 = off)"}, HOPSLOPE_FIELD(sensing.actuator_quantum_N)},
+      {{"seed", "1", "noise stream of the sensing layer: an integer in [0, 2^53)"}, HOPSLOPE_FIELD(sensing.seed)},
   };
   return table;
 }
@@ -272,6 +285,26 @@ void validate(const Scenario& s) {
   require_positive("friction_use", c.friction_use);
   if (c.friction_use > 1.0) throw ParamError("friction_use", "must be in (0, 1] (got " + format_double(c.friction_use) + ")");
   require_range("friction_use", c.friction_use, 1e-6, 1.0, "");
+  const SensingDef& q = s.sensing;
+  require_range("sense_pos_noise_m", q.pos_noise_m, 0.0, 1.0, "m");
+  require_range("sense_vel_noise_m_s", q.vel_noise_m_s, 0.0, 100.0, "m/s");
+  require_range("sense_leg_angle_noise_deg", q.leg_angle_noise_deg, 0.0, 90.0, "deg");
+  require_range("sense_leg_rate_noise_deg_per_s", q.leg_rate_noise_deg_per_s, 0.0, 1e5, "deg/s");
+  require_range("contact_miss_prob", q.contact_miss_prob, 0.0, 1.0, "");
+  require_range("contact_false_prob", q.contact_false_prob, 0.0, 1.0, "");
+  require_range("sense_pos_quantum_m", q.pos_quantum_m, 0.0, 1.0, "m");
+  require_range("sense_vel_quantum_m_s", q.vel_quantum_m_s, 0.0, 100.0, "m/s");
+  require_range("actuator_bandwidth_Hz", q.actuator_bandwidth_Hz, 0.0, 1e9, "Hz");
+  require_range("actuator_quantum_N", q.actuator_quantum_N, 0.0, 1e5, "N");
+  // A delay is a ring buffer of whole samples, allocated once: at most kMaxDelaySamples.
+  for (const auto& [key, v] : {std::pair<const char*, double>{"sense_delay_s", q.delay_s},
+                               std::pair<const char*, double>{"actuator_delay_s", q.actuator_delay_s}}) {
+    require_range(key, v, 0.0, 10.0, "s");
+    if (v / s.sim.dt_s > kMaxDelaySamples)
+      throw ParamError(key, "is more than " + format_double(kMaxDelaySamples) + " samples of dt_s");
+  }
+  require_range("seed", q.seed, 0.0, 9007199254740991.0, "");
+  if (q.seed != std::floor(q.seed)) throw ParamError("seed", "must be an integer (got " + format_double(q.seed) + ")");
   for (const auto& [key, value] : s.engine_options) {
     if (!std::isfinite(value)) throw ParamError(key, "must be a finite number");
   }

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <new>
+#include <optional>
 
 namespace hopslope {
 
@@ -10,18 +11,23 @@ long long sample_count(const Scenario& sc) { return std::llround(sc.sim.duration
 
 long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metrics, long long steps,
                    const RunOptions& opts, std::vector<TrajectorySample>* trajectory, int decimation,
-                   HealthMonitor* health) {
+                   HealthMonitor* health, SensingLayer* sensing) {
   constexpr long long kProgressMask = (1LL << 17) - 1;
   constexpr long long kStopMask = kStopCheckSamples - 1;
   static_assert((kStopCheckSamples & kStopMask) == 0, "kStopCheckSamples must be a power of two");
   Observation obs = engine.observe();
+  // With a sensing layer the compensator sees `seen` and the engine gets the layer's
+  // actuation; without one (every knob 0) both are exactly what they were.
+  Observation seen;
+  if (sensing != nullptr) seen = sensing->sense(0, obs);
   long long n = 0;
   while (n < steps) {
-    const Actuation act = comp.update(obs);
+    const Actuation act = sensing != nullptr ? sensing->actuate(comp.update(seen)) : comp.update(obs);
     if (health != nullptr && !health->check_command(n + 1, obs.time_s, act)) break;
     engine.step(act);
     ++n;
     obs = engine.observe();
+    if (sensing != nullptr) seen = sensing->sense(n, obs);
     const ContactReport contact = engine.contact();
     if (health != nullptr && !health->check(n, obs, contact, act, engine)) break;
     const bool alive = metrics.add(obs, contact, act);
@@ -55,6 +61,8 @@ RunResult run_model(const ModelPtr& model, const std::string& engine_name, const
   MetricsAccumulator metrics(model, first);
   HealthMonitor health(model, first);
   const long long steps = model->samples();
+  std::optional<SensingLayer> sensing;
+  if (model->scenario().sensing.active()) sensing.emplace(model->scenario().sensing, model->sim().dt_s);
 
   RunResult r;
   r.engine = engine_name;
@@ -71,7 +79,7 @@ RunResult run_model(const ModelPtr& model, const std::string& engine_name, const
   if (health.status() == RunStatus::ok) {
     try {
       taken = run_loop(*engine, comp, metrics, steps, opts, opts.record_trajectory ? &r.trajectory : nullptr,
-                       decimation, &health);
+                       decimation, &health, sensing ? &*sensing : nullptr);
     } catch (const std::bad_alloc&) {
       throw;
     } catch (const std::exception& e) {

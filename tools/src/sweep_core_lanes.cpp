@@ -18,7 +18,11 @@ std::string core_model_key(const Scenario& sc) {
       "drop_height_m",   "tilt_deg",         "foot_x_m",           "leg_stretch_m",   "duration_s",
       "fall_tilt_deg",   "decimation",       "control",            "gamma_kg_per_s",  "stance_window_s",
       "touchdown_angle_deg", "control_rate_hz", "servo_time_s",    "min_horizon_s",   "eq11_flight_weight",
-      "arrive_early_s",  "assumed_mu",       "friction_use",       "impact_model"};
+      "arrive_early_s",  "assumed_mu",       "friction_use",       "impact_model",
+      // The sensing layer (each lane has its own, as run_scenario() does).
+      "sense_pos_noise_m", "sense_vel_noise_m_s", "sense_leg_angle_noise_deg", "sense_leg_rate_noise_deg_per_s",
+      "contact_miss_prob", "contact_false_prob", "sense_delay_s", "sense_pos_quantum_m", "sense_vel_quantum_m_s",
+      "actuator_delay_s", "actuator_bandwidth_Hz", "actuator_quantum_N", "seed"};
   nlohmann::json p = params_json(sc);
   for (const char* k : kNotInModel) {
     if (!p.contains(k)) throw std::logic_error(std::string("core_model_key: '") + k + "' is not a parameter key");
@@ -37,6 +41,8 @@ struct LaneRun {
   std::optional<HealthMonitor> health;
   CoreState start;
   Observation obs;
+  std::optional<SensingLayer> sensing;  // only when a knob acts, as in run_model()
+  Observation seen;                     // what the compensator sees through it
   Actuation act{};
   long long steps = 0;
   bool live = false;
@@ -95,6 +101,10 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
     L.comp.emplace(*L.sc);
     L.start = make_core_state(model, *L.sc);
     L.obs = {L.start.time_s, L.start.s, L.start.phase};
+    if (L.sc->sensing.active()) {
+      L.sensing.emplace(L.sc->sensing, L.sc->sim.dt_s);
+      L.seen = L.sensing->sense(0, L.obs);
+    }
     L.metrics.emplace(*L.sc, L.obs);
     L.health.emplace(*L.sc, L.obs);
     L.steps = sample_count(*L.sc);
@@ -120,7 +130,7 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
     for (std::size_t i = 0; i < run.size(); ++i) {
       LaneRun& L = run[i];
       if (!L.live) continue;
-      L.act = L.comp->update(L.obs);
+      L.act = L.sensing ? L.sensing->actuate(L.comp->update(L.seen)) : L.comp->update(L.obs);
       if (!L.health->check_command(n + 1, L.obs.time_s, L.act)) {
         finish_lane(L, results[i]);
         retire(i);
@@ -137,6 +147,7 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
       if (!L.live) continue;
       const CoreState st = batch.state(i);
       L.obs = {st.time_s, st.s, st.phase};
+      if (L.sensing) L.seen = L.sensing->sense(n, L.obs);
       const ContactReport contact = core_contact(model, st);
       bool end = !L.health->check(n, L.obs, contact, L.act, *L.engine);
       if (!end) end = !L.metrics->add(L.obs, contact, L.act);

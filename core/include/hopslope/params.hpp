@@ -82,6 +82,34 @@ struct ControlDef {
   double friction_use = 0.99;
 };
 
+// The sensing and actuation layer between engine and compensator (docs/realism.md).
+// Every knob is 0 by default, and with all of them 0 the runner bypasses the layer, so a
+// run is bit for bit what it was without it. Noise is Gaussian with the given sigma, drawn
+// from a counter-based generator keyed by `seed` (an integer), the quantity and the sample.
+struct SensingDef {
+  double pos_noise_m = 0.0;          // sigma on each axis of the body and foot positions
+  double vel_noise_m_s = 0.0;        // sigma on each axis of the body and foot velocities
+  double leg_angle_noise_deg = 0.0;  // sigma of a rotation of the body about the foot (leg length kept)
+  double leg_rate_noise_deg_per_s = 0.0; // sigma added to the leg's angular rate (body velocity across the leg)
+  double contact_miss_prob = 0.0;    // per sample: a true stance reads as flight
+  double contact_false_prob = 0.0;   // per sample: a true flight reads as stance
+  double delay_s = 0.0;              // measurement delay, rounded to whole samples
+  double pos_quantum_m = 0.0;        // position readings rounded to multiples of this
+  double vel_quantum_m_s = 0.0;      // velocity readings rounded to multiples of this
+  double actuator_delay_s = 0.0;     // command latency, rounded to whole samples
+  double actuator_bandwidth_Hz = 0.0;  // first-order lag cut-off (0 = none)
+  double actuator_quantum_N = 0.0;   // each command component rounded to multiples of this
+  double seed = 0.0;                 // integer in [0, 2^53): the noise stream
+
+  // Whether any knob acts (the seed alone does not).
+  bool active() const {
+    return pos_noise_m != 0.0 || vel_noise_m_s != 0.0 || leg_angle_noise_deg != 0.0 || leg_rate_noise_deg_per_s != 0.0 ||
+           contact_miss_prob != 0.0 || contact_false_prob != 0.0 || delay_s != 0.0 || pos_quantum_m != 0.0 ||
+           vel_quantum_m_s != 0.0 || actuator_delay_s != 0.0 || actuator_bandwidth_Hz != 0.0 ||
+           actuator_quantum_N != 0.0;
+  }
+};
+
 struct Scenario {
   std::string name = "slope30";
   std::string description;
@@ -90,6 +118,7 @@ struct Scenario {
   InitialDef initial;
   SimDef sim;
   ControlDef control;
+  SensingDef sensing;
   // Engine-specific settings, keyed "<engine>.<setting>" (for example "ode.erp").
   // Each engine validates the keys with its own prefix when it is created.
   std::map<std::string, double> engine_options;
@@ -103,6 +132,8 @@ void validate(const Scenario& s);
 // than kMaxSamplesUnconfirmed per run unless the user confirms with --yes.
 inline constexpr double kMaxSamples = 1e10;
 inline constexpr double kMaxSamplesUnconfirmed = 1e8;
+// The longest sensing or actuator delay, in samples (each a preallocated ring buffer).
+inline constexpr double kMaxDelaySamples = 1e6;
 
 // ---- The flat parameter table: one row per key, shared by the file loader,
 // --set overrides, --help and the JSON echo of every run. ----

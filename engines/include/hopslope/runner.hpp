@@ -10,6 +10,7 @@
 #include "hopslope/engine.hpp"
 #include "hopslope/health.hpp"
 #include "hopslope/metrics.hpp"
+#include "hopslope/sensing.hpp"
 
 namespace hopslope {
 
@@ -71,10 +72,12 @@ RunResult run_model(const ModelPtr& model, const std::string& engine, const RunO
 // steps `steps` samples with the compensator; returns the number of steps taken
 // (fewer if the robot fell, a health check failed or opts.stop was raised). With a
 // health monitor, the sample that fails a check reaches neither the metrics nor the
-// trajectory.
+// trajectory. With a sensing layer (sensing.hpp) the compensator sees its observation
+// and the engine, the health monitor and the metrics get its actuation; the metrics, the
+// health checks and the trajectory always see the engine's true state.
 long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metrics, long long steps,
                    const RunOptions& opts, std::vector<TrajectorySample>* trajectory, int decimation,
-                   HealthMonitor* health = nullptr);
+                   HealthMonitor* health = nullptr, SensingLayer* sensing = nullptr);
 
 long long sample_count(const Scenario& sc);  // duration / dt, rounded
 

@@ -1,0 +1,111 @@
+#include "hopslope/sensing.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace hopslope {
+
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t random_bits(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
+  return mix64(mix64(mix64(seed) ^ stream) ^ counter);
+}
+
+double random_uniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
+  const std::uint64_t b = random_bits(seed, stream, counter) >> 11;  // 53 bits
+  return (static_cast<double>(b) + 0.5) * 0x1.0p-53;
+}
+
+double random_normal(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
+  // Two uniforms of one (stream, counter): the second from the counter's other half-space.
+  const double u1 = random_uniform(seed, stream, 2 * counter);
+  const double u2 = random_uniform(seed, stream, 2 * counter + 1);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+namespace {
+int delay_samples(double delay_s, double dt_s) { return static_cast<int>(std::llround(delay_s / dt_s)); }
+double quantise(double v, double q) { return q > 0.0 ? q * std::nearbyint(v / q) : v; }
+Vec2 quantise(Vec2 v, double q) { return {quantise(v.x, q), quantise(v.z, q)}; }
+}  // namespace
+
+SensingLayer::SensingLayer(const SensingDef& def, double dt_s)
+    : def_(def),
+      seed_(static_cast<std::uint64_t>(def.seed)),
+      lag_gain_(def.actuator_bandwidth_Hz > 0.0 ? -std::expm1(-2.0 * std::numbers::pi * def.actuator_bandwidth_Hz * dt_s)
+                                                : 1.0),
+      sense_delay_(delay_samples(def.delay_s, dt_s)),
+      act_delay_(delay_samples(def.actuator_delay_s, dt_s)),
+      obs_ring_(static_cast<std::size_t>(sense_delay_) + 1),
+      act_ring_(static_cast<std::size_t>(act_delay_) + 1) {}
+
+Observation SensingLayer::measure(long long n, const Observation& truth) const {
+  Observation o = truth;
+  const std::uint64_t k = static_cast<std::uint64_t>(n);
+  auto noise = [&](NoiseStream s, double sigma) {
+    return sigma > 0.0 ? sigma * random_normal(seed_, static_cast<std::uint64_t>(s), k) : 0.0;
+  };
+  HopperState& s = o.state;
+  if (def_.pos_noise_m > 0.0) {
+    s.body_pos_m += Vec2{noise(NoiseStream::body_x, def_.pos_noise_m), noise(NoiseStream::body_z, def_.pos_noise_m)};
+    s.foot_pos_m += Vec2{noise(NoiseStream::foot_x, def_.pos_noise_m), noise(NoiseStream::foot_z, def_.pos_noise_m)};
+  }
+  if (def_.vel_noise_m_s > 0.0) {
+    s.body_vel_m_s += Vec2{noise(NoiseStream::body_vx, def_.vel_noise_m_s), noise(NoiseStream::body_vz, def_.vel_noise_m_s)};
+    s.foot_vel_m_s += Vec2{noise(NoiseStream::foot_vx, def_.vel_noise_m_s), noise(NoiseStream::foot_vz, def_.vel_noise_m_s)};
+  }
+  // The leg angle alpha = atan2(dx, dz) of d = body − foot: its noise turns the body about
+  // the foot by delta (|d| kept); the rate's adds omega·(dz, −dx) to the body's velocity,
+  // which changes the leg rate (dz·ḋx − dx·ḋz)/|d|² by exactly omega and its length rate not at all.
+  if (def_.leg_angle_noise_deg > 0.0) {
+    const double delta = deg_to_rad(noise(NoiseStream::leg_angle, def_.leg_angle_noise_deg));
+    const Vec2 d = s.body_pos_m - s.foot_pos_m;
+    const double c = std::cos(delta), sn = std::sin(delta);
+    s.body_pos_m = s.foot_pos_m + Vec2{c * d.x + sn * d.z, -sn * d.x + c * d.z};
+  }
+  if (def_.leg_rate_noise_deg_per_s > 0.0) {
+    const double omega = deg_to_rad(noise(NoiseStream::leg_rate, def_.leg_rate_noise_deg_per_s));
+    const Vec2 d = s.body_pos_m - s.foot_pos_m;
+    s.body_vel_m_s += omega * Vec2{d.z, -d.x};
+  }
+  if (def_.contact_miss_prob > 0.0 || def_.contact_false_prob > 0.0) {
+    const double u = random_uniform(seed_, static_cast<std::uint64_t>(NoiseStream::contact), k);
+    if (o.phase == ContactPhase::stance && u < def_.contact_miss_prob) o.phase = ContactPhase::flight;
+    else if (o.phase == ContactPhase::flight && u < def_.contact_false_prob) o.phase = ContactPhase::stance;
+  }
+  s.body_pos_m = quantise(s.body_pos_m, def_.pos_quantum_m);
+  s.foot_pos_m = quantise(s.foot_pos_m, def_.pos_quantum_m);
+  s.body_vel_m_s = quantise(s.body_vel_m_s, def_.vel_quantum_m_s);
+  s.foot_vel_m_s = quantise(s.foot_vel_m_s, def_.vel_quantum_m_s);
+  return o;
+}
+
+Observation SensingLayer::sense(long long n, const Observation& truth) {
+  const std::size_t slots = obs_ring_.size();
+  const Observation m = measure(n, truth);
+  if (obs_count_ == 0) {
+    // Before the first delayed reading exists, the robot sees its first one.
+    for (Observation& o : obs_ring_) o = m;
+  }
+  obs_ring_[static_cast<std::size_t>(obs_count_ % static_cast<long long>(slots))] = m;
+  ++obs_count_;
+  // The slot written sense_delay_ samples ago (the oldest one in the ring).
+  return obs_ring_[static_cast<std::size_t>(obs_count_ % static_cast<long long>(slots))];
+}
+
+Actuation SensingLayer::actuate(const Actuation& command) {
+  const std::size_t slots = act_ring_.size();
+  // Before the first command has come through, the actuator gives no force (slots start at 0).
+  act_ring_[static_cast<std::size_t>(act_count_ % static_cast<long long>(slots))] = command;
+  ++act_count_;
+  const Actuation due = act_ring_[static_cast<std::size_t>(act_count_ % static_cast<long long>(slots))];
+  lagged_ = lag_gain_ == 1.0 ? due.force_on_body_N : lagged_ + lag_gain_ * (due.force_on_body_N - lagged_);
+  return {quantise(lagged_, def_.actuator_quantum_N)};
+}
+
+}  // namespace hopslope
