@@ -244,3 +244,40 @@ TEST(Sensing, KnobsAreRangeChecked) {
 
 }  // namespace
 }  // namespace hopslope
+
+namespace hopslope {
+namespace {
+
+// The compensator's beliefs: by default the world's values to the bit; when set, the
+// compensator acts on them (and only the compensator: the world stays as it was).
+TEST(Beliefs, DefaultsAreTheWorldAndEachBeliefChangesTheCommand) {
+  Scenario sc = load_scenario("slope30");
+  apply_overrides(sc, {"duration_s=0.6", "dt_s=1e-5", "control=both"});
+  const ModelPtr m = make_model(sc);
+  EXPECT_EQ(m->believed_slope().phi_rad, m->slope().phi_rad);
+  EXPECT_EQ(m->believed_slope().normal, m->slope().normal);
+  EXPECT_EQ(m->believed_hopper().body_mass_kg, m->hopper().body_mass_kg);
+  EXPECT_EQ(m->believed_hopper().spring_k_N_per_m, m->hopper().spring_k_N_per_m);
+  RunOptions o;
+  o.record_trajectory = true;
+  const std::string told = result_text(run_scenario(sc, "core", o));
+  for (const char* belief : {"assumed_slope_error_deg=2", "assumed_body_mass_kg=0.1", "assumed_foot_mass_kg=0.006",
+                             "assumed_spring_k_N_per_m=550"}) {
+    Scenario b = sc;
+    apply_overrides(b, {belief});
+    const ModelPtr mb = make_model(b);
+    EXPECT_EQ(mb->slope().phi_rad, m->slope().phi_rad) << belief;  // the world is unchanged
+    EXPECT_EQ(mb->hopper().body_mass_kg, m->hopper().body_mass_kg) << belief;
+    EXPECT_NE(result_text(run_scenario(b, "core", o)), told) << belief;
+  }
+  Scenario b = sc;
+  apply_overrides(b, {"assumed_slope_error_deg=-30"});  // believes the slope is flat
+  EXPECT_EQ(make_model(b)->believed_slope().phi_rad, 0.0);
+  for (const char* bad : {"assumed_slope_error_deg=60", "assumed_body_mass_kg=-1", "assumed_spring_k_N_per_m=-5"}) {
+    Scenario x = sc;
+    EXPECT_THROW(apply_overrides(x, {bad}), ParamError) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace hopslope

@@ -49,15 +49,28 @@ double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, do
   return std::max(0.0, (vn + std::sqrt(disc)) / gn);
 }
 
+namespace {
+// The compensator's hop cycle reads phases with what it believes: hop_cycle_def() of the
+// world, with the believed slope and the bounce time of the believed body and spring
+// (the same expression as hop_cycle_def's, so by default the same bits).
+HopCycleDef believed_cycle_def(const Model& m) {
+  HopCycleDef d = hop_cycle_def(m.scenario());
+  const HopperDef& h = m.believed_hopper();
+  d.bounce_max_s = 0.25 * std::numbers::pi * std::sqrt(h.body_mass_kg / h.spring_k_N_per_m);
+  d.slope = m.believed_slope();
+  return d;
+}
+}  // namespace
+
 Compensator::Compensator(ModelPtr model)
     : model_(std::move(model)),
       def_(model_->control()),
-      hopper_(model_->hopper()),
-      slope_(model_->slope()),
+      hopper_(model_->believed_hopper()),  // what the robot believes, not the world
+      slope_(model_->believed_slope()),
       gravity_m_s2_(model_->gravity_m_s2()),
       restitution_(model_->ground().restitution),
       control_period_s_(def_.rate_hz > 0.0 ? 1.0 / def_.rate_hz : 0.0),
-      cycle_(hop_cycle_def(model_->scenario())) {
+      cycle_(believed_cycle_def(*model_)) {
   // Half a period of the body on the pinned spring: the stance time of an ideal hop,
   // used until the first stance has been measured.
   predicted_stance_s_ = std::numbers::pi * std::sqrt(hopper_.body_mass_kg / std::max(hopper_.spring_k_N_per_m, 1e-12));

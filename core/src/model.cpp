@@ -16,7 +16,15 @@ Model::Model(Key, const Scenario& sc)
     : sc_(sc),
       slope_(Slope::from_degrees(sc.ground.slope_deg)),
       start_(initial_state(sc)),
-      samples_(std::llround(sc.sim.duration_s / sc.sim.dt_s)) {}
+      samples_(std::llround(sc.sim.duration_s / sc.sim.dt_s)),
+      believed_hopper_(sc.hopper),
+      // slope_deg + 0.0 is slope_deg exactly: by default the belief is the world, bit for bit.
+      believed_slope_(Slope::from_degrees(sc.ground.slope_deg + sc.control.assumed_slope_error_deg)) {
+  const ControlDef& c = sc.control;
+  if (c.assumed_body_mass_kg > 0.0) believed_hopper_.body_mass_kg = c.assumed_body_mass_kg;
+  if (c.assumed_foot_mass_kg > 0.0) believed_hopper_.foot_mass_kg = c.assumed_foot_mass_kg;
+  if (c.assumed_spring_k_N_per_m > 0.0) believed_hopper_.spring_k_N_per_m = c.assumed_spring_k_N_per_m;
+}
 
 const double* Model::engine_option(std::string_view engine, std::string_view key) const {
   std::string full;

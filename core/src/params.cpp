@@ -51,6 +51,10 @@ const std::vector<Row>& rows() {
       {{"arrive_early_s", "s", "step 1 reaches alpha_d* this long before the predicted touchdown, then holds it"}, HOPSLOPE_FIELD(control.arrive_early_s)},
       {{"assumed_mu", "1", "friction coefficient the compensator assumes when limiting its stance force"}, HOPSLOPE_FIELD(control.assumed_mu)},
       {{"friction_use", "1", "fraction of the assumed friction cone the stance command may use, (0, 1]"}, HOPSLOPE_FIELD(control.friction_use)},
+      {{"assumed_slope_error_deg", "deg", "compensator's belief: slope phi it assumes = slope_deg + this (0 = told the slope)"}, HOPSLOPE_FIELD(control.assumed_slope_error_deg)},
+      {{"assumed_body_mass_kg", "kg", "compensator's belief: body mass it assumes (0 = body_mass_kg)"}, HOPSLOPE_FIELD(control.assumed_body_mass_kg)},
+      {{"assumed_foot_mass_kg", "kg", "compensator's belief: foot mass it assumes (0 = foot_mass_kg)"}, HOPSLOPE_FIELD(control.assumed_foot_mass_kg)},
+      {{"assumed_spring_k_N_per_m", "N/m", "compensator's belief: leg stiffness it assumes (0 = spring_k_N_per_m)"}, HOPSLOPE_FIELD(control.assumed_spring_k_N_per_m)},
       {{"impact_model", "-", "A(phi), B(phi) from: sticking (eq. 4, default) | normal (eq. 10)"}, nullptr},
       {{"sense_pos_noise_m", "m", "sensing: noise sigma on each axis of the observed body and foot positions"}, HOPSLOPE_FIELD(sensing.pos_noise_m)},
       {{"sense_vel_noise_m_s", "m/s", "sensing: noise sigma on each axis of the observed body and foot velocities"}, HOPSLOPE_FIELD(sensing.vel_noise_m_s)},
@@ -285,6 +289,15 @@ void validate(const Scenario& s) {
   require_positive("friction_use", c.friction_use);
   if (c.friction_use > 1.0) throw ParamError("friction_use", "must be in (0, 1] (got " + format_double(c.friction_use) + ")");
   require_range("friction_use", c.friction_use, 1e-6, 1.0, "");
+  require_range("assumed_slope_error_deg", c.assumed_slope_error_deg, -89.0, 89.0, "deg");
+  if (std::abs(g.slope_deg + c.assumed_slope_error_deg) >= 90.0)
+    throw ParamError("assumed_slope_error_deg", "the believed slope slope_deg + this must be in (-90, 90) degrees");
+  for (const auto& [key, v] : {std::pair<const char*, double>{"assumed_body_mass_kg", c.assumed_body_mass_kg},
+                               std::pair<const char*, double>{"assumed_foot_mass_kg", c.assumed_foot_mass_kg}}) {
+    if (v != 0.0) require_range(key, v, 1e-4, 1e3, "kg (or 0: the world's)");
+  }
+  if (c.assumed_spring_k_N_per_m != 0.0)
+    require_range("assumed_spring_k_N_per_m", c.assumed_spring_k_N_per_m, 1e-6, 1e7, "N/m (or 0: the world's)");
   const SensingDef& q = s.sensing;
   require_range("sense_pos_noise_m", q.pos_noise_m, 0.0, 1.0, "m");
   require_range("sense_vel_noise_m_s", q.vel_noise_m_s, 0.0, 100.0, "m/s");

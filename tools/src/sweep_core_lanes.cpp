@@ -19,6 +19,7 @@ std::string core_model_key(const Scenario& sc) {
       "fall_tilt_deg",   "decimation",       "control",            "gamma_kg_per_s",  "stance_window_s",
       "touchdown_angle_deg", "control_rate_hz", "servo_time_s",    "min_horizon_s",   "eq11_flight_weight",
       "arrive_early_s",  "assumed_mu",       "friction_use",       "impact_model",
+      "assumed_slope_error_deg", "assumed_body_mass_kg", "assumed_foot_mass_kg", "assumed_spring_k_N_per_m",
       // The sensing layer (each lane has its own, as run_scenario() does).
       "sense_pos_noise_m", "sense_vel_noise_m_s", "sense_leg_angle_noise_deg", "sense_leg_rate_noise_deg_per_s",
       "contact_miss_prob", "contact_false_prob", "sense_delay_s", "sense_pos_quantum_m", "sense_vel_quantum_m_s",

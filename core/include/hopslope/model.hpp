@@ -53,6 +53,12 @@ class Model {
   double dt_s() const { return sc_.sim.dt_s; }
   double gravity_m_s2() const { return sc_.sim.gravity_m_s2; }
 
+  // What the compensator believes (docs/realism.md): the world's hopper and slope with
+  // the assumed_* parameters of ControlDef put in. With their defaults (0) these are
+  // copies of hopper() and slope(), equal bit for bit.
+  const HopperDef& believed_hopper() const { return believed_hopper_; }
+  const Slope& believed_slope() const { return believed_slope_; }
+
   // The engine setting "<engine>.<key>" if the scenario sets it, else nullptr.
   const double* engine_option(std::string_view engine, std::string_view key) const;
 
@@ -61,6 +67,8 @@ class Model {
   Slope slope_;
   HopperState start_;
   long long samples_;
+  HopperDef believed_hopper_;
+  Slope believed_slope_;
 };
 
 }  // namespace hopslope

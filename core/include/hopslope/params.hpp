@@ -80,6 +80,14 @@ struct ControlDef {
   // estimate of the foot's force comes from its own model of the hopper.
   double assumed_mu = 0.6;
   double friction_use = 0.99;
+  // What the compensator believes of the robot and the slope, where it differs from the
+  // world (docs/realism.md). 0 means "the world's value": the masses and the spring are
+  // positive in the world, so 0 is free, and the slope belief is the world's slope plus
+  // an error, so that the default (error 0) is the world's slope to the bit.
+  double assumed_slope_error_deg = 0.0;  // believed phi = slope_deg + this
+  double assumed_body_mass_kg = 0.0;     // 0: body_mass_kg
+  double assumed_foot_mass_kg = 0.0;     // 0: foot_mass_kg
+  double assumed_spring_k_N_per_m = 0.0; // 0: spring_k_N_per_m
 };
 
 // The sensing and actuation layer between engine and compensator (docs/realism.md).
