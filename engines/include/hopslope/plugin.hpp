@@ -22,7 +22,7 @@
 #include "hopslope/engine.hpp"
 #include "hopslope/version.hpp"  // HOPSLOPE_VERSION_STRING (generated)
 
-#define HOPSLOPE_PLUGIN_ABI_VERSION 1u
+#define HOPSLOPE_PLUGIN_ABI_VERSION 2u
 #define HOPSLOPE_PLUGIN_ENTRY_NAME "hopslope_engine_plugin"
 
 namespace hopslope {
