@@ -115,7 +115,7 @@ mkdir -p "$tmp/pp"
 cp "$dir/libhopslope_broken_abi.so" "$tmp/pp/libhopslope_core_plugin.so"
 HOPSLOPE_PLUGIN_PATH="$tmp/pp" "$bin" conformance --engine core_plugin > /dev/null 2> "$tmp/err"
 check "HOPSLOPE_PLUGIN_PATH is searched first (exit 2)" test $? -eq 2
-check "HOPSLOPE_PLUGIN_PATH is searched first (its file)" grep -q "pp/libhopslope_core_plugin.so' was built for hopslope plugin ABI 2" "$tmp/err"
+check "HOPSLOPE_PLUGIN_PATH is searched first (its file)" grep -q "pp/libhopslope_core_plugin.so' was built for hopslope plugin ABI 3" "$tmp/err"
 cp "$good" "$tmp/pp/libhopslope_core_plugin.so"
 HOPSLOPE_PLUGIN_PATH="/nonexistent:$tmp/pp" "$bin" run --engine core_plugin --set duration_s=0.05 > "$tmp/run.txt" 2>&1
 check "run --engine finds a plugin in HOPSLOPE_PLUGIN_PATH" test $? -eq 0
