@@ -26,17 +26,6 @@ bool is_path(const std::string& s) {
   return s.find('/') != std::string::npos || (s.size() > 5 && s.substr(s.size() - 5) == ".json");
 }
 
-// Text from a file or the command line as it may appear in a one-line message: control
-// characters shown as '?', at most `max` bytes.
-std::string printable(std::string_view s, std::size_t max = 200) {
-  std::string out;
-  for (const char c : s.substr(0, max)) {
-    const auto u = static_cast<unsigned char>(c);
-    out += (u < 0x20 || u == 0x7f) ? '?' : c;
-  }
-  if (s.size() > max) out += "...";
-  return out;
-}
 
 bool has_control_char(std::string_view s) {
   for (const char c : s) {
@@ -351,6 +340,16 @@ void apply_overrides(Scenario& sc, const std::vector<std::string>& assignments) 
 
 ScenarioSet load_scenario_set(const std::string& name_or_path, const std::vector<std::string>& overrides) {
   return scenario_set_from_json(read_json(name_or_path), name_or_path, overrides);
+}
+
+std::string printable(std::string_view s, std::size_t max) {
+  std::string out;
+  for (const char c : s.substr(0, max)) {
+    const auto u = static_cast<unsigned char>(c);
+    out += (u < 0x20 || u == 0x7f) ? '?' : c;
+  }
+  if (s.size() > max) out += "...";
+  return out;
 }
 
 }  // namespace hopslope

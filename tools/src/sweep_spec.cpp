@@ -30,16 +30,6 @@ namespace {
 
 constexpr std::size_t kMaxSpecBytes = 1 << 20;
 
-std::string printable(std::string_view s, std::size_t max = 120) {
-  std::string out;
-  for (const char c : s.substr(0, max)) {
-    const auto u = static_cast<unsigned char>(c);
-    out += (u < 0x20 || u == 0x7f) ? '?' : c;
-  }
-  if (s.size() > max) out += "...";
-  return out;
-}
-
 struct SpecError {
   std::string where;
   [[noreturn]] void operator()(const std::string& why) const { throw ParamError(where, why); }

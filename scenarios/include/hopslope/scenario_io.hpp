@@ -4,12 +4,17 @@
 // the same definition. A path (anything ending in .json) loads that file instead.
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "hopslope/params.hpp"
 
 namespace hopslope {
+
+// Text from a file or the command line as it may appear in a one-line message: control
+// characters shown as '?', at most `max` bytes (then "...").
+std::string printable(std::string_view s, std::size_t max = 200);
 
 // Names of the embedded scenarios and scenario sets.
 std::vector<std::string> builtin_scenarios();
