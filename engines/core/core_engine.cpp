@@ -2,6 +2,7 @@
 // hopslope_core's core_step(), the same shape as every other engine.
 #include <memory>
 
+#include "hopslope/core_contact.hpp"
 #include "hopslope/core_model.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/engine_options.hpp"
@@ -24,15 +25,7 @@ class CoreEngine final : public Engine {
     return {state_.time_s, state_.s, state_.phase};
   }
 
-  ContactReport contact() const override {
-    ContactReport r;
-    r.normal_force_N = state_.normal_force_N;
-    const double c = model_.slope.clearance(state_.s.foot_pos_m, model_.hopper.foot_radius_m);
-    r.penetration_m = c < 0.0 ? -c : 0.0;
-    // The body is a point mass here; it "touches" when its sphere would.
-    r.body_touched_ground = model_.slope.clearance(state_.s.body_pos_m, model_.hopper.body_radius_m) <= 0.0;
-    return r;
-  }
+  ContactReport contact() const override { return core_contact_report(model_, state_); }
 
   // The one snapshot format (snapshot.hpp): the header, then the state and the phase.
   EngineSnapshot save() const override {

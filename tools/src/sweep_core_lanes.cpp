@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "hopslope/core_contact.hpp"
 #include "hopslope/report.hpp"
 
 namespace hopslope {
@@ -48,15 +49,6 @@ struct LaneRun {
   long long steps = 0;
   bool live = false;
 };
-
-ContactReport core_contact(const CoreModel& m, const CoreState& st) {
-  ContactReport r;
-  r.normal_force_N = st.normal_force_N;
-  const double c = m.slope.clearance(st.s.foot_pos_m, m.hopper.foot_radius_m);
-  r.penetration_m = c < 0.0 ? -c : 0.0;
-  r.body_touched_ground = m.slope.clearance(st.s.body_pos_m, m.hopper.body_radius_m) <= 0.0;
-  return r;
-}
 
 // run_scenario()'s ending: status, metrics to the last healthy sample, telemetry, health.
 void finish_lane(LaneRun& L, RunResult& r) {
@@ -149,7 +141,7 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
       const CoreState st = batch.state(i);
       L.obs = {st.time_s, st.s, st.phase};
       if (L.sensing) L.seen = L.sensing->sense(n, L.obs);
-      const ContactReport contact = core_contact(model, st);
+      const ContactReport contact = core_contact_report(model, st);
       bool end = !L.health->check(n, L.obs, contact, L.act, *L.engine);
       if (!end) end = !L.metrics->add(L.obs, contact, L.act);
       if (!end && check_stop) {  // run_loop checks the stop flag before its loop condition
