@@ -8,7 +8,9 @@
 #     `std::unique_ptr<hopslope::Engine> hopslope::make_<name>_engine(hopslope::ModelPtr)` and
 #     its declaration `hopslope::EngineCapabilities hopslope::<name>_engine_capabilities()`,
 #     the tolerances it declares for the conformance suite,
-#     `hopslope::ConformanceTolerances hopslope::<name>_conformance_tolerances()`, and
+#     `hopslope::ConformanceTolerances hopslope::<name>_conformance_tolerances()`, its
+#     option table `std::span<const hopslope::OptionSpec> hopslope::<name>_engine_options()`
+#     (empty if it has no settings), and
 #     should call hopslope_conformance_test(<name> [<source>]) for its conformance test.
 #   - If the folder's CMakeLists sets HOPSLOPE_ENGINE_<NAME>_AVAILABLE to FALSE in the
 #     parent scope (SDK not found), the engine is skipped with a message.
@@ -137,8 +139,9 @@ if(_n GREATER 0)
     string(APPEND _decls "std::unique_ptr<Engine> make_${_name}_engine(ModelPtr model);\n")
     string(APPEND _decls "EngineCapabilities ${_name}_engine_capabilities();\n")
     string(APPEND _decls "ConformanceTolerances ${_name}_conformance_tolerances();\n")
+    string(APPEND _decls "std::span<const OptionSpec> ${_name}_engine_options();\n")
     string(APPEND _rows "      {\"${_name}\", \"${_desc}\", ${_name}_engine_capabilities(), &make_${_name}_engine,\n")
-    string(APPEND _rows "       ${_name}_conformance_tolerances()},\n")
+    string(APPEND _rows "       ${_name}_conformance_tolerances(), ${_name}_engine_options()},\n")
   endforeach()
 endif()
 configure_file(src/engine_registry_generated.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp @ONLY)

@@ -20,6 +20,20 @@ for opt in --engines --tilts --scenario --set --json --out; do
 done
 "$bin" params > "$tmp/params.txt"
 check "params lists slope_deg" grep -q '^slope_deg ' "$tmp/params.txt"
+check "params lists an engine setting with its bounds" grep -q '^ode\.erp .* must be in \[0, 1\]' "$tmp/params.txt"
+# Every built-in engine's settings are listed, and each listed key with a numeric default is
+# one that engine accepts (set to that default, a short run succeeds).
+for e in $("$bin" engines | awk '{print $1}'); do
+  check "params lists $e's settings (or says it has none)" grep -q "^$e\.\|^$e: no settings" "$tmp/params.txt"
+done
+n_keys=0
+while read -r key unit default rest; do
+  case "$default" in *[!0-9.e+-]*|'') continue ;; esac
+  "$bin" run --engine "${key%%.*}" --set "$key=$default" --set duration_s=0.002 > /dev/null 2> "$tmp/stderr"
+  check "$key=$default (its listed default) is accepted" test $? -eq 0
+  n_keys=$((n_keys + 1))
+done < <(grep '^[a-z_]*\.[a-z_]* ' "$tmp/params.txt" | awk '$2 ~ /^[0-9]/ {print $1, "-", $2} $2 !~ /^[0-9]/ {print $1, $2, $3}')
+check "at least 20 engine settings were tried (got $n_keys)" test "$n_keys" -ge 20
 
 # Bad input: exit 2, one message naming the parameter, nothing written.
 bad() {  # bad KEY VALUE EXPECTED_WORD

@@ -9,6 +9,9 @@ bin=$1
 dir=$2
 good=$3
 . "$(dirname "$0")/shell_harness.sh"
+# The ABI this hopslope has, from its header; the broken-ABI plugin is built for one more.
+abi=$(sed -n 's/^#define HOPSLOPE_PLUGIN_ABI_VERSION \([0-9]*\)u$/\1/p' "$(dirname "$0")/../engines/include/hopslope/plugin.hpp")
+check "the ABI version is read from plugin.hpp (got '$abi')" test -n "$abi"
 export -n HOPSLOPE_PLUGIN_PATH 2>/dev/null; unset HOPSLOPE_PLUGIN_PATH
 
 "$bin" conformance --help > "$tmp/help.txt" 2>&1
@@ -96,7 +99,7 @@ refused missing "No such file or directory" "$tmp/no_such_plugin.so"
 refused not_a_library "is not a loadable shared library" "$tmp/libhopslope_text.so"
 refused directory "not a regular file\|Is a directory" "$tmp"
 refused no_entry "it has no entry point 'hopslope_engine_plugin'" "$dir/libhopslope_no_entry.so"
-refused abi "was built for hopslope plugin ABI 3, this hopslope .* has ABI 2" "$dir/libhopslope_broken_abi.so"
+refused abi "was built for hopslope plugin ABI $((abi + 1)), this hopslope .* has ABI $abi" "$dir/libhopslope_broken_abi.so"
 refused layout "layout fingerprint differs" "$dir/libhopslope_broken_layout.so"
 refused clash "engine 'core' (from .*libhopslope_clash.so) clashes with the built-in engine" "$dir/libhopslope_clash.so"
 run_engine=broken refused throwing "engine 'broken' from .*: its factory failed: simulated failure" "$dir/libhopslope_throwing.so"
@@ -115,7 +118,7 @@ mkdir -p "$tmp/pp"
 cp "$dir/libhopslope_broken_abi.so" "$tmp/pp/libhopslope_core_plugin.so"
 HOPSLOPE_PLUGIN_PATH="$tmp/pp" "$bin" conformance --engine core_plugin > /dev/null 2> "$tmp/err"
 check "HOPSLOPE_PLUGIN_PATH is searched first (exit 2)" test $? -eq 2
-check "HOPSLOPE_PLUGIN_PATH is searched first (its file)" grep -q "pp/libhopslope_core_plugin.so' was built for hopslope plugin ABI 3" "$tmp/err"
+check "HOPSLOPE_PLUGIN_PATH is searched first (its file)" grep -q "pp/libhopslope_core_plugin.so' was built for hopslope plugin ABI $((abi + 1))" "$tmp/err"
 cp "$good" "$tmp/pp/libhopslope_core_plugin.so"
 HOPSLOPE_PLUGIN_PATH="/nonexistent:$tmp/pp" "$bin" run --engine core_plugin --set duration_s=0.05 > "$tmp/run.txt" 2>&1
 check "run --engine finds a plugin in HOPSLOPE_PLUGIN_PATH" test $? -eq 0

@@ -279,7 +279,11 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
                    "Exit status: 0 every check passed, 1 a check failed, 2 bad input (an unknown engine, a plugin "
                    "that cannot be loaded).");
 
-  CLI::App* params_cmd = app.add_subcommand("params", "list every scenario parameter with its unit and slope30 value");
+  CLI::App* params_cmd = app.add_subcommand(
+      "params", "list every scenario parameter with its unit and slope30 value, then every engine's settings "
+                "(<engine>.<key>) with default, bounds, unit and meaning");
+  cli::CommonArgs params_args;
+  add_plugin_option(params_cmd, params_args);
   cli::CommonArgs engines_args;
   CLI::App* engines_cmd = app.add_subcommand("engines", "list the engines built into this binary (and those of --plugin)");
   add_plugin_option(engines_cmd, engines_args);
@@ -305,7 +309,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
     };
     for (const Use& u : {Use{run_cmd, &run.common, {run.engine}}, Use{paper_cmd, &paper.common, {paper.engine}},
                          Use{compare_cmd, &compare.common, compare.engines}, Use{bench_cmd, &bench.common, bench.engines},
-                         Use{conf_cmd, &conf.common, {conf.engine}}, Use{engines_cmd, &engines_args, {}}}) {
+                         Use{conf_cmd, &conf.common, {conf.engine}}, Use{engines_cmd, &engines_args, {}},
+                         Use{params_cmd, &params_args, {}}}) {
       if (!*u.cmd) continue;
       const std::vector<std::string> loaded = cli::load_plugins(u.common->plugins, u.wanted, plugins, engines);
       u.common->engines = &engines;
@@ -319,7 +324,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
     if (*paper_cmd) return cli::cmd_paper(paper);
     if (*compare_cmd) return cli::cmd_compare(compare);
     if (*bench_cmd) return cli::cmd_bench(bench);
-    if (*params_cmd) return cli::cmd_params();
+    if (*params_cmd) return cli::cmd_params(params_args);
     if (*conf_cmd) return cli::cmd_conformance(conf);
     if (*engines_cmd) return cli::cmd_engines(engines_args);
     if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, rc)) return rc;

@@ -103,6 +103,8 @@ EngineCapabilities bullet_engine_capabilities() {
           "the bullet adapter supports only 0 (plastic contact, like the core)"};
 }
 
+std::span<const OptionSpec> bullet_engine_options() { return bullet::kOptions; }
+
 std::unique_ptr<Engine> make_bullet_engine(ModelPtr model) { return std::make_unique<BulletEngine>(std::move(model)); }
 
 }  // namespace hopslope

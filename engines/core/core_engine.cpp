@@ -71,6 +71,9 @@ EngineCapabilities core_engine_capabilities() {
   return {Integrator::paper_eq1, FrictionModel::static_and_kinetic, false, kCoreNoRestitution};
 }
 
+// The core has no settings: every modelling choice is a scenario parameter.
+std::span<const OptionSpec> core_engine_options() { return {}; }
+
 std::unique_ptr<Engine> make_core_engine(ModelPtr model) { return std::make_unique<CoreEngine>(*model); }
 
 }  // namespace hopslope

@@ -181,6 +181,8 @@ EngineCapabilities mujoco_engine_capabilities() {
           "mujoco has no restitution coefficient; only 0 is supported (the contact is an overdamped soft constraint)"};
 }
 
+std::span<const OptionSpec> mujoco_engine_options() { return mujoco::kOptions; }
+
 std::unique_ptr<Engine> make_mujoco_engine(ModelPtr model) { return std::make_unique<MujocoEngine>(std::move(model)); }
 
 }  // namespace hopslope

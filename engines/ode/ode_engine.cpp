@@ -177,6 +177,8 @@ EngineCapabilities ode_engine_capabilities() {
   return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, true, ""};
 }
 
+std::span<const OptionSpec> ode_engine_options() { return ode::kOptions; }
+
 std::unique_ptr<Engine> make_ode_engine(ModelPtr model) { return std::make_unique<OdeEngine>(std::move(model)); }
 
 }  // namespace hopslope

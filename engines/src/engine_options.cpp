@@ -9,13 +9,13 @@
 namespace hopslope {
 namespace {
 
-std::string bounds_text(const OptionSpec& o) {
-  const std::string unit = *o.unit != '\0' ? std::string(" ") + o.unit : std::string();
-  if (o.type == OptionType::flag) return "must be 0 or 1";
-  const std::string what = o.type == OptionType::integer ? "an integer " : "";
-  if (std::isinf(o.hi)) return "must be " + what + (o.lo_open ? "> " : ">= ") + format_double(o.lo) + unit;
-  return "must be " + what + "in " + (o.lo_open ? "(" : "[") + format_double(o.lo) + ", " + format_double(o.hi) + "]" +
-         unit;
+// The name of value v of an enumerated row (o.names), or v as a number.
+std::string value_text(const OptionSpec& o, double v) {
+  if (o.names == nullptr) return format_double(v);
+  std::string_view names = o.names;
+  for (int n = static_cast<int>(v); n > 0 && names.find(' ') != std::string_view::npos; --n)
+    names.remove_prefix(names.find(' ') + 1);
+  return std::string(names.substr(0, names.find(' ')));
 }
 
 bool within(const OptionSpec& o, double v) {
@@ -25,6 +25,26 @@ bool within(const OptionSpec& o, double v) {
 }
 
 }  // namespace
+
+std::string option_bounds_text(const OptionSpec& o) {
+  const std::string unit = *o.unit != '\0' ? std::string(" ") + o.unit : std::string();
+  if (o.type == OptionType::flag) return "must be 0 or 1";
+  const std::string what = o.type == OptionType::integer ? "an integer " : "";
+  if (std::isinf(o.hi)) return "must be " + what + (o.lo_open ? "> " : ">= ") + format_double(o.lo) + unit;
+  std::string names;
+  if (o.names != nullptr) {
+    for (int n = static_cast<int>(o.lo); n <= static_cast<int>(o.hi); ++n)
+      names += (names.empty() ? " (" : ", ") + std::to_string(n) + ": " + value_text(o, n);
+    names += ")";
+  }
+  return "must be " + what + "in " + (o.lo_open ? "(" : "[") + format_double(o.lo) + ", " + format_double(o.hi) + "]" +
+         unit + names;
+}
+
+std::string option_default_text(const OptionSpec& o) {
+  if (o.per_dt) return format_double(o.fallback) + " x dt_s";
+  return value_text(o, o.fallback);
+}
 
 EngineOptions::EngineOptions(std::string_view engine, std::span<const OptionSpec> table, const Model& model)
     : engine_(engine), table_(table.begin(), table.end()) {
@@ -44,7 +64,7 @@ EngineOptions::EngineOptions(std::string_view engine, std::span<const OptionSpec
   for (const OptionSpec& o : table_) {
     const double* set = model.engine_option(engine_, o.key);
     const double v = set != nullptr ? *set : (o.per_dt ? o.fallback * model.dt_s() : o.fallback);
-    if (set != nullptr && !within(o, v)) throw ParamError(pre + o.key, bounds_text(o));
+    if (set != nullptr && !within(o, v)) throw ParamError(pre + o.key, option_bounds_text(o));
     values_.push_back(v);
   }
 }
@@ -59,14 +79,7 @@ std::vector<EngineSetting> EngineOptions::settings() const {
   std::vector<EngineSetting> out;
   for (std::size_t i = 0; i < table_.size(); ++i) {
     const OptionSpec& o = table_[i];
-    std::string value = format_double(values_[i]);
-    if (o.names != nullptr) {
-      std::string_view names = o.names;
-      for (int n = static_cast<int>(values_[i]); n > 0 && names.find(' ') != std::string_view::npos; --n)
-        names.remove_prefix(names.find(' ') + 1);
-      value = std::string(names.substr(0, names.find(' ')));
-    }
-    out.push_back({engine_ + "." + o.key, std::move(value), o.note});
+    out.push_back({engine_ + "." + o.key, value_text(o, values_[i]), o.note});
   }
   return out;
 }

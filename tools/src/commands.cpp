@@ -11,6 +11,7 @@
 
 #include "hopslope/batch.hpp"
 #include "hopslope/engine.hpp"
+#include "hopslope/engine_options.hpp"
 #include "hopslope/output.hpp"
 #include "hopslope/report.hpp"
 #include "hopslope/run_plan.hpp"
@@ -290,17 +291,32 @@ int cmd_compare(const CompareArgs& a) {
   return 0;
 }
 
-int cmd_params() {
+int cmd_params(const CommonArgs& c) {
   const Scenario sc = load_scenario("slope30");
-  char line[512];
+  char line[1024];
   std::snprintf(line, sizeof line, "%-22s %-8s %-14s %s\n", "key", "unit", "slope30", "meaning");
   std::cout << line;
   for (const ParamInfo& p : param_table()) {
     std::snprintf(line, sizeof line, "%-22s %-8s %-14s %s\n", p.key, p.unit, get_param(sc, p.key).c_str(), p.doc);
     std::cout << line;
   }
-  std::cout << "\nEngine settings are set as <engine>.<key>=value; each engine lists its own in every run's "
-               "'engine_settings' (hopslope run --engine E --json).\nBuilt-in scenarios:";
+  std::cout << "\nEngine settings, set as <engine>.<key>=value (--set, scenario files, sweep axes); every run "
+               "writes the values it used in its 'engine_settings':\n";
+  std::snprintf(line, sizeof line, "%-31s %-12s %-11s %-40s %s\n", "key", "unit", "default", "bounds", "meaning");
+  std::cout << line;
+  for (const EngineInfo& e : engines_of(c).engines()) {
+    if (e.options.empty()) {
+      std::cout << e.name << ": no settings\n";
+      continue;
+    }
+    for (const OptionSpec& o : e.options) {
+      const std::string key = std::string(e.name) + "." + o.key;
+      std::snprintf(line, sizeof line, "%-31s %-12s %-11s %-40s %s\n", key.c_str(), o.unit,
+                    option_default_text(o).c_str(), option_bounds_text(o).c_str(), o.note);
+      std::cout << line;
+    }
+  }
+  std::cout << "Built-in scenarios:";
   for (const std::string& s : builtin_scenarios()) std::cout << " " << s;
   std::cout << "\n";
   return 0;

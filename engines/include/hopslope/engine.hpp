@@ -3,6 +3,7 @@
 // Every backend (core, bullet, ode, mujoco, ...) implements it; nothing here names
 // an engine SDK, and no adapter's headers are included by anything outside its folder.
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -61,6 +62,24 @@ class Engine {
   virtual std::string_view fault() const { return {}; }
 };
 
+// ---- An engine setting: one row of its declarative option table (engine_options.hpp). ----
+enum class OptionType { number, integer, flag };
+
+struct OptionSpec {
+  const char* key;          // after "<engine>."
+  double fallback;          // the default (times dt_s with per_dt)
+  double lo;                // bounds, inclusive unless lo_open
+  double hi;
+  OptionType type = OptionType::number;
+  const char* unit = "";    // of the value, for messages and docs
+  const char* note = "";    // written beside the value in settings()
+  bool lo_open = false;     // the value must be > lo
+  bool per_dt = false;      // the default is fallback x sim.dt_s (a time in samples)
+  // For an enumerated integer: the names of 0, 1, 2, ... separated by spaces; settings()
+  // writes the name instead of the number.
+  const char* names = nullptr;
+};
+
 // ---- What an engine offers, declared by its adapter (never found by trying). ----
 enum class FrictionModel {
   static_and_kinetic,  // mu_static holds, mu_kinetic slides (core)
@@ -91,6 +110,9 @@ struct EngineInfo {
   std::unique_ptr<Engine> (*create)(ModelPtr model);
   // What the conformance suite holds this engine to (conformance_tolerances.hpp).
   ConformanceTolerances conformance;
+  // Its settings ("<name>.<key>"), the table its engines are made with; empty if it has
+  // none. `hopslope params` lists them.
+  std::span<const OptionSpec> options = {};
 };
 
 // The engines compiled in, in registration order (core first).

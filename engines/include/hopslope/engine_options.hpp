@@ -12,23 +12,6 @@
 
 namespace hopslope {
 
-enum class OptionType { number, integer, flag };
-
-struct OptionSpec {
-  const char* key;          // after "<engine>."
-  double fallback;          // the default (times dt_s with per_dt)
-  double lo;                // bounds, inclusive unless lo_open
-  double hi;
-  OptionType type = OptionType::number;
-  const char* unit = "";    // of the value, for messages and docs
-  const char* note = "";    // written beside the value in settings()
-  bool lo_open = false;     // the value must be > lo
-  bool per_dt = false;      // the default is fallback x sim.dt_s (a time in samples)
-  // For an enumerated integer: the names of 0, 1, 2, ... separated by spaces; settings()
-  // writes the name instead of the number.
-  const char* names = nullptr;
-};
-
 // The values of one engine's table for one model, validated when made.
 class EngineOptions {
  public:
@@ -48,5 +31,11 @@ class EngineOptions {
   std::vector<OptionSpec> table_;
   std::vector<double> values_;
 };
+
+// "must be in [lo, hi] unit" and the like: a row's bounds, as messages and listings say them.
+std::string option_bounds_text(const OptionSpec& o);
+// A row's default as text: the number, its name for an enumerated integer, or
+// "<fallback> x dt_s" for a per-dt row.
+std::string option_default_text(const OptionSpec& o);
 
 }  // namespace hopslope

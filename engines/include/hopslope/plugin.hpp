@@ -2,11 +2,12 @@
 // The engine plugin ABI: a shared library built against an installed hopslope exports one
 // C entry point, `hopslope_engine_plugin`, that returns a PluginEntry: the ABI version it
 // was built for, a fingerprint of the layouts that cross the boundary, and its engine's
-// EngineInfo (name, description, factory, declared capabilities, conformance tolerances).
+// EngineInfo (name, description, factory, declared capabilities, conformance tolerances,
+// option table).
 //
 //   #include "hopslope/plugin.hpp"
 //   HOPSLOPE_ENGINE_PLUGIN((hopslope::EngineInfo{"myengine", "what it is", my_capabilities(),
-//                                               &make_my_engine, my_tolerances()}))
+//                                               &make_my_engine, my_tolerances(), kMyOptions}))
 //
 // The host (PluginSet, below) reads abi_version and layout before anything else and
 // refuses a plugin built for another ABI. Beyond that, the EngineInfo and the Engine it
@@ -22,7 +23,7 @@
 #include "hopslope/engine.hpp"
 #include "hopslope/version.hpp"  // HOPSLOPE_VERSION_STRING (generated)
 
-#define HOPSLOPE_PLUGIN_ABI_VERSION 2u
+#define HOPSLOPE_PLUGIN_ABI_VERSION 3u
 #define HOPSLOPE_PLUGIN_ENTRY_NAME "hopslope_engine_plugin"
 
 namespace hopslope {

@@ -81,7 +81,7 @@ std::string install_plugin_dir();
 std::vector<std::string> load_plugins(const std::vector<std::string>& specs, const std::vector<std::string>& wanted,
                                       PluginSet& plugins, EngineSet& engines);
 
-int cmd_params();
+int cmd_params(const CommonArgs& c);
 int cmd_engines(const CommonArgs& c);
 
 }  // namespace hopslope::cli
