@@ -21,6 +21,7 @@ target_compile_options(hopslope_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.3 CONFIG REQUIRED)  # fixed-size vector types (hopslope/vec.hpp)
 find_package(PkgConfig REQUIRED)
 
 if(HOPSLOPE_BUILD_TESTS)

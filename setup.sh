@@ -23,6 +23,7 @@ packages=(
   libbullet-dev libode-dev libmujoco-dev       # the physics engines
   libgtest-dev libbenchmark-dev                # tests and benchmarks
   libcli11-dev nlohmann-json3-dev              # command line, JSON
+  libeigen3-dev                                # fixed-size vector types (core)
   python3 python3-matplotlib                   # plots (tools/plot.py runs on /usr/bin/python3)
   clang libclang-rt-14-dev                     # libFuzzer: the scenario-parser fuzz run of ./setup.sh test
   parallel                                     # GNU parallel: the sharded-sweep test

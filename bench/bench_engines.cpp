@@ -50,7 +50,7 @@ HopperState interface_run(const std::string& engine, long long steps, bool full)
     if (full) {
       const Observation obs = e->observe();
       const ContactReport c = e->contact();
-      sink += obs.state.body_pos_m.x + c.normal_force_N;
+      sink += x_of(obs.state.body_pos_m) + c.normal_force_N;
     }
   }
   benchmark::DoNotOptimize(sink);

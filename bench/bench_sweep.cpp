@@ -62,7 +62,7 @@ void kernel_per_sample_bench(benchmark::State& state, std::size_t lanes) {
     double sink = 0;
     for (long long n = 0; n < kSteps; ++n) {
       batch.run(1, 1);
-      for (std::size_t i = 0; i < lanes; ++i) sink += batch.state(i).s.body_pos_m.x;
+      for (std::size_t i = 0; i < lanes; ++i) sink += x_of(batch.state(i).s.body_pos_m);
     }
     benchmark::DoNotOptimize(sink);
     steps += static_cast<double>(kSteps) * static_cast<double>(lanes);

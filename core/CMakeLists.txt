@@ -10,4 +10,4 @@ add_library(hopslope_core
 )
 target_include_directories(hopslope_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(hopslope_core PRIVATE hopslope_warnings)
+target_link_libraries(hopslope_core PUBLIC Eigen3::Eigen PRIVATE hopslope_warnings)

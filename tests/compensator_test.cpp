@@ -32,14 +32,14 @@ TEST(Compensator, StickingImpactCoefficientsAreTheLegCrossVelocity) {
   EXPECT_NEAR(ab.a_rad_s, 0.2 / d0, 1e-12);
   EXPECT_NEAR(ab.b_per_s, 3.0 / d0, 1e-12);
   // Zero impact spin when the leg is along the velocity: α = atan2(v_x, v_z) + π.
-  const double along = std::atan2(-v.x, -v.z);
+  const double along = std::atan2(-x_of(v), -z_of(v));
   EXPECT_NEAR(impact_coefficients(ImpactModel::sticking, along, v, sl, 0.0, d0).a_rad_s, 0.0, 1e-12);
 }
 
 TEST(Compensator, NormalImpactCoefficientsCarryTheSlope) {
   const Slope sl = Slope::from_degrees(30.0);
   const Vec2 v{0.0, -3.0};
-  const double vn = dot(sl.normal, v);
+  const double vn = sl.normal.dot(v);
   const ImpactCoefficients ab = impact_coefficients(ImpactModel::normal, 0.0, v, sl, 0.0, 0.1);
   // ΔL/I = (1+e) v_n (ê × n)/d0, ê × n = −sin(α + φ).
   EXPECT_NEAR(ab.a_rad_s, -vn * std::sin(sl.phi_rad) / 0.1, 1e-12);
@@ -83,13 +83,13 @@ TEST(Compensator, RespectsTheForceLimitAndTheFrictionCone) {
   for (int i = 0; i < 300000; ++i) {
     const Observation o = engine->observe();
     const Actuation a = c.update(o);
-    ASSERT_LE(norm(a.force_on_body_N), 0.05 * (1.0 + 1e-12));
-    if (norm(a.force_on_body_N) > 0.05 * (1.0 - 1e-9)) ++at_limit;
+    ASSERT_LE(a.force_on_body_N.norm(), 0.05 * (1.0 + 1e-12));
+    if (a.force_on_body_N.norm() > 0.05 * (1.0 - 1e-9)) ++at_limit;
     if (o.phase == ContactPhase::stance) {
       // The foot's force with the reaction −P stays inside 0.99 · 0.6 of the cone.
       const Vec2 f = sc.hopper.foot_mass_kg * Vec2{0.0, -9.81} + internal_forces(sc.hopper, o.state, a).on_foot_N;
-      const double n = -dot(sl.normal, f), t = std::abs(dot(sl.tangent, f));
-      if (norm(a.force_on_body_N) > 0.0) {
+      const double n = -sl.normal.dot(f), t = std::abs(sl.tangent.dot(f));
+      if (a.force_on_body_N.norm() > 0.0) {
         ++cone_checks;
         ASSERT_LE(t, 0.99 * 0.6 * n * (1.0 + 1e-9)) << "t = " << o.time_s;
       }

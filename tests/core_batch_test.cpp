@@ -25,11 +25,11 @@ std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
 // Every field of the state, compared as bits; returns "" when equal.
 std::string diff(const CoreState& a, const CoreState& b) {
-  const double av[] = {a.s.body_pos_m.x, a.s.body_pos_m.z, a.s.body_vel_m_s.x, a.s.body_vel_m_s.z,
-                       a.s.foot_pos_m.x, a.s.foot_pos_m.z, a.s.foot_vel_m_s.x, a.s.foot_vel_m_s.z,
+  const double av[] = {x_of(a.s.body_pos_m), z_of(a.s.body_pos_m), x_of(a.s.body_vel_m_s), z_of(a.s.body_vel_m_s),
+                       x_of(a.s.foot_pos_m), z_of(a.s.foot_pos_m), x_of(a.s.foot_vel_m_s), z_of(a.s.foot_vel_m_s),
                        a.normal_force_N, a.time_s};
-  const double bv[] = {b.s.body_pos_m.x, b.s.body_pos_m.z, b.s.body_vel_m_s.x, b.s.body_vel_m_s.z,
-                       b.s.foot_pos_m.x, b.s.foot_pos_m.z, b.s.foot_vel_m_s.x, b.s.foot_vel_m_s.z,
+  const double bv[] = {x_of(b.s.body_pos_m), z_of(b.s.body_pos_m), x_of(b.s.body_vel_m_s), z_of(b.s.body_vel_m_s),
+                       x_of(b.s.foot_pos_m), z_of(b.s.foot_pos_m), x_of(b.s.foot_vel_m_s), z_of(b.s.foot_vel_m_s),
                        b.normal_force_N, b.time_s};
   const char* names[] = {"body x", "body z", "body vx", "body vz", "foot x", "foot z",
                          "foot vx", "foot vz", "normal force", "time"};
@@ -65,31 +65,31 @@ void reference_step(const CoreModel& m, CoreState& st, const Actuation& act) {
   const Vec2 vf = s.foot_vel_m_s;
 
   // Stage 2 — contact.
-  Vec2 foot_a{};
+  Vec2 foot_a = Vec2::Zero();
   bool stops = false;
   st.touchdown = false;
   st.sliding = false;
   st.normal_force_N = 0.0;
   if (st.phase == ContactPhase::flight) {
-    if (sl.clearance(s.foot_pos_m, h.foot_radius_m) <= 0.0 && dot(sl.normal, vf) < 0.0) {
+    if (sl.clearance(s.foot_pos_m, h.foot_radius_m) <= 0.0 && sl.normal.dot(vf) < 0.0) {
       // Touchdown, eq. (4): a_f = −v_f/Δt.
       stops = true;
       st.phase = ContactPhase::stance;
       st.touchdown = true;
-      st.normal_force_N = -dot(sl.normal, foot_force) - h.foot_mass_kg * dot(sl.normal, vf) / dt;
+      st.normal_force_N = -sl.normal.dot(foot_force) - h.foot_mass_kg * sl.normal.dot(vf) / dt;
     } else {
       foot_a = foot_force / h.foot_mass_kg;
     }
   } else {
-    const double normal = -dot(sl.normal, foot_force);
+    const double normal = -sl.normal.dot(foot_force);
     if (normal <= 0.0) {
       // Liftoff: the ground cannot pull.
       foot_a = foot_force / h.foot_mass_kg;
       st.phase = ContactPhase::flight;
     } else {
       st.normal_force_N = normal;
-      const double ft = dot(sl.tangent, foot_force);
-      const double vt = dot(sl.tangent, vf);
+      const double ft = sl.tangent.dot(foot_force);
+      const double vt = sl.tangent.dot(vf);
       if (vt == 0.0 && std::abs(ft) <= m.mu_static * normal) {
         stops = true;  // sticks
       } else {
@@ -108,7 +108,7 @@ void reference_step(const CoreModel& m, CoreState& st, const Actuation& act) {
     s.body_vel_m_s += dt * body_a;
     if (stops) {
       s.foot_pos_m += (0.5 * dt) * s.foot_vel_m_s;  // eq. (1) with a = −v/Δt
-      s.foot_vel_m_s = {};
+      s.foot_vel_m_s = Vec2::Zero();
     } else {
       s.foot_pos_m += dt * s.foot_vel_m_s + (0.5 * dt * dt) * foot_a;
       s.foot_vel_m_s += dt * foot_a;
@@ -117,7 +117,7 @@ void reference_step(const CoreModel& m, CoreState& st, const Actuation& act) {
     s.body_vel_m_s += dt * body_a;
     s.body_pos_m += dt * s.body_vel_m_s;
     if (stops) {
-      s.foot_vel_m_s = {};
+      s.foot_vel_m_s = Vec2::Zero();
     } else {
       s.foot_vel_m_s += dt * foot_a;
       s.foot_pos_m += dt * s.foot_vel_m_s;

@@ -26,18 +26,18 @@ TEST(CoreModel, OneFlightStepOfEquationOneByHand) {
   const double ab = -9.81 - 5.0 / 0.095;
   const double af = -9.81 + 5.0 / 0.005;
   // |d| − d0 is 0.01 only to rounding (1e-15 relative), hence the tolerances.
-  EXPECT_NEAR(st.s.body_vel_m_s.z, ab * dt, 1e-16);
-  EXPECT_NEAR(st.s.foot_vel_m_s.z, af * dt, 1e-16);
-  EXPECT_NEAR(st.s.body_pos_m.z, s0.body_pos_m.z + 0.5 * ab * dt * dt, 1e-16);
-  EXPECT_NEAR(st.s.foot_pos_m.z, s0.foot_pos_m.z + 0.5 * af * dt * dt, 1e-16);
-  EXPECT_EQ(st.s.body_pos_m.x, 0.0);
+  EXPECT_NEAR(z_of(st.s.body_vel_m_s), ab * dt, 1e-16);
+  EXPECT_NEAR(z_of(st.s.foot_vel_m_s), af * dt, 1e-16);
+  EXPECT_NEAR(z_of(st.s.body_pos_m), z_of(s0.body_pos_m) + 0.5 * ab * dt * dt, 1e-16);
+  EXPECT_NEAR(z_of(st.s.foot_pos_m), z_of(s0.foot_pos_m) + 0.5 * af * dt * dt, 1e-16);
+  EXPECT_EQ(x_of(st.s.body_pos_m), 0.0);
   EXPECT_EQ(st.phase, ContactPhase::flight);
   // Second step uses v[n−1] and a[n−1]: r += v·dt + ½·a·dt² with the new a.
   const HopperState s1 = st.s;
-  const double stretch1 = norm(s1.body_pos_m - s1.foot_pos_m) - 0.1;
+  const double stretch1 = (s1.body_pos_m - s1.foot_pos_m).norm() - 0.1;
   const double ab1 = -9.81 - 500.0 * stretch1 / 0.095;
   core_step(m, st, {});
-  EXPECT_NEAR(st.s.body_pos_m.z, s1.body_pos_m.z + s1.body_vel_m_s.z * dt + 0.5 * ab1 * dt * dt, 1e-15);
+  EXPECT_NEAR(z_of(st.s.body_pos_m), z_of(s1.body_pos_m) + z_of(s1.body_vel_m_s) * dt + 0.5 * ab1 * dt * dt, 1e-15);
 }
 
 TEST(CoreModel, TouchdownRemovesTheFootsMomentumEquationFour) {
@@ -55,14 +55,14 @@ TEST(CoreModel, TouchdownRemovesTheFootsMomentumEquationFour) {
   const CoreAccel a = core_accelerations(m, st, {});
   EXPECT_TRUE(a.touchdown);
   EXPECT_EQ(a.phase, ContactPhase::stance);
-  EXPECT_DOUBLE_EQ(a.foot_m_s2.x, -0.1 / 5e-6);
-  EXPECT_DOUBLE_EQ(a.foot_m_s2.z, 3.0 / 5e-6);
+  EXPECT_DOUBLE_EQ(x_of(a.foot_m_s2), -0.1 / 5e-6);
+  EXPECT_DOUBLE_EQ(z_of(a.foot_m_s2), 3.0 / 5e-6);
   core_step(m, st, {});
   EXPECT_EQ(st.s.foot_vel_m_s, (Vec2{0.0, 0.0}));  // v = v + (−v/Δt)·Δt, exactly 0
-  EXPECT_DOUBLE_EQ(st.s.foot_pos_m.x, before.foot_pos_m.x + 0.5 * 0.1 * 5e-6);  // r + ½·v·Δt
-  EXPECT_DOUBLE_EQ(st.s.foot_pos_m.z, before.foot_pos_m.z - 0.5 * 3.0 * 5e-6);
+  EXPECT_DOUBLE_EQ(x_of(st.s.foot_pos_m), x_of(before.foot_pos_m) + 0.5 * 0.1 * 5e-6);  // r + ½·v·Δt
+  EXPECT_DOUBLE_EQ(z_of(st.s.foot_pos_m), z_of(before.foot_pos_m) - 0.5 * 3.0 * 5e-6);
   // The body is not touched by the impact: its step is the free one.
-  EXPECT_DOUBLE_EQ(st.s.body_vel_m_s.x, 0.1);
+  EXPECT_DOUBLE_EQ(x_of(st.s.body_vel_m_s), 0.1);
   EXPECT_EQ(st.phase, ContactPhase::stance);
 }
 
@@ -119,7 +119,7 @@ TEST(CoreModel, SlidingUsesKineticFrictionAndSticksWhenSlipWouldReverse) {
   const CoreAccel a = core_accelerations(m, st, {});
   const double phi = m.slope.phi_rad;
   EXPECT_TRUE(a.sliding);
-  EXPECT_NEAR(dot(a.foot_m_s2, m.slope.tangent), -9.81 * (std::sin(phi) + 0.42 * std::cos(phi)), 1e-12);
+  EXPECT_NEAR(a.foot_m_s2.dot(m.slope.tangent), -9.81 * (std::sin(phi) + 0.42 * std::cos(phi)), 1e-12);
   // 1 µm/s uphill stops within the sample: a = −v/Δt, and the foot rests.
   st.s.foot_vel_m_s = 1e-9 * m.slope.tangent;
   const CoreAccel b = core_accelerations(m, st, {});
@@ -157,8 +157,8 @@ double oscillation_energy_growth(const char* integrator) {
   const double mu = reduced_mass_kg(m.hopper);
   auto osc = [&](const HopperState& s) {
     const Vec2 d = s.body_pos_m - s.foot_pos_m;
-    const double rel_v = dot(s.body_vel_m_s - s.foot_vel_m_s, d / norm(d));
-    const double x = norm(d) - m.hopper.rest_length_m;
+    const double rel_v = (s.body_vel_m_s - s.foot_vel_m_s).dot(d / d.norm());
+    const double x = d.norm() - m.hopper.rest_length_m;
     return 0.5 * mu * rel_v * rel_v + 0.5 * m.hopper.spring_k_N_per_m * x * x;
   };
   const double e0 = osc(st.s);
@@ -180,10 +180,10 @@ TEST(CoreModel, InitialStateIsSpecSectionFour) {
   Scenario sc = slope30();
   set_param(sc, "tilt_deg", "0.006");
   const HopperState s = initial_state(sc);
-  EXPECT_DOUBLE_EQ(s.foot_pos_m.z - s.foot_pos_m.x * std::tan(deg_to_rad(30.0)), 0.60);
-  EXPECT_NEAR(norm(s.body_pos_m - s.foot_pos_m), 0.10, 1e-15);
+  EXPECT_DOUBLE_EQ(z_of(s.foot_pos_m) - x_of(s.foot_pos_m) * std::tan(deg_to_rad(30.0)), 0.60);
+  EXPECT_NEAR((s.body_pos_m - s.foot_pos_m).norm(), 0.10, 1e-15);
   EXPECT_NEAR(rad_to_deg(leg_angle_rad(s)), 0.006, 1e-12);
-  EXPECT_GT(s.body_pos_m.x, s.foot_pos_m.x);  // "against the slope": body uphill
+  EXPECT_GT(x_of(s.body_pos_m), x_of(s.foot_pos_m));  // "against the slope": body uphill
 }
 
 TEST(CoreModel, RestitutionOtherThanZeroIsRejected) {
@@ -198,7 +198,7 @@ TEST(CoreModel, SemiImplicitEulerIsSelectable) {
   const CoreModel m = make_core_model(sc);
   CoreState st = make_core_state(m, sc);
   core_step(m, st, {});
-  EXPECT_DOUBLE_EQ(st.s.body_pos_m.z, initial_state(sc).body_pos_m.z - 9.81 * 5e-6 * 5e-6);
+  EXPECT_DOUBLE_EQ(z_of(st.s.body_pos_m), z_of(initial_state(sc).body_pos_m) - 9.81 * 5e-6 * 5e-6);
 }
 
 }  // namespace

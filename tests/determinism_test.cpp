@@ -30,9 +30,9 @@ std::uint64_t trajectory_hash(const RunResult& r) {
   std::uint64_t h = 1469598103934665603ULL;
   // Field by field: the struct has padding after `stance`, whose bytes are indeterminate.
   for (const TrajectorySample& s : r.trajectory) {
-    const double v[] = {s.t_s,           s.body_pos_m.x,   s.body_pos_m.z,      s.foot_pos_m.x,
-                        s.foot_pos_m.z,  s.body_vel_m_s.x, s.body_vel_m_s.z,    s.leg_angle_rad,
-                        s.force_on_body_N.x, s.force_on_body_N.z, s.normal_force_N, static_cast<double>(s.stance)};
+    const double v[] = {s.t_s,           x_of(s.body_pos_m),   z_of(s.body_pos_m),      x_of(s.foot_pos_m),
+                        z_of(s.foot_pos_m),  x_of(s.body_vel_m_s), z_of(s.body_vel_m_s),    s.leg_angle_rad,
+                        x_of(s.force_on_body_N), z_of(s.force_on_body_N), s.normal_force_N, static_cast<double>(s.stance)};
     h = fnv1a(v, sizeof v, h);
   }
   return h;

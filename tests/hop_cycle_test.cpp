@@ -265,7 +265,7 @@ void expect_bounces_change_nothing(const char* mode) {
     if (injected[i]) continue;
     ASSERT_EQ(with[i].force_on_body_N, clean[i].force_on_body_N) << mode << " sample " << i << " t = " << rec.obs[i].time_s;
     ++compared;
-    if (norm(clean[i].force_on_body_N) > 0.0) ++nonzero;
+    if (clean[i].force_on_body_N.norm() > 0.0) ++nonzero;
   }
   EXPECT_GT(nonzero, 10000) << "the compensator commanded almost nothing: the comparison proves little";
   EXPECT_GT(compared, 200000);

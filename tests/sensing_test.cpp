@@ -63,10 +63,10 @@ TEST(Sensing, NoiseHasTheRequestedSigmaOnEveryQuantity) {
   for (int n = 0; n < kN; ++n) {
     const Observation t = truth_at(n);
     const Observation o = pv.sense(n, t);
-    bx.add(o.state.body_pos_m.x - t.state.body_pos_m.x);
-    bz.add(o.state.body_pos_m.z - t.state.body_pos_m.z);
-    fx.add(o.state.foot_pos_m.x - t.state.foot_pos_m.x);
-    fvz.add(o.state.foot_vel_m_s.z - t.state.foot_vel_m_s.z);
+    bx.add(x_of(o.state.body_pos_m) - x_of(t.state.body_pos_m));
+    bz.add(z_of(o.state.body_pos_m) - z_of(t.state.body_pos_m));
+    fx.add(x_of(o.state.foot_pos_m) - x_of(t.state.foot_pos_m));
+    fvz.add(z_of(o.state.foot_vel_m_s) - z_of(t.state.foot_vel_m_s));
   }
   for (const Stats* s : {&bx, &bz, &fx}) {
     EXPECT_NEAR(s->mean(), 0.0, 0.01 * def.pos_noise_m);
@@ -80,7 +80,7 @@ TEST(Sensing, NoiseHasTheRequestedSigmaOnEveryQuantity) {
   for (int n = 0; n < 20000; ++n) {
     const Observation t = truth_at(n);
     const Observation o = again.sense(n, t);
-    cross += (o.state.body_pos_m.x - t.state.body_pos_m.x) * (o.state.foot_pos_m.x - t.state.foot_pos_m.x);
+    cross += (x_of(o.state.body_pos_m) - x_of(t.state.body_pos_m)) * (x_of(o.state.foot_pos_m) - x_of(t.state.foot_pos_m));
   }
   EXPECT_NEAR(cross / 20000 / (def.pos_noise_m * def.pos_noise_m), 0.0, 0.05);
 }
@@ -96,7 +96,7 @@ TEST(Sensing, LegAngleAndRateNoiseActOnTheLegOnly) {
     const Observation o = layer.sense(n, t);
     da.add(rad_to_deg(leg_angle_rad(o.state) - leg_angle_rad(t.state)));
     dr.add(rad_to_deg(leg_rate_rad_s(o.state) - leg_rate_rad_s(t.state)));
-    ASSERT_NEAR(norm(o.state.body_pos_m - o.state.foot_pos_m), norm(t.state.body_pos_m - t.state.foot_pos_m), 1e-15);
+    ASSERT_NEAR((o.state.body_pos_m - o.state.foot_pos_m).norm(), (t.state.body_pos_m - t.state.foot_pos_m).norm(), 1e-15);
     ASSERT_EQ(o.state.foot_pos_m, t.state.foot_pos_m);
     ASSERT_EQ(o.state.foot_vel_m_s, t.state.foot_vel_m_s);
   }
@@ -143,10 +143,10 @@ TEST(Sensing, MeasurementDelayAndQuantisation) {
     const long long from = n < 37 ? 0 : n - 37;  // before the first delayed reading: the first one
     EXPECT_EQ(o.time_s, truth_at(from).time_s) << n;
     EXPECT_EQ(o.phase, truth_at(from).phase);
-    EXPECT_DOUBLE_EQ(o.state.body_pos_m.z, 0.12);
-    EXPECT_DOUBLE_EQ(o.state.foot_pos_m.x, 0.01);
-    EXPECT_DOUBLE_EQ(o.state.body_vel_m_s.x, 0.5);   // 0.4 to the nearest 0.25
-    EXPECT_DOUBLE_EQ(o.state.body_vel_m_s.z, -0.25);  // -0.3
+    EXPECT_DOUBLE_EQ(z_of(o.state.body_pos_m), 0.12);
+    EXPECT_DOUBLE_EQ(x_of(o.state.foot_pos_m), 0.01);
+    EXPECT_DOUBLE_EQ(x_of(o.state.body_vel_m_s), 0.5);   // 0.4 to the nearest 0.25
+    EXPECT_DOUBLE_EQ(z_of(o.state.body_vel_m_s), -0.25);  // -0.3
   }
 }
 
@@ -162,23 +162,23 @@ TEST(Sensing, ActuatorLatencyLagAndQuantisation) {
     const Actuation a = layer.actuate(step);
     // Sample n sees the command of sample n - 10, through the lag started at rest.
     const double expect = n < 10 ? 0.0 : 1.0 - std::pow(1.0 - g, n - 9);
-    ASSERT_NEAR(a.force_on_body_N.x, expect, 1e-12) << n;
-    ASSERT_NEAR(a.force_on_body_N.z, -2.0 * expect, 1e-12) << n;
+    ASSERT_NEAR(x_of(a.force_on_body_N), expect, 1e-12) << n;
+    ASSERT_NEAR(z_of(a.force_on_body_N), -2.0 * expect, 1e-12) << n;
   }
   // The time constant: 63 % of the step after 1/(2 pi f_c) s (+ the latency).
   SensingDef q;
   q.actuator_quantum_N = 0.1;
   SensingLayer ql(q, kDt);
   const Actuation a = ql.actuate({{0.26, -0.04}});
-  EXPECT_DOUBLE_EQ(a.force_on_body_N.x, 0.3);
-  EXPECT_DOUBLE_EQ(a.force_on_body_N.z, 0.0);
+  EXPECT_DOUBLE_EQ(x_of(a.force_on_body_N), 0.3);
+  EXPECT_DOUBLE_EQ(z_of(a.force_on_body_N), 0.0);
 }
 
 // The bits of a run that noise moves: the final true state, the drift, the samples run.
 std::string result_text(const RunResult& r) {
   std::string t = std::to_string(r.metrics.steps) + " " + format_double(r.metrics.drift_m);
   for (const TrajectorySample& s : r.trajectory)
-    t += " " + format_double(s.body_pos_m.x) + " " + format_double(s.body_pos_m.z) + " " + format_double(s.force_on_body_N.x);
+    t += " " + format_double(x_of(s.body_pos_m)) + " " + format_double(z_of(s.body_pos_m)) + " " + format_double(x_of(s.force_on_body_N));
   return t;
 }
 

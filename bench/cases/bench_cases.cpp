@@ -88,7 +88,7 @@ void path_error(const std::map<long long, Vec2>& a, const std::map<long long, Ve
   for (const auto& [k, p] : a) {
     const auto it = ref.find(k);
     if (it == ref.end()) continue;
-    const double e = norm(p - it->second);
+    const double e = (p - it->second).norm();
     sum += e * e;
     mx = std::max(mx, e);
     ++n;

@@ -86,7 +86,7 @@ CheckResult free_flight_com(const Target& t) {
     if (!rec.require(o.phase == ContactPhase::flight, "contact at t = " + num(o.time_s) + " s in free flight")) return rec.take();
     const double tt = o.time_s;
     const Vec2 exact = c0 + Vec2{0.0, -0.5 * sc.sim.gravity_m_s2 * tt * tt};
-    worst = std::max(worst, norm(com_pos(sc.hopper, o.state) - exact));
+    worst = std::max(worst, (com_pos(sc.hopper, o.state) - exact).norm());
   }
   rec.within("flight_com_error_m", worst, t.tol.flight_com_m, "worst |com - parabola| over 0.2 s");
   return rec.take();
@@ -102,8 +102,8 @@ CheckResult free_flight_spring(const Target& t) {
   // Upward crossings of |d| − d0 through zero, linearly interpolated.
   std::vector<double> crossings;
   for (std::size_t i = 1; i < s.obs.size(); ++i) {
-    const double a = norm(s.obs[i - 1].state.body_pos_m - s.obs[i - 1].state.foot_pos_m) - h.rest_length_m;
-    const double b = norm(s.obs[i].state.body_pos_m - s.obs[i].state.foot_pos_m) - h.rest_length_m;
+    const double a = (s.obs[i - 1].state.body_pos_m - s.obs[i - 1].state.foot_pos_m).norm() - h.rest_length_m;
+    const double b = (s.obs[i].state.body_pos_m - s.obs[i].state.foot_pos_m).norm() - h.rest_length_m;
     if (a < 0.0 && b >= 0.0) crossings.push_back(s.obs[i - 1].time_s + (s.obs[i].time_s - s.obs[i - 1].time_s) * (-a / (b - a)));
   }
   if (!rec.require(crossings.size() >= 5u, "only " + std::to_string(crossings.size()) + " leg oscillations in 0.2 s (need 5)"))
@@ -194,7 +194,7 @@ double slide_distance(Engine& engine, const Scenario& sc, double settle_s, doubl
   for (long long i = 0; i < n; ++i) engine.step({});
   const Observation b = engine.observe();
   *in_stance = b.phase == ContactPhase::stance;
-  return dot(sl.tangent, b.state.foot_pos_m - a.state.foot_pos_m);
+  return sl.tangent.dot(b.state.foot_pos_m - a.state.foot_pos_m);
 }
 
 CheckResult foot_holds(const Target& t) {
@@ -222,7 +222,7 @@ CheckResult foot_slides(const Target& t) {
   for (long long i = 0; i < std::llround(0.1 / sc.sim.dt_s); ++i) engine->step({});
   const Observation b = engine->observe();
   if (!rec.require(b.phase == ContactPhase::stance, "the foot left the slope")) return rec.take();
-  const double accel = -(dot(sl.tangent, b.state.foot_vel_m_s) - dot(sl.tangent, a.state.foot_vel_m_s)) / (b.time_s - a.time_s);
+  const double accel = -(sl.tangent.dot(b.state.foot_vel_m_s) - sl.tangent.dot(a.state.foot_vel_m_s)) / (b.time_s - a.time_s);
   rec.within("slide_accel_rel_error", accel / a_exact - 1.0, t.tol.slide_accel_rel,
              "downhill accel " + num(accel) + " vs " + num(a_exact) + " m/s^2");
   return rec.take();
@@ -260,7 +260,7 @@ double worst_gap_before_touchdown(const Target& t, const char* core_integrator, 
     const Observation a = engine->observe();
     const Observation b = core->observe();
     if (a.phase == ContactPhase::stance || b.phase == ContactPhase::stance) break;
-    worst = std::max({worst, norm(a.state.body_pos_m - b.state.body_pos_m), norm(a.state.foot_pos_m - b.state.foot_pos_m)});
+    worst = std::max({worst, (a.state.body_pos_m - b.state.body_pos_m).norm(), (a.state.foot_pos_m - b.state.foot_pos_m).norm()});
     engine->step({});
     core->step({});
   }
@@ -303,8 +303,8 @@ CheckResult save_restore(const Target& t) {
   rec.require(engine->observe().time_s == snap.time_s, "time after restore() is not the snapshot's");
   for (int i = 0; i < 5000; ++i) engine->step(act);
   const Observation second = engine->observe();
-  rec.within("restore_repeat_body_m", norm(first.state.body_pos_m - second.state.body_pos_m), t.tol.restore_repeat_m);
-  rec.within("restore_repeat_foot_m", norm(first.state.foot_pos_m - second.state.foot_pos_m), t.tol.restore_repeat_m);
+  rec.within("restore_repeat_body_m", (first.state.body_pos_m - second.state.body_pos_m).norm(), t.tol.restore_repeat_m);
+  rec.within("restore_repeat_foot_m", (first.state.foot_pos_m - second.state.foot_pos_m).norm(), t.tol.restore_repeat_m);
   rec.require(first.time_s == second.time_s, "the repeated run ends at another time");
   return rec.take();
 }
@@ -358,8 +358,8 @@ CheckResult deterministic(const Target& t) {
   const Observation oa = a->observe(), ob = b->observe();
   const bool same = oa.state.body_pos_m == ob.state.body_pos_m && oa.state.foot_pos_m == ob.state.foot_pos_m &&
                     oa.state.body_vel_m_s == ob.state.body_vel_m_s;
-  rec.within("instance_difference_m", std::max(norm(oa.state.body_pos_m - ob.state.body_pos_m),
-                                               norm(oa.state.foot_pos_m - ob.state.foot_pos_m)),
+  rec.within("instance_difference_m", std::max((oa.state.body_pos_m - ob.state.body_pos_m).norm(),
+                                               (oa.state.foot_pos_m - ob.state.foot_pos_m).norm()),
              0.0, "two instances after 100000 samples");
   rec.require(same, "two instances with the same inputs differ (bitwise) after 100000 samples");
   return rec.take();
@@ -460,14 +460,14 @@ FootLanding land_foot_on_slope(const EngineSet& engines, const std::string& engi
   const Observation td = engine->observe();
   if (td.phase != ContactPhase::stance) return out;  // never landed: touchdown_s stays < 0
   out.touchdown_s = td.time_s;
-  const double x_td = dot(sl.tangent, td.state.foot_pos_m);
+  const double x_td = sl.tangent.dot(td.state.foot_pos_m);
   out.stayed_in_stance = true;
   const auto n_after = std::llround(0.05 / sc.sim.dt_s);
   for (long long i = 0; i < n_after; ++i) {
     engine->step({});
     const Observation o = engine->observe();
     out.stayed_in_stance = out.stayed_in_stance && o.phase == ContactPhase::stance;
-    out.rest_along_m = dot(sl.tangent, o.state.foot_pos_m);
+    out.rest_along_m = sl.tangent.dot(o.state.foot_pos_m);
     out.moved_after_touchdown_m = std::max(out.moved_after_touchdown_m, std::abs(out.rest_along_m - x_td));
   }
   return out;

@@ -19,7 +19,7 @@ ImpactCoefficients impact_coefficients(ImpactModel model, double alpha_rad, Vec2
   }
   // Eq. (10): J = −m_f(1+e)(n·v)·n, so ΔL/I = (1+e)(n·v)(ê × n)/d0 — the slope enters
   // through ê × n = −sin(α + φ).
-  const double vn = dot(slope.normal, foot_vel);
+  const double vn = slope.normal.dot(foot_vel);
   return {(1.0 + restitution) * vn * cross(e, slope.normal) / rest_length_m,
           (1.0 + restitution) * vn * cross(de, slope.normal) / rest_length_m};
 }
@@ -40,8 +40,8 @@ double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, do
   // The centre of mass's velocity, not the foot's: at liftoff the foot is still at
   // rest, and in flight it oscillates about the centre of mass on the spring.
   const Vec2 v = com_vel(hopper, s);
-  const double vn = dot(slope.normal, v);
-  const double gn = gravity_m_s2 * slope.normal.z;
+  const double vn = slope.normal.dot(v);
+  const double gn = gravity_m_s2 * z_of(slope.normal);
   // At liftoff the foot is still on (or a few µm into) the surface, c0 ≤ 0, and the
   // centre of mass moves away from it: the positive root is the whole flight.
   const double disc = vn * vn + 2.0 * gn * c0;
@@ -150,9 +150,9 @@ Actuation Compensator::flight_command(const Observation& obs) {
                                 def_.min_horizon_s);
   const double omega_cmd = (tele_.alpha_target_rad - leg_angle_rad(s)) / t_rem;
   const Vec2 d = s.body_pos_m - s.foot_pos_m;
-  const double inertia = reduced_mass_kg(hopper_) * dot(d, d);
+  const double inertia = reduced_mass_kg(hopper_) * d.dot(d);
   const double couple = inertia * (omega_cmd - leg_rate_rad_s(s)) / def_.servo_time_s;
-  return limit((couple / norm(d)) * leg_normal(d));
+  return limit((couple / d.norm()) * leg_normal(d));
 }
 
 Actuation Compensator::stance_command(const Observation& obs) {
@@ -160,7 +160,7 @@ Actuation Compensator::stance_command(const Observation& obs) {
   const HopperState& s = obs.state;
   // Eq. (14): F = −γ·v_horiz on the body, through the actuator pair (the reaction goes
   // through the foot into the ground).
-  Vec2 force{-def_.gamma_kg_per_s * s.body_vel_m_s.x, 0.0};
+  Vec2 force{-def_.gamma_kg_per_s * x_of(s.body_vel_m_s), 0.0};
   if (def_.mode == ControlMode::both) {
     // Step 2, eqs. (12)–(13): over the last t_s of the predicted stance, a constant
     // couple τ = ΔL_pre/t_s with ΔL_pre = −L⁻ − ΔL_impact(next landing): cancel the
@@ -178,7 +178,7 @@ Actuation Compensator::stance_command(const Observation& obs) {
     }
     if (window_started_) {
       const Vec2 d = s.body_pos_m - s.foot_pos_m;
-      force += (tele_.pre_couple_N_m / norm(d)) * leg_normal(d);
+      force += (tele_.pre_couple_N_m / d.norm()) * leg_normal(d);
     }
   }
   ++tele_.stance_ticks;
@@ -192,10 +192,10 @@ Vec2 Compensator::within_friction_cone(const HopperState& s, Vec2 force) {
   const Vec2 gravity{0.0, -gravity_m_s2_};
   const Vec2 f0 = hopper_.foot_mass_kg * gravity + internal_forces(hopper_, s, {}).on_foot_N;
   const double c = def_.friction_use * def_.assumed_mu;
-  const double n0 = -dot(slope_.normal, f0);
-  const double t0 = dot(slope_.tangent, f0);
-  const double a = dot(slope_.normal, force);   // N(k) = n0 + k·a
-  const double b = dot(slope_.tangent, force);  // T(k) = t0 − k·b
+  const double n0 = -slope_.normal.dot(f0);
+  const double t0 = slope_.tangent.dot(f0);
+  const double a = slope_.normal.dot(force);   // N(k) = n0 + k·a
+  const double b = slope_.tangent.dot(force);  // T(k) = t0 − k·b
   double k = 1.0;
   const double ps[2] = {t0 - c * n0, -t0 - c * n0};
   const double qs[2] = {-b - c * a, b - c * a};
@@ -210,7 +210,7 @@ Vec2 Compensator::within_friction_cone(const HopperState& s, Vec2 force) {
 }
 
 Actuation Compensator::limit(Vec2 force) {
-  const double mag = norm(force);
+  const double mag = force.norm();
   if (mag > hopper_.max_force_N && mag > 0.0) {
     force *= hopper_.max_force_N / mag;
     ++tele_.force_limited_ticks;

@@ -257,14 +257,14 @@ CoreBatch::CoreBatch(const CoreModel& m, std::size_t lanes) : model_(m), lanes_(
 
 void CoreBatch::set_state(std::size_t lane, const CoreState& st) {
   auto put = [&](std::size_t i) {
-    bpx_[i] = st.s.body_pos_m.x;
-    bpz_[i] = st.s.body_pos_m.z;
-    bvx_[i] = st.s.body_vel_m_s.x;
-    bvz_[i] = st.s.body_vel_m_s.z;
-    fpx_[i] = st.s.foot_pos_m.x;
-    fpz_[i] = st.s.foot_pos_m.z;
-    fvx_[i] = st.s.foot_vel_m_s.x;
-    fvz_[i] = st.s.foot_vel_m_s.z;
+    bpx_[i] = x_of(st.s.body_pos_m);
+    bpz_[i] = z_of(st.s.body_pos_m);
+    bvx_[i] = x_of(st.s.body_vel_m_s);
+    bvz_[i] = z_of(st.s.body_vel_m_s);
+    fpx_[i] = x_of(st.s.foot_pos_m);
+    fpz_[i] = z_of(st.s.foot_pos_m);
+    fvx_[i] = x_of(st.s.foot_vel_m_s);
+    fvz_[i] = z_of(st.s.foot_vel_m_s);
     normal_[i] = st.normal_force_N;
     stance_[i] = st.phase == ContactPhase::stance ? ~0LL : 0LL;
     touchdown_[i] = st.touchdown ? ~0LL : 0LL;
@@ -292,8 +292,8 @@ CoreState CoreBatch::state(std::size_t lane) const {
 
 void CoreBatch::set_actuation(std::size_t lane, const Actuation& act) {
   if (lane >= lanes_) throw ParamError("lane", "out of range");
-  actx_[lane] = act.force_on_body_N.x;
-  actz_[lane] = act.force_on_body_N.z;
+  actx_[lane] = x_of(act.force_on_body_N);
+  actz_[lane] = z_of(act.force_on_body_N);
 }
 
 void CoreBatch::run_range(std::size_t first, std::size_t last, long long steps, SimdIsa isa) {

@@ -60,10 +60,10 @@ struct ModelConsts {
   double gfx() const { return m.hopper.foot_mass_kg * 0.0; }  // m_f·gravity
   double gfz() const { return m.hopper.foot_mass_kg * -m.gravity_m_s2; }
   double rho() const { return m.hopper.foot_radius_m; }
-  double nx() const { return m.slope.normal.x; }
-  double nz() const { return m.slope.normal.z; }
-  double tx() const { return m.slope.tangent.x; }
-  double tz() const { return m.slope.tangent.z; }
+  double nx() const { return x_of(m.slope.normal); }
+  double nz() const { return z_of(m.slope.normal); }
+  double tx() const { return x_of(m.slope.tangent); }
+  double tz() const { return z_of(m.slope.tangent); }
   double mus() const { return m.mu_static; }
   double muk() const { return m.mu_kinetic; }
   double dt() const { return m.dt_s; }
@@ -263,9 +263,9 @@ inline void step_lane(const C& c, Lane<O>& s) {
 
 // ---- A CoreState on the `double` lane and back. ----
 inline Lane<ScalarOps> lane_of(const CoreState& st, const Actuation& act) {
-  return {st.s.body_pos_m.x,     st.s.body_pos_m.z,     st.s.body_vel_m_s.x, st.s.body_vel_m_s.z,
-          st.s.foot_pos_m.x,     st.s.foot_pos_m.z,     st.s.foot_vel_m_s.x, st.s.foot_vel_m_s.z,
-          act.force_on_body_N.x, act.force_on_body_N.z, st.phase == ContactPhase::stance,
+  return {x_of(st.s.body_pos_m),     z_of(st.s.body_pos_m),     x_of(st.s.body_vel_m_s), z_of(st.s.body_vel_m_s),
+          x_of(st.s.foot_pos_m),     z_of(st.s.foot_pos_m),     x_of(st.s.foot_vel_m_s), z_of(st.s.foot_vel_m_s),
+          x_of(act.force_on_body_N), z_of(act.force_on_body_N), st.phase == ContactPhase::stance,
           st.normal_force_N,     st.touchdown,          st.sliding};
 }
 

@@ -28,7 +28,7 @@ CoreAccel core_accelerations(const CoreModel& m, const CoreState& st, const Actu
   a.body_m_s2 = {k.abx, k.abz};
   // The kernel integrates a foot that stops in closed form; as an acceleration that is
   // eq. (4)'s a_f = −v_f/Δt (impact, or a slip that would reverse), or 0 when it sticks.
-  a.foot_m_s2 = k.stops && !k.stick ? -Vec2{k.fvx, k.fvz} / m.dt_s : Vec2{k.afx, k.afz};
+  a.foot_m_s2 = k.stops && !k.stick ? Vec2(-Vec2{k.fvx, k.fvz} / m.dt_s) : Vec2{k.afx, k.afz};
   a.phase = k.stance ? ContactPhase::stance : ContactPhase::flight;
   a.normal_force_N = k.normal;
   a.touchdown = k.td;

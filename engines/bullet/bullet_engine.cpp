@@ -44,8 +44,8 @@ class BulletEngine final : public RigidEngine {
   // (it does not change results: the plane's AABB is infinite, both pairs always exist).
   void save_state(SnapshotWriter& w) const override {
     const HopperState s = scene_.state();
-    w.put({s.body_pos_m.x, s.body_pos_m.z, s.body_vel_m_s.x, s.body_vel_m_s.z, s.foot_pos_m.x, s.foot_pos_m.z,
-           s.foot_vel_m_s.x, s.foot_vel_m_s.z});
+    w.put({x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s), x_of(s.foot_pos_m), z_of(s.foot_pos_m),
+           x_of(s.foot_vel_m_s), z_of(s.foot_vel_m_s)});
     for (const btRigidBody* rb : {&scene_.body, &scene_.foot}) {
       const btPersistentManifold* m = scene_.manifold_of(rb);
       const int n = m != nullptr ? m->getNumContacts() : 0;

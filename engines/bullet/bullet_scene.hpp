@@ -98,7 +98,7 @@ class Scene {
         processing_m_(o.number("processing_threshold_m")),
         dispatcher(&config_, o.number("breaking_threshold_m"), processing_m_),
         solver_(o.flag("arrival_friction_cap")),
-        plane_shape_(btVector3(slope_.normal.x, 0.0, slope_.normal.z), 0.0),
+        plane_shape_(btVector3(x_of(slope_.normal), 0.0, z_of(slope_.normal)), 0.0),
         body_shape_(hopper_.body_radius_m),
         foot_shape_(hopper_.foot_radius_m),
         ground_(btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, &plane_shape_)),
@@ -145,8 +145,8 @@ class Scene {
     world.addRigidBody(&foot, kGroupFoot, kGroupGround);
     // One step with both spheres resting on the plane, so that Bullet creates the pairs and
     // manifolds and grows its arrays here, not in a step; then the manifolds are cleared.
-    place(body, (hopper_.body_radius_m * 0.999) * slope_.normal + Vec2{1.0, std::tan(slope_.phi_rad)}, {});
-    place(foot, (hopper_.foot_radius_m * 0.999) * slope_.normal, {});
+    place(body, (hopper_.body_radius_m * 0.999) * slope_.normal + Vec2{1.0, std::tan(slope_.phi_rad)}, Vec2::Zero());
+    place(foot, (hopper_.foot_radius_m * 0.999) * slope_.normal, Vec2::Zero());
     world.stepSimulation(dt_s_, 0);
     for (int i = 0; i < dispatcher.getNumManifolds(); ++i) dispatcher.getManifoldByIndexInternal(i)->clearManifold();
     set_state(m.start());
@@ -161,8 +161,8 @@ class Scene {
 
   // One sample: the leg's forces (added to gravity inside stepSimulation), one step of dt.
   void step(const InternalForces& f) {
-    body.applyCentralForce(btVector3(f.on_body_N.x, 0.0, f.on_body_N.z));
-    foot.applyCentralForce(btVector3(f.on_foot_N.x, 0.0, f.on_foot_N.z));
+    body.applyCentralForce(btVector3(x_of(f.on_body_N), 0.0, z_of(f.on_body_N)));
+    foot.applyCentralForce(btVector3(x_of(f.on_foot_N), 0.0, z_of(f.on_foot_N)));
     world.stepSimulation(dt_s_, 0);
   }
 
@@ -204,11 +204,11 @@ class Scene {
   static void place(btRigidBody& rb, Vec2 p, Vec2 v) {
     btTransform t;
     t.setIdentity();
-    t.setOrigin(btVector3(p.x, 0.0, p.z));
+    t.setOrigin(btVector3(x_of(p), 0.0, z_of(p)));
     rb.setWorldTransform(t);
     rb.setInterpolationWorldTransform(t);
-    rb.setLinearVelocity(btVector3(v.x, 0.0, v.z));
-    rb.setInterpolationLinearVelocity(btVector3(v.x, 0.0, v.z));
+    rb.setLinearVelocity(btVector3(x_of(v), 0.0, z_of(v)));
+    rb.setInterpolationLinearVelocity(btVector3(x_of(v), 0.0, z_of(v)));
     rb.setAngularVelocity(btVector3(0.0, 0.0, 0.0));
     rb.setInterpolationAngularVelocity(btVector3(0.0, 0.0, 0.0));
     rb.clearForces();

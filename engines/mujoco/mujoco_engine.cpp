@@ -80,7 +80,7 @@ class MujocoEngine final : public RigidEngine {
     if (!guarded([&] { mj_kinematics(mj_.get(), d); })) throw std::runtime_error(std::string("mujoco: ") + fault_.message);
     const mjtNum* R = d->geom_xmat + 9 * plane_;
     const Slope& sl = this->model().slope();
-    if (std::abs(R[2] - sl.normal.x) > 1e-12 || std::abs(R[5]) > 1e-12 || std::abs(R[8] - sl.normal.z) > 1e-12)
+    if (std::abs(R[2] - x_of(sl.normal)) > 1e-12 || std::abs(R[5]) > 1e-12 || std::abs(R[8] - z_of(sl.normal)) > 1e-12)
       throw std::runtime_error("mujoco: slope plane normal does not match n = (-sin phi, cos phi)");
     for (int w = 0; w < mjNWARNING; ++w) warnings_[w] = d->warning[w].number;
   }

@@ -168,10 +168,10 @@ inline MjModelPtr load_model(const std::string& xml) {
 // The start state (docs/definition.md §4), at rest, time 0.
 inline void place_start(const Model& m, mjData* d) {
   const HopperState& s0 = m.start();
-  d->qpos[0] = s0.body_pos_m.x;
-  d->qpos[1] = s0.body_pos_m.z;
-  d->qpos[2] = s0.foot_pos_m.x;
-  d->qpos[3] = s0.foot_pos_m.z;
+  d->qpos[0] = x_of(s0.body_pos_m);
+  d->qpos[1] = z_of(s0.body_pos_m);
+  d->qpos[2] = x_of(s0.foot_pos_m);
+  d->qpos[3] = z_of(s0.foot_pos_m);
   mju_zero(d->qvel, 4);
   d->time = 0.0;
 }
@@ -184,10 +184,10 @@ inline HopperState state(const mjData* d) {
 
 // The leg's forces for the next mj_step.
 inline void apply(mjData* d, const InternalForces& f) {
-  d->qfrc_applied[0] = f.on_body_N.x;
-  d->qfrc_applied[1] = f.on_body_N.z;
-  d->qfrc_applied[2] = f.on_foot_N.x;
-  d->qfrc_applied[3] = f.on_foot_N.z;
+  d->qfrc_applied[0] = x_of(f.on_body_N);
+  d->qfrc_applied[1] = z_of(f.on_body_N);
+  d->qfrc_applied[2] = x_of(f.on_foot_N);
+  d->qfrc_applied[3] = z_of(f.on_foot_N);
 }
 
 }  // namespace hopslope::mujoco

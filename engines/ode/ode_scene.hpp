@@ -75,7 +75,7 @@ struct Scene {
     dWorldSetLinearDamping(world, 0.0);
     dWorldSetAngularDamping(world, 0.0);
     space = dSimpleSpaceCreate(nullptr);
-    plane = dCreatePlane(space, slope.normal.x, slope.normal.z, 0.0, 0.0);
+    plane = dCreatePlane(space, x_of(slope.normal), z_of(slope.normal), 0.0, 0.0);
     dGeomSetCategoryBits(plane, kSlopeCategory);
     dGeomSetCollideBits(plane, kSphereCategory);
     contacts = dJointGroupCreate(0);
@@ -95,8 +95,8 @@ struct Scene {
         c.surface.bounce = m.ground().restitution;
         c.surface.bounce_vel = 0.0;
       }
-      c.fdir1[0] = slope.tangent.x;
-      c.fdir1[1] = slope.tangent.z;
+      c.fdir1[0] = x_of(slope.tangent);
+      c.fdir1[1] = z_of(slope.tangent);
       c.fdir1[2] = 0.0;
     }
   }
@@ -111,8 +111,8 @@ struct Scene {
       for (int i = 0; i < 2; ++i) {
         dContact c = contact[i];
         c.geom.pos[0] = c.geom.pos[1] = c.geom.pos[2] = 0.0;
-        c.geom.normal[0] = slope.normal.x;
-        c.geom.normal[1] = slope.normal.z;
+        c.geom.normal[0] = x_of(slope.normal);
+        c.geom.normal[1] = z_of(slope.normal);
         c.geom.normal[2] = 0.0;
         c.geom.depth = 0.0;
         c.geom.g1 = geom[i];
@@ -132,8 +132,8 @@ struct Scene {
   // One sample under the leg's forces. With QuickStep, `seed` is this run's own seed of
   // ODE's one global generator (the caller holds the lock that makes the swap atomic).
   void step(const InternalForces& f, unsigned long* seed) {
-    dBodyAddForce(body[kBody], f.on_body_N.x, f.on_body_N.z, 0.0);
-    dBodyAddForce(body[kFoot], f.on_foot_N.x, f.on_foot_N.z, 0.0);
+    dBodyAddForce(body[kBody], x_of(f.on_body_N), z_of(f.on_body_N), 0.0);
+    dBodyAddForce(body[kFoot], x_of(f.on_foot_N), z_of(f.on_foot_N), 0.0);
     dJointGroupEmpty(contacts);
     touching[kBody] = touching[kFoot] = false;
     feedback[kBody] = feedback[kFoot] = dJointFeedback{};
@@ -150,7 +150,7 @@ struct Scene {
   // The ground's force on the foot along n over the last step (0 without a contact).
   double foot_normal_N() const {
     const dJointFeedback& fb = feedback[kFoot];
-    return touching[kFoot] ? fb.f1[0] * slope.normal.x + fb.f1[1] * slope.normal.z : 0.0;
+    return touching[kFoot] ? fb.f1[0] * x_of(slope.normal) + fb.f1[1] * z_of(slope.normal) : 0.0;
   }
 
   HopperState state() const {
@@ -196,7 +196,7 @@ struct Scene {
     dMass m;
     dMassSetSphereTotal(&m, mass_kg, radius_m);
     dBodySetMass(body[i], &m);
-    dBodySetPosition(body[i], pos.x, pos.z, 0.0);
+    dBodySetPosition(body[i], x_of(pos), z_of(pos), 0.0);
     geom[i] = dCreateSphere(space, radius_m);
     dGeomSetBody(geom[i], body[i]);
     dGeomSetCategoryBits(geom[i], kSphereCategory);

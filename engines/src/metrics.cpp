@@ -38,7 +38,7 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   const bool was_in_contact = cycle_.in_contact();
   const HopEvent ev = cycle_.update(obs, contact.body_touched_ground);
   const bool in_contact = cycle_.in_contact();
-  const double height = s.body_pos_m.z - s.body_pos_m.x * tan_phi_;
+  const double height = z_of(s.body_pos_m) - x_of(s.body_pos_m) * tan_phi_;
 
   // Apex heights and flight lengths of real flights: a liftoff opens one, the contact
   // that turns out to be the next stance closes it (bounces inside it do not).
@@ -61,7 +61,7 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   // at a bounce's end and landing again within the bounce limit moves its footprint by
   // the along-slope distance between the two points (its arc through the air is not
   // slip, only where it comes down).
-  const double ds = dot(slope_.tangent, s.foot_pos_m - prev_.state.foot_pos_m);
+  const double ds = slope_.tangent.dot(s.foot_pos_m - prev_.state.foot_pos_m);
   if (was_in_contact && in_contact) {
     m_.foot_slip_path_m += std::abs(ds);
     m_.foot_slip_net_m += ds;
@@ -88,16 +88,16 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
 
   const Vec2 p = applied.force_on_body_N;
   const Vec2 d = prev_.state.body_pos_m - prev_.state.foot_pos_m;
-  const double pmag = norm(p);
+  const double pmag = p.norm();
   m_.peak_force_N = std::max(m_.peak_force_N, pmag);
   m_.peak_couple_N_m = std::max(m_.peak_couple_N_m, std::abs(cross(d, p)));
   const Vec2 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev_.state.body_vel_m_s - prev_.state.foot_vel_m_s));
-  m_.actuator_work_J += dot(p, rel_vel) * dt_s_;
+  m_.actuator_work_J += p.dot(rel_vel) * dt_s_;
   m_.actuator_impulse_N_s += pmag * dt_s_;
 
   const double tilt = std::abs(leg_angle_rad(s) + slope_.phi_rad);
   m_.max_tilt_from_normal_deg = std::max(m_.max_tilt_from_normal_deg, rad_to_deg(tilt));
-  m_.max_abs_drift_m = std::max(m_.max_abs_drift_m, std::abs(s.body_pos_m.x - body_start_.x));
+  m_.max_abs_drift_m = std::max(m_.max_abs_drift_m, std::abs(x_of(s.body_pos_m) - x_of(body_start_)));
   prev_ = obs;
 
   if (ev == HopEvent::fall) {
@@ -110,9 +110,9 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
 }
 
 RunMetrics MetricsAccumulator::finish(const Observation& last) {
-  m_.drift_m = last.state.body_pos_m.x - body_start_.x;
-  m_.com_drift_m = com_pos(hopper_, last.state).x - com_start_.x;
-  m_.foot_travel_m = have_contact_foot_ ? dot(slope_.tangent, last_contact_foot_ - first_contact_foot_) : 0.0;
+  m_.drift_m = x_of(last.state.body_pos_m) - x_of(body_start_);
+  m_.com_drift_m = x_of(com_pos(hopper_, last.state)) - x_of(com_start_);
+  m_.foot_travel_m = have_contact_foot_ ? slope_.tangent.dot(last_contact_foot_ - first_contact_foot_) : 0.0;
   m_.hops = cycle_.hops();
   m_.stances = cycle_.stances();
   m_.bounces = cycle_.bounces();

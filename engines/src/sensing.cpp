@@ -31,7 +31,7 @@ double random_normal(std::uint64_t seed, std::uint64_t stream, std::uint64_t cou
 namespace {
 int delay_samples(double delay_s, double dt_s) { return static_cast<int>(std::llround(delay_s / dt_s)); }
 double quantise(double v, double q) { return q > 0.0 ? q * std::nearbyint(v / q) : v; }
-Vec2 quantise(Vec2 v, double q) { return {quantise(v.x, q), quantise(v.z, q)}; }
+Vec2 quantise(Vec2 v, double q) { return {quantise(x_of(v), q), quantise(z_of(v), q)}; }
 }  // namespace
 
 SensingLayer::SensingLayer(const SensingDef& def, double dt_s)
@@ -66,12 +66,12 @@ Observation SensingLayer::measure(long long n, const Observation& truth) const {
     const double delta = deg_to_rad(noise(NoiseStream::leg_angle, def_.leg_angle_noise_deg));
     const Vec2 d = s.body_pos_m - s.foot_pos_m;
     const double c = std::cos(delta), sn = std::sin(delta);
-    s.body_pos_m = s.foot_pos_m + Vec2{c * d.x + sn * d.z, -sn * d.x + c * d.z};
+    s.body_pos_m = s.foot_pos_m + Vec2{c * x_of(d) + sn * z_of(d), -sn * x_of(d) + c * z_of(d)};
   }
   if (def_.leg_rate_noise_deg_per_s > 0.0) {
     const double omega = deg_to_rad(noise(NoiseStream::leg_rate, def_.leg_rate_noise_deg_per_s));
     const Vec2 d = s.body_pos_m - s.foot_pos_m;
-    s.body_vel_m_s += omega * Vec2{d.z, -d.x};
+    s.body_vel_m_s += omega * Vec2{z_of(d), -x_of(d)};
   }
   if (def_.contact_miss_prob > 0.0 || def_.contact_false_prob > 0.0) {
     const double u = random_uniform(seed_, static_cast<std::uint64_t>(NoiseStream::contact), k);

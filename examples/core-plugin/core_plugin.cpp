@@ -44,8 +44,8 @@ class CorePluginEngine final : public Engine {
   EngineSnapshot save() const override {
     const HopperState& s = state_.s;
     SnapshotWriter w(kName, model_.dt_s, {state_.sample, state_.normal_force_N, false}, 9);
-    w.put({s.body_pos_m.x, s.body_pos_m.z, s.body_vel_m_s.x, s.body_vel_m_s.z, s.foot_pos_m.x, s.foot_pos_m.z,
-           s.foot_vel_m_s.x, s.foot_vel_m_s.z, state_.phase == ContactPhase::stance ? 1.0 : 0.0});
+    w.put({x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s), x_of(s.foot_pos_m), z_of(s.foot_pos_m),
+           x_of(s.foot_vel_m_s), z_of(s.foot_vel_m_s), state_.phase == ContactPhase::stance ? 1.0 : 0.0});
     return w.finish();
   }
 

@@ -74,7 +74,7 @@ std::vector<Row> time_core_fast(const Scenario& base, int repeat) {
     const auto t0 = std::chrono::steady_clock::now();
     const CoreState st = bench::core_run_case(m, sc, steps);
     keep_best(single.timing, steps, seconds_since(t0), k == 0);
-    if (k == 0 && !std::isfinite(st.s.body_pos_m.x)) single.kase += " (non-finite!)";
+    if (k == 0 && !std::isfinite(x_of(st.s.body_pos_m))) single.kase += " (non-finite!)";
   }
   rows.push_back(single);
   constexpr std::size_t kLanes = 1024;

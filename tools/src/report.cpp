@@ -139,12 +139,12 @@ std::string trajectory_csv(const RunResult& r) {
   std::ostringstream o;
   o << "t_s,body_x_m,body_z_m,foot_x_m,foot_z_m,body_vx_m_s,body_vz_m_s,leg_angle_deg,stance,force_x_N,force_z_N,"
        "normal_force_N,drift_m\n";
-  const double x0 = r.trajectory.empty() ? 0.0 : r.trajectory.front().body_pos_m.x;
+  const double x0 = r.trajectory.empty() ? 0.0 : x_of(r.trajectory.front().body_pos_m);
   for (const TrajectorySample& s : r.trajectory) {
-    o << format_double(s.t_s) << ',' << format_double(s.body_pos_m.x) << ',' << format_double(s.body_pos_m.z) << ',' << format_double(s.foot_pos_m.x) << ','
-      << format_double(s.foot_pos_m.z) << ',' << format_double(s.body_vel_m_s.x) << ',' << format_double(s.body_vel_m_s.z) << ','
-      << format_double(rad_to_deg(s.leg_angle_rad)) << ',' << s.stance << ',' << format_double(s.force_on_body_N.x) << ','
-      << format_double(s.force_on_body_N.z) << ',' << format_double(s.normal_force_N) << ',' << format_double(s.body_pos_m.x - x0) << '\n';
+    o << format_double(s.t_s) << ',' << format_double(x_of(s.body_pos_m)) << ',' << format_double(z_of(s.body_pos_m)) << ',' << format_double(x_of(s.foot_pos_m)) << ','
+      << format_double(z_of(s.foot_pos_m)) << ',' << format_double(x_of(s.body_vel_m_s)) << ',' << format_double(z_of(s.body_vel_m_s)) << ','
+      << format_double(rad_to_deg(s.leg_angle_rad)) << ',' << s.stance << ',' << format_double(x_of(s.force_on_body_N)) << ','
+      << format_double(z_of(s.force_on_body_N)) << ',' << format_double(s.normal_force_N) << ',' << format_double(x_of(s.body_pos_m) - x0) << '\n';
   }
   return o.str();
 }

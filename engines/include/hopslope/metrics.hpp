@@ -73,15 +73,15 @@ class MetricsAccumulator {
   double gravity_;
   HopCycle cycle_;
   Observation prev_;
-  Vec2 body_start_;
-  Vec2 com_start_;
+  Vec2 body_start_ = Vec2::Zero();
+  Vec2 com_start_ = Vec2::Zero();
   RunMetrics m_;
   double apex_candidate_m_ = -1e300;
   bool in_real_flight_ = false;      // between a liftoff and the next stance
   double gap_start_s_ = -1.0;        // end of the last bounce (-1: not skipping)
   double gap_net_m_ = 0.0;          // the footprint's along-slope move since then, kept if it lands in time
-  Vec2 first_contact_foot_{};
-  Vec2 last_contact_foot_{};
+  Vec2 first_contact_foot_ = Vec2::Zero();
+  Vec2 last_contact_foot_ = Vec2::Zero();
   bool have_contact_foot_ = false;
 };
 

@@ -55,7 +55,7 @@ class SensingLayer {
   std::vector<Actuation> act_ring_;    // act_delay_ + 1 slots
   long long obs_count_ = 0;
   long long act_count_ = 0;
-  Vec2 lagged_{};
+  Vec2 lagged_ = Vec2::Zero();
 };
 
 }  // namespace hopslope
