@@ -54,13 +54,13 @@ HopEvent HopCycle::update(const Observation& obs, bool body_contact) {
     ev = HopEvent::loaded;
   }
 
+  const HopperState& s = obs.state;
+  tilt_ = LegTilt(s, def_.slope);
   if (!fell_) {
-    const HopperState& s = obs.state;
-    const double tilt = std::abs(leg_angle_rad(s) + def_.slope.phi_rad);
     if (body_contact || def_.slope.clearance(s.body_pos_m, def_.body_radius_m) <= 0.0) {
       fell_ = true;
       fall_reason_ = "body touched the slope";
-    } else if (tilt > def_.fall_tilt_rad) {
+    } else if (!tilt_.certainly_below(tan_fall_tilt_) && tilt_.exact() > def_.fall_tilt_rad) {
       fell_ = true;
       fall_reason_ = "leg tilt beyond fall_tilt_deg";
     }

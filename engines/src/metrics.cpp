@@ -95,8 +95,15 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   m_.actuator_work_J += p.dot(rel_vel) * dt_s_;
   m_.actuator_impulse_N_s += pmag * dt_s_;
 
-  const double tilt = std::abs(leg_angle_rad(s) + slope_.phi_rad);
-  m_.max_tilt_from_normal_deg = std::max(m_.max_tilt_from_normal_deg, rad_to_deg(tilt));
+  // max |alpha + phi|: the cycle's tilt of this observation (the same slope, so the same
+  // bits as std::abs(leg_angle_rad(s) + slope_.phi_rad)). A tilt certainly below one
+  // already counted cannot raise the maximum (rad_to_deg is monotonic), so its atan2 is
+  // skipped; tan_max_tilt_ is the largest tan of a tilt counted exactly.
+  const LegTilt& tilt = cycle_.tilt();
+  if (!tilt.certainly_below(tan_max_tilt_)) {
+    m_.max_tilt_from_normal_deg = std::max(m_.max_tilt_from_normal_deg, rad_to_deg(tilt.exact()));
+    tan_max_tilt_ = std::max(tan_max_tilt_, tilt.tan_tilt());
+  }
   m_.max_abs_drift_m = std::max(m_.max_abs_drift_m, std::abs(x_of(s.body_pos_m) - x_of(body_start_)));
   prev_ = obs;
 

@@ -19,10 +19,63 @@
 // did not carry the body: its foot bounced. The measured contacts sit far on either
 // side of the line (docs/model.md): bounces last 1–13 samples (5–65 µs), stances 40 ms
 // and more.
+#include <cmath>
+#include <limits>
+
 #include "hopslope/hopper.hpp"
 #include "hopslope/params.hpp"
 
 namespace hopslope {
+
+// The leg's tilt from the slope normal, |alpha + phi|, of one state, for comparisons
+// against a threshold. exact() is the tilt every consumer reports,
+// std::abs(leg_angle_rad(s) + phi), bit for bit; it costs an atan2, so it is computed
+// only when a comparison cannot be decided without it. certainly_below(q) decides from
+// the leg's components along the slope normal (u) and tangent (v), tan(tilt) = |v|/u,
+// with a margin (relative 1e-9 and absolute 1e-9 in tan) that is ~1e4 times every
+// rounding error of u, v, q, atan2 and the addition of phi: when it says true, exact()
+// is below the threshold whose tangent is q. It says false (ask exact()) near the
+// threshold, for a leg pointing away from the slope (u <= 0), for q >= 10 (thresholds
+// beyond ~84 deg, where tan grows too steep for the margin) and for non-finite states.
+class LegTilt {
+ public:
+  LegTilt() = default;
+  LegTilt(const HopperState& s, const Slope& slope)
+      : dx_(x_of(s.body_pos_m) - x_of(s.foot_pos_m)),
+        dz_(z_of(s.body_pos_m) - z_of(s.foot_pos_m)),
+        phi_(slope.phi_rad),
+        u_(x_of(slope.normal) * dx_ + z_of(slope.normal) * dz_),
+        v_(x_of(slope.tangent) * dx_ + z_of(slope.tangent) * dz_),
+        r_(std::abs(dx_) + std::abs(dz_)) {}
+
+  // True only if exact() < the threshold whose tangent is q (false says nothing).
+  bool certainly_below(double q) const {
+    return q < kMaxTan && u_ > 0.0 && std::abs(v_) + kMargin * r_ <= u_ * q * (1.0 - kMargin);
+  }
+  // tan(exact()) as certainly_below() reads it, to be used as a later threshold q
+  // (+inf when the leg points away from the slope: never certain).
+  double tan_tilt() const { return u_ > 0.0 ? std::abs(v_) / u_ : std::numeric_limits<double>::infinity(); }
+  // std::abs(leg_angle_rad(s) + phi), computed once.
+  double exact() const {
+    if (!have_exact_) {
+      exact_ = std::abs(std::atan2(dx_, dz_) + phi_);  // d = r_b - r_f as leg_angle_rad() forms it
+      have_exact_ = true;
+    }
+    return exact_;
+  }
+
+ private:
+  static constexpr double kMargin = 1e-9;
+  static constexpr double kMaxTan = 10.0;
+  double dx_ = 0.0;  // d = r_b - r_f
+  double dz_ = 0.0;
+  double phi_ = 0.0;
+  double u_ = 0.0;  // d along the slope normal
+  double v_ = 0.0;  // d along the slope tangent
+  double r_ = 0.0;  // |d_x| + |d_z|, the scale of the rounding errors of u and v
+  mutable double exact_ = 0.0;
+  mutable bool have_exact_ = false;
+};
 
 struct HopCycleDef {
   double bounce_max_s = 0.0;   // a contact shorter than this is a bounce
@@ -44,7 +97,7 @@ enum class HopEvent {
 
 class HopCycle {
  public:
-  explicit HopCycle(const HopCycleDef& def) : def_(def) {}
+  explicit HopCycle(const HopCycleDef& def) : def_(def), tan_fall_tilt_(std::tan(def.fall_tilt_rad)) {}
 
   // Feed every observation in time order (every sample, or every control tick; the
   // first call only records the initial phase). `body_contact` lets a caller that
@@ -66,11 +119,16 @@ class HopCycle {
   int bounces() const { return bounces_; }
   int hops() const { return hops_; }
   double longest_bounce_s() const { return longest_bounce_s_; }
+  // The leg's tilt at the last update()'s observation (its exact value is computed at
+  // most once, by whoever asks first).
+  const LegTilt& tilt() const { return tilt_; }
 
   const HopCycleDef& def() const { return def_; }
 
  private:
   HopCycleDef def_;
+  double tan_fall_tilt_;  // tan(fall_tilt_rad): a tilt certainly below it is no fall
+  LegTilt tilt_;
   bool started_ = false;
   bool in_contact_ = false;
   bool in_stance_ = false;

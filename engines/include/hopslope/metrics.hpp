@@ -76,6 +76,7 @@ class MetricsAccumulator {
   Vec2 body_start_ = Vec2::Zero();
   Vec2 com_start_ = Vec2::Zero();
   RunMetrics m_;
+  double tan_max_tilt_ = 0.0;        // see add(): tilts certainly below this one do not raise the max
   double apex_candidate_m_ = -1e300;
   bool in_real_flight_ = false;      // between a liftoff and the next stance
   double gap_start_s_ = -1.0;        // end of the last bounce (-1: not skipping)
