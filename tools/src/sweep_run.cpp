@@ -551,6 +551,8 @@ struct Unit {
 };
 
 constexpr std::size_t kMaxLanes = 64;
+constexpr std::size_t kMinLanes = 8;
+constexpr std::size_t kUnitsPerJob = 8;
 
 std::vector<Unit> make_units(const std::vector<const Case*>& todo, int jobs) {
   std::vector<Unit> units;
@@ -560,10 +562,14 @@ std::vector<Unit> make_units(const std::vector<const Case*>& todo, int jobs) {
     else units.push_back({{c}, 4.0 * static_cast<double>(sample_count(c->scenario))});
   }
   for (auto& [key, cases] : core_groups) {
-    // Lanes per batch: at most kMaxLanes, and small enough that every job gets work.
-    const std::size_t per = std::clamp<std::size_t>((cases.size() + static_cast<std::size_t>(jobs) - 1) /
-                                                        static_cast<std::size_t>(jobs),
-                                                    1, kMaxLanes);
+    // Lanes per batch: at most kMaxLanes, and about kUnitsPerJob units per job. Lanes
+    // that fall stop early, so equal sample counts are not equal work: with one unit per
+    // job, tilt_gamma's 61 core lanes took 5.2 s of CPU and its other 60 (half of them
+    // fell) 2.9 s, so one job idled for 45 % of the run. Many smaller units, taken
+    // in turn by whichever job is free, even that out; kMinLanes keeps a unit wide
+    // enough for the SIMD kernel (8 doubles with AVX-512).
+    const std::size_t want = static_cast<std::size_t>(jobs) * kUnitsPerJob;
+    const std::size_t per = std::clamp<std::size_t>((cases.size() + want - 1) / want, kMinLanes, kMaxLanes);
     for (std::size_t i = 0; i < cases.size(); i += per) {
       Unit u;
       for (std::size_t j = i; j < std::min(cases.size(), i + per); ++j) {
