@@ -48,9 +48,13 @@ def main():
     numeric = [k for k in free if all(num(r["axes"][k]) is not None for r in rows)]
     x = a.x or man.get("plot_x") or (numeric[0] if numeric else None)
     y = a.y or man.get("plot_y") or next((k for k in numeric if k != x), None)
-    if x is None:
+    if x is None or x not in numeric:
         print("sweep_plot: no numeric axis to map; no maps drawn", file=sys.stderr)
         return 0
+    if y is not None and y not in numeric:
+        # engine and control are already the panels; another text axis has no order to map.
+        print(f"sweep_plot: '{y}' is not a numeric axis; maps drawn over '{x}' alone", file=sys.stderr)
+        y = None
     engines = sorted({r["axes"].get("engine", r["result"].get("engine", "?")) for r in rows},
                      key=lambda e: (axes and "engine" in axes and
                                     [r["axes"]["engine"] for r in rows].index(e)))
