@@ -112,6 +112,8 @@ def main():
             ax.set_yscale("log")
         ax.set_xlabel(x)
         ax.set_ylabel(y or "")
+        if not y:
+            ax.set_yticks([])  # a map over x alone: the height carries nothing
 
     def cell_edges(v, log):
         if log and len(v) > 1:
