@@ -3,7 +3,9 @@
 // bounces, which must not change a single command outside them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -289,6 +291,88 @@ TEST(CompensatorBounces, ABounceIsNotAFlight) {
   EXPECT_EQ(b.telemetry().flights, a.telemetry().flights);
   EXPECT_EQ(b.telemetry().bounces, a.telemetry().bounces + 1);
   EXPECT_EQ(b.telemetry().alpha_target_rad, a.telemetry().alpha_target_rad);
+}
+
+}  // namespace
+}  // namespace hopslope
+
+namespace hopslope {
+namespace {
+
+// LegTilt's shortcut: whenever certainly_below() says a tilt is below a threshold, the exact
+// tilt (the old expression, atan2 and all) is below it; and it does say so for tilts clearly
+// below, so the atan2 is skipped there. Legs at random angles, many within 1e-9 rad of the
+// threshold on either side, on slopes 0-60 deg; thresholds up to 80 deg (tan < 10).
+TEST(LegTilt, CertainlyBelowNeverContradictsTheExactTilt) {
+  std::uint64_t x = 0x9e3779b97f4a7c15ULL;
+  auto uniform = [&x] {  // splitmix64 in [0, 1)
+    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  int said_below = 0, clearly_below = 0, clearly_below_said = 0, near = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const Slope slope = Slope::from_degrees(60.0 * uniform());
+    const double threshold = 1e-3 + 1.39 * uniform();  // rad, < 80 deg
+    // Tilt (angle from the slope normal) near the threshold or anywhere below 1.5 rad.
+    const int kind = i % 4;
+    double tilt = kind == 0 ? threshold + (uniform() - 0.5) * 2e-9
+                  : kind == 1 ? threshold * (1.0 + (uniform() - 0.5) * 1e-6)
+                              : 1.5 * uniform();
+    if (uniform() < 0.5) tilt = -tilt;
+    const double len = 0.05 + 0.2 * uniform();
+    const double a = tilt - slope.phi_rad;  // the leg angle from the vertical
+    HopperState s{};
+    const double fx = uniform() - 0.5;
+    const double fz = uniform();
+    s.foot_pos_m = Vec2(fx, fz);
+    s.body_pos_m = s.foot_pos_m + len * Vec2(std::sin(a), std::cos(a));
+    const LegTilt t(s, slope);
+    const double exact = std::abs(leg_angle_rad(s) + slope.phi_rad);
+    ASSERT_EQ(t.exact(), exact);  // bit for bit the expression the consumers used
+    const bool below = t.certainly_below(std::tan(threshold));
+    if (below) {
+      ++said_below;
+      ASSERT_LT(exact, threshold) << "tilt " << tilt << " threshold " << threshold << " slope " << slope.phi_rad;
+    }
+    if (kind < 2) ++near;
+    if (std::abs(tilt) < 0.999 * threshold) {
+      ++clearly_below;
+      clearly_below_said += below ? 1 : 0;
+    }
+    // A tilt's own tangent as the threshold (the metrics' running maximum): below it means
+    // below that tilt's exact value.
+    HopperState moved = s;
+    moved.body_pos_m += Vec2(1e-3 * uniform(), 0.0);
+    const LegTilt other(moved, slope);
+    if (other.certainly_below(t.tan_tilt())) {
+      ASSERT_LT(other.exact(), exact);
+    }
+  }
+  EXPECT_GT(near, 90000);
+  EXPECT_GT(said_below, 10000);
+  EXPECT_EQ(clearly_below_said, clearly_below);  // the shortcut is taken wherever it clearly can be
+}
+
+// The metrics' largest tilt with the shortcut equals the maximum of the exact tilt over
+// every sample of a run (computed here without it).
+TEST(LegTilt, MetricsMaxTiltEqualsTheExactMaximum) {
+  Scenario sc = slope30();
+  sc.sim.duration_s = 0.6;
+  sc.sim.trajectory_decimation = 1;  // every sample
+  sc.initial.tilt_deg = 2.0;
+  sc.control.mode = ControlMode::step1;
+  RunOptions opts;
+  opts.record_trajectory = true;
+  const RunResult r = run_scenario(sc, "core", opts);
+  ASSERT_EQ(static_cast<long long>(r.trajectory.size()), r.metrics.steps + 1);
+  const double phi = deg_to_rad(sc.ground.slope_deg);
+  double max_deg = 0.0;  // over the samples after the first, as the metrics count them
+  for (std::size_t i = 1; i < r.trajectory.size(); ++i)
+    max_deg = std::max(max_deg, rad_to_deg(std::abs(r.trajectory[i].leg_angle_rad + phi)));
+  EXPECT_EQ(r.metrics.max_tilt_from_normal_deg, max_deg);
+  EXPECT_GT(max_deg, 30.0);
 }
 
 }  // namespace
