@@ -16,7 +16,8 @@
 #     parent scope (SDK not found), the engine is skipped with a message.
 
 # The interface every adapter links: engine.hpp and its option helpers.
-add_library(hopslope_engine_iface src/engine_options.cpp src/snapshot.cpp src/rigid_engine.cpp)
+add_library(hopslope_engine_iface src/engine_options.cpp src/snapshot.cpp src/rigid_engine.cpp src/sensing.cpp
+  src/touchdown_friction.cpp)
 configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/include/hopslope/version.hpp @ONLY)
 target_include_directories(hopslope_engine_iface PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -27,7 +28,6 @@ add_library(hopslope_engine_api
   src/engine_registry.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp
   src/runner.cpp
-  src/sensing.cpp
   src/health.cpp
   src/metrics.cpp
   src/plugin_loader.cpp

@@ -9,6 +9,7 @@ add_executable(core_tests
   params_test.cpp
   determinism_test.cpp
   sensing_test.cpp
+  touchdown_friction_test.cpp
   allocation_test.cpp
   alloc_counter.cpp
 )

@@ -30,6 +30,7 @@ const std::vector<Row>& rows() {
       {{"mu_static", "1", "static friction coefficient (rigid engines' default Coulomb mu)"}, HOPSLOPE_FIELD(ground.mu_static)},
       {{"mu_kinetic", "1", "kinetic friction coefficient, <= mu_static"}, HOPSLOPE_FIELD(ground.mu_kinetic)},
       {{"restitution", "1", "coefficient of restitution e in [0, 1] (core: 0 only)"}, HOPSLOPE_FIELD(ground.restitution)},
+      {{"mu_sigma", "1", "friction spread: sigma of each touchdown's mu_static draw (mu_kinetic scaled alike), from seed and the touchdown count (0 = uniform)"}, HOPSLOPE_FIELD(ground.mu_sigma)},
       {{"drop_height_m", "m", "initial foot centre height above the surface point beneath it"}, HOPSLOPE_FIELD(initial.drop_height_m)},
       {{"tilt_deg", "deg", "initial leg tilt alpha0 from vertical, + = body uphill"}, HOPSLOPE_FIELD(initial.tilt_deg)},
       {{"foot_x_m", "m", "initial foot x"}, HOPSLOPE_FIELD(initial.foot_x_m)},
@@ -243,6 +244,8 @@ void validate(const Scenario& s) {
   require_non_negative("mu_kinetic", g.mu_kinetic);
   if (g.mu_kinetic > g.mu_static)
     throw ParamError("mu_kinetic", "must not exceed mu_static (" + format_double(g.mu_kinetic) + " > " + format_double(g.mu_static) + ")");
+  require_non_negative("mu_sigma", g.mu_sigma);
+  require_range("mu_sigma", g.mu_sigma, 0.0, 10.0, "");
   require_non_negative("restitution", g.restitution);
   if (g.restitution > 1.0) throw ParamError("restitution", "must be in [0, 1] (got " + format_double(g.restitution) + ")");
   require_finite("drop_height_m", s.initial.drop_height_m);

@@ -74,6 +74,11 @@ class BulletEngine final : public RigidEngine {
     }
   }
 
+  // btCollisionObject::setFriction on both spheres (the ground's is 1): btManifoldResult
+  // recomputes every point's m_combinedFriction from them each time the collision pass
+  // adds or refreshes it, so the next step's points, kept ones included, use the new mu.
+  void set_mu(double mu) override { scene_.set_mu(mu); }
+
   std::vector<EngineSetting> facts() const override {
     return {
         {"bullet.version", std::to_string(btGetVersion()), "Bullet SDK, double precision (BT_USE_DOUBLE_PRECISION)"},
@@ -81,7 +86,7 @@ class BulletEngine final : public RigidEngine {
         {"bullet.integrator", "semi-implicit Euler", "Bullet's: v += a dt, then r += v dt (core default is eq. 1)"},
         {"bullet.shapes", "btSphereShape body/foot, btStaticPlaneShape ground (constant 0)",
          "rotation locked (angular factor 0), y locked (linear factor 1,0,1)"},
-        {"bullet.mu", format_double(mu()), "combined friction = foot mu x ground 1 (product rule)"},
+        {"bullet.mu", format_double(base_mu()), "combined friction = foot mu x ground 1 (product rule)"},
         {"bullet.restitution", "0", "product of body and ground restitution, both 0"},
         {"bullet.deactivation", "disabled", "DISABLE_DEACTIVATION on both spheres"},
         {"bullet.damping", "0", "linear and angular damping"},

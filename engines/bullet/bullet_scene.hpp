@@ -179,6 +179,17 @@ class Scene {
     place(foot, s.foot_pos_m, s.foot_vel_m_s);
   }
 
+  // The Coulomb coefficient from the next step on: each sphere's friction (the product
+  // rule with the ground's 1 makes it the combined one), and the points already in the
+  // manifolds (btManifoldResult would recompute them on their next refresh anyway).
+  void set_mu(double mu) {
+    for (btRigidBody* rb : {&body, &foot}) {
+      rb->setFriction(mu);
+      btPersistentManifold* m = manifold_of(rb);
+      for (int i = 0; m != nullptr && i < m->getNumContacts(); ++i) m->getContactPoint(i).m_combinedFriction = mu;
+    }
+  }
+
   // The contact manifold of `rb` with the ground (its only partner), or nullptr.
   btPersistentManifold* manifold_of(const btRigidBody* rb) const {
     for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {

@@ -7,19 +7,30 @@
 #include "hopslope/engine.hpp"
 #include "hopslope/engine_options.hpp"
 #include "hopslope/snapshot.hpp"
+#include "hopslope/touchdown_friction.hpp"
 
 namespace hopslope {
 namespace {
 
 class CoreEngine final : public Engine {
  public:
-  explicit CoreEngine(const Model& m) : model_(make_core_model(m)), state_(make_core_state(m)) {
+  explicit CoreEngine(const Model& m)
+      : model_(make_core_model(m)), state_(make_core_state(m)), friction_(m.ground(), m.scenario().sensing.seed) {
     const EngineOptions no_options("core", {}, m);  // core has no settings: any "core.*" key is refused
+    if (friction_.active()) use(friction_.current());
   }
 
   std::string_view name() const override { return "core"; }
 
-  void step(const Actuation& act) override { core_step(model_, state_, act); }
+  // With mu_sigma > 0 the next touchdown's pair goes into the CoreModel's mu_static and
+  // mu_kinetic (all the kernel reads) when a stance ends.
+  void step(const Actuation& act) override {
+    core_step(model_, state_, act);
+    if (friction_.active() &&
+        friction_.after_sample(state_.phase == ContactPhase::stance,
+                               model_.slope.clearance(state_.s.foot_pos_m, model_.hopper.foot_radius_m)))
+      use(friction_.current());
+  }
 
   Observation observe() const override {
     return {state_.time_s, state_.s, state_.phase};
@@ -33,13 +44,18 @@ class CoreEngine final : public Engine {
     SnapshotWriter w("core", model_.dt_s, {state_.sample, state_.normal_force_N, false}, 9);
     w.put({x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s), x_of(s.foot_pos_m), z_of(s.foot_pos_m),
            x_of(s.foot_vel_m_s), z_of(s.foot_vel_m_s), state_.phase == ContactPhase::stance ? 1.0 : 0.0});
+    if (friction_.active()) w.put({static_cast<double>(friction_.touchdown()), friction_.in_stance() ? 1.0 : 0.0});
     return w.finish();
   }
 
   void restore(const EngineSnapshot& snap) override {
     SnapshotReader r(snap, "core", model_.dt_s);
     const double* d = r.take(9);
+    const double touchdown = friction_.active() ? r.next() : 0.0;
+    const double in_stance = friction_.active() ? r.next() : 0.0;
     r.finish();
+    if (!(touchdown >= 0.0 && touchdown <= 9e15 && touchdown == static_cast<double>(static_cast<long long>(touchdown))))
+      throw SnapshotError("core: bad touchdown count");
     HopperState& s = state_.s;
     s.body_pos_m = {d[0], d[1]};
     s.body_vel_m_s = {d[2], d[3]};
@@ -49,18 +65,32 @@ class CoreEngine final : public Engine {
     state_.sample = r.header().sample;
     state_.normal_force_N = r.header().foot_normal_N;
     state_.time_s = snap.time_s;
+    if (friction_.active()) {
+      friction_.restore(static_cast<long long>(touchdown), in_stance != 0.0);
+      use(friction_.current());
+    }
   }
 
   std::vector<EngineSetting> settings() const override {
-    return {{"core.integrator", to_string(model_.integrator), "paper_eq1 = paper eq. (1)"},
-            {"core.impact", "plastic (paper eq. 4: a_f = -v_f/dt)", "restitution must be 0"},
-            {"core.friction", "Coulomb, mu_static to hold, mu_kinetic to slide", "docs/definition.md section 3"},
-            {"core.contact", "unilateral: liftoff when N = -n.F <= 0; no position correction", ""}};
+    std::vector<EngineSetting> out{{"core.integrator", to_string(model_.integrator), "paper_eq1 = paper eq. (1)"},
+                                   {"core.impact", "plastic (paper eq. 4: a_f = -v_f/dt)", "restitution must be 0"},
+                                   {"core.friction", "Coulomb, mu_static to hold, mu_kinetic to slide", "docs/definition.md section 3"},
+                                   {"core.contact", "unilateral: liftoff when N = -n.F <= 0; no position correction", ""}};
+    if (friction_.active())
+      out.push_back({"core.mu_per_touchdown", "mu_static_k, mu_kinetic_k",
+                     "mu_sigma > 0: each touchdown k's pair is drawn (docs/realism.md), put in when the foot is 1 mm clear after the stance before it"});
+    return out;
   }
 
  private:
+  void use(const FrictionPair& p) {
+    model_.mu_static = p.mu_static;
+    model_.mu_kinetic = p.mu_kinetic;
+  }
+
   CoreModel model_;
   CoreState state_;
+  TouchdownFriction friction_;
 };
 
 }  // namespace

@@ -126,6 +126,13 @@ class MujocoEngine final : public RigidEngine {
     return true;
   }
 
+  // mjModel::geom_friction[0] (sliding) of the three geoms: mj_collision mixes the pair's
+  // coefficients (max, equal priority) into each new mjContact::friction at every
+  // mj_step, so the next step's contacts use it. mjModel is the adapter's own copy.
+  void set_mu(double mu) override {
+    for (int g : {plane_, body_, foot_}) mj_->geom_friction[3 * g] = mu;
+  }
+
   // qpos, qvel and qacc_warmstart (the solver's warm start). Nothing else in mjData carries
   // over between steps: mj_forward rebuilds contacts and constraint forces from the state,
   // so a restored run continues bit for bit.
@@ -151,7 +158,7 @@ class MujocoEngine final : public RigidEngine {
     return {
         {"mujoco.version", mj_versionString(), "libmujoco at run time"},
         {"mujoco.timestep", fmt(m->opt.timestep), "s, = sim.dt_s; one mj_step per sample"},
-        {"mujoco.mu", fmt(m->geom_friction[3 * foot_]),
+        {"mujoco.mu", fmt(base_mu()),
          options().flag("use_kinetic_mu") ? "Coulomb mu = ground.mu_kinetic (on both geoms)"
                                           : "Coulomb mu = ground.mu_static (on both geoms)"},
         {"mujoco.solref", fmt(sr[0]) + " " + fmt(sr[1]),

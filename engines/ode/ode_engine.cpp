@@ -146,13 +146,17 @@ class OdeEngine final : public RigidEngine {
     quickstep_seed_ = static_cast<unsigned long>(r.next());
   }
 
+  // dContact::surface.mu of the contact template the near callback copies for every
+  // contact of the next step (the only place the coefficient lives).
+  void set_mu(double mu) override { scene_.set_mu(mu); }
+
   std::vector<EngineSetting> facts() const override {
     const double e = model().ground().restitution;
     return {
         {"ode.stepper", scene_.quickstep ? "dWorldQuickStep" : "dWorldStep",
          scene_.quickstep ? "projected Gauss-Seidel (SOR 1.3), ode.iterations sweeps, rows reordered at random (own seed, from 0)"
                           : "Dantzig LCP, exact per step"},
-        {"ode.mu", format_double(mu()), "Coulomb coefficient of the one friction row"},
+        {"ode.mu", format_double(base_mu()), "Coulomb coefficient of the one friction row"},
         {"ode.contact_mode", "dContactApprox1|dContactMu2(mu2=0)|dContactFDir1(slope tangent)|SoftERP|SoftCFM",
          "friction bound mu*N; one friction row in the motion plane"},
         {"ode.restitution", format_double(e), e > 0.0 ? "dContactBounce, bounce_vel 0" : "no bounce"},

@@ -53,6 +53,12 @@ struct Scene {
   double dt_s = 0.0;
   bool quickstep = false;
 
+  // The Coulomb coefficient of every contact made from now on (ODE keeps no friction
+  // outside the dContact the near callback hands dJointCreateContact).
+  void set_mu(double mu) {
+    for (dContact& c : contact) c.surface.mu = mu;
+  }
+
   // Everything ODE-side; the adapter runs it as one guarded call. Then prime().
   void build(const Model& m, const EngineOptions& o, double mu) {
     slope = m.slope();

@@ -1,5 +1,6 @@
 #include "hopslope/rigid_engine.hpp"
 
+#include <string>
 #include <utility>
 
 namespace hopslope {
@@ -8,7 +9,9 @@ RigidEngine::RigidEngine(std::string_view name, ModelPtr model, std::span<const 
     : name_(name),
       model_(std::move(model)),
       options_(name, options, *model_),
-      mu_(options_.flag(kUseKineticMu.key) ? model_->ground().mu_kinetic : model_->ground().mu_static) {}
+      friction_(model_->ground(), model_->scenario().sensing.seed),
+      kinetic_(options_.flag(kUseKineticMu.key)),
+      mu_(kinetic_ ? friction_.current().mu_kinetic : friction_.current().mu_static) {}
 
 void RigidEngine::step(const Actuation& act) {
   if (fault_.raised) return;  // the library's state is not to be trusted after a report
@@ -16,6 +19,12 @@ void RigidEngine::step(const Actuation& act) {
   if (!advance(f)) return;
   ++sample_;
   time_s_ = static_cast<double>(sample_) * model_->dt_s();
+  if (friction_.active() &&
+      friction_.after_sample(foot_normal_N_ > 0.0,
+                             model_->slope().clearance(read_state().foot_pos_m, model_->hopper().foot_radius_m))) {
+    mu_ = kinetic_ ? friction_.current().mu_kinetic : friction_.current().mu_static;
+    set_mu(mu_);
+  }
 }
 
 Observation RigidEngine::observe() const {
@@ -34,22 +43,37 @@ ContactReport RigidEngine::contact() const {
 EngineSnapshot RigidEngine::save() const {
   SnapshotWriter w(name_, model_->dt_s(), {sample_, foot_normal_N_, body_touched_});
   save_state(w);
+  if (friction_.active())  // after the engine's own values
+    w.put({static_cast<double>(friction_.touchdown()), friction_.in_stance() ? 1.0 : 0.0});
   return w.finish();
 }
 
 void RigidEngine::restore(const EngineSnapshot& snap) {
   SnapshotReader r(snap, name_, model_->dt_s());
   restore_state(r);
+  const double touchdown = friction_.active() ? r.next() : 0.0;
+  const double in_stance = friction_.active() ? r.next() : 0.0;
   r.finish();
+  if (!(touchdown >= 0.0 && touchdown <= 9e15 && touchdown == static_cast<double>(static_cast<long long>(touchdown))))
+    throw SnapshotError(std::string(name_) + ": bad touchdown count");
   sample_ = r.header().sample;
   time_s_ = snap.time_s;
   foot_normal_N_ = r.header().foot_normal_N;
   body_touched_ = r.header().body_touched;
+  if (friction_.active()) {
+    friction_.restore(static_cast<long long>(touchdown), in_stance != 0.0);
+    mu_ = kinetic_ ? friction_.current().mu_kinetic : friction_.current().mu_static;
+    set_mu(mu_);
+  }
 }
 
 std::vector<EngineSetting> RigidEngine::settings() const {
   std::vector<EngineSetting> out = facts();
   for (EngineSetting& s : options_.settings()) out.push_back(std::move(s));
+  if (friction_.active())
+    out.push_back({std::string(name_) + ".mu_per_touchdown", kinetic_ ? "mu_kinetic_k" : "mu_static_k",
+                   "mu_sigma > 0: the Coulomb mu above is replaced at every touchdown k by this draw "
+                   "(docs/realism.md), put in when the foot is 1 mm clear after the stance before it"});
   return out;
 }
 

@@ -77,6 +77,8 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
                                       SimdIsa isa) {
   std::vector<RunResult> results(lanes.size());
   if (lanes.empty()) return results;
+  for (const Scenario* sc : lanes)
+    if (!core_lane_capable(*sc)) throw ParamError("mu_sigma", "run_core_lanes: friction that varies per touchdown cannot run as a lane");
   const std::string key = core_model_key(*lanes.front());
   for (const Scenario* sc : lanes) {
     validate(*sc);

@@ -558,7 +558,7 @@ std::vector<Unit> make_units(const std::vector<const Case*>& todo, int jobs) {
   std::vector<Unit> units;
   std::map<std::string, std::vector<const Case*>> core_groups;
   for (const Case* c : todo) {
-    if (c->engine == "core") core_groups[core_model_key(c->scenario)].push_back(c);
+    if (c->engine == "core" && core_lane_capable(c->scenario)) core_groups[core_model_key(c->scenario)].push_back(c);
     else units.push_back({{c}, 4.0 * static_cast<double>(sample_count(c->scenario))});
   }
   for (auto& [key, cases] : core_groups) {
@@ -602,7 +602,7 @@ void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic
       double steps = 0;
       try {
         std::vector<RunResult> res;
-        if (unit.cases.front()->engine == "core") {
+        if (unit.cases.front()->engine == "core" && core_lane_capable(unit.cases.front()->scenario)) {
           std::vector<const Scenario*> lanes;
           for (const Case* c : unit.cases) lanes.push_back(&c->scenario);
           res = run_core_lanes(lanes, stop);

@@ -38,6 +38,10 @@ struct GroundDef {
   double mu_static = 0.6;
   double mu_kinetic = 0.42;
   double restitution = 0.0;
+  // Friction that varies per touchdown (docs/realism.md): touchdown k's mu_static is
+  // max(0, mu_static + mu_sigma z_k), its mu_kinetic mu_kinetic times the same ratio, with
+  // z_k ~ N(0, 1) drawn from the sensing seed and k. 0: the same friction everywhere.
+  double mu_sigma = 0.0;
 };
 
 struct InitialDef {

@@ -3,7 +3,9 @@
 // the option table, the sample count and the time (time = samples x dt, in every engine),
 // the internal_forces() call, observe() and contact(), the Coulomb mu (mu_static, or
 // mu_kinetic with "<engine>.use_kinetic_mu" = 1, a row every rigid engine has), the
-// snapshot format (snapshot.hpp), settings() and the fault record. An adapter supplies
+// snapshot format (snapshot.hpp), settings() and the fault record, and friction that varies
+// per touchdown (touchdown_friction.hpp: the base draws, the adapter's set_mu() hands the
+// coefficient to its library). An adapter supplies
 // its scene and a few hooks: read the state, advance one sample under the given forces
 // (and report the contact), save and restore its own state, its fixed settings.
 // (Restitution is refused by the registry from the engine's declared capabilities.)
@@ -15,6 +17,7 @@
 #include "hopslope/engine_fault.hpp"
 #include "hopslope/engine_options.hpp"
 #include "hopslope/snapshot.hpp"
+#include "hopslope/touchdown_friction.hpp"
 
 namespace hopslope {
 
@@ -48,6 +51,11 @@ class RigidEngine : public Engine {
   virtual void restore_state(SnapshotReader& r) = 0;
   // The settings that are not options (SDK version, shapes, derived values), in order.
   virtual std::vector<EngineSetting> facts() const = 0;
+  // Friction that varies per touchdown (mu_sigma > 0): called between samples, after the
+  // sample whose contact ended a stance (and after a restore), with the one Coulomb
+  // coefficient of the next touchdown; the adapter puts it into its library so that the
+  // next sample's contacts use it. Never called with mu_sigma 0. Must not allocate.
+  virtual void set_mu(double mu) = 0;
 
   void set_contact(double foot_normal_N, bool body_touched) {
     foot_normal_N_ = foot_normal_N;
@@ -55,7 +63,12 @@ class RigidEngine : public Engine {
   }
   const Model& model() const { return *model_; }
   const EngineOptions& options() const { return options_; }
-  double mu() const { return mu_; }  // the Coulomb coefficient the engine is given
+  // The Coulomb coefficient in force: the ground's (mu_static, or mu_kinetic with
+  // use_kinetic_mu), or with mu_sigma > 0 that of the current touchdown's draw.
+  double mu() const { return mu_; }
+  // The ground's coefficient before any draw (= mu() with mu_sigma 0): the one the
+  // settings report.
+  double base_mu() const { return kinetic_ ? model_->ground().mu_kinetic : model_->ground().mu_static; }
   long long sample() const { return sample_; }
 
   // For libraries that report errors through a callback (engine_fault.hpp); the base
@@ -66,6 +79,8 @@ class RigidEngine : public Engine {
   std::string_view name_;
   ModelPtr model_;
   EngineOptions options_;
+  TouchdownFriction friction_;
+  bool kinetic_;  // use_kinetic_mu
   double mu_;
   long long sample_ = 0;
   double time_s_ = 0.0;

@@ -26,7 +26,8 @@ double random_normal(std::uint64_t seed, std::uint64_t stream, std::uint64_t cou
 // The noise streams: one per observed quantity, so adding one knob leaves every other
 // quantity's draws as they were.
 enum class NoiseStream : std::uint64_t {
-  body_x = 1, body_z, foot_x, foot_z, body_vx, body_vz, foot_vx, foot_vz, leg_angle, leg_rate, contact
+  body_x = 1, body_z, foot_x, foot_z, body_vx, body_vz, foot_vx, foot_vz, leg_angle, leg_rate, contact,
+  friction  // per touchdown, not per sample (touchdown_friction.hpp)
 };
 
 class SensingLayer {

@@ -1,0 +1,221 @@
+// Friction that varies per touchdown (touchdown_friction.hpp, docs/realism.md): the draw
+// itself, and that every engine really applies the drawn coefficient at each touchdown.
+//
+// The physical check uses a stick/slip threshold that holds in every engine: the hopper
+// lands with its leg vertical and no control, so every force on the foot (its weight, the
+// leg's spring and the impact) is vertical, and on a slope phi a vertical force has
+// tangential/normal ratio tan phi: the foot sticks if mu >= tan phi and slides if not.
+// Seeds are picked (the first that qualifies, from the draw function) so that touchdown
+// 0's and 1's coefficients lie 0.1 or more on either side of tan phi.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hopslope/engine.hpp"
+#include "hopslope/model.hpp"
+#include "hopslope/params.hpp"
+#include "hopslope/runner.hpp"
+#include "hopslope/touchdown_friction.hpp"
+
+namespace hopslope {
+namespace {
+
+constexpr double kSlopeDeg = 30.0;
+constexpr double kSigma = 0.25;
+
+Scenario base() {
+  Scenario sc;  // default: 30 deg, tilt 0 (vertical leg), drop 0.6 m, no control
+  sc.ground.slope_deg = kSlopeDeg;
+  sc.ground.mu_static = std::tan(kSlopeDeg * 3.14159265358979323846 / 180.0);
+  sc.ground.mu_kinetic = 0.8 * sc.ground.mu_static;
+  sc.initial.drop_height_m = 0.1;
+  sc.sim.duration_s = 1.0;
+  return sc;
+}
+
+TEST(TouchdownFriction, ZeroSigmaIsTheGroundsOwn) {
+  const Scenario sc = base();
+  for (long long k : {0LL, 1LL, 1000LL}) {
+    const FrictionPair p = touchdown_friction(sc.ground, 7, k);
+    EXPECT_EQ(p.mu_static, sc.ground.mu_static);
+    EXPECT_EQ(p.mu_kinetic, sc.ground.mu_kinetic);
+  }
+  TouchdownFriction f(sc.ground, 7);
+  EXPECT_FALSE(f.active());
+  EXPECT_FALSE(f.after_sample(true, 0.0));
+  EXPECT_FALSE(f.after_sample(false, 1.0));
+}
+
+TEST(TouchdownFriction, DrawHasTheRequestedSpreadAndKeepsTheRatio) {
+  Scenario sc = base();
+  sc.ground.mu_static = 1.0;  // far from 0: the clip at 0 is 4 sigma away
+  sc.ground.mu_kinetic = 0.7;
+  sc.ground.mu_sigma = 0.25;
+  const int n = 100000;
+  double sum = 0, sum2 = 0;
+  for (int k = 0; k < n; ++k) {
+    const FrictionPair p = touchdown_friction(sc.ground, 3, k);
+    ASSERT_GE(p.mu_static, 0.0);
+    ASSERT_NEAR(p.mu_kinetic, 0.7 * p.mu_static, 1e-12);
+    sum += p.mu_static;
+    sum2 += p.mu_static * p.mu_static;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 1.0, 4 * 0.25 / std::sqrt(n));
+  EXPECT_NEAR(sd, 0.25, 0.01 * 0.25);
+  // Another seed, other draws; the same seed, the same ones.
+  EXPECT_NE(touchdown_friction(sc.ground, 3, 0).mu_static, touchdown_friction(sc.ground, 4, 0).mu_static);
+  EXPECT_EQ(touchdown_friction(sc.ground, 3, 5).mu_static, touchdown_friction(sc.ground, 3, 5).mu_static);
+}
+
+TEST(TouchdownFriction, NewPairOnlyWhenAStanceEnds) {
+  Scenario sc = base();
+  sc.ground.mu_sigma = kSigma;
+  TouchdownFriction f(sc.ground, 11);
+  EXPECT_TRUE(f.active());
+  EXPECT_EQ(f.current().mu_static, touchdown_friction(sc.ground, 11, 0).mu_static);
+  EXPECT_FALSE(f.after_sample(false, 0.5));
+  EXPECT_FALSE(f.after_sample(true, 0.0));   // touchdown: the pair is already in place
+  EXPECT_FALSE(f.after_sample(true, 0.0));
+  EXPECT_FALSE(f.after_sample(false, 1e-6));  // a flicker: still the same touchdown
+  EXPECT_FALSE(f.after_sample(true, 0.0));
+  EXPECT_FALSE(f.after_sample(false, kTouchdownClearance_m));
+  EXPECT_TRUE(f.after_sample(false, 2 * kTouchdownClearance_m));  // clear: the next touchdown's
+  EXPECT_EQ(f.touchdown(), 1);
+  EXPECT_EQ(f.current().mu_static, touchdown_friction(sc.ground, 11, 1).mu_static);
+  EXPECT_FALSE(f.after_sample(false, 1.0));
+}
+
+// The first seed whose touchdown-0 and touchdown-1 draws satisfy `want`.
+template <class Want>
+std::uint64_t find_seed(const GroundDef& g, Want want) {
+  for (std::uint64_t s = 0; s < 10000; ++s)
+    if (want(touchdown_friction(g, s, 0).mu_static, touchdown_friction(g, s, 1).mu_static)) return s;
+  ADD_FAILURE() << "no seed qualifies";
+  return 0;
+}
+
+// The foot's displacement along the slope over each of the first `stances` stances, a
+// stance counted as the friction draw counts it: from a contact until the foot is
+// kTouchdownClearance_m clear (so a contact that flickers while sliding is one stance).
+std::vector<double> stance_slides(Engine& e, const Model& m, int stances) {
+  std::vector<double> out;
+  const Slope& sl = m.slope();
+  bool in = false;
+  double s0 = 0, last = 0;
+  for (long long n = 0; n < m.samples() && static_cast<int>(out.size()) < stances; ++n) {
+    e.step(Actuation{});
+    const Observation o = e.observe();
+    const double s = dot(sl.tangent, o.state.foot_pos_m);
+    const bool st = o.phase == ContactPhase::stance;
+    if (st && !in) s0 = s;
+    if (st) {
+      in = true;
+      last = s;
+    } else if (in && sl.clearance(o.state.foot_pos_m, m.hopper().foot_radius_m) > kTouchdownClearance_m) {
+      out.push_back(last - s0);  // to the stance's last contact sample
+      in = false;
+    }
+  }
+  return out;
+}
+
+class PerEngine : public ::testing::TestWithParam<std::string> {};
+
+// Until the first stance ends, a run with mu_sigma > 0 is the run with a uniform friction
+// equal to touchdown 0's draw, bit for bit: the engine starts with the drawn coefficient.
+TEST_P(PerEngine, FirstStanceUsesTouchdownZerosDraw) {
+  Scenario a = base();
+  a.ground.mu_sigma = kSigma;
+  a.sensing.seed = 5;
+  const FrictionPair p0 = touchdown_friction(a.ground, 5, 0);
+  Scenario b = base();
+  b.ground.mu_static = p0.mu_static;
+  b.ground.mu_kinetic = p0.mu_kinetic;
+  const ModelPtr ma = make_model(a), mb = make_model(b);
+  auto ea = create_engine(GetParam(), ma), eb = create_engine(GetParam(), mb);
+  TouchdownFriction probe(a.ground, 5);  // says when touchdown 0 has ended
+  bool ended = false;
+  long long n = 0;
+  for (; n < ma->samples() && !ended; ++n) {
+    ea->step(Actuation{});
+    eb->step(Actuation{});
+    const Observation oa = ea->observe(), ob = eb->observe();
+    ASSERT_EQ(x_of(oa.state.foot_pos_m), x_of(ob.state.foot_pos_m)) << "sample " << n;
+    ASSERT_EQ(z_of(oa.state.body_pos_m), z_of(ob.state.body_pos_m)) << "sample " << n;
+    ASSERT_EQ(oa.phase, ob.phase) << "sample " << n;
+    ended = probe.after_sample(oa.phase == ContactPhase::stance,
+                               ma->slope().clearance(oa.state.foot_pos_m, ma->hopper().foot_radius_m));
+  }
+  EXPECT_TRUE(ended) << "no stance ended within the run";
+}
+
+// Stick/slip at tan phi, touchdown by touchdown: the coefficient changes when a stance ends.
+TEST_P(PerEngine, EachTouchdownSticksOrSlidesByItsOwnDraw) {
+  Scenario sc = base();
+  sc.ground.mu_sigma = kSigma;
+  const double th = sc.ground.mu_static;  // tan phi
+  const double margin = 0.1;
+  struct Case {
+    const char* what;
+    std::uint64_t seed;
+    bool slide0, slide1;
+  };
+  const std::vector<Case> cases{
+      {"stick, stick", find_seed(sc.ground, [&](double m0, double m1) { return m0 > th + margin && m1 > th + margin; }), false, false},
+      {"stick, slide", find_seed(sc.ground, [&](double m0, double m1) { return m0 > th + margin && m1 < th - margin; }), false, true},
+      {"slide", find_seed(sc.ground, [&](double m0, double) { return m0 < th - margin; }), true, false},
+  };
+  for (const Case& c : cases) {
+    Scenario s = sc;
+    s.sensing.seed = static_cast<double>(c.seed);
+    const ModelPtr m = make_model(s);
+    auto e = create_engine(GetParam(), m);
+    const int want = c.slide0 ? 1 : 2;  // after a slide the leg tilts: the threshold no longer holds
+    const std::vector<double> d = stance_slides(*e, *m, want);
+    ASSERT_EQ(static_cast<int>(d.size()), want) << c.what << ": fewer stances than expected";
+    const bool slides[2] = {c.slide0, c.slide1};
+    for (int k = 0; k < want; ++k) {
+      if (slides[k]) EXPECT_LT(d[static_cast<std::size_t>(k)], -1e-3) << c.what << ", stance " << k << " (seed " << c.seed << ")";
+      else EXPECT_LT(std::abs(d[static_cast<std::size_t>(k)]), 1e-4) << c.what << ", stance " << k << " (seed " << c.seed << ")";
+    }
+  }
+}
+
+// A snapshot taken after a few touchdowns restores the friction sequence too.
+TEST_P(PerEngine, SnapshotKeepsTheTouchdownCount) {
+  Scenario sc = base();
+  sc.ground.mu_sigma = kSigma;
+  sc.ground.mu_static = 0.9;
+  sc.ground.mu_kinetic = 0.7;
+  sc.sensing.seed = 2;
+  const ModelPtr m = make_model(sc);
+  auto a = create_engine(GetParam(), m);
+  const long long half = m->samples() / 2;
+  for (long long n = 0; n < half; ++n) a->step(Actuation{});
+  const EngineSnapshot snap = a->save();
+  auto b = create_engine(GetParam(), m);
+  b->restore(snap);
+  for (long long n = half; n < m->samples(); ++n) {
+    a->step(Actuation{});
+    b->step(Actuation{});
+  }
+  const Observation oa = a->observe(), ob = b->observe();
+  EXPECT_EQ(x_of(oa.state.foot_pos_m), x_of(ob.state.foot_pos_m));
+  EXPECT_EQ(z_of(oa.state.body_pos_m), z_of(ob.state.body_pos_m));
+}
+
+std::vector<std::string> engine_names() {
+  std::vector<std::string> v;
+  for (const EngineInfo& e : engine_registry()) v.emplace_back(e.name);
+  return v;
+}
+
+INSTANTIATE_TEST_SUITE_P(Engines, PerEngine, ::testing::ValuesIn(engine_names()),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+
+}  // namespace
+}  // namespace hopslope
