@@ -161,5 +161,43 @@ if /usr/bin/python3 -c 'import matplotlib' 2> /dev/null; then
   same_results "after sweep plot" "$tmp/ref/results"
 fi
 
+# ---- Monte Carlo: 100 seeds of one case, on 1 and 2 jobs and across 3 shards: identical. ----
+# Position noise (the core's batch lanes) and friction drawn per touchdown (core runs one at
+# a time), short runs.
+cat > "$tmp/mc.json" <<SPEC
+{
+  "name": "mc",
+  "engines": ["core"],
+  "controls": ["both"],
+  "set": {"duration_s": 0.3, "dt_s": 2e-5, "drop_height_m": 0.2},
+  "axes": [
+    {"key": "sense_pos_noise_m", "values": [1e-4]},
+    {"key": "mu_sigma", "values": [0, 0.2]},
+    {"key": "seed", "lin": {"from": 1, "to": 100, "count": 100}}
+  ]
+}
+SPEC
+"$bin" sweep "$tmp/mc.json" --out "$tmp/mc1" --jobs 1 --no-plots > /dev/null 2>&1
+check "monte carlo --jobs 1 exits 0" test $? -eq 0
+"$bin" sweep "$tmp/mc.json" --out "$tmp/mc2" --jobs 2 --no-plots > /dev/null 2>&1
+check "monte carlo --jobs 2 exits 0" test $? -eq 0
+for k in 1 2 3; do "$bin" sweep "$tmp/mc.json" --shard "$k/3" --out "$tmp/mcs$k" --jobs 2 --no-plots > /dev/null 2>&1; done
+"$bin" sweep merge "$tmp"/mcs1 "$tmp"/mcs2 "$tmp"/mcs3 --out "$tmp/mcs_merged" --no-plots > /dev/null 2>&1
+check "monte carlo 3 shards merged: exit 0" test $? -eq 0
+check "monte carlo: 200 cases" test "$(($(wc -l < "$tmp/mc1/results/results.csv") - 1))" -eq 200
+for f in results.csv results.jsonl; do
+  check "monte carlo $f: --jobs 1 = --jobs 2" cmp -s "$tmp/mc1/results/$f" "$tmp/mc2/results/$f"
+  check "monte carlo $f: --jobs 1 = 3 shards merged" cmp -s "$tmp/mc1/results/$f" "$tmp/mcs_merged/$f"
+done
+check "monte carlo: the seeds differ (not one result 100 times)" \
+  test "$(grep -o '"drift_m":[^,]*' "$tmp/mc1/results/results.jsonl" | sort -u | wc -l)" -gt 100
+if /usr/bin/python3 -c 'import matplotlib' 2> /dev/null; then
+  "$bin" sweep plot "$tmp/mc1" > /dev/null 2>&1
+  check "monte carlo plot exits 0" test $? -eq 0
+  check "monte_carlo.csv: one row per level" test "$(wc -l < "$tmp/mc1/results/monte_carlo.csv")" -eq 3
+  check "monte_carlo.csv: n = 100 per level" test "$(cut -d, -f5 "$tmp/mc1/results/monte_carlo.csv" | grep -c '^100$')" -eq 2
+  check "monte_carlo.png written" test -s "$tmp/mc1/results/monte_carlo.png"
+fi
+
 echo "sweep_test: $pass passed, $fail failed"
 test "$fail" -eq 0

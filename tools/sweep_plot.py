@@ -10,6 +10,14 @@ FOLDER holds sweep.json and results.jsonl; the script writes into it:
     engine_disagreement.png  per mode, log10(max|drift| / min|drift|) across engines per cell
 With more than two axes besides engine and control, each cell aggregates the others:
 the largest |drift|, fallen if any case fell, diverged if any diverged.
+With a `seed` axis of more than one value (a Monte Carlo), also, aggregated over the seeds
+for every engine, control and level of the other axes:
+    monte_carlo.csv, monte_carlo.json  n (runs that ended ok), fell, fall probability with its
+                             Wilson 95 % interval (z = 1.96), median and 90th percentile of
+                             |drift| over the runs that held, and the runs that diverged or failed
+    monte_carlo.png          (one other axis with more than one value only) fall probability with the Wilson band and the
+                             drift median / p90 against that axis, one line per engine, a column
+                             per control mode
 """
 import argparse
 import json
@@ -45,6 +53,8 @@ def main():
         for line in f:
             rows.append(json.loads(line))
     free = [k for k in axes if k not in ("engine", "control")]
+    if "seed" in free and len({r["axes"]["seed"] for r in rows}) > 1:
+        monte_carlo(a.folder, rows, [k for k in free if k != "seed"])
     numeric = [k for k in free if all(num(r["axes"][k]) is not None for r in rows)]
     x = a.x or man.get("plot_x") or (numeric[0] if numeric else None)
     y = a.y or man.get("plot_y") or next((k for k in numeric if k != x), None)
@@ -212,6 +222,113 @@ def main():
     fig.savefig(os.path.join(a.folder, "engine_disagreement.png"), dpi=80)
     plt.close(fig)
     return 0
+
+
+def wilson(k, n, z=1.96):
+    """Wilson score interval of k successes in n trials."""
+    if n == 0:
+        return (float("nan"), float("nan"))
+    p = k / n
+    den = 1 + z * z / n
+    mid = (p + z * z / (2 * n)) / den
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return (max(0.0, mid - half), min(1.0, mid + half))
+
+
+def quantile(v, q):
+    """Linear interpolation between order statistics (numpy's default)."""
+    if not v:
+        return float("nan")
+    v = sorted(v)
+    h = (len(v) - 1) * q
+    lo = math.floor(h)
+    hi = min(lo + 1, len(v) - 1)
+    return v[lo] + (h - lo) * (v[hi] - v[lo])
+
+
+def monte_carlo(folder, rows, levels):
+    groups = {}
+    order = []
+    for r in rows:
+        e = r["axes"].get("engine", r["result"].get("engine", "?"))
+        m = r["axes"].get("control", r["result"].get("control", "-"))
+        key = (e, m) + tuple(r["axes"][k] for k in levels)
+        if key not in groups:
+            groups[key] = {"n": 0, "fell": 0, "bad": 0, "drift": []}
+            order.append(key)
+        g = groups[key]
+        res = r["result"]
+        st = res.get("status", "failed")
+        if st == "missing":
+            continue
+        if st != "ok" or res.get("drift_m") is None:
+            g["bad"] += 1
+            continue
+        g["n"] += 1
+        if res.get("fell"):
+            g["fell"] += 1
+        else:
+            g["drift"].append(abs(res["drift_m"]))
+    out = []
+    for key in order:
+        g = groups[key]
+        lo, hi = wilson(g["fell"], g["n"])
+        rec = {"engine": key[0], "control": key[1]}
+        rec.update({k: key[2 + i] for i, k in enumerate(levels)})
+        rec.update({"n": g["n"], "fell": g["fell"], "p_fall": g["fell"] / g["n"] if g["n"] else float("nan"),
+                    "wilson_lo": lo, "wilson_hi": hi, "held": len(g["drift"]),
+                    "drift_median_m": quantile(g["drift"], 0.5), "drift_p90_m": quantile(g["drift"], 0.9),
+                    "diverged_or_failed": g["bad"]})
+        out.append(rec)
+    cols = list(out[0].keys()) if out else []
+    with open(os.path.join(folder, "monte_carlo.csv"), "w") as f:
+        f.write(",".join(cols) + "\n")
+        for rec in out:
+            f.write(",".join(repr(rec[c]) if isinstance(rec[c], float) else str(rec[c]) for c in cols) + "\n")
+    with open(os.path.join(folder, "monte_carlo.json"), "w") as f:
+        json.dump([{k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in rec.items()} for rec in out],
+                  f, indent=1)
+    varying = [k for k in levels if len({rec[k] for rec in out}) > 1]
+    if len(varying) != 1:
+        return
+    x = varying[0]
+    modes = []
+    for rec in out:
+        if rec["control"] not in modes:
+            modes.append(rec["control"])
+    engines = []
+    for rec in out:
+        if rec["engine"] not in engines:
+            engines.append(rec["engine"])
+    fig, axs = plt.subplots(2, len(modes), figsize=(4.5 * len(modes), 6.5), squeeze=False)
+    for j, m in enumerate(modes):
+        for e in engines:
+            pts = sorted((num(rec[x]), rec) for rec in out if rec["engine"] == e and rec["control"] == m)
+            xs = [p for p, _ in pts]
+            line, = axs[0][j].plot(xs, [r["p_fall"] for _, r in pts], "o-", ms=3, label=e)
+            axs[0][j].fill_between(xs, [r["wilson_lo"] for _, r in pts], [r["wilson_hi"] for _, r in pts],
+                                   color=line.get_color(), alpha=0.15)
+            axs[1][j].plot(xs, [r["drift_median_m"] for _, r in pts], "o-", ms=3, color=line.get_color(),
+                           label=f"{e} median")
+            axs[1][j].plot(xs, [r["drift_p90_m"] for _, r in pts], "^--", ms=3, color=line.get_color(),
+                           label=f"{e} p90")
+        n = max(rec["n"] for rec in out)
+        axs[0][j].axhline(0.05, color="grey", lw=0.6, ls=":")
+        axs[0][j].set_title(f"control {m}: fall probability (Wilson 95 %, n <= {n})", fontsize=9)
+        axs[0][j].set_ylim(-0.02, 1.02)
+        axs[1][j].set_title(f"control {m}: |drift| of the runs that held", fontsize=9)
+        axs[1][j].set_yscale("log")
+        for ax in (axs[0][j], axs[1][j]):
+            ax.set_xlabel(x)
+            xv = sorted({num(rec[x]) for rec in out})
+            if len(xv) > 2 and xv[0] > 0 and xv[-1] / xv[0] > 50:
+                ax.set_xscale("log")
+            elif len(xv) > 2 and xv[0] == 0 and xv[1] > 0 and xv[-1] / xv[1] > 50:
+                ax.set_xscale("symlog", linthresh=xv[1])
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, "monte_carlo.png"), dpi=80)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
