@@ -323,8 +323,9 @@ def monte_carlo(folder, rows, levels):
             xv = sorted({num(rec[x]) for rec in out})
             if len(xv) > 2 and xv[0] > 0 and xv[-1] / xv[0] > 50:
                 ax.set_xscale("log")
-            elif len(xv) > 2 and xv[0] == 0 and xv[1] > 0 and xv[-1] / xv[1] > 50:
+            elif len(xv) > 2 and xv[0] == 0 and xv[1] > 0 and xv[-1] / xv[1] >= 20:
                 ax.set_xscale("symlog", linthresh=xv[1])
+                ax.set_xlim(-0.2 * xv[1], xv[-1] * 1.5)
             ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(folder, "monte_carlo.png"), dpi=80)
