@@ -109,7 +109,7 @@ std::vector<double> stance_slides(Engine& e, const Model& m, int stances) {
   for (long long n = 0; n < m.samples() && static_cast<int>(out.size()) < stances; ++n) {
     e.step(Actuation{});
     const Observation o = e.observe();
-    const double s = dot(sl.tangent, o.state.foot_pos_m);
+    const double s = sl.tangent.dot(o.state.foot_pos_m);
     const bool st = o.phase == ContactPhase::stance;
     if (st && !in) s0 = s;
     if (st) {
