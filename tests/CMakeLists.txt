@@ -89,3 +89,16 @@ set_tests_properties(plugin_cli PROPERTIES TIMEOUT 300)
 add_test(NAME install_sdk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
   ${CMAKE_CXX_COMPILER} "${CMAKE_BUILD_TYPE}" "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_sdk PROPERTIES TIMEOUT 300)
+
+# The DART plugin (examples/dart-plugin) built out of tree against the installed package and
+# DART, then conformance, compare, bench and sweep with it (tests/dart_plugin_test.sh). It
+# skips (exit 77) where DART is not installed. Off in the sanitizer build (the asan preset):
+# compiling against DART's headers is most of the test's time, DART itself is not
+# instrumented, and the ci build already runs the same test. COST: started first, so that
+# its compile overlaps the other tests.
+option(HOPSLOPE_TEST_DART_PLUGIN "ctest: build and test the DART example plugin (skipped without DART)" ON)
+if(HOPSLOPE_TEST_DART_PLUGIN)
+  add_test(NAME dart_plugin COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dart_plugin_test.sh ${PROJECT_BINARY_DIR}
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} "${CMAKE_BUILD_TYPE}" "${CMAKE_CXX_FLAGS}")
+  set_tests_properties(dart_plugin PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 COST 10000)
+endif()

@@ -327,7 +327,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
     if (*params_cmd) return cli::cmd_params(params_args);
     if (*conf_cmd) return cli::cmd_conformance(conf);
     if (*engines_cmd) return cli::cmd_engines(engines_args);
-    if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, rc)) return rc;
+    if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc)) return rc;
   } catch (const hopslope::ParamError& e) {
     std::cerr << "hopslope: bad input: " << one_line(e.what()) << "\n";
     return 2;

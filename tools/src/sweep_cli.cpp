@@ -1,5 +1,6 @@
 #include "hopslope/sweep_cli.hpp"
 
+#include "hopslope/commands.hpp"
 #include "hopslope/params.hpp"
 #include "hopslope/sweep_run.hpp"
 
@@ -24,6 +25,11 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
   s->add_option("spec", c->run.spec, "the sweep spec file (JSON with // comments; sweeps/ has examples)");
   s->add_option("--engines", c->run.engines, "comma-separated engines: replaces the spec's engine axis")
       ->delimiter(',');
+  s->add_option("--plugin", c->run.plugins,
+                "load an engine plugin (a path, or a name looked up as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, "
+                "then <prefix>/lib/hopslope/plugins; repeatable): its engine joins the default engine axis and may be "
+                "named in the spec, in --engines and in <engine>.<key> settings. An engine named with --engines that is "
+                "not built in is looked up there too. --resume needs the same plugins again");
   s->add_option("--jobs", c->run.jobs, "parallel workers (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   s->add_option("--shard", c->run.shard_text,
@@ -62,7 +68,8 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
   return c;
 }
 
-bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, int& rc) {
+bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, EngineSet& engines, PluginSet& plugins,
+                       int& rc) {
   if (!*cli.sweep) return false;
   if (*cli.merge) {
     MergeArgs a = cli.merge_args;
@@ -76,6 +83,8 @@ bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, int& r
     if (cli.run.spec.empty()) throw ParamError("sweep", "needs a spec file (hopslope sweep SPEC; --help)");
     SweepArgs a = cli.run;
     a.stop = stop;
+    cli::load_plugins(a.plugins, a.engines, plugins, engines);
+    a.engine_set = &engines;
     rc = cmd_sweep(a);
   }
   return true;

@@ -586,7 +586,8 @@ std::vector<Unit> make_units(const std::vector<const Case*>& todo, int jobs) {
 
 // Runs `todo`; each finished case goes to `sink` (a record line, its id, its samples).
 template <class Sink>
-void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic<int>* stop, Sink&& sink) {
+void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic<int>* stop, const EngineSet& engines,
+               Sink&& sink) {
   const std::vector<Unit> units = make_units(todo, jobs);
   std::atomic<std::size_t> next{0};
   std::mutex mu;
@@ -609,6 +610,7 @@ void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic
         } else {
           RunOptions opts;
           opts.stop = stop;
+          opts.engines = &engines;
           res.push_back(run_scenario(unit.cases.front()->scenario, unit.cases.front()->engine, opts));
         }
         for (std::size_t i = 0; i < res.size(); ++i) {
@@ -691,7 +693,7 @@ int cmd_sweep(SweepArgs a) {
   if (!a.shard_text.empty()) parse_shard(a.shard_text, a.shard_k, a.shard_n);
   if (a.resume && a.out.empty()) throw ParamError("--resume", "needs --out DIR (the sweep folder to resume)");
   if (a.shard_n > 1 && a.out.empty()) throw ParamError("--shard", "needs --out DIR (merge the shards' folders)");
-  const Spec spec = load_spec(a.spec, a.engines);
+  const Spec spec = load_spec(a.spec, a.engines, a.engine_set != nullptr ? *a.engine_set : EngineSet::builtin());
   const Plan plan = make_plan(spec, a.yes);
   const Manifest man = manifest_of(plan);
   check_plot_axes(man, a.plot_x, a.plot_y);
@@ -769,7 +771,7 @@ int cmd_sweep(SweepArgs a) {
                  plan.name.c_str(), plan.cases.size(), mine.size(), a.shard_k, a.shard_n, todo.size(), jobs);
   Progress prog(static_cast<long long>(todo.size()), progress);
   RecordSet fresh;  // without --out: the results in memory
-  run_cases(todo, jobs, a.stop, [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
+  run_cases(todo, jobs, a.stop, *spec.engine_set, [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
     std::string block;
     for (const auto& [c, line] : lines) block += line;
     if (log) log->append(block);

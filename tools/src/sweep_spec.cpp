@@ -32,6 +32,7 @@ constexpr std::size_t kMaxSpecBytes = 1 << 20;
 
 struct SpecError {
   std::string where;
+  const EngineSet* engines = &EngineSet::builtin();  // the engines a key or the engine axis may name
   [[noreturn]] void operator()(const std::string& why) const { throw ParamError(where, why); }
 };
 
@@ -97,21 +98,21 @@ void only_keys(const json& obj, const std::set<std::string>& allowed, const Spec
   }
 }
 
-bool is_param_key(const std::string& key) {
+bool is_param_key(const std::string& key, const EngineSet& engines) {
   for (const ParamInfo& p : param_table())
     if (key == p.key) return true;
   const std::size_t dot = key.find('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == key.size()) return false;
-  return find_engine(key.substr(0, dot)) != nullptr;
+  return engines.find(key.substr(0, dot)) != nullptr;
 }
 
 void check_axis_key(const std::string& key, const SpecError& fail, const std::string& what) {
   if (key == "engine") return;
-  if (is_param_key(key)) return;
+  if (is_param_key(key, *fail.engines)) return;
   const std::size_t dot = key.find('.');
   if (dot != std::string::npos)
     fail(what + "'" + printable(key) + "' is not a parameter: no engine '" + printable(key.substr(0, dot)) +
-         "' is built into this binary ('hopslope engines')");
+         "' is built into this binary or loaded with --plugin ('hopslope engines')");
   fail(what + "'" + printable(key) + "' is not a parameter ('hopslope params' lists them; engine settings are "
                                      "<engine>.<key>; \"engine\" is the engine axis)");
 }
@@ -267,9 +268,10 @@ std::vector<std::vector<double>> unit_points(const Sampling& s) {
 
 }  // namespace
 
-Spec load_spec(const std::string& path, const std::vector<std::string>& engines) {
-  const SpecError fail{"sweep spec '" + printable(path) + "'"};
+Spec load_spec(const std::string& path, const std::vector<std::string>& engines, const EngineSet& set) {
+  const SpecError fail{"sweep spec '" + printable(path) + "'", &set};
   Spec spec;
+  spec.engine_set = &set;
   spec.source = path;
   spec.text = read_spec_file(path, fail);
   json j;
@@ -313,13 +315,14 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& engines)
     }
     if (engine_axis.values.empty()) fail("engines: is empty: the axis is empty");
   } else {
-    for (const EngineInfo& e : engine_registry()) engine_axis.values.push_back(e.name);
+    for (const EngineInfo& e : set.engines()) engine_axis.values.push_back(e.name);
   }
   for (const std::string& e : engine_axis.values)
-    if (find_engine(e) == nullptr) {
+    if (set.find(e) == nullptr) {
       std::string built;
-      for (const EngineInfo& info : engine_registry()) built += (built.empty() ? "" : ", ") + std::string(info.name);
-      fail("engines: '" + printable(e) + "' is not built into this binary (built: " + built + ")");
+      for (const EngineInfo& info : set.engines()) built += (built.empty() ? "" : ", ") + std::string(info.name);
+      fail("engines: '" + printable(e) + "' is neither built into this binary nor loaded with --plugin (engines: " +
+           built + ")");
     }
   Axis control_axis{"control", {}, {}};
   if (j.contains("controls")) {
@@ -368,7 +371,7 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& engines)
 }
 
 Plan make_plan(const Spec& spec, bool yes) {
-  const SpecError fail{"sweep spec '" + printable(spec.source) + "'"};
+  const SpecError fail{"sweep spec '" + printable(spec.source) + "'", spec.engine_set};
   double total = 1.0;
   for (const Axis& a : spec.axes) total *= static_cast<double>(a.values.size());
   if (!spec.sampling.method.empty()) total *= static_cast<double>(spec.sampling.count);
@@ -455,7 +458,7 @@ Plan make_plan(const Spec& spec, bool yes) {
         throw ParamError("duration_s", format_double(std::round(c.scenario.sim.duration_s / c.scenario.sim.dt_s)) +
                                            " samples per run is more than " + format_double(kMaxSamplesUnconfirmed) +
                                            "; add --yes to run it");
-      const std::unique_ptr<Engine> engine = create_engine(c.engine, c.scenario);
+      const std::unique_ptr<Engine> engine = spec.engine_set->create(c.engine, c.scenario);
       std::string key = std::string("hopslope sweep case\nversion=") + program_version() + "\nengine=" + c.engine +
                         "\nparams=" + params_json(c.scenario).dump() + "\nsettings=";
       for (const EngineSetting& s : engine->settings()) key += s.key + "=" + s.value + "\n";

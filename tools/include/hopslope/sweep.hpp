@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "hopslope/engine.hpp"
 #include "hopslope/params.hpp"
 
 namespace hopslope::sweep {
@@ -50,12 +51,17 @@ struct Spec {
   std::vector<Axis> axes;         // outermost first: "engine", "control", then the spec's axes
   Sampling sampling;
   std::string plot_x, plot_y;     // default map axes ("" = the first two numeric axes)
+  // The engines the spec may name (built in, and the plugins of --plugin); never null.
+  const EngineSet* engine_set = &EngineSet::builtin();
 };
 
 // Throws ParamError("sweep SPEC", ...) naming what is wrong: a malformed file (line and
 // column), an unknown key, an empty axis, an axis over something that is not a parameter.
-// `engines` (from --engines) replaces the spec's engine axis when not empty.
-Spec load_spec(const std::string& path, const std::vector<std::string>& engines);
+// `engines` (from --engines) replaces the spec's engine axis when not empty. `set` holds the
+// engines the spec may name (the built-in ones and those of --plugin); it must outlive the
+// Spec and every Plan made from it.
+Spec load_spec(const std::string& path, const std::vector<std::string>& engines,
+               const EngineSet& set = EngineSet::builtin());
 
 struct Case {
   long long index = 0;                 // position in the plan (the order of the results)

@@ -12,6 +12,9 @@ namespace hopslope::sweep {
 struct SweepArgs {
   std::string spec;
   std::vector<std::string> engines;  // replaces the spec's engine axis
+  std::vector<std::string> plugins;  // --plugin, as given (run_sweep_command loads them)
+  // The built-in engines and those of --plugin (owned by main()); nullptr = built-in.
+  const EngineSet* engine_set = nullptr;
   int jobs = 0;                      // 0 = all cores
   int shard_k = 1, shard_n = 1;      // --shard K/N (1-based)
   std::string shard_text;
