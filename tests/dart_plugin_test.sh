@@ -78,15 +78,17 @@ check "compare wrote dart's runs" test -s "$tmp/cmp/traj_dart_both.csv"
 check "compare's runs of dart are healthy and carry dart.* settings" "$py" - "$tmp/cmp/runs.json" <<'EOF'
 import json, sys
 d = json.load(open(sys.argv[1]))
-runs = [r for r in (d["runs"] if isinstance(d, dict) else d) if r.get("engine") == "dart"]
-keys = {s["key"] for r in runs for s in r.get("engine_settings", [])}
+runs = [r for r in d if r.get("engine") == "dart"]
+keys = {k for r in runs for k in r.get("engine_settings", {})}
 need = {"dart.collision_detector", "dart.lcp_solver", "dart.use_kinetic_mu", "dart.version"}
 sys.exit(0 if len(runs) >= 3 and need <= keys and all(r.get("status") == "ok" for r in runs) else 1)
 EOF
 
 # bench and sweep: --plugin, nothing else.
 "$hopslope" bench --plugin "$plugin" --engines dart --set duration_s=0.05 > "$tmp/bench.txt" 2>&1
-check "bench --plugin exits 0 and reports dart's steps/s" bash -c "grep -q '^dart' '$tmp/bench.txt'" || cat "$tmp/bench.txt"
+check "bench --plugin exits 0 and reports dart's steps/s for its 4 cases" \
+  bash -c "[ \$(grep -cE '^ *dart +(flight|whole)/(none|both) +10000 +[0-9.]+ +[0-9.]+e\+0[4-9] ' '$tmp/bench.txt') -eq 4 ]" ||
+  cat "$tmp/bench.txt"
 cat > "$tmp/sweep.json" <<'EOF'
 {"name": "dart_smoke", "engines": ["dart"], "controls": ["both"], "set": {"duration_s": 0.05},
  "axes": [{"key": "dart.lcp_solver", "values": [0, 1]}]}
