@@ -48,6 +48,10 @@ hopslope="$prefix/bin/hopslope"
 check "engines lists dart from the plugin" grep -q "^dart .*\[plugin $plugin\]\|dart.*plugin" "$tmp/engines.txt" ||
   cat "$tmp/engines.txt"
 
+"$hopslope" params --plugin "$plugin" > "$tmp/params.txt" 2>&1
+check "params --plugin lists dart's option table" bash -c "[ \$(grep -cE '^dart\.(use_kinetic_mu|collision_detector|lcp_solver|pgs_iterations|box_half_extent) ' '$tmp/params.txt') -eq 5 ]" ||
+  cat "$tmp/params.txt"
+
 # Conformance: found by name in the install's plugin folder; every check passes with the
 # tolerances the plugin declares (examples/dart-plugin/ENGINE.md gives each measure).
 start=$(date +%s)

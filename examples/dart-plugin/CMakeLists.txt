@@ -13,6 +13,6 @@ find_package(hopslope 0.1 CONFIG REQUIRED)
 # LCP solvers. DART's umbrella headers (dart/dart.hpp, dart/dynamics/dynamics.hpp) include
 # dart/external/ikfast/ikfast.h, which Debian ships in libdart-external-ikfast-dev without
 # libdart-dev depending on it; dart_engine.cpp includes the headers it uses one by one (it
-# compiles without that package, and faster), setup.sh installs both.
+# compiles without that package); setup.sh installs both.
 find_package(DART 6.12 CONFIG REQUIRED)
 hopslope_add_engine_plugin(dart SOURCES dart_engine.cpp LIBRARIES dart)

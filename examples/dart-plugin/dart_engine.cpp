@@ -52,7 +52,8 @@ constexpr const char* kName = "dart";
 enum Detector { kDartDetector = 0, kFclDetector = 1 };
 enum Lcp { kDantzig = 0, kPgs = 1 };
 
-// The option table: every DART setting of this adapter that can change a result.
+// The option table: every DART setting of this adapter that can change a result (also in
+// the EngineInfo, so that `hopslope params --plugin` lists it).
 constexpr OptionSpec kOptions[] = {
     kUseKineticMu,
     {"collision_detector", kDartDetector, 0, 1, OptionType::integer, "",
@@ -284,4 +285,4 @@ HOPSLOPE_ENGINE_PLUGIN((hopslope::EngineInfo{
     {hopslope::Integrator::semi_implicit_euler, hopslope::FrictionModel::single_coulomb, false,
      "DART bounces only above 0.1 m/s of normal speed (DART_BOUNCING_VELOCITY_THRESHOLD), so a restitution "
      "would act on some touchdowns and not on others; restitution must be 0 with engine dart"},
-    &make_dart_engine, dart_tolerances()}))
+    &make_dart_engine, dart_tolerances(), kOptions}))
