@@ -123,5 +123,28 @@ cp "$good" "$tmp/pp/libhopslope_core_plugin.so"
 HOPSLOPE_PLUGIN_PATH="/nonexistent:$tmp/pp" "$bin" run --engine core_plugin --set duration_s=0.05 > "$tmp/run.txt" 2>&1
 check "run --engine finds a plugin in HOPSLOPE_PLUGIN_PATH" test $? -eq 0
 
+# sweep --plugin: the plugin's engine on the engine axis of the spec and through --engines;
+# core_plugin's results equal core's (the same physics); without the plugin the spec is
+# refused (exit 2, one line naming --plugin, nothing written).
+cat > "$tmp/sweep.json" <<'EOF'
+{"name": "plugin_smoke", "engines": ["core", "core_plugin"], "controls": ["both"], "set": {"duration_s": 0.05},
+ "axes": [{"key": "slope_deg", "values": [20, 30]}]}
+EOF
+"$bin" sweep "$tmp/sweep.json" --plugin "$good" --jobs 2 --out "$tmp/sw" --no-plots > "$tmp/sw.txt" 2>&1
+check "sweep --plugin exits 0" test $? -eq 0 || cat "$tmp/sw.txt"
+check "sweep --plugin: core_plugin's drifts equal core's, case by case" "$py" - "$tmp/sw/results/results.csv" <<'EOF'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+by = {(r["engine"], r["slope_deg"]): r["drift_m"] for r in rows}
+ok = len(rows) == 4 and all(by[("core", s)] == by[("core_plugin", s)] for s in ("20", "30"))
+sys.exit(0 if ok else 1)
+EOF
+"$bin" sweep "$tmp/sweep.json" --engines core_plugin --plugin "$good" --jobs 1 --json > "$tmp/sw2.json" 2>&1
+check "sweep --engines <plugin engine> --plugin exits 0" test $? -eq 0
+"$bin" sweep "$tmp/sweep.json" --jobs 1 --out "$tmp/sw3" > "$tmp/sw3.out" 2> "$tmp/sw3.err"
+check "sweep without the plugin: exit 2" test $? -eq 2
+check "... one line naming --plugin" bash -c "[ \$(wc -l < '$tmp/sw3.err') -eq 1 ] && grep -q -- '--plugin' '$tmp/sw3.err'"
+check "... nothing written" test ! -e "$tmp/sw3"
+
 echo "plugin_cli: $pass passed, $fail failed"
 test "$fail" -eq 0
