@@ -242,6 +242,7 @@ class DartEngine final : public RigidEngine {
          "the spheres do not collide with each other (one Skeleton, self-collision off)"},
         {"dart.joints", "TranslationalJoint per sphere (x, y, z; no rotation)",
          "hopslope (x,z) = DART (X,Z), gravity -Z; y stays 0: no force has a Y part"},
+        {"dart.mu", format_double(mu()), "Coulomb coefficient of every shape, so of every contact"},
         {"dart.friction", "mu on every shape (DART combines by min), first direction = slope tangent (world frame)",
          "box friction: |f_t| <= mu N and |f_y| <= mu N; f_y solves to 0"},
         {"dart.contact_statics",
