@@ -85,7 +85,8 @@ void set_dart_contact_statics() {
   });
 }
 
-Eigen::Vector3d to3(Vec2 v) { return {v.x, 0.0, v.z}; }
+// hopslope's (x, z) into DART's (X, Y = 0, Z).
+Eigen::Vector3d to3(const Vec2& v) { return {x_of(v), 0.0, z_of(v)}; }
 
 class DartEngine final : public RigidEngine {
  public:
@@ -147,8 +148,8 @@ class DartEngine final : public RigidEngine {
     foot_ = make_sphere("foot", h.foot_mass_kg, h.foot_radius_m, &foot_shape_);
     const HopperState& s = m.start();
     Eigen::VectorXd q(6), v(6);
-    q << s.body_pos_m.x, 0.0, s.body_pos_m.z, s.foot_pos_m.x, 0.0, s.foot_pos_m.z;
-    v << s.body_vel_m_s.x, 0.0, s.body_vel_m_s.z, s.foot_vel_m_s.x, 0.0, s.foot_vel_m_s.z;
+    q << to3(s.body_pos_m), to3(s.foot_pos_m);
+    v << to3(s.body_vel_m_s), to3(s.foot_vel_m_s);
     hopper_->setPositions(q);
     hopper_->setVelocities(v);
     world_->addSkeleton(ground_);
@@ -193,7 +194,7 @@ class DartEngine final : public RigidEngine {
   HopperState read_state() const override {
     const Eigen::VectorXd& q = hopper_->getPositions();
     const Eigen::VectorXd& v = hopper_->getVelocities();
-    return {{q[0], q[2]}, {v[0], v[2]}, {q[3], q[5]}, {v[3], v[5]}};
+    return {Vec2(q[0], q[2]), Vec2(v[0], v[2]), Vec2(q[3], q[5]), Vec2(v[3], v[5])};
   }
 
   bool advance(const InternalForces& f) override {
