@@ -191,6 +191,13 @@ class DartEngine final : public RigidEngine {
     d->setFirstFrictionDirectionFrame(dart::dynamics::Frame::World());
   }
 
+  // Friction that varies per touchdown: the drawn coefficient on every shape (DART reads the
+  // shapes' coefficients each time it builds a contact, so it acts from the next step).
+  void set_mu(double mu) override {
+    for (dart::dynamics::ShapeNode* sn : {ground_shape_, body_shape_, foot_shape_})
+      sn->getDynamicsAspect()->setFrictionCoeff(mu);
+  }
+
   HopperState read_state() const override {
     const Eigen::VectorXd& q = hopper_->getPositions();
     const Eigen::VectorXd& v = hopper_->getVelocities();
@@ -243,7 +250,7 @@ class DartEngine final : public RigidEngine {
          "the spheres do not collide with each other (one Skeleton, self-collision off)"},
         {"dart.joints", "TranslationalJoint per sphere (x, y, z; no rotation)",
          "hopslope (x,z) = DART (X,Z), gravity -Z; y stays 0: no force has a Y part"},
-        {"dart.mu", format_double(mu()), "Coulomb coefficient of every shape, so of every contact"},
+        {"dart.mu", format_double(base_mu()), "Coulomb coefficient of every shape, so of every contact (before any per-touchdown draw)"},
         {"dart.friction", "mu on every shape (DART combines by min), first direction = slope tangent (world frame)",
          "box friction: |f_t| <= mu N and |f_y| <= mu N; f_y solves to 0"},
         {"dart.contact_statics",
