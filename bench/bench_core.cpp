@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "hopslope/core3d.hpp"
 #include "hopslope/core_batch.hpp"
 #include "hopslope/core_model.hpp"
 
@@ -33,6 +34,24 @@ void core_run_loop(benchmark::State& state, long long steps) {
   for (auto _ : state) {
     CoreState st = start;
     core_run(m, st, Actuation{}, steps);
+    benchmark::DoNotOptimize(st);
+  }
+  set_rate_counters(state, static_cast<double>(steps) * static_cast<double>(state.iterations()), m.dt_s);
+}
+
+// The 3-D core (core3d.hpp), core3_run(), on `sc`: against core_run above, the price of
+// the third dimension (slope30 itself, and slope30 with the fall line at heading 45° and the
+// lean at azimuth 45°, the same hop rotated).
+void core3_run_loop(benchmark::State& state, long long steps, double heading_deg) {
+  Scenario sc = slope30();
+  sc.ground.slope_heading_deg = heading_deg;
+  sc.initial.tilt_azimuth_deg = heading_deg;
+  const ModelPtr model = make_model(sc);
+  const Core3Model m = make_core3_model(*model);
+  const Core3State start = make_core3_state(*model);
+  for (auto _ : state) {
+    Core3State st = start;
+    core3_run(m, st, Vec3::Zero(), steps);
     benchmark::DoNotOptimize(st);
   }
   set_rate_counters(state, static_cast<double>(steps) * static_cast<double>(state.iterations()), m.dt_s);
@@ -67,6 +86,8 @@ void register_core_benchmarks() {
   benchmark::RegisterBenchmark("core_single/core_step/whole", core_step_loop, whole)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("core_single/core_run/flight", core_run_loop, kFlightSteps)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("core_single/core_run/whole", core_run_loop, whole)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("core3d/core3_run/whole/heading:0", core3_run_loop, whole, 0.0)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("core3d/core3_run/whole/heading:45", core3_run_loop, whole, 45.0)->Unit(benchmark::kMillisecond);
   for (SimdIsa isa : {SimdIsa::scalar, SimdIsa::sse2, SimdIsa::avx2, SimdIsa::avx512})
     for (int threads : {1, 2}) {
       const std::string name = std::string("core_batch/") + to_string(isa) + "/lanes:1024/threads:" + std::to_string(threads);

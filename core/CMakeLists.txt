@@ -5,6 +5,7 @@ add_library(hopslope_core
   src/model.cpp
   src/core_model.cpp
   src/core_batch.cpp
+  src/core3d.cpp
   src/compensator.cpp
   src/hop_cycle.cpp
 )

@@ -3,6 +3,7 @@ include(GoogleTest)
 # Core: analytic checks of the paper's model and the pieces shared by every engine.
 add_executable(core_tests
   core_model_test.cpp
+  core3d_test.cpp
   compensator_test.cpp
   hop_cycle_test.cpp
   compensator_engines_test.cpp

@@ -27,12 +27,14 @@ const std::vector<Row>& rows() {
       {{"rest_length_m", "m", "leg spring rest length d0"}, HOPSLOPE_FIELD(hopper.rest_length_m)},
       {{"max_force_N", "N", "actuator limit |P| <= max_force_N"}, HOPSLOPE_FIELD(hopper.max_force_N)},
       {{"slope_deg", "deg", "slope angle phi, uphill is +x, in [0, 90)"}, HOPSLOPE_FIELD(ground.slope_deg)},
+      {{"slope_heading_deg", "deg", "heading of the fall line (uphill), from +x toward +y; 0 = planar, else 3-D"}, HOPSLOPE_FIELD(ground.slope_heading_deg)},
       {{"mu_static", "1", "static friction coefficient (rigid engines' default Coulomb mu)"}, HOPSLOPE_FIELD(ground.mu_static)},
       {{"mu_kinetic", "1", "kinetic friction coefficient, <= mu_static"}, HOPSLOPE_FIELD(ground.mu_kinetic)},
       {{"restitution", "1", "coefficient of restitution e in [0, 1] (core: 0 only)"}, HOPSLOPE_FIELD(ground.restitution)},
       {{"mu_sigma", "1", "friction spread: sigma of each touchdown's mu_static draw (mu_kinetic scaled alike), from seed and the touchdown count (0 = uniform)"}, HOPSLOPE_FIELD(ground.mu_sigma)},
       {{"drop_height_m", "m", "initial foot centre height above the surface point beneath it"}, HOPSLOPE_FIELD(initial.drop_height_m)},
       {{"tilt_deg", "deg", "initial leg tilt alpha0 from vertical, + = body uphill"}, HOPSLOPE_FIELD(initial.tilt_deg)},
+      {{"tilt_azimuth_deg", "deg", "heading of the initial lean (body from foot), from +x toward +y; 0 = sagittal"}, HOPSLOPE_FIELD(initial.tilt_azimuth_deg)},
       {{"foot_x_m", "m", "initial foot x"}, HOPSLOPE_FIELD(initial.foot_x_m)},
       {{"leg_stretch_m", "m", "initial spring stretch: body starts at rest_length + this (0 = docs/definition.md §4)"}, HOPSLOPE_FIELD(initial.leg_stretch_m)},
       {{"dt_s", "s", "sample time (5e-6 = 200 kHz)"}, HOPSLOPE_FIELD(sim.dt_s)},
@@ -239,6 +241,7 @@ void validate(const Scenario& s) {
   require_finite("slope_deg", g.slope_deg);
   if (!(g.slope_deg >= 0.0 && g.slope_deg < 90.0))
     throw ParamError("slope_deg", "must be in [0, 90) degrees (got " + format_double(g.slope_deg) + ")");
+  require_range("slope_heading_deg", g.slope_heading_deg, -360.0, 360.0, "deg");
   require_non_negative("mu_static", g.mu_static);
   require_range("mu_static", g.mu_static, 0.0, 10.0, "");
   require_non_negative("mu_kinetic", g.mu_kinetic);
@@ -254,6 +257,7 @@ void validate(const Scenario& s) {
   require_range("drop_height_m", s.initial.drop_height_m, 0.0, 100.0, "m");
   require_finite("tilt_deg", s.initial.tilt_deg);
   if (std::abs(s.initial.tilt_deg) >= 90.0) throw ParamError("tilt_deg", "must be in (-90, 90) degrees");
+  require_range("tilt_azimuth_deg", s.initial.tilt_azimuth_deg, -360.0, 360.0, "deg");
   require_range("foot_x_m", s.initial.foot_x_m, -1e3, 1e3, "m");
   require_range("leg_stretch_m", s.initial.leg_stretch_m, -h.rest_length_m, h.rest_length_m, "m (|stretch| <= rest_length_m)");
   if (h.rest_length_m + s.initial.leg_stretch_m <= h.body_radius_m + h.foot_radius_m)
@@ -324,6 +328,18 @@ void validate(const Scenario& s) {
   for (const auto& [key, value] : s.engine_options) {
     if (!std::isfinite(value)) throw ParamError(key, "must be a finite number");
   }
+}
+
+}  // namespace hopslope
+
+namespace hopslope {
+
+const char* three_d_parameter(const Scenario& s) {
+  if (s.ground.slope_heading_deg != 0.0) return "slope_heading_deg";
+  // Any azimuth but 0 leans the leg out of the x–z plane (the planar convention for a
+  // downhill lean is a negative tilt_deg), unless the leg starts vertical.
+  if (s.initial.tilt_deg != 0.0 && s.initial.tilt_azimuth_deg != 0.0) return "tilt_azimuth_deg";
+  return nullptr;
 }
 
 }  // namespace hopslope

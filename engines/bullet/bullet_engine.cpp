@@ -105,7 +105,7 @@ EngineCapabilities bullet_engine_capabilities() {
   // Bullet's restitution acts only above m_restitutionVelocityThreshold and interacts
   // with speculative contacts; slope30 needs 0, so anything else is refused.
   return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, false,
-          "the bullet adapter supports only 0 (plastic contact, like the core)"};
+          "the bullet adapter supports only 0 (plastic contact, like the core)", false};
 }
 
 std::span<const OptionSpec> bullet_engine_options() { return bullet::kOptions; }

@@ -98,7 +98,7 @@ class CoreEngine final : public Engine {
 // The core copies its few constants into CoreModel and keeps nothing else of the model.
 EngineCapabilities core_engine_capabilities() {
   // The integrator is the scenario's own (sim.integrator); paper_eq1 by default.
-  return {Integrator::paper_eq1, FrictionModel::static_and_kinetic, false, kCoreNoRestitution};
+  return {Integrator::paper_eq1, FrictionModel::static_and_kinetic, false, kCoreNoRestitution, false};
 }
 
 // The core has no settings: every modelling choice is a scenario parameter.

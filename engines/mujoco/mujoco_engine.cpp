@@ -185,7 +185,8 @@ EngineCapabilities mujoco_engine_capabilities() {
   // mujoco.integrator = 0 (Euler, the default) is semi-implicit; 1 (RK4) and 2 (implicit)
   // are none of core's.
   return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, false,
-          "mujoco has no restitution coefficient; only 0 is supported (the contact is an overdamped soft constraint)"};
+          "mujoco has no restitution coefficient; only 0 is supported (the contact is an overdamped soft constraint)",
+          false};
 }
 
 std::span<const OptionSpec> mujoco_engine_options() { return mujoco::kOptions; }

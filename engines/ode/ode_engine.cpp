@@ -178,7 +178,7 @@ class OdeEngine final : public RigidEngine {
 
 EngineCapabilities ode_engine_capabilities() {
   // Restitution: dContactBounce with bounce_vel 0.
-  return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, true, ""};
+  return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, true, "", false};
 }
 
 std::span<const OptionSpec> ode_engine_options() { return ode::kOptions; }

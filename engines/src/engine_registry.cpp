@@ -78,6 +78,13 @@ std::unique_ptr<Engine> EngineSet::create(std::string_view name, ModelPtr model)
   const EngineCapabilities& caps = info->capabilities;
   if (!caps.restitution && model->ground().restitution != 0.0)
     throw ParamError("restitution", caps.no_restitution_why == nullptr ? "not modelled by this engine" : caps.no_restitution_why);
+  if (const char* key = three_d_parameter(model->scenario()); key != nullptr && !caps.three_d) {
+    const Scenario& sc = model->scenario();
+    const double v = std::string_view(key) == "slope_heading_deg" ? sc.ground.slope_heading_deg : sc.initial.tilt_azimuth_deg;
+    throw ParamError(key, "engine '" + std::string(name) + "' has no 3-D scene (capability three_d), and " + key + " = " +
+                              format_double(v) + " takes the hopper out of the x-z plane; only planar scenarios " +
+                              "(slope_heading_deg 0, tilt_azimuth_deg 0) run on it");
+  }
   const std::string& from = origin(name);
   if (from.empty()) return info->create(std::move(model));
   // A plugin's factory: whatever it throws is bad input (exit 2), named with its file.

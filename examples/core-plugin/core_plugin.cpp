@@ -99,5 +99,5 @@ ConformanceTolerances core_plugin_tolerances() {
 
 HOPSLOPE_ENGINE_PLUGIN((hopslope::EngineInfo{
     kName, "the paper's discrete-time model (hopslope_core), built out of tree as a plugin",
-    {hopslope::Integrator::paper_eq1, hopslope::FrictionModel::static_and_kinetic, false, hopslope::kCoreNoRestitution},
+    {hopslope::Integrator::paper_eq1, hopslope::FrictionModel::static_and_kinetic, false, hopslope::kCoreNoRestitution, false},
     &make_core_plugin_engine, core_plugin_tolerances()}))

@@ -55,7 +55,7 @@ constexpr const char* kName =
 
 hopslope::EngineInfo info() {
   return {kName, "a deliberately broken plugin (tests)",
-          {hopslope::Integrator::paper_eq1, hopslope::FrictionModel::static_and_kinetic, false, "not modelled"},
+          {hopslope::Integrator::paper_eq1, hopslope::FrictionModel::static_and_kinetic, false, "not modelled", false},
           &make_engine, hopslope::ConformanceTolerances{}};
 }
 

@@ -35,6 +35,9 @@ struct HopperDef {
 
 struct GroundDef {
   double slope_deg = 30.0;         // phi, surface z = x tan(phi), uphill is +x
+  // Heading of the fall line (the uphill direction), from +x toward +y: the surface is
+  // z = tan(phi)·(x cos h + y sin h). 0 = the planar slope; anything else is 3-D.
+  double slope_heading_deg = 0.0;
   double mu_static = 0.6;
   double mu_kinetic = 0.42;
   double restitution = 0.0;
@@ -47,6 +50,9 @@ struct GroundDef {
 struct InitialDef {
   double drop_height_m = 0.60;     // foot centre, vertically above the surface point beneath it
   double tilt_deg = 0.0;           // alpha0: leg angle from vertical, + = body uphill of foot
+  // Heading of the lean (body from foot), from +x toward +y: the leg starts along
+  // (sin a0 cos az, sin a0 sin az, cos a0). 0 is the sagittal plane (planar).
+  double tilt_azimuth_deg = 0.0;
   double foot_x_m = 0.0;
   double leg_stretch_m = 0.0;      // body starts at rest_length + this along the leg (0: docs/definition.md §4)
 };
@@ -135,6 +141,11 @@ struct Scenario {
   // Each engine validates the keys with its own prefix when it is created.
   std::map<std::string, double> engine_options;
 };
+
+// The parameter that takes a scenario out of the sagittal plane ("slope_heading_deg" or
+// "tilt_azimuth_deg"), or nullptr for a planar scenario. An engine without a 3-D scene
+// (EngineCapabilities::three_d) refuses a scenario for which this is not null.
+const char* three_d_parameter(const Scenario& s);
 
 // Throws ParamError naming the first invalid parameter and its range (every number has
 // one; see validate() in params.cpp).

@@ -2,7 +2,8 @@
 // The vector types: Eigen's fixed-size vectors (no allocation, no hand-written arithmetic).
 //
 // Vec2 is a point or a vector in the sagittal (x–z) plane: index 0 is x, horizontal
-// (uphill is +x), index 1 is z, up. x_of() and z_of() name the two components; Eigen's own
+// (uphill is +x), index 1 is z, up. Vec3 is one in space (the 3-D core, core3d.hpp):
+// x, y horizontal (y = 0 is the sagittal plane), z up, read with Eigen's x(), y(), z(). x_of() and z_of() name the two components; Eigen's own
 // y() is not used for z, so that no reader takes index 1 for a lateral axis.
 //
 // Bits: Eigen evaluates +, −, scalar × and ÷ element by element (SSE2 packets on x86-64
@@ -13,12 +14,13 @@
 // (tests/determinism_test.cpp's golden hash).
 //
 // Eigen's default constructor leaves the elements uninitialised: every member of this type
-// in a struct has a `= Vec2::Zero()` default, and locals are initialised where declared.
+// in a struct has a `= Vec2::Zero()` (`Vec3::Zero()`) default, and locals are initialised where declared.
 #include <Eigen/Core>
 
 namespace hopslope {
 
 using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
 
 inline double x_of(const Vec2& v) { return v[0]; }
 inline double z_of(const Vec2& v) { return v[1]; }

@@ -98,6 +98,11 @@ struct EngineCapabilities {
   // is refused with `no_restitution_why` (a ParamError on "restitution").
   bool restitution;
   const char* no_restitution_why;
+  // Whether the engine has a 3-D scene: a scenario out of the x–z plane
+  // (three_d_parameter() in params.hpp: slope_heading_deg ≠ 0, or a lean at
+  // tilt_azimuth_deg ≠ 0) is refused with a ParamError naming that parameter if not.
+  // No engine has one yet: the Observation is planar (the 3-D core is core3d.hpp's).
+  bool three_d;
 };
 
 // ---- Registry: every engine built into this binary. ----
