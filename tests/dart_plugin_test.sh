@@ -8,17 +8,7 @@
 # (Debian libdart-dev; setup.sh installs it, so CI runs this test).
 # Usage: dart_plugin_test.sh BUILD_DIR SOURCE_DIR CXX_COMPILER BUILD_TYPE "CXX_FLAGS"
 set -u
-build=$1
-src=$2
-cxx=$3
-type=$4
-flags=$5
-. "$(dirname "$0")/shell_harness.sh"
-unset HOPSLOPE_PLUGIN_PATH
-prefix="$tmp/prefix"
-
-cmake --install "$build" --prefix "$prefix" > "$tmp/install.log" 2>&1
-check "cmake --install exits 0" test $? -eq 0 || cat "$tmp/install.log"
+. "$(dirname "$0")/sdk_harness.sh"  # $build $src $cxx $type $flags, $prefix installed
 
 cp -r "$src/examples/dart-plugin" "$tmp/dart-src"
 cmake -S "$tmp/dart-src" -B "$tmp/dart-build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \

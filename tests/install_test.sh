@@ -6,17 +6,7 @@
 # a short compare.
 # Usage: install_test.sh BUILD_DIR SOURCE_DIR CXX_COMPILER BUILD_TYPE "CXX_FLAGS"
 set -u
-build=$1
-src=$2
-cxx=$3
-type=$4
-flags=$5
-. "$(dirname "$0")/shell_harness.sh"
-unset HOPSLOPE_PLUGIN_PATH
-prefix="$tmp/prefix"
-
-cmake --install "$build" --prefix "$prefix" > "$tmp/install.log" 2>&1
-check "cmake --install exits 0" test $? -eq 0 || cat "$tmp/install.log"
+. "$(dirname "$0")/sdk_harness.sh"  # $build $src $cxx $type $flags, $prefix installed
 for f in bin/hopslope share/hopslope/plot.py share/hopslope/plot_accuracy.py include/hopslope/engine.hpp \
          include/hopslope/plugin.hpp include/hopslope/version.hpp include/hopslope/hopper.hpp \
          include/hopslope/model.hpp include/hopslope/params.hpp include/hopslope/conformance.hpp \
