@@ -70,8 +70,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 namespace {
 
 // Body position every 1 ms, keyed by the millisecond.
-std::map<long long, Vec2> body_path(const RunResult& r) {
-  std::map<long long, Vec2> p;
+std::map<long long, Vec3> body_path(const RunResult& r) {
+  std::map<long long, Vec3> p;
   for (const TrajectorySample& s : r.trajectory) {
     const double ms = s.t_s * 1e3;
     const long long k = std::llround(ms);
@@ -80,7 +80,7 @@ std::map<long long, Vec2> body_path(const RunResult& r) {
   return p;
 }
 
-void path_error(const std::map<long long, Vec2>& a, const std::map<long long, Vec2>& ref, double& rms, double& mx,
+void path_error(const std::map<long long, Vec3>& a, const std::map<long long, Vec3>& ref, double& rms, double& mx,
                 int& n) {
   double sum = 0.0;
   mx = 0.0;
@@ -122,10 +122,10 @@ std::vector<AccuracyRow> accuracy_study(const std::vector<std::string>& engines,
     if (on_run) on_run(e, dt);
     return run_scenario(sc, e, o);
   };
-  std::map<long long, Vec2> core_ref;
+  std::map<long long, Vec3> core_ref;
   if (es.find("core") != nullptr) core_ref = body_path(run_at("core", sorted.front()));
   for (const std::string& e : engines) {
-    std::map<long long, Vec2> finest;
+    std::map<long long, Vec3> finest;
     for (double dt : sorted) {
       if (stopped()) return rows;
       const RunResult r = run_at(e, dt);

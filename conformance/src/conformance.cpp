@@ -80,12 +80,12 @@ CheckResult free_flight_com(const Target& t) {
   auto engine = t.engines->create(t.engine, sc);
   const auto n = std::llround(sc.sim.duration_s / sc.sim.dt_s);
   const Series s = record(*engine, n);
-  const Vec2 c0 = com_pos(sc.hopper, s.obs.front().state);
+  const Vec3 c0 = com_pos(sc.hopper, s.obs.front().state);
   double worst = 0.0;
   for (const Observation& o : s.obs) {
     if (!rec.require(o.phase == ContactPhase::flight, "contact at t = " + num(o.time_s) + " s in free flight")) return rec.take();
     const double tt = o.time_s;
-    const Vec2 exact = c0 + Vec2{0.0, -0.5 * sc.sim.gravity_m_s2 * tt * tt};
+    const Vec3 exact = c0 + Vec3{0.0, 0.0, -0.5 * sc.sim.gravity_m_s2 * tt * tt};
     worst = std::max(worst, (com_pos(sc.hopper, o.state) - exact).norm());
   }
   rec.within("flight_com_error_m", worst, t.tol.flight_com_m, "worst |com - parabola| over 0.2 s");
@@ -296,7 +296,7 @@ CheckResult save_restore(const Target& t) {
   // Into the first stance, where the contact state matters.
   for (int i = 0; i < 70000; ++i) engine->step({});
   const EngineSnapshot snap = engine->save();
-  const Actuation act{{0.01, 0.0}};
+  const Actuation act{Vec3{0.01, 0.0, 0.0}};
   for (int i = 0; i < 5000; ++i) engine->step(act);
   const Observation first = engine->observe();
   engine->restore(snap);
@@ -351,7 +351,7 @@ CheckResult deterministic(const Target& t) {
   auto a = t.engines->create(t.engine, sc);
   auto b = t.engines->create(t.engine, sc);
   for (int i = 0; i < 100000; ++i) {
-    const Actuation act{{1e-3 * std::sin(i * 1e-3), 0.0}};
+    const Actuation act{Vec3{1e-3 * std::sin(i * 1e-3), 0.0, 0.0}};
     a->step(act);
     b->step(act);
   }

@@ -10,70 +10,16 @@
 
 namespace hopslope {
 
-Slope3 Slope3::from_degrees(double slope_deg, double heading_deg) {
-  const double phi = deg_to_rad(slope_deg);
-  const double h = deg_to_rad(heading_deg);
-  const double sp = std::sin(phi), cp = std::cos(phi), sh = std::sin(h), ch = std::cos(h);
-  Slope3 s;
-  s.phi_rad = phi;
-  s.heading_rad = h;
-  s.normal = Vec3{-sp * ch, -sp * sh, cp};
-  s.uphill = Vec3{cp * ch, cp * sh, sp};
-  s.across = Vec3{-sh, ch, 0.0};
-  return s;
-}
-
-HopperState3 lift_to_3d(const HopperState& s) {
-  const auto lift = [](const Vec2& v) { return Vec3{x_of(v), 0.0, z_of(v)}; };
-  return {lift(s.body_pos_m), lift(s.body_vel_m_s), lift(s.foot_pos_m), lift(s.foot_vel_m_s)};
-}
-
-HopperState3 initial_state3(const Scenario& sc) {
-  // As initial_state() (hopper.hpp), with the surface height tan(phi)·(x cos h + y sin h)
-  // and the lean's azimuth; at h = 0 and az = 0 the same operations on the same numbers.
-  const double phi = deg_to_rad(sc.ground.slope_deg);
-  const double h = deg_to_rad(sc.ground.slope_heading_deg);
-  const double a0 = deg_to_rad(sc.initial.tilt_deg);
-  const double az = deg_to_rad(sc.initial.tilt_azimuth_deg);
-  const double x = sc.initial.foot_x_m, y = 0.0;
-  // The distance uphill along the heading; at h = 0 exactly x (x·1 + 0·0).
-  const double along = x * std::cos(h) + y * std::sin(h);
-  HopperState3 s;
-  s.foot_pos_m = Vec3{x, y, along * std::tan(phi) + sc.initial.drop_height_m};
-  const double sa = std::sin(a0);
-  s.body_pos_m = s.foot_pos_m + (sc.hopper.rest_length_m + sc.initial.leg_stretch_m) *
-                                    Vec3{sa * std::cos(az), sa * std::sin(az), std::cos(a0)};
-  return s;
-}
-
-Core3Model make_core3_model(const Model& model) {
-  if (model.ground().restitution != 0.0) throw ParamError("restitution", kCoreNoRestitution);
-  const Scenario& sc = model.scenario();
-  return {model.hopper(),
-          Slope3::from_degrees(sc.ground.slope_deg, sc.ground.slope_heading_deg),
-          model.dt_s(),
-          model.gravity_m_s2(),
-          model.ground().mu_static,
-          model.ground().mu_kinetic,
-          model.sim().integrator};
-}
-
-Core3State make_core3_state(const Model& model) {
-  Core3State st;
-  st.s = initial_state3(model.scenario());
-  return st;
-}
-
 namespace {
 
 double sign_of(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
 // One sample: stages 1–2 (forces, contact) and stage 3 (integration), as the planar kernel.
-void step(const Core3Model& m, Core3State& st, const Vec3& act) {
+void step(const CoreModel& m, CoreState& st, const Vec3& act) {
   const HopperDef& hp = m.hopper;
-  const Slope3& sl = m.slope;
+  const Slope& sl = m.slope;
   const double dt = m.dt_s;
-  HopperState3& s = st.s;
+  HopperState& s = st.s;
 
   // Stage 1 — spring (eqs. 2–3) and actuator pair; gravity (0, 0, −g).
   const Vec3 d = s.body_pos_m - s.foot_pos_m;
@@ -107,8 +53,8 @@ void step(const Core3Model& m, Core3State& st, const Vec3& act) {
     stance = true;
     normal_out = normal;
     // The tangential force and velocity in the plane's basis (uphill, across).
-    const double ft1 = sl.uphill.dot(ff), ft2 = sl.across.dot(ff);
-    const double vt1 = sl.uphill.dot(vf), vt2 = sl.across.dot(vf);
+    const double ft1 = sl.tangent.dot(ff), ft2 = sl.across.dot(ff);
+    const double vt1 = sl.tangent.dot(vf), vt2 = sl.across.dot(vf);
     const bool vt_zero = vt1 == 0.0 && vt2 == 0.0;
     // |F_t|, |v_t|: with no across component exactly |along| (the planar core's abs()).
     const double ft_mag = ft2 == 0.0 ? std::abs(ft1) : std::sqrt(ft1 * ft1 + ft2 * ft2);
@@ -141,7 +87,7 @@ void step(const Core3Model& m, Core3State& st, const Vec3& act) {
       const double ahead = (vt1 + at1 * dt) * dir1 + (vt2 + at2 * dt) * dir2;
       const bool reverse = !vt_zero && (dir2 == 0.0 ? sign_of(vt1 + at1 * dt) != sign_of(vt1) : ahead <= 0.0);
       if (reverse) stops = true;
-      else af = at1 * sl.uphill + at2 * sl.across;
+      else af = at1 * sl.tangent + at2 * sl.across;
     }
   }
   st.phase = stance ? ContactPhase::stance : ContactPhase::flight;
@@ -175,13 +121,13 @@ void step(const Core3Model& m, Core3State& st, const Vec3& act) {
 
 }  // namespace
 
-void core3_step(const Core3Model& m, Core3State& st, const Vec3& force_on_body_N) {
+void core3_step(const CoreModel& m, CoreState& st, const Vec3& force_on_body_N) {
   step(m, st, force_on_body_N);
   ++st.sample;
   st.time_s = static_cast<double>(st.sample) * m.dt_s;
 }
 
-void core3_run(const Core3Model& m, Core3State& st, const Vec3& force_on_body_N, long long samples) {
+void core3_run(const CoreModel& m, CoreState& st, const Vec3& force_on_body_N, long long samples) {
   for (long long i = 0; i < samples; ++i) step(m, st, force_on_body_N);
   st.sample += samples;
   st.time_s = static_cast<double>(st.sample) * m.dt_s;

@@ -280,7 +280,7 @@ void CoreBatch::set_state(std::size_t lane, const CoreState& st) {
 CoreState CoreBatch::state(std::size_t lane) const {
   if (lane >= lanes_) throw ParamError("lane", "out of range");
   CoreState st;
-  st.s = {{bpx_[lane], bpz_[lane]}, {bvx_[lane], bvz_[lane]}, {fpx_[lane], fpz_[lane]}, {fvx_[lane], fvz_[lane]}};
+  st.s = {Vec3{bpx_[lane], 0.0, bpz_[lane]}, Vec3{bvx_[lane], 0.0, bvz_[lane]}, Vec3{fpx_[lane], 0.0, fpz_[lane]}, Vec3{fvx_[lane], 0.0, fvz_[lane]}};
   st.phase = stance_[lane] != 0 ? ContactPhase::stance : ContactPhase::flight;
   st.normal_force_N = normal_[lane];
   st.touchdown = touchdown_[lane] != 0;

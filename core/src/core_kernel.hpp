@@ -271,7 +271,7 @@ inline Lane<ScalarOps> lane_of(const CoreState& st, const Actuation& act) {
 
 // Everything but the sample count and the time, which the caller advances.
 inline void store_lane(const Lane<ScalarOps>& s, CoreState& st) {
-  st.s = {{s.bpx, s.bpz}, {s.bvx, s.bvz}, {s.fpx, s.fpz}, {s.fvx, s.fvz}};
+  st.s = {Vec3{s.bpx, 0.0, s.bpz}, Vec3{s.bvx, 0.0, s.bvz}, Vec3{s.fpx, 0.0, s.fpz}, Vec3{s.fvx, 0.0, s.fvz}};
   st.phase = s.stance ? ContactPhase::stance : ContactPhase::flight;
   st.normal_force_N = s.normal;
   st.touchdown = s.touchdown;

@@ -25,10 +25,10 @@ CoreAccel core_accelerations(const CoreModel& m, const CoreState& st, const Actu
   const core_kernel::ModelConsts c{m};
   const core_kernel::Contact<ScalarOps> k = core_kernel::forces_and_contact<ScalarOps, true>(c, core_kernel::lane_of(st, act));
   CoreAccel a;
-  a.body_m_s2 = {k.abx, k.abz};
+  a.body_m_s2 = Vec3{k.abx, 0.0, k.abz};
   // The kernel integrates a foot that stops in closed form; as an acceleration that is
   // eq. (4)'s a_f = −v_f/Δt (impact, or a slip that would reverse), or 0 when it sticks.
-  a.foot_m_s2 = k.stops && !k.stick ? Vec2(-Vec2{k.fvx, k.fvz} / m.dt_s) : Vec2{k.afx, k.afz};
+  a.foot_m_s2 = k.stops && !k.stick ? Vec3(-Vec3{k.fvx, 0.0, k.fvz} / m.dt_s) : Vec3{k.afx, 0.0, k.afz};
   a.phase = k.stance ? ContactPhase::stance : ContactPhase::flight;
   a.normal_force_N = k.normal;
   a.touchdown = k.td;

@@ -12,7 +12,7 @@ HopCycleDef hop_cycle_def(const Scenario& sc) {
   d.bounce_max_s = 0.25 * std::numbers::pi * std::sqrt(sc.hopper.body_mass_kg / sc.hopper.spring_k_N_per_m);
   d.fall_tilt_rad = deg_to_rad(sc.sim.fall_tilt_deg);
   d.body_radius_m = sc.hopper.body_radius_m;
-  d.slope = Slope::from_degrees(sc.ground.slope_deg);
+  d.slope = Slope::from_degrees(sc.ground.slope_deg, sc.ground.slope_heading_deg);
   return d;
 }
 

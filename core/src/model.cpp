@@ -14,12 +14,13 @@ ModelPtr make_model_unvalidated_for_tests(const Scenario& sc) { return std::make
 
 Model::Model(Key, const Scenario& sc)
     : sc_(sc),
-      slope_(Slope::from_degrees(sc.ground.slope_deg)),
+      slope_(Slope::from_degrees(sc.ground.slope_deg, sc.ground.slope_heading_deg)),
       start_(initial_state(sc)),
       samples_(std::llround(sc.sim.duration_s / sc.sim.dt_s)),
+      three_d_(runs_in_3d(sc)),
       believed_hopper_(sc.hopper),
       // slope_deg + 0.0 is slope_deg exactly: by default the belief is the world, bit for bit.
-      believed_slope_(Slope::from_degrees(sc.ground.slope_deg + sc.control.assumed_slope_error_deg)) {
+      believed_slope_(Slope::from_degrees(sc.ground.slope_deg + sc.control.assumed_slope_error_deg, sc.ground.slope_heading_deg)) {
   const ControlDef& c = sc.control;
   if (c.assumed_body_mass_kg > 0.0) believed_hopper_.body_mass_kg = c.assumed_body_mass_kg;
   if (c.assumed_foot_mass_kg > 0.0) believed_hopper_.foot_mass_kg = c.assumed_foot_mass_kg;

@@ -43,6 +43,7 @@ const std::vector<Row>& rows() {
       {{"fall_tilt_deg", "deg", "|alpha + phi| (leg from slope normal) beyond this is a fall"}, HOPSLOPE_FIELD(sim.fall_tilt_deg)},
       {{"integrator", "-", "core integrator: paper_eq1 | semi_implicit_euler"}, nullptr},
       {{"decimation", "samples", "trajectory CSV keeps every Nth sample (integer >= 1)"}, nullptr},
+      {{"scene_3d", "0|1", "1: run in space (3-D core, rigid scenes without plane locks, cross-section control) even for a planar scenario"}, HOPSLOPE_FIELD(sim.scene_3d)},
       {{"control", "-", "compensator mode: none | step1 | damping | both"}, nullptr},
       {{"gamma_kg_per_s", "kg/s", "eq. (14) reactivity gamma"}, HOPSLOPE_FIELD(control.gamma_kg_per_s)},
       {{"stance_window_s", "s", "eq. (13) pre-takeoff window t_s"}, HOPSLOPE_FIELD(control.stance_window_s)},
@@ -258,6 +259,8 @@ void validate(const Scenario& s) {
   require_finite("tilt_deg", s.initial.tilt_deg);
   if (std::abs(s.initial.tilt_deg) >= 90.0) throw ParamError("tilt_deg", "must be in (-90, 90) degrees");
   require_range("tilt_azimuth_deg", s.initial.tilt_azimuth_deg, -360.0, 360.0, "deg");
+  if (!(s.sim.scene_3d == 0.0 || s.sim.scene_3d == 1.0))
+    throw ParamError("scene_3d", "must be 0 or 1 (got " + format_double(s.sim.scene_3d) + ")");
   require_range("foot_x_m", s.initial.foot_x_m, -1e3, 1e3, "m");
   require_range("leg_stretch_m", s.initial.leg_stretch_m, -h.rest_length_m, h.rest_length_m, "m (|stretch| <= rest_length_m)");
   if (h.rest_length_m + s.initial.leg_stretch_m <= h.body_radius_m + h.foot_radius_m)
@@ -341,5 +344,7 @@ const char* three_d_parameter(const Scenario& s) {
   if (s.initial.tilt_deg != 0.0 && s.initial.tilt_azimuth_deg != 0.0) return "tilt_azimuth_deg";
   return nullptr;
 }
+
+bool runs_in_3d(const Scenario& s) { return s.sim.scene_3d != 0.0 || three_d_parameter(s) != nullptr; }
 
 }  // namespace hopslope

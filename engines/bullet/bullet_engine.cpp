@@ -44,8 +44,7 @@ class BulletEngine final : public RigidEngine {
   // (it does not change results: the plane's AABB is infinite, both pairs always exist).
   void save_state(SnapshotWriter& w) const override {
     const HopperState s = scene_.state();
-    w.put({x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s), x_of(s.foot_pos_m), z_of(s.foot_pos_m),
-           x_of(s.foot_vel_m_s), z_of(s.foot_vel_m_s)});
+    for (const Vec3* v : {&s.body_pos_m, &s.body_vel_m_s, &s.foot_pos_m, &s.foot_vel_m_s}) w.put({x_of(*v), y_of(*v), z_of(*v)});
     for (const btRigidBody* rb : {&scene_.body, &scene_.foot}) {
       const btPersistentManifold* m = scene_.manifold_of(rb);
       const int n = m != nullptr ? m->getNumContacts() : 0;
@@ -55,8 +54,8 @@ class BulletEngine final : public RigidEngine {
   }
 
   void restore_state(SnapshotReader& r) override {
-    const double* d = r.take(8);
-    scene_.set_state({{d[0], d[1]}, {d[2], d[3]}, {d[4], d[5]}, {d[6], d[7]}});
+    const double* d = r.take(12);
+    scene_.set_state({Vec3{d[0], d[1], d[2]}, Vec3{d[3], d[4], d[5]}, Vec3{d[6], d[7], d[8]}, Vec3{d[9], d[10], d[11]}});
     for (const btRigidBody* rb : {&scene_.body, &scene_.foot}) {
       btPersistentManifold* m = scene_.manifold_of(rb);
       const double n = r.next();
@@ -85,7 +84,12 @@ class BulletEngine final : public RigidEngine {
         {"bullet.step", "stepSimulation(dt, 0)", "maxSubSteps = 0: exactly one internal step of dt per sample"},
         {"bullet.integrator", "semi-implicit Euler", "Bullet's: v += a dt, then r += v dt (core default is eq. 1)"},
         {"bullet.shapes", "btSphereShape body/foot, btStaticPlaneShape ground (constant 0)",
-         "rotation locked (angular factor 0), y locked (linear factor 1,0,1)"},
+         model().three_d() ? "rotation locked (angular factor 0), translation free in space (linear factor 1,1,1)"
+                           : "rotation locked (angular factor 0), y locked (linear factor 1,0,1)"},
+        {"bullet.friction_3d",
+         model().three_d() ? "two lateral directions per contact point: along the slip (or btPlaneSpace1's basis at rest) and across it, each clamped to mu N separately (a box, not a circle, when friction_directions = 2)"
+                           : "planar: friction along the slope only",
+         "btSequentialImpulseConstraintSolver::convertContact"},
         {"bullet.mu", format_double(base_mu()), "combined friction = foot mu x ground 1 (product rule)"},
         {"bullet.restitution", "0", "product of body and ground restitution, both 0"},
         {"bullet.deactivation", "disabled", "DISABLE_DEACTIVATION on both spheres"},
@@ -105,7 +109,7 @@ EngineCapabilities bullet_engine_capabilities() {
   // Bullet's restitution acts only above m_restitutionVelocityThreshold and interacts
   // with speculative contacts; slope30 needs 0, so anything else is refused.
   return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, false,
-          "the bullet adapter supports only 0 (plastic contact, like the core)", false};
+          "the bullet adapter supports only 0 (plastic contact, like the core)", true};
 }
 
 std::span<const OptionSpec> bullet_engine_options() { return bullet::kOptions; }

@@ -3,9 +3,10 @@
 // raw benchmark loop (bullet_raw_bench.cpp): the option table, the world with its solver
 // settings, the two spheres and the plane, the priming step. Private to engines/bullet/.
 //
-// Two rigid spheres, rotation locked (setAngularFactor(0)) and y locked
-// (setLinearFactor(1,0,1)), on a static plane (btStaticPlaneShape, normal
-// n = (-sin phi, 0, cos phi), constant 0). The leg is not a Bullet joint: its forces are
+// Two rigid spheres, rotation locked (setAngularFactor(0)), on a static plane
+// (btStaticPlaneShape, normal n of the slope, constant 0). A planar run locks y
+// (setLinearFactor(1,0,1)); a run in space (Model::three_d()) does not, and friction acts
+// in the slope's plane along Bullet's two lateral friction directions. The leg is not a Bullet joint: its forces are
 // applied with applyCentralForce() before each step (Bullet adds gravity in applyGravity()
 // and clears all forces after every stepSimulation(), in clearForces()). One sample =
 // stepSimulation(dt, 0): exactly one internal step of dt, no sub-stepping, no
@@ -95,10 +96,11 @@ class Scene {
       : hopper_(m.hopper()),
         slope_(m.slope()),
         dt_s_(m.dt_s()),
+        three_d_(m.three_d()),
         processing_m_(o.number("processing_threshold_m")),
         dispatcher(&config_, o.number("breaking_threshold_m"), processing_m_),
         solver_(o.flag("arrival_friction_cap")),
-        plane_shape_(btVector3(x_of(slope_.normal), 0.0, z_of(slope_.normal)), 0.0),
+        plane_shape_(btVector3(x_of(slope_.normal), three_d_ ? y_of(slope_.normal) : 0.0, z_of(slope_.normal)), 0.0),
         body_shape_(hopper_.body_radius_m),
         foot_shape_(hopper_.foot_radius_m),
         ground_(btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, &plane_shape_)),
@@ -136,7 +138,7 @@ class Scene {
       rb->setSpinningFriction(0.0);
       rb->setDamping(0.0, 0.0);
       rb->setAngularFactor(0.0);
-      rb->setLinearFactor(btVector3(1.0, 0.0, 1.0));
+      rb->setLinearFactor(btVector3(1.0, three_d_ ? 1.0 : 0.0, 1.0));
       rb->setActivationState(DISABLE_DEACTIVATION);
       rb->setContactProcessingThreshold(processing_m_);
     }
@@ -145,8 +147,9 @@ class Scene {
     world.addRigidBody(&foot, kGroupFoot, kGroupGround);
     // One step with both spheres resting on the plane, so that Bullet creates the pairs and
     // manifolds and grows its arrays here, not in a step; then the manifolds are cleared.
-    place(body, (hopper_.body_radius_m * 0.999) * slope_.normal + Vec2{1.0, std::tan(slope_.phi_rad)}, Vec2::Zero());
-    place(foot, (hopper_.foot_radius_m * 0.999) * slope_.normal, Vec2::Zero());
+    const Vec3 normal = three_d_ ? slope_.normal : Vec3{x_of(slope_.normal), 0.0, z_of(slope_.normal)};
+    place(body, (hopper_.body_radius_m * 0.999) * normal + slope_.from_h(1.0, 0.0, std::tan(slope_.phi_rad)), Vec3::Zero());
+    place(foot, (hopper_.foot_radius_m * 0.999) * normal, Vec3::Zero());
     world.stepSimulation(dt_s_, 0);
     for (int i = 0; i < dispatcher.getNumManifolds(); ++i) dispatcher.getManifoldByIndexInternal(i)->clearManifold();
     set_state(m.start());
@@ -161,8 +164,8 @@ class Scene {
 
   // One sample: the leg's forces (added to gravity inside stepSimulation), one step of dt.
   void step(const InternalForces& f) {
-    body.applyCentralForce(btVector3(x_of(f.on_body_N), 0.0, z_of(f.on_body_N)));
-    foot.applyCentralForce(btVector3(x_of(f.on_foot_N), 0.0, z_of(f.on_foot_N)));
+    body.applyCentralForce(btVector3(x_of(f.on_body_N), three_d_ ? y_of(f.on_body_N) : 0.0, z_of(f.on_body_N)));
+    foot.applyCentralForce(btVector3(x_of(f.on_foot_N), three_d_ ? y_of(f.on_foot_N) : 0.0, z_of(f.on_foot_N)));
     world.stepSimulation(dt_s_, 0);
   }
 
@@ -171,7 +174,7 @@ class Scene {
     const btVector3& vb = body.getLinearVelocity();
     const btVector3& pf = foot.getWorldTransform().getOrigin();
     const btVector3& vf = foot.getLinearVelocity();
-    return {{pb.x(), pb.z()}, {vb.x(), vb.z()}, {pf.x(), pf.z()}, {vf.x(), vf.z()}};
+    return {Vec3{pb.x(), pb.y(), pb.z()}, Vec3{vb.x(), vb.y(), vb.z()}, Vec3{pf.x(), pf.y(), pf.z()}, Vec3{vf.x(), vf.y(), vf.z()}};
   }
 
   void set_state(const HopperState& s) {
@@ -212,14 +215,14 @@ class Scene {
   }
 
  private:
-  static void place(btRigidBody& rb, Vec2 p, Vec2 v) {
+  static void place(btRigidBody& rb, const Vec3& p, const Vec3& v) {
     btTransform t;
     t.setIdentity();
-    t.setOrigin(btVector3(x_of(p), 0.0, z_of(p)));
+    t.setOrigin(btVector3(x_of(p), y_of(p), z_of(p)));
     rb.setWorldTransform(t);
     rb.setInterpolationWorldTransform(t);
-    rb.setLinearVelocity(btVector3(x_of(v), 0.0, z_of(v)));
-    rb.setInterpolationLinearVelocity(btVector3(x_of(v), 0.0, z_of(v)));
+    rb.setLinearVelocity(btVector3(x_of(v), y_of(v), z_of(v)));
+    rb.setInterpolationLinearVelocity(btVector3(x_of(v), y_of(v), z_of(v)));
     rb.setAngularVelocity(btVector3(0.0, 0.0, 0.0));
     rb.setInterpolationAngularVelocity(btVector3(0.0, 0.0, 0.0));
     rb.clearForces();
@@ -229,6 +232,7 @@ class Scene {
   const HopperDef& hopper_;
   Slope slope_;
   double dt_s_;
+  bool three_d_;  // y free, the plane's normal in space
   double processing_m_;
   // Bullet objects; the world is declared last so that it is destroyed first.
   btDefaultCollisionConfiguration config_;

@@ -2,6 +2,7 @@
 // hopslope_core's core_step(), the same shape as every other engine.
 #include <memory>
 
+#include "hopslope/core3d.hpp"
 #include "hopslope/core_contact.hpp"
 #include "hopslope/core_model.hpp"
 #include "hopslope/engine.hpp"
@@ -15,7 +16,10 @@ namespace {
 class CoreEngine final : public Engine {
  public:
   explicit CoreEngine(const Model& m)
-      : model_(make_core_model(m)), state_(make_core_state(m)), friction_(m.ground(), m.scenario().sensing.seed) {
+      : model_(make_core_model(m)),
+        state_(make_core_state(m)),
+        friction_(m.ground(), m.scenario().sensing.seed),
+        three_d_(m.three_d()) {
     const EngineOptions no_options("core", {}, m);  // core has no settings: any "core.*" key is refused
     if (friction_.active()) use(friction_.current());
   }
@@ -24,8 +28,11 @@ class CoreEngine final : public Engine {
 
   // With mu_sigma > 0 the next touchdown's pair goes into the CoreModel's mu_static and
   // mu_kinetic (all the kernel reads) when a stance ends.
+  // A run in space takes the 3-D core's sample (core3d.hpp), a planar one the planar
+  // kernel's; on a planar scenario the two give the same bits.
   void step(const Actuation& act) override {
-    core_step(model_, state_, act);
+    if (three_d_) core3_step(model_, state_, act.force_on_body_N);
+    else core_step(model_, state_, act);
     if (friction_.active() &&
         friction_.after_sample(state_.phase == ContactPhase::stance,
                                model_.slope.clearance(state_.s.foot_pos_m, model_.hopper.foot_radius_m)))
@@ -41,27 +48,27 @@ class CoreEngine final : public Engine {
   // The one snapshot format (snapshot.hpp): the header, then the state and the phase.
   EngineSnapshot save() const override {
     const HopperState& s = state_.s;
-    SnapshotWriter w("core", model_.dt_s, {state_.sample, state_.normal_force_N, false}, 9);
-    w.put({x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s), x_of(s.foot_pos_m), z_of(s.foot_pos_m),
-           x_of(s.foot_vel_m_s), z_of(s.foot_vel_m_s), state_.phase == ContactPhase::stance ? 1.0 : 0.0});
+    SnapshotWriter w("core", model_.dt_s, {state_.sample, state_.normal_force_N, false}, 13);
+    for (const Vec3* v : {&s.body_pos_m, &s.body_vel_m_s, &s.foot_pos_m, &s.foot_vel_m_s}) w.put({x_of(*v), y_of(*v), z_of(*v)});
+    w.put({state_.phase == ContactPhase::stance ? 1.0 : 0.0});
     if (friction_.active()) w.put({static_cast<double>(friction_.touchdown()), friction_.in_stance() ? 1.0 : 0.0});
     return w.finish();
   }
 
   void restore(const EngineSnapshot& snap) override {
     SnapshotReader r(snap, "core", model_.dt_s);
-    const double* d = r.take(9);
+    const double* d = r.take(13);
     const double touchdown = friction_.active() ? r.next() : 0.0;
     const double in_stance = friction_.active() ? r.next() : 0.0;
     r.finish();
     if (!(touchdown >= 0.0 && touchdown <= 9e15 && touchdown == static_cast<double>(static_cast<long long>(touchdown))))
       throw SnapshotError("core: bad touchdown count");
     HopperState& s = state_.s;
-    s.body_pos_m = {d[0], d[1]};
-    s.body_vel_m_s = {d[2], d[3]};
-    s.foot_pos_m = {d[4], d[5]};
-    s.foot_vel_m_s = {d[6], d[7]};
-    state_.phase = d[8] != 0.0 ? ContactPhase::stance : ContactPhase::flight;
+    s.body_pos_m = Vec3{d[0], d[1], d[2]};
+    s.body_vel_m_s = Vec3{d[3], d[4], d[5]};
+    s.foot_pos_m = Vec3{d[6], d[7], d[8]};
+    s.foot_vel_m_s = Vec3{d[9], d[10], d[11]};
+    state_.phase = d[12] != 0.0 ? ContactPhase::stance : ContactPhase::flight;
     state_.sample = r.header().sample;
     state_.normal_force_N = r.header().foot_normal_N;
     state_.time_s = snap.time_s;
@@ -73,6 +80,8 @@ class CoreEngine final : public Engine {
 
   std::vector<EngineSetting> settings() const override {
     std::vector<EngineSetting> out{{"core.integrator", to_string(model_.integrator), "paper_eq1 = paper eq. (1)"},
+                                   {"core.scene", three_d_ ? "3-D (core3d: circular friction cone)" : "planar (x-z)",
+                                    "scene_3d, slope_heading_deg, tilt_azimuth_deg"},
                                    {"core.impact", "plastic (paper eq. 4: a_f = -v_f/dt)", "restitution must be 0"},
                                    {"core.friction", "Coulomb, mu_static to hold, mu_kinetic to slide", "docs/definition.md section 3"},
                                    {"core.contact", "unilateral: liftoff when N = -n.F <= 0; no position correction", ""}};
@@ -91,6 +100,7 @@ class CoreEngine final : public Engine {
   CoreModel model_;
   CoreState state_;
   TouchdownFriction friction_;
+  bool three_d_;
 };
 
 }  // namespace
@@ -98,7 +108,7 @@ class CoreEngine final : public Engine {
 // The core copies its few constants into CoreModel and keeps nothing else of the model.
 EngineCapabilities core_engine_capabilities() {
   // The integrator is the scenario's own (sim.integrator); paper_eq1 by default.
-  return {Integrator::paper_eq1, FrictionModel::static_and_kinetic, false, kCoreNoRestitution, false};
+  return {Integrator::paper_eq1, FrictionModel::static_and_kinetic, false, kCoreNoRestitution, true};
 }
 
 // The core has no settings: every modelling choice is a scenario parameter.

@@ -68,20 +68,21 @@ class MujocoEngine final : public RigidEngine {
       mju_user_warning = &on_warning;
       mju_user_error = &on_error;
     }
-    mj_ = mujoco::load_model(mujoco::make_mjcf(this->model(), options(), mu()));
+    mj_ = mujoco::load_model(mujoco::make_mjcf(this->model(), options(), mu()), this->model().three_d());
     if (!guarded([&] { data_.reset(mj_makeData(mj_.get())); }) || !data_)
       throw std::runtime_error(std::string("mujoco: mj_makeData failed: ") + fault_.message);
     plane_ = mj_name2id(mj_.get(), mjOBJ_GEOM, "slope");
     body_ = mj_name2id(mj_.get(), mjOBJ_GEOM, "body");
     foot_ = mj_name2id(mj_.get(), mjOBJ_GEOM, "foot");
     mjData* d = data_.get();
-    mujoco::place_start(this->model(), d);
+    mujoco::place_start(this->model(), mj_.get(), d);
     // Check the plane's orientation: its world z axis must be the slope normal n.
     if (!guarded([&] { mj_kinematics(mj_.get(), d); })) throw std::runtime_error(std::string("mujoco: ") + fault_.message);
     const mjtNum* R = d->geom_xmat + 9 * plane_;
     const Slope& sl = this->model().slope();
-    if (std::abs(R[2] - x_of(sl.normal)) > 1e-12 || std::abs(R[5]) > 1e-12 || std::abs(R[8] - z_of(sl.normal)) > 1e-12)
-      throw std::runtime_error("mujoco: slope plane normal does not match n = (-sin phi, cos phi)");
+    if (std::abs(R[2] - x_of(sl.normal)) > 1e-12 || std::abs(R[5] - y_of(sl.normal)) > 1e-12 ||
+        std::abs(R[8] - z_of(sl.normal)) > 1e-12)
+      throw std::runtime_error("mujoco: slope plane normal does not match the slope's n");
     for (int w = 0; w < mjNWARNING; ++w) warnings_[w] = d->warning[w].number;
   }
 
@@ -91,12 +92,12 @@ class MujocoEngine final : public RigidEngine {
     return guarded_call<MujocoFaults>(fault_, std::forward<Call>(call));
   }
 
-  HopperState read_state() const override { return mujoco::state(data_.get()); }
+  HopperState read_state() const override { return mujoco::state(mj_.get(), data_.get()); }
 
   bool advance(const InternalForces& f) override {
     const mjModel* m = mj_.get();
     mjData* d = data_.get();
-    mujoco::apply(d, f);
+    mujoco::apply(m, d, f);
     if (!guarded([&] { mj_step(m, d); }) && fault_.broken) return false;
     // mj_step = mj_forward at the start state + integration: the contact list and the
     // constraint forces left in mjData are the ones that acted over this sample (for RK4:
@@ -139,13 +140,13 @@ class MujocoEngine final : public RigidEngine {
   void save_state(SnapshotWriter& w) const override {
     const mjData* d = data_.get();
     for (const mjtNum* a : {d->qpos, d->qvel, d->qacc_warmstart})
-      for (int i = 0; i < 4; ++i) w.put(a[i]);
+      for (int i = 0; i < mj_->nq; ++i) w.put(a[i]);
   }
   void restore_state(SnapshotReader& r) override {
     mjData* d = data_.get();
     for (mjtNum* a : {d->qpos, d->qvel, d->qacc_warmstart}) {
-      const double* v = r.take(4);
-      for (int i = 0; i < 4; ++i) a[i] = v[i];
+      const double* v = r.take(static_cast<std::size_t>(mj_->nq));
+      for (int i = 0; i < mj_->nq; ++i) a[i] = v[i];
     }
     d->time = static_cast<double>(r.header().sample) * model().dt_s();
   }
@@ -166,8 +167,12 @@ class MujocoEngine final : public RigidEngine {
         {"mujoco.solimp", fmt(si[0]) + " " + fmt(si[1]) + " " + fmt(si[2]) + " " + fmt(si[3]) + " " + fmt(si[4]),
          "dmin dmax width(m) midpoint power"},
         {"mujoco.margin", fmt(m->geom_margin[foot_]), "m, contact margin and gap 0 on every geom"},
-        {"mujoco.condim", std::to_string(m->geom_condim[foot_]), "normal + 2 sliding friction directions"},
-        {"mujoco.joints", "2 slide joints per sphere (x, z); armature, damping, stiffness, frictionloss 0", ""},
+        {"mujoco.condim", std::to_string(m->geom_condim[foot_]),
+         std::string("normal + 2 sliding friction directions; ") +
+             (options().flag("elliptic_cone") ? "elliptic cone (circular for isotropic mu)" : "pyramidal cone (4 edges)")},
+        {"mujoco.joints", model().three_d() ? "3 slide joints per sphere (x, y, z); armature, damping, stiffness, frictionloss 0"
+                                            : "2 slide joints per sphere (x, z); armature, damping, stiffness, frictionloss 0",
+         "no rotational joint: the spheres cannot rotate"},
         {"mujoco.restitution", "0 (none in MuJoCo; overdamped soft contact, see solref)", ""},
         {"mujoco.body_foot_contact", "excluded", "the leg is the external spring"},
     };
@@ -186,7 +191,7 @@ EngineCapabilities mujoco_engine_capabilities() {
   // are none of core's.
   return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, false,
           "mujoco has no restitution coefficient; only 0 is supported (the contact is an overdamped soft constraint)",
-          false};
+          true};
 }
 
 std::span<const OptionSpec> mujoco_engine_options() { return mujoco::kOptions; }

@@ -21,23 +21,23 @@ namespace {
 HopperState raw_run(long long steps) {
   const hopslope::ModelPtr model = make_model(slope30("none"));
   const EngineOptions defaults("mujoco", mujoco::kOptions, *model);
-  const mujoco::MjModelPtr mj = mujoco::load_model(mujoco::make_mjcf(*model, defaults, model->ground().mu_static));
+  const mujoco::MjModelPtr mj = mujoco::load_model(mujoco::make_mjcf(*model, defaults, model->ground().mu_static), model->three_d());
   const mujoco::DataPtr data(mj_makeData(mj.get()));
   if (!data) throw std::runtime_error("raw mujoco: mj_makeData failed");
   const mjModel* m = mj.get();
   mjData* d = data.get();
-  mujoco::place_start(*model, d);
+  mujoco::place_start(*model, m, d);
   mj_kinematics(m, d);  // the adapter's plane-orientation check runs this once
   std::array<int, mjNWARNING> warnings{};
   for (int w = 0; w < mjNWARNING; ++w) warnings[static_cast<std::size_t>(w)] = d->warning[w].number;
   for (long long n = 0; n < steps; ++n) {
-    mujoco::apply(d, internal_forces(model->hopper(), mujoco::state(d), Actuation{}));
+    mujoco::apply(m, d, internal_forces(model->hopper(), mujoco::state(m, d), Actuation{}));
     mj_step(m, d);
     for (int w = 0; w < mjNWARNING; ++w)
       if (d->warning[w].number != warnings[static_cast<std::size_t>(w)])
         throw std::runtime_error("raw mujoco: warning " + std::to_string(w) + " raised");
   }
-  return mujoco::state(d);
+  return mujoco::state(m, d);
 }
 
 }  // namespace

@@ -94,6 +94,14 @@ inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu) 
   // surface z = x tan(phi), rising toward +x. The adapter checks it.
   const double qw = std::cos(-phi / 2.0);
   const double qy = std::sin(-phi / 2.0);
+  // In space the plane is turned by the fall line's heading about z as well:
+  // q = q_z(h) q_y(−phi) = (ch·qw, −sh·qy, ch·qy, sh·qw), ch = cos(h/2), sh = sin(h/2).
+  const bool three_d = m.three_d();
+  const double hd = m.slope().heading_rad;
+  const std::string plane_quat =
+      three_d ? format_double(std::cos(hd / 2.0) * qw) + " " + format_double(-std::sin(hd / 2.0) * qy) + " " +
+                    format_double(std::cos(hd / 2.0) * qy) + " " + format_double(std::sin(hd / 2.0) * qw)
+              : format_double(qw) + " 0 " + format_double(qy) + " 0";
   const std::string solref = o.number("solref_stiffness") > 0.0
                                  ? fmt(-o.number("solref_stiffness")) + " " + fmt(-o.number("solref_damping"))
                                  : fmt(o.number("solref_timeconst")) + " " + fmt(o.number("solref_dampratio"));
@@ -121,11 +129,12 @@ inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu) 
     << "\" solimp=\"" << solimp << "\" solmix=\"1\" priority=\"0\"/>\n"
     << "  </default>\n"
     << "  <worldbody>\n"
-    << "    <geom name=\"slope\" type=\"plane\" size=\"0 0 1\" quat=\"" << fmt(qw) << " 0 " << fmt(qy) << " 0\"/>\n";
+    << "    <geom name=\"slope\" type=\"plane\" size=\"0 0 1\" quat=\"" << plane_quat << "\"/>\n";
   for (const char* b : {"body", "foot"}) {
     const bool body = b[0] == 'b';
     x << "    <body name=\"" << b << "\" pos=\"0 0 0\">\n"
       << "      <joint name=\"" << b << "_x\" axis=\"1 0 0\"/>\n"
+      << (three_d ? std::string("      <joint name=\"") + b + "_y\" axis=\"0 1 0\"/>\n" : std::string())
       << "      <joint name=\"" << b << "_z\" axis=\"0 0 1\"/>\n"
       << "      <geom name=\"" << b << "\" type=\"sphere\" size=\"" << fmt(body ? h.body_radius_m : h.foot_radius_m)
       << "\" mass=\"" << fmt(body ? h.body_mass_kg : h.foot_mass_kg) << "\"/>\n"
@@ -139,7 +148,7 @@ inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu) 
 }
 
 // mj_loadXML reads files only, so the MJCF goes through a one-file virtual file system.
-inline MjModelPtr load_model(const std::string& xml) {
+inline MjModelPtr load_model(const std::string& xml, bool three_d) {
   std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);  // ~2 MB of name buffers: heap, once
   mj_defaultVFS(vfs.get());
   const char* fname = "hopslope.xml";
@@ -158,36 +167,41 @@ inline MjModelPtr load_model(const std::string& xml) {
     // rejects is bad input for this engine.
     throw ParamError("scenario", std::string("MuJoCo cannot build this hopper from these parameters: ") + err.data());
   }
-  if (m->nq != 4 || m->nv != 4 || m->na != 0) {
+  const int dofs = three_d ? 6 : 4;
+  if (m->nq != dofs || m->nv != dofs || m->na != 0) {
     mj_deleteModel(m);
     throw std::runtime_error("mujoco: unexpected model size");
   }
   return MjModelPtr(m);
 }
 
+// The slide joints: (x, z) per sphere, planar; (x, y, z) in space (nq = 6). qpos/qvel/
+// qfrc_applied hold the body's, then the foot's.
+inline void put(mjtNum* a, int nq, const Vec3& body, const Vec3& foot) {
+  if (nq == 4) {
+    a[0] = x_of(body), a[1] = z_of(body), a[2] = x_of(foot), a[3] = z_of(foot);
+  } else {
+    a[0] = x_of(body), a[1] = y_of(body), a[2] = z_of(body), a[3] = x_of(foot), a[4] = y_of(foot), a[5] = z_of(foot);
+  }
+}
+inline Vec3 get(const mjtNum* a, int nq, int sphere) {
+  if (nq == 4) return Vec3{a[2 * sphere], 0.0, a[2 * sphere + 1]};
+  return Vec3{a[3 * sphere], a[3 * sphere + 1], a[3 * sphere + 2]};
+}
+
 // The start state (docs/definition.md §4), at rest, time 0.
-inline void place_start(const Model& m, mjData* d) {
+inline void place_start(const Model& m, const mjModel* mm, mjData* d) {
   const HopperState& s0 = m.start();
-  d->qpos[0] = x_of(s0.body_pos_m);
-  d->qpos[1] = z_of(s0.body_pos_m);
-  d->qpos[2] = x_of(s0.foot_pos_m);
-  d->qpos[3] = z_of(s0.foot_pos_m);
-  mju_zero(d->qvel, 4);
+  put(d->qpos, mm->nq, s0.body_pos_m, s0.foot_pos_m);
+  mju_zero(d->qvel, mm->nv);
   d->time = 0.0;
 }
 
-inline HopperState state(const mjData* d) {
-  const mjtNum* q = d->qpos;
-  const mjtNum* v = d->qvel;
-  return {{q[0], q[1]}, {v[0], v[1]}, {q[2], q[3]}, {v[2], v[3]}};
+inline HopperState state(const mjModel* m, const mjData* d) {
+  return {get(d->qpos, m->nq, 0), get(d->qvel, m->nq, 0), get(d->qpos, m->nq, 1), get(d->qvel, m->nq, 1)};
 }
 
 // The leg's forces for the next mj_step.
-inline void apply(mjData* d, const InternalForces& f) {
-  d->qfrc_applied[0] = x_of(f.on_body_N);
-  d->qfrc_applied[1] = z_of(f.on_body_N);
-  d->qfrc_applied[2] = x_of(f.on_foot_N);
-  d->qfrc_applied[3] = z_of(f.on_foot_N);
-}
+inline void apply(const mjModel* m, mjData* d, const InternalForces& f) { put(d->qfrc_applied, m->nq, f.on_body_N, f.on_foot_N); }
 
 }  // namespace hopslope::mujoco

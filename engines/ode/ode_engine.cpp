@@ -156,13 +156,19 @@ class OdeEngine final : public RigidEngine {
         {"ode.stepper", scene_.quickstep ? "dWorldQuickStep" : "dWorldStep",
          scene_.quickstep ? "projected Gauss-Seidel (SOR 1.3), ode.iterations sweeps, rows reordered at random (own seed, from 0)"
                           : "Dantzig LCP, exact per step"},
-        {"ode.mu", format_double(base_mu()), "Coulomb coefficient of the one friction row"},
-        {"ode.contact_mode", "dContactApprox1|dContactMu2(mu2=0)|dContactFDir1(slope tangent)|SoftERP|SoftCFM",
-         "friction bound mu*N; one friction row in the motion plane"},
+        {"ode.mu", format_double(base_mu()), scene_.three_d ? "Coulomb coefficient of both friction rows (mu, mu2)"
+                                                            : "Coulomb coefficient of the one friction row"},
+        {"ode.contact_mode",
+         scene_.three_d ? "dContactApprox1|dContactMu2(mu2=mu)|dContactFDir1(fall line, uphill)|SoftERP|SoftCFM"
+                        : "dContactApprox1|dContactMu2(mu2=0)|dContactFDir1(slope tangent)|SoftERP|SoftCFM",
+         scene_.three_d ? "friction pyramid: a row along the fall line and one across it, each bounded by mu*N"
+                        : "friction bound mu*N; one friction row in the motion plane"},
         {"ode.restitution", format_double(e), e > 0.0 ? "dContactBounce, bounce_vel 0" : "no bounce"},
         {"ode.geometry", "body and foot dSphere, slope dPlane (static), simple space", "spheres do not collide with each other"},
-        {"ode.constraint", "dJointPlane2D per body, angle motor vel 0 fmax inf",
-         "hopslope (x,z) = ODE (X,Y), gravity -Y; no rotation"},
+        {"ode.constraint",
+         scene_.three_d ? "dJointAMotor per body (dAMotorUser, world X, Y, Z, vel 0, fmax inf); no Plane2D"
+                        : "dJointPlane2D per body, angle motor vel 0 fmax inf",
+         "hopslope (x,y,z) = ODE (X,-Z,Y), gravity -Y; no rotation"},
         {"ode.integrator", "semi-implicit Euler (ODE): v += a dt, x += v_new dt", "differs from paper eq. (1)"},
         {"ode.stance", "contact feedback normal force on the foot > 0", ""},
         {"ode.version", dGetConfiguration(), "dGetConfiguration()"},
@@ -178,7 +184,7 @@ class OdeEngine final : public RigidEngine {
 
 EngineCapabilities ode_engine_capabilities() {
   // Restitution: dContactBounce with bounce_vel 0.
-  return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, true, "", false};
+  return {Integrator::semi_implicit_euler, FrictionModel::single_coulomb, true, "", true};
 }
 
 std::span<const OptionSpec> ode_engine_options() { return ode::kOptions; }

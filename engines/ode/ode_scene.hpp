@@ -4,10 +4,13 @@
 // their Plane2D joints, the slope plane, the contact template, the priming steps and one
 // sample's step. Private to engines/ode/. ENGINE.md documents every setting.
 //
-// Frame: ODE's Plane2D joint keeps a body in ODE's z = 0 plane, so hopslope's (x, z) is
-// ODE's (X, Y) with gravity along -Y. The Plane2D joint removes rotation about X and Y; its
-// angular motor (target 0, unbounded force) removes rotation about Z: the spheres cannot
-// roll. Contact: the slope is a static dCreatePlane geom; each step a simple space is
+// Frame: hopslope's (x, y, z) is ODE's (X, Z, Y) with Z = −y (right-handed), gravity along
+// -Y. A planar run: ODE's Plane2D joint keeps a body in ODE's Z = 0 plane (y = 0); it
+// removes rotation about X and Y, and its angular motor (target 0, unbounded force) rotation
+// about Z: the spheres cannot roll. A run in space (Model::three_d()): no Plane2D joint; an
+// angular motor per body (dAMotorUser, three world axes, target 0, unbounded force) holds
+// its rotation, and the contact has two friction rows (mu and mu2 = mu, fdir1 along the fall
+// line, the second across it), each bounded by mu·N on its own: ODE's friction pyramid. Contact: the slope is a static dCreatePlane geom; each step a simple space is
 // collided, the near callback makes one dContact joint per sphere touching the plane in a
 // joint group emptied before the next collision; one friction row along the slope's
 // tangent, mu as a Coulomb coefficient (dContactApprox1).
@@ -52,17 +55,29 @@ struct Scene {
   Slope slope;
   double dt_s = 0.0;
   bool quickstep = false;
+  bool three_d = false;
+
+  // hopslope's (x, y, z) in ODE's frame, and back; planar: ODE's Z and hopslope's y are 0.
+  struct Xyz {
+    dReal v[3];
+  };
+  Xyz to_ode(const Vec3& p) const { return {{x_of(p), z_of(p), three_d ? -y_of(p) : 0.0}}; }
+  Vec3 from_ode(const dReal* p) const { return Vec3{p[0], three_d ? -p[2] : 0.0, p[1]}; }
 
   // The Coulomb coefficient of every contact made from now on (ODE keeps no friction
   // outside the dContact the near callback hands dJointCreateContact).
   void set_mu(double mu) {
-    for (dContact& c : contact) c.surface.mu = mu;
+    for (dContact& c : contact) {
+      c.surface.mu = mu;
+      if (three_d) c.surface.mu2 = mu;
+    }
   }
 
   // Everything ODE-side; the adapter runs it as one guarded call. Then prime().
   void build(const Model& m, const EngineOptions& o, double mu) {
     slope = m.slope();
     dt_s = m.dt_s();
+    three_d = m.three_d();
     quickstep = o.flag("quickstep");
     world = dWorldCreate();
     // A threading object of its own (ODE's default one is shared by all worlds and "likely
@@ -81,7 +96,8 @@ struct Scene {
     dWorldSetLinearDamping(world, 0.0);
     dWorldSetAngularDamping(world, 0.0);
     space = dSimpleSpaceCreate(nullptr);
-    plane = dCreatePlane(space, x_of(slope.normal), z_of(slope.normal), 0.0, 0.0);
+    const Xyz n = to_ode(slope.normal);
+    plane = dCreatePlane(space, n.v[0], n.v[1], n.v[2], 0.0);
     dGeomSetCategoryBits(plane, kSlopeCategory);
     dGeomSetCollideBits(plane, kSphereCategory);
     contacts = dJointGroupCreate(0);
@@ -93,7 +109,9 @@ struct Scene {
       c = dContact{};
       c.surface.mode = dContactApprox1 | dContactMu2 | dContactFDir1 | dContactSoftERP | dContactSoftCFM;
       c.surface.mu = mu;
-      c.surface.mu2 = 0.0;  // no friction row out of the motion plane (Plane2D holds it)
+      // Planar: no friction row out of the motion plane (Plane2D holds it); in space the
+      // second row, across the fall line, with the same coefficient.
+      c.surface.mu2 = three_d ? mu : 0.0;
       c.surface.soft_erp = o.number("erp");
       c.surface.soft_cfm = o.number("cfm");
       if (m.ground().restitution > 0.0) {
@@ -101,9 +119,10 @@ struct Scene {
         c.surface.bounce = m.ground().restitution;
         c.surface.bounce_vel = 0.0;
       }
-      c.fdir1[0] = x_of(slope.tangent);
-      c.fdir1[1] = z_of(slope.tangent);
-      c.fdir1[2] = 0.0;
+      const Xyz t = to_ode(slope.tangent);
+      c.fdir1[0] = t.v[0];
+      c.fdir1[1] = t.v[1];
+      c.fdir1[2] = t.v[2];
     }
   }
 
@@ -113,13 +132,14 @@ struct Scene {
   void prime() {
     dReal saved[2][kBodyStateSize];
     for (int i = 0; i < 2; ++i) save_body(i, saved[i]);
+    const Xyz n = to_ode(slope.normal);
     for (int pass = 0; pass < 2; ++pass) {
       for (int i = 0; i < 2; ++i) {
         dContact c = contact[i];
         c.geom.pos[0] = c.geom.pos[1] = c.geom.pos[2] = 0.0;
-        c.geom.normal[0] = x_of(slope.normal);
-        c.geom.normal[1] = z_of(slope.normal);
-        c.geom.normal[2] = 0.0;
+        c.geom.normal[0] = n.v[0];
+        c.geom.normal[1] = n.v[1];
+        c.geom.normal[2] = n.v[2];
         c.geom.depth = 0.0;
         c.geom.g1 = geom[i];
         c.geom.g2 = plane;
@@ -138,8 +158,9 @@ struct Scene {
   // One sample under the leg's forces. With QuickStep, `seed` is this run's own seed of
   // ODE's one global generator (the caller holds the lock that makes the swap atomic).
   void step(const InternalForces& f, unsigned long* seed) {
-    dBodyAddForce(body[kBody], x_of(f.on_body_N), z_of(f.on_body_N), 0.0);
-    dBodyAddForce(body[kFoot], x_of(f.on_foot_N), z_of(f.on_foot_N), 0.0);
+    const Xyz fb = to_ode(f.on_body_N), ff = to_ode(f.on_foot_N);
+    dBodyAddForce(body[kBody], fb.v[0], fb.v[1], fb.v[2]);
+    dBodyAddForce(body[kFoot], ff.v[0], ff.v[1], ff.v[2]);
     dJointGroupEmpty(contacts);
     touching[kBody] = touching[kFoot] = false;
     feedback[kBody] = feedback[kFoot] = dJointFeedback{};
@@ -156,7 +177,10 @@ struct Scene {
   // The ground's force on the foot along n over the last step (0 without a contact).
   double foot_normal_N() const {
     const dJointFeedback& fb = feedback[kFoot];
-    return touching[kFoot] ? fb.f1[0] * x_of(slope.normal) + fb.f1[1] * z_of(slope.normal) : 0.0;
+    if (!touching[kFoot]) return 0.0;
+    if (!three_d) return fb.f1[0] * x_of(slope.normal) + fb.f1[1] * z_of(slope.normal);
+    const Xyz n = to_ode(slope.normal);
+    return fb.f1[0] * n.v[0] + fb.f1[1] * n.v[1] + fb.f1[2] * n.v[2];
   }
 
   HopperState state() const {
@@ -164,7 +188,7 @@ struct Scene {
     const dReal* bv = dBodyGetLinearVel(body[kBody]);
     const dReal* fp = dBodyGetPosition(body[kFoot]);
     const dReal* fv = dBodyGetLinearVel(body[kFoot]);
-    return {{bp[0], bp[1]}, {bv[0], bv[1]}, {fp[0], fp[1]}, {fv[0], fv[1]}};
+    return {from_ode(bp), from_ode(bv), from_ode(fp), from_ode(fv)};
   }
 
   void save_body(int i, dReal* d) const {
@@ -197,20 +221,34 @@ struct Scene {
   }
 
  private:
-  void make_sphere(int i, double mass_kg, double radius_m, Vec2 pos) {
+  void make_sphere(int i, double mass_kg, double radius_m, const Vec3& pos) {
     body[i] = dBodyCreate(world);
     dMass m;
     dMassSetSphereTotal(&m, mass_kg, radius_m);
     dBodySetMass(body[i], &m);
-    dBodySetPosition(body[i], x_of(pos), z_of(pos), 0.0);
+    const Xyz p = to_ode(pos);
+    dBodySetPosition(body[i], p.v[0], p.v[1], p.v[2]);
     geom[i] = dCreateSphere(space, radius_m);
     dGeomSetBody(geom[i], body[i]);
     dGeomSetCategoryBits(geom[i], kSphereCategory);
     dGeomSetCollideBits(geom[i], kSlopeCategory);
-    const dJointID j = dJointCreatePlane2D(world, nullptr);
+    if (!three_d) {
+      const dJointID j = dJointCreatePlane2D(world, nullptr);
+      dJointAttach(j, body[i], nullptr);
+      dJointSetPlane2DAngleParam(j, dParamVel, 0.0);
+      dJointSetPlane2DAngleParam(j, dParamFMax, dInfinity);
+      return;
+    }
+    // In space: the rotation held by an angular motor about the three world axes.
+    const dJointID j = dJointCreateAMotor(world, nullptr);
     dJointAttach(j, body[i], nullptr);
-    dJointSetPlane2DAngleParam(j, dParamVel, 0.0);
-    dJointSetPlane2DAngleParam(j, dParamFMax, dInfinity);
+    dJointSetAMotorMode(j, dAMotorUser);
+    dJointSetAMotorNumAxes(j, 3);
+    dJointSetAMotorAxis(j, 0, 0, 1.0, 0.0, 0.0);
+    dJointSetAMotorAxis(j, 1, 0, 0.0, 1.0, 0.0);
+    dJointSetAMotorAxis(j, 2, 0, 0.0, 0.0, 1.0);
+    for (int param : {dParamVel, dParamVel2, dParamVel3}) dJointSetAMotorParam(j, param, 0.0);
+    for (int param : {dParamFMax, dParamFMax2, dParamFMax3}) dJointSetAMotorParam(j, param, dInfinity);
   }
 
   static void near_callback(void* data, dGeomID o1, dGeomID o2) {

@@ -18,7 +18,7 @@ const char* to_string(RunStatus s) {
 
 namespace {
 
-bool finite(Vec2 v) { return std::isfinite(x_of(v)) && std::isfinite(z_of(v)); }
+bool finite(const Vec3& v) { return std::isfinite(x_of(v)) && std::isfinite(y_of(v)) && std::isfinite(z_of(v)); }
 
 bool finite(const HopperState& s) {
   return finite(s.body_pos_m) && finite(s.body_vel_m_s) && finite(s.foot_pos_m) && finite(s.foot_vel_m_s);
@@ -38,7 +38,7 @@ HealthMonitor::HealthMonitor(const ModelPtr& model, const Observation& first)
   // The energy the robot has above the slope point under its starting foot: E0 less the
   // potential energy of the whole robot at that surface height.
   const double total_mass = hopper_.body_mass_kg + hopper_.foot_mass_kg;
-  const double surface_z = x_of(first.state.foot_pos_m) * std::tan(model->slope().phi_rad);
+  const double surface_z = model->slope().along_h(first.state.foot_pos_m) * std::tan(model->slope().phi_rad);
   energy_scale_j_ = std::max(energy0_j_ - total_mass * gravity_ * surface_z,
                              total_mass * gravity_ * hopper_.foot_radius_m);
   if (!finite(first.state) || !std::isfinite(energy0_j_)) {
@@ -85,7 +85,7 @@ bool HealthMonitor::check(long long sample, const Observation& obs, const Contac
   }
 
   // Actuator work over the sample, as the metrics count it: P · (mean relative velocity) dt.
-  const Vec2 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev_.body_vel_m_s - prev_.foot_vel_m_s));
+  const Vec3 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev_.body_vel_m_s - prev_.foot_vel_m_s));
   work_j_ += applied.force_on_body_N.dot(rel_vel) * dt_s_;
   prev_ = s;
   const double excess = mechanical_energy_J(hopper_, gravity_, s) - energy0_j_ - work_j_;

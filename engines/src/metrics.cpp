@@ -38,7 +38,7 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   const bool was_in_contact = cycle_.in_contact();
   const HopEvent ev = cycle_.update(obs, contact.body_touched_ground);
   const bool in_contact = cycle_.in_contact();
-  const double height = z_of(s.body_pos_m) - x_of(s.body_pos_m) * tan_phi_;
+  const double height = z_of(s.body_pos_m) - slope_.along_h(s.body_pos_m) * tan_phi_;
 
   // Apex heights and flight lengths of real flights: a liftoff opens one, the contact
   // that turns out to be the next stance closes it (bounces inside it do not).
@@ -61,9 +61,13 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   // at a bounce's end and landing again within the bounce limit moves its footprint by
   // the along-slope distance between the two points (its arc through the air is not
   // slip, only where it comes down).
-  const double ds = slope_.tangent.dot(s.foot_pos_m - prev_.state.foot_pos_m);
+  // ds along the fall line (+ uphill); dc across it: a planar run has dc = 0, and the
+  // path's |Δ| is |ds|.
+  const Vec3 dfoot = s.foot_pos_m - prev_.state.foot_pos_m;
+  const double ds = slope_.tangent.dot(dfoot);
+  const double dc = slope_.across.dot(dfoot);
   if (was_in_contact && in_contact) {
-    m_.foot_slip_path_m += std::abs(ds);
+    m_.foot_slip_path_m += dc == 0.0 ? std::abs(ds) : std::sqrt(ds * ds + dc * dc);
     m_.foot_slip_net_m += ds;
   } else if (ev == HopEvent::bounce) {
     gap_start_s_ = obs.time_s;
@@ -86,12 +90,15 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   }
   m_.peak_penetration_m = std::max(m_.peak_penetration_m, contact.penetration_m);
 
-  const Vec2 p = applied.force_on_body_N;
-  const Vec2 d = prev_.state.body_pos_m - prev_.state.foot_pos_m;
+  const Vec3 p = applied.force_on_body_N;
+  const Vec3 d = prev_.state.body_pos_m - prev_.state.foot_pos_m;
   const double pmag = p.norm();
   m_.peak_force_N = std::max(m_.peak_force_N, pmag);
-  m_.peak_couple_N_m = std::max(m_.peak_couple_N_m, std::abs(cross(d, p)));
-  const Vec2 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev_.state.body_vel_m_s - prev_.state.foot_vel_m_s));
+  // |d × P|; in the x–z plane its y component alone, |cross(d, P)|.
+  const Vec3 couple = d.cross(p);
+  m_.peak_couple_N_m = std::max(m_.peak_couple_N_m, (x_of(couple) == 0.0 && z_of(couple) == 0.0)
+                                                        ? std::abs(y_of(couple)) : couple.norm());
+  const Vec3 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev_.state.body_vel_m_s - prev_.state.foot_vel_m_s));
   m_.actuator_work_J += p.dot(rel_vel) * dt_s_;
   m_.actuator_impulse_N_s += pmag * dt_s_;
 
@@ -104,7 +111,8 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
     m_.max_tilt_from_normal_deg = std::max(m_.max_tilt_from_normal_deg, rad_to_deg(tilt.exact()));
     tan_max_tilt_ = std::max(tan_max_tilt_, tilt.tan_tilt());
   }
-  m_.max_abs_drift_m = std::max(m_.max_abs_drift_m, std::abs(x_of(s.body_pos_m) - x_of(body_start_)));
+  const double hx = x_of(s.body_pos_m) - x_of(body_start_), hy = y_of(s.body_pos_m) - y_of(body_start_);
+  m_.max_abs_drift_m = std::max(m_.max_abs_drift_m, hy == 0.0 ? std::abs(hx) : std::sqrt(hx * hx + hy * hy));
   prev_ = obs;
 
   if (ev == HopEvent::fall) {
@@ -117,8 +125,13 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
 }
 
 RunMetrics MetricsAccumulator::finish(const Observation& last) {
-  m_.drift_m = x_of(last.state.body_pos_m) - x_of(body_start_);
-  m_.com_drift_m = x_of(com_pos(hopper_, last.state)) - x_of(com_start_);
+  const Vec3 drift = last.state.body_pos_m - body_start_;
+  const Vec3 com_drift = com_pos(hopper_, last.state) - com_start_;
+  m_.drift_m = slope_.along_h(drift);
+  m_.drift_across_m = slope_.across_h(drift);
+  m_.drift_xy_m = y_of(drift) == 0.0 ? std::abs(x_of(drift)) : std::sqrt(x_of(drift) * x_of(drift) + y_of(drift) * y_of(drift));
+  m_.com_drift_m = slope_.along_h(com_drift);
+  m_.com_drift_across_m = slope_.across_h(com_drift);
   m_.foot_travel_m = have_contact_foot_ ? slope_.tangent.dot(last_contact_foot_ - first_contact_foot_) : 0.0;
   m_.hops = cycle_.hops();
   m_.stances = cycle_.stances();

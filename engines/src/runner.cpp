@@ -62,7 +62,7 @@ RunResult run_model(const ModelPtr& model, const std::string& engine_name, const
   HealthMonitor health(model, first);
   const long long steps = model->samples();
   std::optional<SensingLayer> sensing;
-  if (model->scenario().sensing.active()) sensing.emplace(model->scenario().sensing, model->sim().dt_s);
+  if (model->scenario().sensing.active()) sensing.emplace(model->scenario().sensing, model->sim().dt_s, model->three_d());
 
   RunResult r;
   r.engine = engine_name;
@@ -72,7 +72,7 @@ RunResult run_model(const ModelPtr& model, const std::string& engine_name, const
   if (opts.record_trajectory) {
     r.trajectory.reserve(static_cast<std::size_t>(steps / decimation) + 3);
     r.trajectory.push_back({first.time_s, first.state.body_pos_m, first.state.foot_pos_m, first.state.body_vel_m_s,
-                            leg_angle_rad(first.state), first.phase == ContactPhase::stance ? 1 : 0, Vec2::Zero(), 0.0});
+                            leg_angle_rad(first.state), first.phase == ContactPhase::stance ? 1 : 0, Vec3::Zero(), 0.0});
   }
   const auto t0 = std::chrono::steady_clock::now();
   long long taken = 0;

@@ -54,10 +54,10 @@ class CorePluginEngine final : public Engine {
     const double* d = r.take(9);
     r.finish();
     HopperState& s = state_.s;
-    s.body_pos_m = {d[0], d[1]};
-    s.body_vel_m_s = {d[2], d[3]};
-    s.foot_pos_m = {d[4], d[5]};
-    s.foot_vel_m_s = {d[6], d[7]};
+    s.body_pos_m = Vec3{d[0], 0.0, d[1]};  // a planar engine: y is 0
+    s.body_vel_m_s = Vec3{d[2], 0.0, d[3]};
+    s.foot_pos_m = Vec3{d[4], 0.0, d[5]};
+    s.foot_vel_m_s = Vec3{d[6], 0.0, d[7]};
     state_.phase = d[8] != 0.0 ? ContactPhase::stance : ContactPhase::flight;
     state_.sample = r.header().sample;
     state_.normal_force_N = r.header().foot_normal_N;

@@ -85,8 +85,8 @@ void set_dart_contact_statics() {
   });
 }
 
-// hopslope's (x, z) into DART's (X, Y = 0, Z).
-Eigen::Vector3d to3(const Vec2& v) { return {x_of(v), 0.0, z_of(v)}; }
+// hopslope's (x, z) into DART's (X, Y = 0, Z): the scene is planar (its y is held at 0).
+Eigen::Vector3d to3(const Vec3& v) { return {x_of(v), 0.0, z_of(v)}; }
 
 class DartEngine final : public RigidEngine {
  public:
@@ -201,7 +201,7 @@ class DartEngine final : public RigidEngine {
   HopperState read_state() const override {
     const Eigen::VectorXd& q = hopper_->getPositions();
     const Eigen::VectorXd& v = hopper_->getVelocities();
-    return {Vec2(q[0], q[2]), Vec2(v[0], v[2]), Vec2(q[3], q[5]), Vec2(v[3], v[5])};
+    return {Vec3(q[0], 0.0, q[2]), Vec3(v[0], 0.0, v[2]), Vec3(q[3], 0.0, q[5]), Vec3(v[3], 0.0, v[5])};
   }
 
   bool advance(const InternalForces& f) override {

@@ -2,6 +2,15 @@
 // The slope compensator of paper section IV.B (docs/definition.md §5). It sees only an
 // Observation and returns the actuator pair; it never knows which engine runs it.
 // docs/model.md maps every paper equation (6)–(14) to the functions here.
+//
+// In space (docs/model.md, "The compensator in 3-D") it runs the paper's planar law on two
+// vertical sections of the hopper: the fall-line section (horizontal coordinate along the
+// fall line's heading, the slope rising at phi in it) and the cross section (horizontal
+// coordinate across the fall line, where the slope is level). Step 1 plans and servoes the
+// leg's angle in each section, step 2 damps the horizontal velocity as a vector and pre-loads
+// each section's spin, and the stance force is kept inside the circular friction cone. For
+// a planar scenario the cross section is not computed (its command is exactly zero there),
+// and the fall-line section is the x–z plane: the planar law's operations on the same numbers.
 #include <string>
 
 #include "hopslope/hop_cycle.hpp"
@@ -20,12 +29,16 @@ struct ImpactCoefficients {
 };
 
 // ΔL_impact/I and its derivative at leg angle alpha for an impact of the foot moving
-// at `foot_vel` (foot and body moving together, leg at rest length), eqs. (9)–(10).
+// at `foot_vel` (foot and body moving together, leg at rest length), eqs. (9)–(10), in one
+// vertical section (horizontal coordinate, z) whose slope normal is `normal`.
 //  - sticking (paper eq. 4, the core's rule): the ground removes all foot momentum,
 //    J = −m_f·v_f;
 //  - normal (paper eq. 10): J = m_f(1+e)·v_n along the slope normal only.
-ImpactCoefficients impact_coefficients(ImpactModel model, double alpha_rad, Vec2 foot_vel, Slope slope,
+ImpactCoefficients impact_coefficients(ImpactModel model, double alpha_rad, Vec2 foot_vel, Vec2 normal,
                                        double restitution, double rest_length_m);
+
+// The slope's normal in its fall-line section, (−sin phi, cos phi); the cross section's is (0, 1).
+inline Vec2 fall_line_normal(const Slope& s) { return Vec2{-std::sin(s.phi_rad), std::cos(s.phi_rad)}; }
 
 // Eq. (11): the touchdown angle minimising (A + B(α−α_d))²/(2B) + (α−α0)²/(2T).
 double touchdown_angle_eq11(double alpha_d, double alpha0, double flight_time_s, ImpactCoefficients ab);
@@ -37,11 +50,16 @@ double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, do
 // What the compensator decided at its last tick, and how often its limits acted, for
 // telemetry and tests. Counts are in control ticks (every sample at the default rate).
 struct CompensatorTelemetry {
-  double alpha_target_rad = 0.0;   // alpha_d* of eq. (11) for the current flight
-  double alpha0_rad = 0.0;         // takeoff angle of the current flight
+  double alpha_target_rad = 0.0;   // alpha_d* of eq. (11) for the current flight (fall-line section)
+  double alpha0_rad = 0.0;         // takeoff angle of the current flight (fall-line section)
   double flight_time_s = 0.0;      // T of eqs. (7)–(8), predicted at takeoff
-  ImpactCoefficients ab;           // A(phi), B(phi) used for the current flight
-  double pre_couple_N_m = 0.0;     // eq. (13) torque held in the current stance window
+  ImpactCoefficients ab;           // A(phi), B(phi) used for the current flight (fall-line section)
+  double pre_couple_N_m = 0.0;     // eq. (13) torque held in the current stance window (fall-line section)
+  // The same in the cross section (3-D scenarios only; 0 for a planar one).
+  double alpha_target_across_rad = 0.0;
+  double alpha0_across_rad = 0.0;
+  ImpactCoefficients ab_across;
+  double pre_couple_across_N_m = 0.0;
   double friction_scale = 1.0;     // last stance command's scale from the friction-cone limit
   int flights = 0;                 // flights planned: the start, then one per liftoff of a stance
   int bounces = 0;                 // contacts the hop cycle called bounces (no re-plan)
@@ -76,8 +94,8 @@ class Compensator {
   void begin_flight(const Observation& obs);
   Actuation flight_command(const Observation& obs);
   Actuation stance_command(const Observation& obs);
-  Actuation limit(Vec2 force);
-  Vec2 within_friction_cone(const HopperState& s, Vec2 force);
+  Actuation limit(Vec3 force);
+  Vec3 within_friction_cone(const HopperState& s, Vec3 force);
 
   // Configuration: the model, and the parts of it read here.
   ModelPtr model_;
@@ -87,6 +105,7 @@ class Compensator {
   double gravity_m_s2_;
   double restitution_;
   double control_period_s_;
+  bool three_d_;  // the cross section is computed (Model::three_d())
 
   // State.
   HopCycle cycle_;

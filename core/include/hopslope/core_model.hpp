@@ -48,8 +48,8 @@ inline CoreState make_core_state(const CoreModel& /*core*/, const Scenario& sc) 
 
 // Accelerations of both masses at one sample, with what the contact stage decided.
 struct CoreAccel {
-  Vec2 body_m_s2 = Vec2::Zero();
-  Vec2 foot_m_s2 = Vec2::Zero();
+  Vec3 body_m_s2 = Vec3::Zero();
+  Vec3 foot_m_s2 = Vec3::Zero();
   ContactPhase phase = ContactPhase::flight;
   double normal_force_N = 0.0;
   bool touchdown = false;

@@ -40,25 +40,33 @@ namespace hopslope {
 class LegTilt {
  public:
   LegTilt() = default;
+  // The leg d = r_b − r_f against the slope: u = n·d, v = t·d (along the fall line),
+  // w = t2·d (across it), each summed x, then y, then z, so that with d_y = 0 and a planar
+  // slope (y components ±0) they are the sagittal-plane sums bit for bit.
   LegTilt(const HopperState& s, const Slope& slope)
       : dx_(x_of(s.body_pos_m) - x_of(s.foot_pos_m)),
+        dy_(y_of(s.body_pos_m) - y_of(s.foot_pos_m)),
         dz_(z_of(s.body_pos_m) - z_of(s.foot_pos_m)),
         phi_(slope.phi_rad),
-        u_(x_of(slope.normal) * dx_ + z_of(slope.normal) * dz_),
-        v_(x_of(slope.tangent) * dx_ + z_of(slope.tangent) * dz_),
-        r_(std::abs(dx_) + std::abs(dz_)) {}
+        u_(x_of(slope.normal) * dx_ + y_of(slope.normal) * dy_ + z_of(slope.normal) * dz_),
+        v_(x_of(slope.tangent) * dx_ + y_of(slope.tangent) * dy_ + z_of(slope.tangent) * dz_),
+        w_(x_of(slope.across) * dx_ + y_of(slope.across) * dy_ + z_of(slope.across) * dz_),
+        in_plane_(w_ == 0.0 && slope.planar() && dy_ == 0.0),
+        r_(std::abs(dx_) + std::abs(dy_) + std::abs(dz_)) {}
 
   // True only if exact() < the threshold whose tangent is q (false says nothing).
   bool certainly_below(double q) const {
-    return q < kMaxTan && u_ > 0.0 && std::abs(v_) + kMargin * r_ <= u_ * q * (1.0 - kMargin);
+    return q < kMaxTan && u_ > 0.0 && tangential() + kMargin * r_ <= u_ * q * (1.0 - kMargin);
   }
   // tan(exact()) as certainly_below() reads it, to be used as a later threshold q
   // (+inf when the leg points away from the slope: never certain).
-  double tan_tilt() const { return u_ > 0.0 ? std::abs(v_) / u_ : std::numeric_limits<double>::infinity(); }
-  // std::abs(leg_angle_rad(s) + phi), computed once.
+  double tan_tilt() const { return u_ > 0.0 ? tangential() / u_ : std::numeric_limits<double>::infinity(); }
+  // The angle between the leg and the slope normal: in the sagittal plane
+  // std::abs(leg_angle_rad(s) + phi), in space atan2(|d_t|, n·d); computed once.
   double exact() const {
     if (!have_exact_) {
-      exact_ = std::abs(std::atan2(dx_, dz_) + phi_);  // d = r_b - r_f as leg_angle_rad() forms it
+      exact_ = in_plane_ ? std::abs(std::atan2(dx_, dz_) + phi_)  // d = r_b - r_f as leg_angle_rad() forms it
+                         : std::atan2(tangential(), u_);
       have_exact_ = true;
     }
     return exact_;
@@ -67,19 +75,24 @@ class LegTilt {
  private:
   static constexpr double kMargin = 1e-9;
   static constexpr double kMaxTan = 10.0;
+  // |d_t|, the leg's part in the slope's plane: |v| with nothing across.
+  double tangential() const { return w_ == 0.0 ? std::abs(v_) : std::sqrt(v_ * v_ + w_ * w_); }
   double dx_ = 0.0;  // d = r_b - r_f
+  double dy_ = 0.0;
   double dz_ = 0.0;
   double phi_ = 0.0;
   double u_ = 0.0;  // d along the slope normal
-  double v_ = 0.0;  // d along the slope tangent
-  double r_ = 0.0;  // |d_x| + |d_z|, the scale of the rounding errors of u and v
+  double v_ = 0.0;  // d along the fall line
+  double w_ = 0.0;  // d across it
+  bool in_plane_ = true;
+  double r_ = 0.0;  // |d_x| + |d_y| + |d_z|, the scale of the rounding errors of u, v and w
   mutable double exact_ = 0.0;
   mutable bool have_exact_ = false;
 };
 
 struct HopCycleDef {
   double bounce_max_s = 0.0;   // a contact shorter than this is a bounce
-  double fall_tilt_rad = 0.0;  // |alpha + phi| beyond this is a fall
+  double fall_tilt_rad = 0.0;  // the leg's angle from the slope normal (|alpha + phi| in the plane) beyond this is a fall
   double body_radius_m = 0.0;  // the body sphere touching the slope is a fall
   Slope slope;
 };

@@ -50,6 +50,8 @@ class Model {
   const Slope& slope() const { return slope_; }
   const HopperState& start() const { return start_; }  // docs/definition.md §4, initial_state()
   long long samples() const { return samples_; }       // duration_s / dt_s, rounded
+  // The run is in space (runs_in_3d(): scene_3d, or a slope heading or lean azimuth).
+  bool three_d() const { return three_d_; }
   double dt_s() const { return sc_.sim.dt_s; }
   double gravity_m_s2() const { return sc_.sim.gravity_m_s2; }
 
@@ -67,6 +69,7 @@ class Model {
   Slope slope_;
   HopperState start_;
   long long samples_;
+  bool three_d_;
   HopperDef believed_hopper_;
   Slope believed_slope_;
 };

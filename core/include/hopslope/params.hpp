@@ -66,6 +66,11 @@ struct SimDef {
   double fall_tilt_deg = 60.0;     // |alpha + phi| beyond this (leg from slope normal) is a fall
   Integrator integrator = Integrator::paper_eq1;
   int trajectory_decimation = 100; // CSV keeps every Nth sample
+  // 1: run in space (the 3-D core, each rigid engine's scene without its plane locks, the
+  // compensator's cross section) even when the scenario is planar; 0: in space only when
+  // three_d_parameter() names a parameter. A planar scenario gives the same result either way
+  // on the core (bit for bit); docs/engines.md says how close each rigid engine comes.
+  double scene_3d = 0.0;
 };
 
 enum class ControlMode { none, step1, damping, both };
@@ -146,6 +151,8 @@ struct Scenario {
 // "tilt_azimuth_deg"), or nullptr for a planar scenario. An engine without a 3-D scene
 // (EngineCapabilities::three_d) refuses a scenario for which this is not null.
 const char* three_d_parameter(const Scenario& s);
+// Whether a run of `s` is in space: scene_3d = 1 or three_d_parameter(s) != nullptr.
+bool runs_in_3d(const Scenario& s);
 
 // Throws ParamError naming the first invalid parameter and its range (every number has
 // one; see validate() in params.cpp).

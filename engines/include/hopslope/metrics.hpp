@@ -12,9 +12,16 @@
 namespace hopslope {
 
 struct RunMetrics {
-  double drift_m = 0.0;              // x_b(end) − x_b(0), the body's horizontal displacement
-  double com_drift_m = 0.0;          // x_c(end) − x_c(0), the centre of mass (flight rotation of the leg cannot move it)
-  double max_abs_drift_m = 0.0;      // max over the run of |x_b − x_b(0)|
+  // The body's horizontal displacement r_b(end) − r_b(0): its component along the fall
+  // line's heading (+ uphill; x for a planar slope), across it (+ to the left of uphill; y),
+  // and its length in the x–y plane. A planar run has drift_across_m = 0 and
+  // drift_xy_m = |drift_m|.
+  double drift_m = 0.0;
+  double drift_across_m = 0.0;
+  double drift_xy_m = 0.0;
+  double com_drift_m = 0.0;          // the centre of mass's, along the fall line (flight rotation of the leg cannot move it)
+  double com_drift_across_m = 0.0;   // ... across it
+  double max_abs_drift_m = 0.0;      // max over the run of the body's horizontal distance from its start (x–y)
   // The foot's along-slope displacement between its first and its last sample in
   // contact: both points lie on the slope, so no height can enter it.
   double foot_travel_m = 0.0;
@@ -49,7 +56,7 @@ struct RunMetrics {
   double actuator_impulse_N_s = 0.0; // ∫ |P| dt
   double energy_initial_J = 0.0;
   double energy_final_J = 0.0;
-  double max_tilt_from_normal_deg = 0.0;  // max |alpha + phi|
+  double max_tilt_from_normal_deg = 0.0;  // max angle of the leg from the slope normal (|alpha + phi| in the plane)
 };
 
 class MetricsAccumulator {
@@ -73,16 +80,16 @@ class MetricsAccumulator {
   double gravity_;
   HopCycle cycle_;
   Observation prev_;
-  Vec2 body_start_ = Vec2::Zero();
-  Vec2 com_start_ = Vec2::Zero();
+  Vec3 body_start_ = Vec3::Zero();
+  Vec3 com_start_ = Vec3::Zero();
   RunMetrics m_;
   double tan_max_tilt_ = 0.0;        // see add(): tilts certainly below this one do not raise the max
   double apex_candidate_m_ = -1e300;
   bool in_real_flight_ = false;      // between a liftoff and the next stance
   double gap_start_s_ = -1.0;        // end of the last bounce (-1: not skipping)
   double gap_net_m_ = 0.0;          // the footprint's along-slope move since then, kept if it lands in time
-  Vec2 first_contact_foot_ = Vec2::Zero();
-  Vec2 last_contact_foot_ = Vec2::Zero();
+  Vec3 first_contact_foot_ = Vec3::Zero();
+  Vec3 last_contact_foot_ = Vec3::Zero();
   bool have_contact_foot_ = false;
 };
 

@@ -23,7 +23,7 @@
 #include "hopslope/engine.hpp"
 #include "hopslope/version.hpp"  // HOPSLOPE_VERSION_STRING (generated)
 
-#define HOPSLOPE_PLUGIN_ABI_VERSION 5u
+#define HOPSLOPE_PLUGIN_ABI_VERSION 6u
 #define HOPSLOPE_PLUGIN_ENTRY_NAME "hopslope_engine_plugin"
 
 namespace hopslope {

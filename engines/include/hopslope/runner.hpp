@@ -16,12 +16,12 @@ namespace hopslope {
 
 struct TrajectorySample {
   double t_s;
-  Vec2 body_pos_m = Vec2::Zero();
-  Vec2 foot_pos_m = Vec2::Zero();
-  Vec2 body_vel_m_s = Vec2::Zero();
+  Vec3 body_pos_m = Vec3::Zero();
+  Vec3 foot_pos_m = Vec3::Zero();
+  Vec3 body_vel_m_s = Vec3::Zero();
   double leg_angle_rad;
   int stance;          // 1 in stance
-  Vec2 force_on_body_N = Vec2::Zero();
+  Vec3 force_on_body_N = Vec3::Zero();
   double normal_force_N;
 };
 

@@ -27,12 +27,17 @@ double random_normal(std::uint64_t seed, std::uint64_t stream, std::uint64_t cou
 // quantity's draws as they were.
 enum class NoiseStream : std::uint64_t {
   body_x = 1, body_z, foot_x, foot_z, body_vx, body_vz, foot_vx, foot_vz, leg_angle, leg_rate, contact,
-  friction  // per touchdown, not per sample (touchdown_friction.hpp)
+  friction,  // per touchdown, not per sample (touchdown_friction.hpp)
+  // The lateral components, drawn only for a run in space (so a planar run's streams are
+  // those above alone, whatever the build).
+  body_y, foot_y, body_vy, foot_vy
 };
 
 class SensingLayer {
  public:
-  SensingLayer(const SensingDef& def, double dt_s);
+  // `three_d`: the run is in space (Model::three_d()); the lateral (y) components get
+  // noise too. In a planar run they stay exactly 0.
+  SensingLayer(const SensingDef& def, double dt_s, bool three_d = false);
 
   // The observation the compensator gets at sample n, given the engine's true one:
   // noise, leg-angle and rate noise, contact errors, quantisation, then the delay.
@@ -48,6 +53,7 @@ class SensingLayer {
   Observation measure(long long n, const Observation& truth) const;
 
   SensingDef def_;
+  bool three_d_;
   std::uint64_t seed_;
   double lag_gain_;  // 1 − exp(−2π f_c dt): the lag's step per sample (1 = no lag)
   int sense_delay_;
@@ -56,7 +62,7 @@ class SensingLayer {
   std::vector<Actuation> act_ring_;    // act_delay_ + 1 slots
   long long obs_count_ = 0;
   long long act_count_ = 0;
-  Vec2 lagged_ = Vec2::Zero();
+  Vec3 lagged_ = Vec3::Zero();
 };
 
 }  // namespace hopslope
