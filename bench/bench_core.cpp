@@ -47,10 +47,10 @@ void core3_run_loop(benchmark::State& state, long long steps, double heading_deg
   sc.ground.slope_heading_deg = heading_deg;
   sc.initial.tilt_azimuth_deg = heading_deg;
   const ModelPtr model = make_model(sc);
-  const Core3Model m = make_core3_model(*model);
-  const Core3State start = make_core3_state(*model);
+  const CoreModel m = make_core_model(*model);
+  const CoreState start = make_core_state(*model);
   for (auto _ : state) {
-    Core3State st = start;
+    CoreState st = start;
     core3_run(m, st, Vec3::Zero(), steps);
     benchmark::DoNotOptimize(st);
   }

@@ -27,20 +27,20 @@ TEST(Compensator, StickingImpactCoefficientsAreTheLegCrossVelocity) {
   const Slope sl = Slope::from_degrees(30.0);
   const Vec2 v{0.2, -3.0};
   const double d0 = 0.1;
-  const ImpactCoefficients ab = impact_coefficients(ImpactModel::sticking, 0.0, v, sl, 0.0, d0);
+  const ImpactCoefficients ab = impact_coefficients(ImpactModel::sticking, 0.0, v, fall_line_normal(sl), 0.0, d0);
   // ΔL/I = (ê × v)/d0 = (cos α v_x − sin α v_z)/d0 at α = 0: v_x/d0.
   EXPECT_NEAR(ab.a_rad_s, 0.2 / d0, 1e-12);
   EXPECT_NEAR(ab.b_per_s, 3.0 / d0, 1e-12);
   // Zero impact spin when the leg is along the velocity: α = atan2(v_x, v_z) + π.
   const double along = std::atan2(-x_of(v), -z_of(v));
-  EXPECT_NEAR(impact_coefficients(ImpactModel::sticking, along, v, sl, 0.0, d0).a_rad_s, 0.0, 1e-12);
+  EXPECT_NEAR(impact_coefficients(ImpactModel::sticking, along, v, fall_line_normal(sl), 0.0, d0).a_rad_s, 0.0, 1e-12);
 }
 
 TEST(Compensator, NormalImpactCoefficientsCarryTheSlope) {
   const Slope sl = Slope::from_degrees(30.0);
   const Vec2 v{0.0, -3.0};
-  const double vn = sl.normal.dot(v);
-  const ImpactCoefficients ab = impact_coefficients(ImpactModel::normal, 0.0, v, sl, 0.0, 0.1);
+  const double vn = fall_line_normal(sl).dot(v);
+  const ImpactCoefficients ab = impact_coefficients(ImpactModel::normal, 0.0, v, fall_line_normal(sl), 0.0, 0.1);
   // ΔL/I = (1+e) v_n (ê × n)/d0, ê × n = −sin(α + φ).
   EXPECT_NEAR(ab.a_rad_s, -vn * std::sin(sl.phi_rad) / 0.1, 1e-12);
   EXPECT_NEAR(ab.b_per_s, -vn * std::cos(sl.phi_rad) / 0.1, 1e-12);
@@ -66,7 +66,7 @@ TEST(Compensator, NoneCommandsNothing) {
   auto engine = create_engine("core", sc);
   for (int i = 0; i < 100000; ++i) {
     const Actuation a = c.update(engine->observe());
-    ASSERT_EQ(a.force_on_body_N, (Vec2{0.0, 0.0}));
+    ASSERT_EQ(a.force_on_body_N, Vec3::Zero());
     engine->step(a);
   }
 }
@@ -87,7 +87,7 @@ TEST(Compensator, RespectsTheForceLimitAndTheFrictionCone) {
     if (a.force_on_body_N.norm() > 0.05 * (1.0 - 1e-9)) ++at_limit;
     if (o.phase == ContactPhase::stance) {
       // The foot's force with the reaction −P stays inside 0.99 · 0.6 of the cone.
-      const Vec2 f = sc.hopper.foot_mass_kg * Vec2{0.0, -9.81} + internal_forces(sc.hopper, o.state, a).on_foot_N;
+      const Vec3 f = sc.hopper.foot_mass_kg * Vec3{0.0, 0.0, -9.81} + internal_forces(sc.hopper, o.state, a).on_foot_N;
       const double n = -sl.normal.dot(f), t = std::abs(sl.tangent.dot(f));
       if (a.force_on_body_N.norm() > 0.0) {
         ++cone_checks;

@@ -25,15 +25,15 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 std::string planar_vs_3d(const Scenario& sc, long long samples, long long* sliding_samples = nullptr) {
   const ModelPtr model = make_model(sc);
   const CoreModel m2 = make_core_model(*model);
-  const Core3Model m3 = make_core3_model(*model);
+  const CoreModel m3 = make_core_model(*model);
   CoreState a = make_core_state(*model);
-  Core3State b = make_core3_state(*model);
+  CoreState b = make_core_state(*model);
   Compensator comp(model);
   for (long long n = 0; n < samples; ++n) {
     const Actuation act = comp.update({a.time_s, a.s, a.phase});
     core_step(m2, a, act);
-    core3_step(m3, b, Vec3{x_of(act.force_on_body_N), 0.0, z_of(act.force_on_body_N)});
-    const Vec2* p2[] = {&a.s.body_pos_m, &a.s.body_vel_m_s, &a.s.foot_pos_m, &a.s.foot_vel_m_s};
+    core3_step(m3, b, act.force_on_body_N);
+    const Vec3* p2[] = {&a.s.body_pos_m, &a.s.body_vel_m_s, &a.s.foot_pos_m, &a.s.foot_vel_m_s};
     const Vec3* p3[] = {&b.s.body_pos_m, &b.s.body_vel_m_s, &b.s.foot_pos_m, &b.s.foot_vel_m_s};
     for (int i = 0; i < 4; ++i) {
       if (!same_bits(x_of(*p2[i]), p3[i]->x()) || !same_bits(z_of(*p2[i]), p3[i]->z()) || p3[i]->y() != 0.0)
@@ -75,16 +75,16 @@ TEST(Core3d, RotatedHeadingIsThePlanarRunRotated) {
   set_param(sc, "tilt_azimuth_deg", "37");
   const ModelPtr turned = make_model(sc);
   const CoreModel m2 = make_core_model(*planar);
-  const Core3Model m3 = make_core3_model(*turned);
+  const CoreModel m3 = make_core_model(*turned);
   CoreState a = make_core_state(*planar);
-  Core3State b = make_core3_state(*turned);
+  CoreState b = make_core_state(*turned);
   const double h = h_deg * std::numbers::pi / 180.0;
   double worst = 0.0;
   int phase_mismatches = 0;
   for (long long n = 0; n < 100000; ++n) {  // 0.5 s: the drop, touchdown, stance, the first liftoff
     core_step(m2, a, Actuation{});
     core3_step(m3, b, Vec3::Zero());
-    const Vec2* p2[] = {&a.s.body_pos_m, &a.s.foot_pos_m};
+    const Vec3* p2[] = {&a.s.body_pos_m, &a.s.foot_pos_m};
     const Vec3* p3[] = {&b.s.body_pos_m, &b.s.foot_pos_m};
     for (int i = 0; i < 2; ++i) {
       const Vec3 rotated{std::cos(h) * x_of(*p2[i]), std::sin(h) * x_of(*p2[i]), z_of(*p2[i])};
@@ -105,8 +105,8 @@ TEST(Core3d, FreeFlightIsTheParabolaInSpace) {
   set_param(sc, "drop_height_m", "5");
   set_param(sc, "slope_heading_deg", "-60");
   const ModelPtr model = make_model(sc);
-  const Core3Model m = make_core3_model(*model);
-  Core3State st = make_core3_state(*model);
+  const CoreModel m = make_core_model(*model);
+  CoreState st = make_core_state(*model);
   const Vec3 v0{0.3, -0.7, 1.2};
   st.s.body_vel_m_s = v0;
   st.s.foot_vel_m_s = v0;
@@ -131,8 +131,8 @@ TEST(Core3d, FreeFlightIsTheParabolaInSpace) {
 // normal (no spring force), and an actuator force chosen so that the foot's non-contact
 // force is F = −N·n + T·(cos θ·t1 + sin θ·t2): T/N is the fraction of the cone used.
 struct ConeCase {
-  Core3Model m;
-  Core3State st;
+  CoreModel m;
+  CoreState st;
   Vec3 act;
   Vec3 tangential;  // T·(cos θ·t1 + sin θ·t2)
   double normal_N;
@@ -142,13 +142,13 @@ ConeCase cone_case(double theta_rad, double cone_fraction) {
   set_param(sc, "slope_deg", "20");
   set_param(sc, "slope_heading_deg", "30");
   const ModelPtr model = make_model(sc);
-  ConeCase c{make_core3_model(*model), {}, Vec3::Zero(), Vec3::Zero(), 0.2};
-  const Slope3& sl = c.m.slope;
+  ConeCase c{make_core_model(*model), {}, Vec3::Zero(), Vec3::Zero(), 0.2};
+  const Slope& sl = c.m.slope;
   c.st.phase = ContactPhase::stance;
-  c.st.s.foot_pos_m = c.m.hopper.foot_radius_m * sl.normal + 0.3 * sl.uphill - 0.1 * sl.across;
+  c.st.s.foot_pos_m = c.m.hopper.foot_radius_m * sl.normal + 0.3 * sl.tangent - 0.1 * sl.across;
   c.st.s.body_pos_m = c.st.s.foot_pos_m + c.m.hopper.rest_length_m * sl.normal;
   const double t_mag = cone_fraction * c.m.mu_static * c.normal_N;
-  c.tangential = t_mag * (std::cos(theta_rad) * sl.uphill + std::sin(theta_rad) * sl.across);
+  c.tangential = t_mag * (std::cos(theta_rad) * sl.tangent + std::sin(theta_rad) * sl.across);
   const Vec3 f_foot = -c.normal_N * sl.normal + c.tangential;
   const Vec3 gf{0.0, 0.0, -c.m.hopper.foot_mass_kg * c.m.gravity_m_s2};
   c.act = gf - f_foot;  // F = m_f·g − P (no spring force)
@@ -192,26 +192,26 @@ TEST(Core3d, SlidesAgainstItsVelocityAtAnAngleToTheFallLine) {
   Scenario sc = load_scenario("slope30");
   set_param(sc, "slope_heading_deg", "20");
   const ModelPtr model = make_model(sc);
-  const Core3Model m = make_core3_model(*model);
-  const Slope3& sl = m.slope;
+  const CoreModel m = make_core_model(*model);
+  const Slope& sl = m.slope;
   const double phi = sl.phi_rad, g = m.gravity_m_s2;
   for (double angle_deg : {60.0, 135.0, -100.0}) {
     const double a = angle_deg * std::numbers::pi / 180.0;
-    Core3State st;
+    CoreState st;
     st.phase = ContactPhase::stance;
     st.s.foot_pos_m = m.hopper.foot_radius_m * sl.normal;
     st.s.body_pos_m = st.s.foot_pos_m + m.hopper.rest_length_m * sl.normal;
-    const Vec3 vhat = std::cos(a) * sl.uphill + std::sin(a) * sl.across;
+    const Vec3 vhat = std::cos(a) * sl.tangent + std::sin(a) * sl.across;
     st.s.foot_vel_m_s = 0.5 * vhat;
     st.s.body_vel_m_s = st.s.foot_vel_m_s;
     const Vec3 v0 = st.s.foot_vel_m_s;
     core3_step(m, st, Vec3::Zero());
     ASSERT_TRUE(st.sliding);
     const Vec3 accel = (st.s.foot_vel_m_s - v0) / m.dt_s;
-    const Vec3 expect = -g * std::sin(phi) * sl.uphill - m.mu_kinetic * g * std::cos(phi) * vhat;
+    const Vec3 expect = -g * std::sin(phi) * sl.tangent - m.mu_kinetic * g * std::cos(phi) * vhat;
     EXPECT_LT((accel - expect).norm(), 1e-6 * expect.norm()) << angle_deg;
     // The friction part alone: its direction against v̂ (degrees) and its magnitude.
-    const Vec3 friction = accel + g * std::sin(phi) * sl.uphill;
+    const Vec3 friction = accel + g * std::sin(phi) * sl.tangent;
     const double off_deg = std::acos(std::min(1.0, -friction.normalized().dot(vhat))) * 180.0 / std::numbers::pi;
     EXPECT_LT(off_deg, 1e-6) << angle_deg;
     EXPECT_NEAR(friction.norm(), m.mu_kinetic * g * std::cos(phi), 1e-6) << angle_deg;
@@ -220,32 +220,47 @@ TEST(Core3d, SlidesAgainstItsVelocityAtAnAngleToTheFallLine) {
   }
 }
 
-TEST(Core3d, EnginesWithoutAThreeDSceneRefuseAThreeDScenario) {
+TEST(Core3d, EveryBuiltInEngineHasAThreeDScene) {
   for (const EngineInfo& info : engine_registry()) {
-    ASSERT_FALSE(info.capabilities.three_d) << info.name;  // none has one yet
+    EXPECT_TRUE(info.capabilities.three_d) << info.name;
     Scenario sc = load_scenario("slope30");
     set_param(sc, "slope_heading_deg", "45");
-    try {
-      (void)create_engine(info.name, sc);
-      ADD_FAILURE() << info.name << " accepted slope_heading_deg = 45";
-    } catch (const ParamError& e) {
-      EXPECT_EQ(e.key(), "slope_heading_deg") << info.name;
-      EXPECT_NE(std::string(e.what()).find("three_d"), std::string::npos) << e.what();
-    }
-    Scenario lean = load_scenario("slope30");
-    set_param(lean, "tilt_azimuth_deg", "45");
-    try {
-      (void)create_engine(info.name, lean);
-      ADD_FAILURE() << info.name << " accepted tilt_azimuth_deg = 45";
-    } catch (const ParamError& e) {
-      EXPECT_EQ(e.key(), "tilt_azimuth_deg") << info.name;
-    }
-    // An azimuth of a vertical leg changes nothing: planar, accepted.
-    Scenario upright = load_scenario("slope30");
-    set_param(upright, "tilt_deg", "0");
-    set_param(upright, "tilt_azimuth_deg", "45");
-    EXPECT_NO_THROW((void)create_engine(info.name, upright)) << info.name;
+    EXPECT_NO_THROW((void)create_engine(info.name, sc)) << info.name;
   }
+}
+
+TEST(Core3d, AnEngineWithoutAThreeDSceneRefusesAThreeDScenario) {
+  // A planar-only engine (a plugin may declare one): the core's entry with three_d = false.
+  EngineInfo planar = *find_engine("core");
+  planar.name = "planar_only";
+  planar.capabilities.three_d = false;
+  EngineSet set(engine_registry());
+  set.add(planar, "test", "--plugin");
+  Scenario sc = load_scenario("slope30");
+  set_param(sc, "slope_heading_deg", "45");
+  try {
+    (void)set.create("planar_only", sc);
+    ADD_FAILURE() << "accepted slope_heading_deg = 45";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.key(), "slope_heading_deg");
+    EXPECT_NE(std::string(e.what()).find("three_d"), std::string::npos) << e.what();
+  }
+  Scenario lean = load_scenario("slope30");
+  set_param(lean, "tilt_azimuth_deg", "45");
+  try {
+    (void)set.create("planar_only", lean);
+    ADD_FAILURE() << "accepted tilt_azimuth_deg = 45";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.key(), "tilt_azimuth_deg");
+  }
+  Scenario forced = load_scenario("slope30");
+  set_param(forced, "scene_3d", "1");
+  EXPECT_THROW((void)set.create("planar_only", forced), ParamError);
+  // An azimuth of a vertical leg changes nothing: planar, accepted.
+  Scenario upright = load_scenario("slope30");
+  set_param(upright, "tilt_deg", "0");
+  set_param(upright, "tilt_azimuth_deg", "45");
+  EXPECT_NO_THROW((void)set.create("planar_only", upright));
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ std::string diff(const CoreState& a, const CoreState& b) {
 }
 
 // ---- TEST-ONLY reference implementation. ----
-// One sample of the core model written straightforwardly: Vec2 arithmetic, one branch
+// One sample of the core model written straightforwardly: vector arithmetic (Vec3, y = 0), one branch
 // per contact rule, nothing shared with core/src/core_kernel.hpp except internal_forces()
 // (hopper.hpp, the spring of every engine). It must do the kernel's IEEE operations in
 // the same order, since the tests compare bits: a deliberate change to the physics is
@@ -55,17 +55,17 @@ void reference_step(const CoreModel& m, CoreState& st, const Actuation& act) {
   const HopperDef& h = m.hopper;
   const Slope& sl = m.slope;
   const double dt = m.dt_s;
-  const Vec2 gravity{0.0, -m.gravity_m_s2};
+  const Vec3 gravity{0.0, 0.0, -m.gravity_m_s2};
   HopperState& s = st.s;
 
   // Stage 1 — forces: gravity, spring (eqs. 2–3), actuator pair.
   const InternalForces f = internal_forces(h, s, act);
-  const Vec2 body_a = gravity + f.on_body_N / h.body_mass_kg;
-  const Vec2 foot_force = h.foot_mass_kg * gravity + f.on_foot_N;  // F, without the ground
-  const Vec2 vf = s.foot_vel_m_s;
+  const Vec3 body_a = gravity + f.on_body_N / h.body_mass_kg;
+  const Vec3 foot_force = h.foot_mass_kg * gravity + f.on_foot_N;  // F, without the ground
+  const Vec3 vf = s.foot_vel_m_s;
 
   // Stage 2 — contact.
-  Vec2 foot_a = Vec2::Zero();
+  Vec3 foot_a = Vec3::Zero();
   bool stops = false;
   st.touchdown = false;
   st.sliding = false;
@@ -108,7 +108,7 @@ void reference_step(const CoreModel& m, CoreState& st, const Actuation& act) {
     s.body_vel_m_s += dt * body_a;
     if (stops) {
       s.foot_pos_m += (0.5 * dt) * s.foot_vel_m_s;  // eq. (1) with a = −v/Δt
-      s.foot_vel_m_s = Vec2::Zero();
+      s.foot_vel_m_s = Vec3::Zero();
     } else {
       s.foot_pos_m += dt * s.foot_vel_m_s + (0.5 * dt * dt) * foot_a;
       s.foot_vel_m_s += dt * foot_a;
@@ -117,7 +117,7 @@ void reference_step(const CoreModel& m, CoreState& st, const Actuation& act) {
     s.body_vel_m_s += dt * body_a;
     s.body_pos_m += dt * s.body_vel_m_s;
     if (stops) {
-      s.foot_vel_m_s = Vec2::Zero();
+      s.foot_vel_m_s = Vec3::Zero();
     } else {
       s.foot_vel_m_s += dt * foot_a;
       s.foot_pos_m += dt * s.foot_vel_m_s;

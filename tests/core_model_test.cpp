@@ -47,10 +47,10 @@ TEST(CoreModel, TouchdownRemovesTheFootsMomentumEquationFour) {
   CoreState st = make_core_state(m, sc);
   // Place the foot 1 µm into the slope, falling; the body above, falling faster.
   const double phi = m.slope.phi_rad;
-  st.s.foot_pos_m = {0.0, 0.005 / std::cos(phi) - 1e-6};
-  st.s.body_pos_m = st.s.foot_pos_m + Vec2{0.0, 0.1};
-  st.s.foot_vel_m_s = {0.1, -3.0};
-  st.s.body_vel_m_s = {0.1, -3.0};
+  st.s.foot_pos_m = Vec3{0.0, 0.0, 0.005 / std::cos(phi) - 1e-6};
+  st.s.body_pos_m = st.s.foot_pos_m + Vec3{0.0, 0.0, 0.1};
+  st.s.foot_vel_m_s = Vec3{0.1, 0.0, -3.0};
+  st.s.body_vel_m_s = Vec3{0.1, 0.0, -3.0};
   const HopperState before = st.s;
   const CoreAccel a = core_accelerations(m, st, {});
   EXPECT_TRUE(a.touchdown);
@@ -58,7 +58,7 @@ TEST(CoreModel, TouchdownRemovesTheFootsMomentumEquationFour) {
   EXPECT_DOUBLE_EQ(x_of(a.foot_m_s2), -0.1 / 5e-6);
   EXPECT_DOUBLE_EQ(z_of(a.foot_m_s2), 3.0 / 5e-6);
   core_step(m, st, {});
-  EXPECT_EQ(st.s.foot_vel_m_s, (Vec2{0.0, 0.0}));  // v = v + (−v/Δt)·Δt, exactly 0
+  EXPECT_EQ(st.s.foot_vel_m_s, (Vec3{0.0, 0.0, 0.0}));  // v = v + (−v/Δt)·Δt, exactly 0
   EXPECT_DOUBLE_EQ(x_of(st.s.foot_pos_m), x_of(before.foot_pos_m) + 0.5 * 0.1 * 5e-6);  // r + ½·v·Δt
   EXPECT_DOUBLE_EQ(z_of(st.s.foot_pos_m), z_of(before.foot_pos_m) - 0.5 * 3.0 * 5e-6);
   // The body is not touched by the impact: its step is the free one.
@@ -70,8 +70,8 @@ TEST(CoreModel, NoTouchdownWhileMovingAwayFromTheSurface) {
   Scenario sc = slope30();
   const CoreModel m = make_core_model(sc);
   CoreState st = make_core_state(m, sc);
-  st.s.foot_pos_m = {0.0, 0.0};  // deep in the slope but moving out along n
-  st.s.body_pos_m = {0.0, 0.1};
+  st.s.foot_pos_m = Vec3{0.0, 0.0, 0.0};  // deep in the slope but moving out along n
+  st.s.body_pos_m = Vec3{0.0, 0.0, 0.1};
   st.s.foot_vel_m_s = 1.0 * m.slope.normal;
   EXPECT_FALSE(core_accelerations(m, st, {}).touchdown);
 }
@@ -87,10 +87,10 @@ CoreAccel stance_with_force(double mu_s, double ratio) {
   const CoreModel m = make_core_model(sc);
   CoreState st = make_core_state(m, sc);
   st.phase = ContactPhase::stance;
-  st.s.foot_pos_m = {0.0, 0.005 / std::cos(m.slope.phi_rad)};
-  st.s.body_pos_m = st.s.foot_pos_m + Vec2{0.0, 0.1};
+  st.s.foot_pos_m = Vec3{0.0, 0.0, 0.005 / std::cos(m.slope.phi_rad)};
+  st.s.body_pos_m = st.s.foot_pos_m + Vec3{0.0, 0.0, 0.1};
   // The foot gets −P. Want on the foot: N = 1 into the slope, F_t = −ratio (downhill).
-  const Vec2 on_foot = -1.0 * m.slope.normal - ratio * m.slope.tangent;
+  const Vec3 on_foot = -1.0 * m.slope.normal - ratio * m.slope.tangent;
   return core_accelerations(m, st, {-on_foot});
 }
 
@@ -111,8 +111,8 @@ TEST(CoreModel, SlidingUsesKineticFrictionAndSticksWhenSlipWouldReverse) {
   const CoreModel m = make_core_model(sc);
   CoreState st = make_core_state(m, sc);
   st.phase = ContactPhase::stance;
-  st.s.foot_pos_m = {0.0, 0.005 / std::cos(m.slope.phi_rad)};
-  st.s.body_pos_m = st.s.foot_pos_m + Vec2{0.0, 0.2};
+  st.s.foot_pos_m = Vec3{0.0, 0.0, 0.005 / std::cos(m.slope.phi_rad)};
+  st.s.body_pos_m = st.s.foot_pos_m + Vec3{0.0, 0.0, 0.2};
   // Sliding uphill at 1 mm/s: gravity and kinetic friction both decelerate it,
   // a = −g(sin φ + μk cos φ) along t.
   st.s.foot_vel_m_s = 1e-3 * m.slope.tangent;
@@ -125,7 +125,7 @@ TEST(CoreModel, SlidingUsesKineticFrictionAndSticksWhenSlipWouldReverse) {
   const CoreAccel b = core_accelerations(m, st, {});
   EXPECT_TRUE(b.foot_stops);
   core_step(m, st, {});
-  EXPECT_EQ(st.s.foot_vel_m_s, (Vec2{0.0, 0.0}));
+  EXPECT_EQ(st.s.foot_vel_m_s, (Vec3{0.0, 0.0, 0.0}));
 }
 
 TEST(CoreModel, LiftoffWhenTheGroundWouldHaveToPull) {
@@ -133,11 +133,11 @@ TEST(CoreModel, LiftoffWhenTheGroundWouldHaveToPull) {
   const CoreModel m = make_core_model(sc);
   CoreState st = make_core_state(m, sc);
   st.phase = ContactPhase::stance;
-  st.s.foot_pos_m = {0.0, 0.005 / std::cos(m.slope.phi_rad)};
+  st.s.foot_pos_m = Vec3{0.0, 0.0, 0.005 / std::cos(m.slope.phi_rad)};
   // Spring stretched so it pulls the foot up harder than its weight: N < 0.
-  st.s.body_pos_m = st.s.foot_pos_m + Vec2{0.0, 0.1 + 2e-4};  // k·s = 0.1 N > m_f g = 0.049 N
+  st.s.body_pos_m = st.s.foot_pos_m + Vec3{0.0, 0.0, 0.1 + 2e-4};  // k·s = 0.1 N > m_f g = 0.049 N
   EXPECT_EQ(core_accelerations(m, st, {}).phase, ContactPhase::flight);
-  st.s.body_pos_m = st.s.foot_pos_m + Vec2{0.0, 0.1 + 5e-5};  // 0.025 N < 0.049 N: stays
+  st.s.body_pos_m = st.s.foot_pos_m + Vec3{0.0, 0.0, 0.1 + 5e-5};  // 0.025 N < 0.049 N: stays
   EXPECT_EQ(core_accelerations(m, st, {}).phase, ContactPhase::stance);
 }
 
@@ -156,7 +156,7 @@ double oscillation_energy_growth(const char* integrator) {
   CoreState st = make_core_state(m, sc);
   const double mu = reduced_mass_kg(m.hopper);
   auto osc = [&](const HopperState& s) {
-    const Vec2 d = s.body_pos_m - s.foot_pos_m;
+    const Vec3 d = s.body_pos_m - s.foot_pos_m;
     const double rel_v = (s.body_vel_m_s - s.foot_vel_m_s).dot(d / d.norm());
     const double x = d.norm() - m.hopper.rest_length_m;
     return 0.5 * mu * rel_v * rel_v + 0.5 * m.hopper.spring_k_N_per_m * x * x;

@@ -132,8 +132,8 @@ TEST(Health, NonFiniteCommandNeverReachesAnEngine) {
   Scenario sc = load_scenario("slope30");
   HealthMonitor health(sc, Observation{});
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(health.check_command(1, 0.0, Actuation{{1.0, 0.0}}));
-  EXPECT_FALSE(health.check_command(2, 5e-6, Actuation{{nan, 0.0}}));
+  EXPECT_TRUE(health.check_command(1, 0.0, Actuation{Vec3{1.0, 0.0, 0.0}}));
+  EXPECT_FALSE(health.check_command(2, 5e-6, Actuation{Vec3{nan, 0.0, 0.0}}));
   EXPECT_EQ(health.status(), RunStatus::diverged);
   EXPECT_EQ(health.failed_sample(), 2);
 }
@@ -150,7 +150,7 @@ TEST(Health, NonFiniteStateIsCaughtOnEveryEngine) {
     auto engine = create_engine(name, sc);
     HealthMonitor health(sc, engine->observe());
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    const Actuation bad{{nan, nan}};
+    const Actuation bad{Vec3{nan, 0.0, nan}};
     bool healthy = true;
     for (long long n = 1; n <= 10 && healthy; ++n) {
       engine->step(bad);

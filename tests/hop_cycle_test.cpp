@@ -326,8 +326,8 @@ TEST(LegTilt, CertainlyBelowNeverContradictsTheExactTilt) {
     HopperState s{};
     const double fx = uniform() - 0.5;
     const double fz = uniform();
-    s.foot_pos_m = Vec2(fx, fz);
-    s.body_pos_m = s.foot_pos_m + len * Vec2(std::sin(a), std::cos(a));
+    s.foot_pos_m = Vec3(fx, 0.0, fz);
+    s.body_pos_m = s.foot_pos_m + len * Vec3(std::sin(a), 0.0, std::cos(a));
     const LegTilt t(s, slope);
     const double exact = std::abs(leg_angle_rad(s) + slope.phi_rad);
     ASSERT_EQ(t.exact(), exact);  // bit for bit the expression the consumers used
@@ -344,7 +344,7 @@ TEST(LegTilt, CertainlyBelowNeverContradictsTheExactTilt) {
     // A tilt's own tangent as the threshold (the metrics' running maximum): below it means
     // below that tilt's exact value.
     HopperState moved = s;
-    moved.body_pos_m += Vec2(1e-3 * uniform(), 0.0);
+    moved.body_pos_m += Vec3(1e-3 * uniform(), 0.0, 0.0);
     const LegTilt other(moved, slope);
     if (other.certainly_below(t.tan_tilt())) {
       ASSERT_LT(other.exact(), exact);

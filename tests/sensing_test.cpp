@@ -21,10 +21,10 @@ constexpr int kN = 200000;
 Observation truth_at(long long n) {
   Observation o;
   o.time_s = static_cast<double>(n) * kDt;
-  o.state.foot_pos_m = {0.01, 0.02};
-  o.state.body_pos_m = {0.03, 0.12};
-  o.state.body_vel_m_s = {0.4, -0.3};
-  o.state.foot_vel_m_s = {0.1, 0.2};
+  o.state.foot_pos_m = Vec3{0.01, 0.0, 0.02};
+  o.state.body_pos_m = Vec3{0.03, 0.0, 0.12};
+  o.state.body_vel_m_s = Vec3{0.4, 0.0, -0.3};
+  o.state.foot_vel_m_s = Vec3{0.1, 0.0, 0.2};
   o.phase = (n / 1000) % 2 == 0 ? ContactPhase::flight : ContactPhase::stance;
   return o;
 }
@@ -157,7 +157,7 @@ TEST(Sensing, ActuatorLatencyLagAndQuantisation) {
   SensingLayer layer(def, kDt);
   ASSERT_EQ(layer.actuator_delay_samples(), 10);
   const double g = 1.0 - std::exp(-2.0 * std::numbers::pi * 100.0 * kDt);
-  const Actuation step{{1.0, -2.0}};
+  const Actuation step{Vec3{1.0, 0.0, -2.0}};
   for (int n = 0; n < 5000; ++n) {
     const Actuation a = layer.actuate(step);
     // Sample n sees the command of sample n - 10, through the lag started at rest.
@@ -169,7 +169,7 @@ TEST(Sensing, ActuatorLatencyLagAndQuantisation) {
   SensingDef q;
   q.actuator_quantum_N = 0.1;
   SensingLayer ql(q, kDt);
-  const Actuation a = ql.actuate({{0.26, -0.04}});
+  const Actuation a = ql.actuate({Vec3{0.26, 0.0, -0.04}});
   EXPECT_DOUBLE_EQ(x_of(a.force_on_body_N), 0.3);
   EXPECT_DOUBLE_EQ(z_of(a.force_on_body_N), 0.0);
 }

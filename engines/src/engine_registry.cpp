@@ -85,6 +85,8 @@ std::unique_ptr<Engine> EngineSet::create(std::string_view name, ModelPtr model)
                               format_double(v) + " takes the hopper out of the x-z plane; only planar scenarios " +
                               "(slope_heading_deg 0, tilt_azimuth_deg 0) run on it");
   }
+  if (model->three_d() && !caps.three_d)
+    throw ParamError("scene_3d", "engine '" + std::string(name) + "' has no 3-D scene (capability three_d): run it with scene_3d = 0");
   const std::string& from = origin(name);
   if (from.empty()) return info->create(std::move(model));
   // A plugin's factory: whatever it throws is bad input (exit 2), named with its file.

@@ -98,10 +98,11 @@ struct EngineCapabilities {
   // is refused with `no_restitution_why` (a ParamError on "restitution").
   bool restitution;
   const char* no_restitution_why;
-  // Whether the engine has a 3-D scene: a scenario out of the x–z plane
-  // (three_d_parameter() in params.hpp: slope_heading_deg ≠ 0, or a lean at
-  // tilt_azimuth_deg ≠ 0) is refused with a ParamError naming that parameter if not.
-  // No engine has one yet: the Observation is planar (the 3-D core is core3d.hpp's).
+  // Whether the engine has a 3-D scene (a run with Model::three_d(): the state in space,
+  // no plane locks): a scenario out of the x–z plane (three_d_parameter() in params.hpp:
+  // slope_heading_deg ≠ 0, or a lean at tilt_azimuth_deg ≠ 0) is refused with a ParamError
+  // naming that parameter if not, and scene_3d = 1 with one naming scene_3d. An engine
+  // without one reports y = 0 and ignores the y of every force.
   bool three_d;
 };
 
