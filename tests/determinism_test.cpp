@@ -62,9 +62,32 @@ TEST(Determinism, GoldenCoreState) {
   Compensator comp(sc);
   MetricsAccumulator metrics(sc, engine->observe());
   run_loop(*engine, comp, metrics, sample_count(sc), {}, nullptr, 1);
+  // The x and z of the four vectors, in the order (and so the bytes) of the planar state
+  // this hash was first taken of; a planar run's y components are exactly 0.
   const HopperState s = engine->observe().state;
-  const std::uint64_t h = fnv1a(&s, sizeof s);
+  const double xz[] = {x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s),
+                       x_of(s.foot_pos_m), z_of(s.foot_pos_m), x_of(s.foot_vel_m_s), z_of(s.foot_vel_m_s)};
+  const std::uint64_t h = fnv1a(xz, sizeof xz);
   EXPECT_EQ(h, kGoldenCoreBothHash) << "hash 0x" << std::hex << h;
+  for (const Vec3* v : {&s.body_pos_m, &s.body_vel_m_s, &s.foot_pos_m, &s.foot_vel_m_s}) EXPECT_EQ(y_of(*v), 0.0);
+}
+
+TEST(Determinism, GoldenCoreStateThroughTheThreeDPath) {
+  // The same planar run in space (scene_3d = 1: the 3-D core's sample and the compensator's
+  // cross section): the same bits.
+  Scenario sc = load_scenario("slope30");
+  set_param(sc, "control", "both");
+  set_param(sc, "scene_3d", "1");
+  auto engine = create_engine("core", sc);
+  Compensator comp(sc);
+  MetricsAccumulator metrics(sc, engine->observe());
+  run_loop(*engine, comp, metrics, sample_count(sc), {}, nullptr, 1);
+  const HopperState s = engine->observe().state;
+  const double xz[] = {x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s),
+                       x_of(s.foot_pos_m), z_of(s.foot_pos_m), x_of(s.foot_vel_m_s), z_of(s.foot_vel_m_s)};
+  const std::uint64_t h = fnv1a(xz, sizeof xz);
+  EXPECT_EQ(h, kGoldenCoreBothHash) << "hash 0x" << std::hex << h;
+  for (const Vec3* v : {&s.body_pos_m, &s.body_vel_m_s, &s.foot_pos_m, &s.foot_vel_m_s}) EXPECT_EQ(y_of(*v), 0.0);
 }
 
 }  // namespace
