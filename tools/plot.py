@@ -5,8 +5,10 @@
   plot.py compare --out DIR traj_<engine>_<mode>.csv... -> DIR/paths.png, DIR/drift.png
 
 paths.png: x-z paths of body and foot with the slope line (the paper's Figs. 2-4),
-one panel per CSV; drift.png: body drift x_b(t) - x_b(0) against time, all runs
-on one axis (symlog scale, since drifts span nm to cm).
+one panel per CSV; drift.png: body drift along the fall line against time, all runs
+on one axis (symlog scale, since drifts span nm to cm); top.png, for runs in space
+(a y column that is not all 0): the x-y paths of body and foot seen from above, one
+panel per CSV, with the fall line's direction.
 """
 import argparse
 import csv
@@ -76,6 +78,43 @@ def paths(files, out, slope_deg):
     plt.close(fig)
 
 
+def in_space(d):
+    return any(v != 0.0 for k in ("body_y_m", "foot_y_m") for v in d.get(k, []))
+
+
+def top(files, out, heading_deg):
+    """The top view: x-y paths of body and foot about their start, in mm."""
+    n = len(files)
+    cols = min(n, 3)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.4 * rows), squeeze=False)
+    for ax, path in zip(axes.flat, files):
+        d = read(path)
+        bx0, by0 = d["body_x_m"][0], d["body_y_m"][0]
+        for who, color in (("body", "C0"), ("foot", "C1")):
+            ax.plot([(x - bx0) * 1e3 for x in d[who + "_x_m"]], [(y - by0) * 1e3 for y in d[who + "_y_m"]],
+                    lw=0.8, color=color, label=who)
+        xs = [(x - bx0) * 1e3 for x in d["body_x_m"] + d["foot_x_m"]]
+        ys = [(y - by0) * 1e3 for y in d["body_y_m"] + d["foot_y_m"]]
+        span = max(1e-3, max(map(abs, xs + ys)))
+        h = math.radians(heading_deg)
+        ax.annotate("", xy=(0.8 * span * math.cos(h), 0.8 * span * math.sin(h)), xytext=(0, 0),
+                    arrowprops=dict(arrowstyle="->", color="0.4"))
+        ax.text(0.82 * span * math.cos(h), 0.82 * span * math.sin(h), "uphill", color="0.4", fontsize=7)
+        along, across = d["drift_m"][-1], d.get("drift_across_m", [0.0])[-1]
+        ax.set_title(f"{label_of(path)}\nalong {along * 1e3:.3g} mm, across {across * 1e3:.3g} mm", fontsize=9)
+        ax.set_xlabel("x - x_b(0) (mm)")
+        ax.set_ylabel("y - y_b(0) (mm)")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower left")
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "top.png"), dpi=110)
+    plt.close(fig)
+
+
 STYLES = {"none": "-", "step1": "--", "both": ":", "damping": "-."}
 
 
@@ -97,7 +136,7 @@ def drift(files, out):
             smallest = max(smallest, min(min(nz), 1e-6))
     ax.set_yscale("symlog", linthresh=smallest)
     ax.set_xlabel("t (s)")
-    ax.set_ylabel("body drift x_b(t) - x_b(0) (m, symlog)")
+    ax.set_ylabel("body drift along the fall line (m, symlog)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
@@ -110,6 +149,7 @@ def main():
     p.add_argument("kind", choices=["run", "compare"])
     p.add_argument("--out", required=True, help="directory for the PNG files")
     p.add_argument("--slope-deg", type=float, default=None, help="slope angle (default: fitted from stance samples, else 30)")
+    p.add_argument("--heading-deg", type=float, default=0.0, help="heading of the fall line, for the top view (default 0)")
     p.add_argument("csv", nargs="+", help="trajectory CSV files written by hopslope")
     a = p.parse_args()
     for f in a.csv:
@@ -122,6 +162,8 @@ def main():
         slope = round(slope, 1)
     paths(a.csv, a.out, slope)
     drift(a.csv, a.out)
+    if any(in_space(read(f)) for f in a.csv):
+        top(a.csv, a.out, a.heading_deg)
     return 0
 
 

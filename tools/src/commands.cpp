@@ -77,9 +77,10 @@ void throw_if_interrupted(const RunPlan& plan, const CommonArgs& c) {
 }
 
 // tools/plot.py KIND --out STAGING --slope-deg PHI CSV...
-void plot_trajectories(ResultFolder& out, const CommonArgs& c, const char* kind, double slope_deg,
+void plot_trajectories(ResultFolder& out, const CommonArgs& c, const char* kind, const Scenario& sc,
                        const std::vector<std::string>& csv_files) {
-  std::vector<std::string> args{kind, "--out", out.staging_path(), "--slope-deg", format_double(slope_deg)};
+  std::vector<std::string> args{kind,         "--out",          out.staging_path(), "--slope-deg", format_double(sc.ground.slope_deg),
+                                "--heading-deg", format_double(sc.ground.slope_heading_deg)};
   for (const std::string& f : csv_files) args.push_back(out.staging_path() + "/" + f);
   run_plot_script(c, "plot.py", args);
 }
@@ -133,7 +134,7 @@ int cmd_run(const RunArgs& a) {
   if (out) {
     out->write("run.json", dump(j));
     out->write("trajectory.csv", trajectory_csv(r));
-    plot_trajectories(*out, a.common, "run", sc.ground.slope_deg, {"trajectory.csv"});
+    plot_trajectories(*out, a.common, "run", sc, {"trajectory.csv"});
     out->publish();
   }
   // A run that did not end healthy is reported (with its status) and exits 1.
@@ -147,7 +148,7 @@ int cmd_run(const RunArgs& a) {
     return rc;
   }
   std::cout << run_text(r, out ? a.common.out + "/{run.json,trajectory.csv" +
-                                     (a.common.plots ? ",paths.png,drift.png" : "") + "}"
+                                     (a.common.plots ? std::string(",paths.png,drift.png") + (runs_in_3d(sc) ? ",top.png" : "") : std::string()) + "}"
                                : std::string());
   return rc;
 }
@@ -191,7 +192,7 @@ int cmd_paper(const PaperArgs& a) {
       csvs.push_back(file);
     }
     out->write("summary.csv", summary_csv(rows, labels));
-    plot_trajectories(*out, a.common, "compare", set.runs.front().scenario.ground.slope_deg, csvs);
+    plot_trajectories(*out, a.common, "compare", set.runs.front().scenario, csvs);
     out->publish();
   }
   if (a.common.json) std::cout << dump(j);
@@ -278,7 +279,7 @@ int cmd_compare(const CompareArgs& a) {
         out->write(file, trajectory_csv(plan.result(c.mode_run(e, mode))));
         csvs.push_back(file);
       }
-    plot_trajectories(*out, a.common, "compare", sc.ground.slope_deg, csvs);
+    plot_trajectories(*out, a.common, "compare", sc, csvs);
     out->publish();
   }
   if (a.common.json) std::cout << dump(arr);
@@ -286,7 +287,8 @@ int cmd_compare(const CompareArgs& a) {
     std::cout << text;
     if (out)
       std::cout << "\n  wrote " << a.common.out << "/{runs.json,summary.csv,report.md,traj_*.csv"
-                << (a.common.plots ? ",paths.png,drift.png" : "") << "}\n";
+                << (a.common.plots ? std::string(",paths.png,drift.png") + (runs_in_3d(sc) ? ",top.png" : "") : std::string())
+                << "}\n";
   }
   return 0;
 }

@@ -35,7 +35,7 @@ std::string errno_text(int err) { return std::strerror(err); }
 bool is_hopslope_file(const std::string& n) {
   static const char* const names[] = {"run.json",   "trajectory.csv", "paths.png",  "drift.png",      "runs.json",
                                       "summary.csv", "report.md",     "paper.json", "paper.txt",      "throughput.csv",
-                                      "machine.csv", "bench.txt",     "accuracy.csv", "accuracy.png", kMarker};
+                                      "machine.csv", "bench.txt",     "accuracy.csv", "accuracy.png", "top.png", kMarker};
   for (const char* k : names)
     if (n == k) return true;
   const auto ends_with = [&](const char* s) {

@@ -68,6 +68,12 @@ json run_json(const RunResult& r) {
   j["scenario"] = r.scenario.name;
   j["control"] = to_string(r.scenario.control.mode);
   j["drift_m"] = m.drift_m;
+  // In space: the drift across the fall line and the horizontal (x–y) distance; a planar
+  // run has 0 and |drift_m|.
+  j["three_d"] = runs_in_3d(r.scenario);
+  j["drift_across_m"] = m.drift_across_m;
+  j["drift_xy_m"] = m.drift_xy_m;
+  j["com_drift_across_m"] = m.com_drift_across_m;
   j["hops"] = m.hops;
   j["fell"] = m.fell;
   j["steps"] = m.steps;
@@ -114,7 +120,9 @@ json run_json(const RunResult& r) {
                       {"last_alpha0_deg", finite_or_null(rad_to_deg(c.alpha0_rad))},
                       {"last_flight_time_s", finite_or_null(c.flight_time_s)},
                       {"last_A_rad_s", finite_or_null(c.ab.a_rad_s)},
-                      {"last_B_per_s", finite_or_null(c.ab.b_per_s)}};
+                      {"last_B_per_s", finite_or_null(c.ab.b_per_s)},
+                      {"last_alpha_target_across_deg", finite_or_null(rad_to_deg(c.alpha_target_across_rad))},
+                      {"last_alpha0_across_deg", finite_or_null(rad_to_deg(c.alpha0_across_rad))}};
   j["params"] = params_json(r.scenario);
   json settings = json::object();
   for (const EngineSetting& s : r.settings) settings[s.key] = {{"value", s.value}, {"note", s.note}};
@@ -130,21 +138,28 @@ json run_json(const RunResult& r) {
                  {"max_penetration_m", r.max_penetration_m},
                  {"penetration_limit_m", r.penetration_limit_m}};
   if (r.status != RunStatus::ok)
-    for (const char* k : {"drift_m", "com_drift_m", "max_abs_drift_m", "foot_travel_m"})
+    for (const char* k : {"drift_m", "drift_across_m", "drift_xy_m", "com_drift_m", "com_drift_across_m", "max_abs_drift_m",
+                          "foot_travel_m"})
       if (j.contains(k)) j[k] = nullptr;
   return j;
 }
 
 std::string trajectory_csv(const RunResult& r) {
+  // drift_m is along the fall line's heading (x for a planar slope); the y columns and
+  // drift_across_m come last, so that planar readers of the older columns are unchanged.
+  const Slope sl = Slope::from_degrees(r.scenario.ground.slope_deg, r.scenario.ground.slope_heading_deg);
   std::ostringstream o;
   o << "t_s,body_x_m,body_z_m,foot_x_m,foot_z_m,body_vx_m_s,body_vz_m_s,leg_angle_deg,stance,force_x_N,force_z_N,"
-       "normal_force_N,drift_m\n";
-  const double x0 = r.trajectory.empty() ? 0.0 : x_of(r.trajectory.front().body_pos_m);
+       "normal_force_N,drift_m,body_y_m,foot_y_m,body_vy_m_s,force_y_N,drift_across_m\n";
+  const Vec3 b0 = r.trajectory.empty() ? Vec3(Vec3::Zero()) : r.trajectory.front().body_pos_m;
   for (const TrajectorySample& s : r.trajectory) {
+    const Vec3 drift = s.body_pos_m - b0;
     o << format_double(s.t_s) << ',' << format_double(x_of(s.body_pos_m)) << ',' << format_double(z_of(s.body_pos_m)) << ',' << format_double(x_of(s.foot_pos_m)) << ','
       << format_double(z_of(s.foot_pos_m)) << ',' << format_double(x_of(s.body_vel_m_s)) << ',' << format_double(z_of(s.body_vel_m_s)) << ','
       << format_double(rad_to_deg(s.leg_angle_rad)) << ',' << s.stance << ',' << format_double(x_of(s.force_on_body_N)) << ','
-      << format_double(z_of(s.force_on_body_N)) << ',' << format_double(s.normal_force_N) << ',' << format_double(x_of(s.body_pos_m) - x0) << '\n';
+      << format_double(z_of(s.force_on_body_N)) << ',' << format_double(s.normal_force_N) << ',' << format_double(sl.along_h(drift)) << ','
+      << format_double(y_of(s.body_pos_m)) << ',' << format_double(y_of(s.foot_pos_m)) << ',' << format_double(y_of(s.body_vel_m_s)) << ','
+      << format_double(y_of(s.force_on_body_N)) << ',' << format_double(sl.across_h(drift)) << '\n';
   }
   return o.str();
 }
@@ -152,7 +167,8 @@ std::string trajectory_csv(const RunResult& r) {
 std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<std::string>& labels) {
   std::ostringstream o;
   o << "label,engine,scenario,control,tilt_deg,drift_m,com_drift_m,max_abs_drift_m,hops,fell,fall_time_s,foot_slip_path_m,"
-       "peak_penetration_m,peak_force_N,peak_couple_N_m,actuator_work_J,steps,sim_time_s,wall_s,steps_per_s,status\n";
+       "peak_penetration_m,peak_force_N,peak_couple_N_m,actuator_work_J,steps,sim_time_s,wall_s,steps_per_s,status,"
+       "drift_across_m,drift_xy_m\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunResult& r = runs[i];
     const RunMetrics& m = r.metrics;
@@ -162,7 +178,8 @@ std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<st
       << (ok ? format_double(m.max_abs_drift_m) : "") << ',' << m.hops << ',' << (m.fell ? 1 : 0) << ','
       << (m.fell ? format_double(m.fall_time_s) : std::string()) << ',' << format_double(m.foot_slip_path_m) << ',' << format_double(m.peak_penetration_m)
       << ',' << format_double(m.peak_force_N) << ',' << format_double(m.peak_couple_N_m) << ',' << format_double(m.actuator_work_J) << ','
-      << m.steps << ',' << format_double(m.sim_time_s) << ',' << format_double(r.wall_s) << ',' << format_double(r.steps_per_s) << ',' << to_string(r.status) << '\n';
+      << m.steps << ',' << format_double(m.sim_time_s) << ',' << format_double(r.wall_s) << ',' << format_double(r.steps_per_s) << ',' << to_string(r.status) << ','
+      << (ok ? format_double(m.drift_across_m) : "") << ',' << (ok ? format_double(m.drift_xy_m) : "") << '\n';
   }
   return o.str();
 }
@@ -205,9 +222,13 @@ std::string run_text(const RunResult& r, const std::string& written) {
       << " s, sample " << r.status_sample << ": " << r.status_reason << "\n"
       << "  (no drift is reported for this run; the numbers below stop at the last healthy sample)\n";
   }
-  o << "  drift (x_b(end) - x_b(0))   " << (ok ? format_length(m.drift_m) : drift_cell(r)) << "  ("
+  o << (runs_in_3d(sc) ? "  drift along the fall line   " : "  drift (x_b(end) - x_b(0))   ") << (ok ? format_length(m.drift_m) : drift_cell(r)) << "  ("
     << (ok ? format_double(m.drift_m) : std::string("-")) << " m)\n"
-    << "  centre-of-mass drift        " << (ok ? format_length(m.com_drift_m) : std::string("-")) << "\n"
+    << "  centre-of-mass drift        " << (ok ? format_length(m.com_drift_m) : std::string("-")) << "\n";
+  if (runs_in_3d(sc))
+    o << "  drift across the fall line  " << (ok ? format_length(m.drift_across_m) : std::string("-"))
+      << "  (horizontal x-y: " << (ok ? format_length(m.drift_xy_m) : std::string("-")) << ")\n";
+  o
     << "  foot travel along slope     " << format_length(m.foot_travel_m) << "  (first to last contact)\n"
     << "  max |drift| during the run  " << format_length(m.max_abs_drift_m) << "\n"
     << "  hops / stances / bounces    " << m.hops << " / " << m.stances << " / " << m.bounces << "  (longest bounce "
@@ -258,9 +279,14 @@ std::string compare_text(const CompareRuns& c, const RunPlan& plan) {
   for (const auto& [mode, drift] : c.paper_drift_m) t << " " << to_string(mode) << " ~" << format_length(drift) << ",";
   t << " 'hopslope paper' runs its own section V cases\n\n";
   char line[512];
+  const bool space = runs_in_3d(sc);
   std::snprintf(line, sizeof line, "  %-8s %-6s %-10s %-9s %4s %-11s %-10s %-10s %-11s %-12s %-9s %s\n", "engine", "mode",
                 "drift", "vs none", "hops", "fell", "foot slip", "peak pen", "peak F", "peak couple", "steps/s",
                 "max|drift|");
+  if (space) {
+    t << "  in space: drift = along the fall line (heading " << format_double(sc.ground.slope_heading_deg)
+      << " deg); across and x-y below the table\n";
+  }
   t << line;
   for (const std::string& e : c.engines) {
     const RunResult& base = plan.result(c.mode_run(e, ControlMode::none));
@@ -276,6 +302,19 @@ std::string compare_text(const CompareRuns& c, const RunPlan& plan) {
                     r.status == RunStatus::ok ? format_length(m.max_abs_drift_m).c_str() : "-");
       t << line;
     }
+  }
+  if (space) {
+    t << "\n  horizontal drift in space: along the fall line, across it, x-y distance\n";
+    for (const std::string& e : c.engines)
+      for (ControlMode mode : CompareRuns::kModes) {
+        const RunResult& r = plan.result(c.mode_run(e, mode));
+        const bool ok = r.status == RunStatus::ok;
+        std::snprintf(line, sizeof line, "  %-8s %-6s along %-10s across %-10s x-y %-10s %s\n", r.engine.c_str(),
+                      to_string(mode), ok ? format_length(r.metrics.drift_m).c_str() : "-",
+                      ok ? format_length(r.metrics.drift_across_m).c_str() : "-",
+                      ok ? format_length(r.metrics.drift_xy_m).c_str() : "-", fell_text(r.metrics).c_str());
+        t << line;
+      }
   }
   for (const std::string& e : c.engines)
     for (ControlMode mode : CompareRuns::kModes) {
@@ -334,7 +373,9 @@ std::string compare_markdown(const CompareRuns& c, const RunPlan& plan, const st
                              const std::string& text) {
   std::ostringstream md;
   md << "# hopslope compare\n\nCommand: `" << command_line << "`\n\n```\n" << text << "```\n\n";
-  md << "![x-z paths](paths.png)\n\n![drift against time](drift.png)\n\n## Engine settings\n\n";
+  md << "![x-z paths](paths.png)\n\n![drift against time](drift.png)\n\n";
+  if (runs_in_3d(c.scenario)) md << "![top view: x-y paths](top.png)\n\n";
+  md << "## Engine settings\n\n";
   for (const std::string& e : c.engines) {
     md << "### " << e << "\n\n| setting | value | note |\n|---|---|---|\n";
     for (const EngineSetting& s : plan.result(c.mode_run(e, ControlMode::none)).settings)
