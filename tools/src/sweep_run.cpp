@@ -335,6 +335,8 @@ std::string csv_text(const Manifest& m, const std::vector<Row>& rows) {
   for (const char* c : kCsvColumns) put(c);
   put("abs_drift_m");
   put("compensator_could_act");
+  put("drift_across_m");
+  put("drift_xy_m");
   out.push_back('\n');
   for (const Row& r : rows) {
     out.append(std::to_string(r.c->index));
@@ -344,9 +346,14 @@ std::string csv_text(const Manifest& m, const std::vector<Row>& rows) {
       if (std::strcmp(c, "status") == 0 && r.result.is_null()) put("missing");
       else put(field(get(r.result, c)));
     }
+    // |drift|: the horizontal (x-y) distance; for a planar case that is |drift_m|, bit for bit.
     const json d = get(r.result, "drift_m");
-    put(d.is_number() ? format_double(std::abs(d.get<double>())) : std::string());
+    const json dxy = get(r.result, "drift_xy_m");
+    put(dxy.is_number() ? format_double(dxy.get<double>())
+                        : (d.is_number() ? format_double(std::abs(d.get<double>())) : std::string()));
     put(field(get(get(r.result, "compensator"), "could_act")));
+    put(field(get(r.result, "drift_across_m")));
+    put(field(get(r.result, "drift_xy_m")));
     out.push_back('\n');
   }
   return out;
@@ -392,7 +399,7 @@ std::string report_md(const Manifest& m, const std::vector<Row>& rows) {
     const std::string s = status_of(r.result);
     if (s == "held") {
       ++a.held;
-      a.held_drift.push_back(std::abs(r.result.value("drift_m", 0.0)));
+      a.held_drift.push_back(r.result.contains("drift_xy_m") && r.result["drift_xy_m"].is_number() ? r.result["drift_xy_m"].get<double>() : std::abs(r.result.value("drift_m", 0.0)));
     } else if (s == "fell") {
       ++a.fell;
     } else if (s == "missing") {

@@ -19,9 +19,10 @@ namespace hopslope {
 std::string core_model_key(const Scenario& sc);
 
 // Whether a scenario can be a lane at all: not with friction that varies per touchdown
-// (mu_sigma > 0), which changes a lane's own CoreModel during the run; such cases run
-// one at a time through the core engine.
-inline bool core_lane_capable(const Scenario& sc) { return sc.ground.mu_sigma == 0.0; }
+// (mu_sigma > 0), which changes a lane's own CoreModel during the run, and not a run in
+// space (runs_in_3d(): the batch kernel is the planar one); such cases run one at a time
+// through the core engine.
+inline bool core_lane_capable(const Scenario& sc) { return sc.ground.mu_sigma == 0.0 && !runs_in_3d(sc); }
 
 // Runs every scenario on the core model, one lane each, on the calling thread. All
 // scenarios must have the same core_model_key() (ParamError otherwise). `stop`: as in
