@@ -25,9 +25,39 @@ void engine_run(benchmark::State& state, const EngineCase& c) {
   set_rate_counters(state, taken, sc.sim.dt_s);
 }
 
+// The price of the third dimension on each engine: slope30 with both steps through its
+// planar scene, the same planar scenario through its 3-D scene (scene_3d = 1) and
+// slope30_3d (the lean at 45 deg, motion in space).
+void scene_run(benchmark::State& state, const Scenario& sc, const std::string& engine) {
+  EngineCase c;
+  c.engine = engine;
+  c.control = ControlMode::both;
+  double taken = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    EngineCaseRun run(sc, c);
+    state.ResumeTiming();
+    taken += static_cast<double>(run.run());
+  }
+  set_rate_counters(state, taken, sc.sim.dt_s);
+}
+
 }  // namespace
 
 void register_engine_benchmarks() {
+  for (const EngineInfo& info : engine_registry()) {
+    Scenario planar = slope30();
+    Scenario space = planar;
+    space.sim.scene_3d = 1.0;
+    Scenario lean = planar;
+    lean.initial.tilt_azimuth_deg = 45.0;
+    for (const auto& [label, sc] : {std::pair{"planar", planar}, std::pair{"scene_3d", space}, std::pair{"slope30_3d", lean}}) {
+      const std::string name = std::string("scene/") + info.name + "/" + label + "/both";
+      benchmark::RegisterBenchmark(name.c_str(), scene_run, sc, std::string(info.name))
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(0.2);
+    }
+  }
   std::vector<std::string> engines;
   for (const EngineInfo& info : engine_registry()) engines.emplace_back(info.name);
   for (const EngineCase& c : engine_cases(engines)) {
