@@ -37,12 +37,15 @@ std::string fell_text(const RunMetrics& m) { return m.fell ? "yes @" + fixed(m.f
 // A run that did not end healthy: "diverged @1.234s" (the drift columns show this instead
 // of a number).
 std::string status_cell(const RunResult& r) { return std::string(to_string(r.status)) + " @" + fixed(r.status_time_s, 3) + "s"; }
+// The drift a table shows: along x for a planar run (signed), the horizontal x-y distance
+// for a run in space (whose components are listed apart).
+double table_drift(const RunResult& r) { return runs_in_3d(r.scenario) ? r.metrics.drift_xy_m : r.metrics.drift_m; }
 std::string drift_cell(const RunResult& r) {
-  return r.status == RunStatus::ok ? format_length(r.metrics.drift_m) : status_cell(r);
+  return r.status == RunStatus::ok ? format_length(table_drift(r)) : status_cell(r);
 }
 std::string pct_cell(const RunResult& r, const RunResult& base) {
   if (r.status != RunStatus::ok || base.status != RunStatus::ok) return "n/a";
-  return pct(r.metrics.drift_m, base.metrics.drift_m);
+  return pct(table_drift(r), table_drift(base));
 }
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -284,8 +287,8 @@ std::string compare_text(const CompareRuns& c, const RunPlan& plan) {
                 "drift", "vs none", "hops", "fell", "foot slip", "peak pen", "peak F", "peak couple", "steps/s",
                 "max|drift|");
   if (space) {
-    t << "  in space: drift = along the fall line (heading " << format_double(sc.ground.slope_heading_deg)
-      << " deg); across and x-y below the table\n";
+    t << "  in space: drift = the body's horizontal (x-y) distance from its start; along and across the fall line "
+         "(heading " << format_double(sc.ground.slope_heading_deg) << " deg) below the table\n";
   }
   t << line;
   for (const std::string& e : c.engines) {
