@@ -223,7 +223,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   add_common(run_cmd, run.common, true, false);
   run_cmd->footer(
       "With --out DIR: DIR/run.json (the JSON of --json), DIR/trajectory.csv (every <decimation>-th sample; "
-      "--set decimation=N), DIR/paths.png (x-z paths) and DIR/drift.png (drift against time).");
+      "--set decimation=N), DIR/paths.png (x-z paths) and DIR/drift.png (drift against time); for a run in space "
+      "also DIR/top.png (x-y paths seen from above).");
 
   cli::PaperArgs paper;
   CLI::App* paper_cmd = app.add_subcommand(
@@ -248,7 +249,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   add_common(compare_cmd, compare.common);
   compare_cmd->footer(
       "With --out DIR: runs.json, summary.csv, report.md, traj_<engine>_<mode>.csv, paths.png (x-z paths per engine "
-      "and mode, like the paper's Figs. 2-4) and drift.png (drift against time, all engines).");
+      "and mode, like the paper's Figs. 2-4) and drift.png (drift against time, all engines); for a scenario in space "
+      "(slope30_3d, cross_slope, or slope_heading_deg / tilt_azimuth_deg / scene_3d set) also top.png (x-y paths).");
 
   cli::BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand(
@@ -285,7 +287,9 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   cli::CommonArgs params_args;
   add_plugin_option(params_cmd, params_args);
   cli::CommonArgs engines_args;
-  CLI::App* engines_cmd = app.add_subcommand("engines", "list the engines built into this binary (and those of --plugin)");
+  CLI::App* engines_cmd = app.add_subcommand(
+      "engines", "list the engines built into this binary (and those of --plugin): name, '3-D' or 'planar' (whether it "
+                 "has a 3-D scene), description");
   add_plugin_option(engines_cmd, engines_args);
   const auto sweep_cli = hopslope::sweep::add_sweep_command(app);
 

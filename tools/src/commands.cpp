@@ -329,7 +329,10 @@ int cmd_engines(const CommonArgs& c) {
   char line[512];
   for (const EngineInfo& e : es.engines()) {
     const std::string& from = es.origin(e.name);
-    std::snprintf(line, sizeof line, "%-8s %s%s\n", e.name, e.description, from.empty() ? "" : (" [plugin " + from + "]").c_str());
+    // The second column: whether the engine has a 3-D scene (capability three_d; "planar":
+    // it runs only scenarios in the x-z plane).
+    std::snprintf(line, sizeof line, "%-8s %-6s %s%s\n", e.name, e.capabilities.three_d ? "3-D" : "planar", e.description,
+                  from.empty() ? "" : (" [plugin " + from + "]").c_str());
     std::cout << line;
   }
   return 0;
