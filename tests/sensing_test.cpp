@@ -85,6 +85,30 @@ TEST(Sensing, NoiseHasTheRequestedSigmaOnEveryQuantity) {
   EXPECT_NEAR(cross / 20000 / (def.pos_noise_m * def.pos_noise_m), 0.0, 0.05);
 }
 
+TEST(Sensing, LateralNoiseOnlyInSpaceAndTheSagittalDrawsUnchanged) {
+  SensingDef def;
+  def.pos_noise_m = 2e-3;
+  def.vel_noise_m_s = 0.05;
+  def.seed = 5;
+  SensingLayer planar(def, kDt, false);
+  SensingLayer space(def, kDt, true);
+  Stats by, fvy;
+  for (int n = 0; n < kN; ++n) {
+    const Observation t = truth_at(n);
+    const Observation a = planar.sense(n, t);
+    const Observation b = space.sense(n, t);
+    // A planar run's y stays exactly as it was (0); x and z get the same draws either way.
+    ASSERT_EQ(y_of(a.state.body_pos_m), y_of(t.state.body_pos_m));
+    ASSERT_EQ(y_of(a.state.foot_vel_m_s), y_of(t.state.foot_vel_m_s));
+    ASSERT_EQ(x_of(a.state.body_pos_m), x_of(b.state.body_pos_m));
+    ASSERT_EQ(z_of(a.state.foot_vel_m_s), z_of(b.state.foot_vel_m_s));
+    by.add(y_of(b.state.body_pos_m) - y_of(t.state.body_pos_m));
+    fvy.add(y_of(b.state.foot_vel_m_s) - y_of(t.state.foot_vel_m_s));
+  }
+  EXPECT_NEAR(by.sigma() / def.pos_noise_m, 1.0, 0.01);
+  EXPECT_NEAR(fvy.sigma() / def.vel_noise_m_s, 1.0, 0.01);
+}
+
 TEST(Sensing, LegAngleAndRateNoiseActOnTheLegOnly) {
   SensingDef def;
   def.leg_angle_noise_deg = 0.5;

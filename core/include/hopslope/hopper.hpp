@@ -66,10 +66,10 @@ struct Slope {
     return planar() ? y_of(v) : -x_of(v) * std::sin(heading_rad) + y_of(v) * std::cos(heading_rad);
   }
   // The horizontal vector with those components.
-  Vec3 from_h(double along, double across, double z) const {
-    if (planar()) return Vec3{along, across, z};
+  Vec3 from_h(double a, double c, double z) const {
+    if (planar()) return Vec3{a, c, z};
     const double ch = std::cos(heading_rad), sh = std::sin(heading_rad);
-    return Vec3{along * ch - across * sh, along * sh + across * ch, z};
+    return Vec3{a * ch - c * sh, a * sh + c * ch, z};
   }
 };
 
