@@ -89,6 +89,55 @@ TEST(TouchdownFriction, NewPairOnlyWhenAStanceEnds) {
   EXPECT_FALSE(f.after_sample(false, 1.0));
 }
 
+TEST(FrictionPatches, PatchDrawIsAFunctionOfSeedAndPatch) {
+  Scenario sc = base();
+  sc.ground.mu_static = 1.0;
+  sc.ground.mu_kinetic = 0.7;
+  sc.ground.mu_sigma = 0.25;
+  sc.ground.mu_patch_m = 0.1;
+  const int n = 100000;
+  double sum = 0, sum2 = 0;
+  int same_as_touchdown = 0;
+  for (int j = -n / 2; j < n / 2; ++j) {  // negative patches too: their own counters
+    const FrictionPair p = patch_friction(sc.ground, 3, j);
+    ASSERT_NEAR(p.mu_kinetic, 0.7 * p.mu_static, 1e-12);
+    sum += p.mu_static;
+    sum2 += p.mu_static * p.mu_static;
+    if (p.mu_static == touchdown_friction(sc.ground, 3, j).mu_static) ++same_as_touchdown;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 1.0, 4 * 0.25 / std::sqrt(n));
+  EXPECT_NEAR(sd, 0.25, 0.01 * 0.25);
+  EXPECT_EQ(same_as_touchdown, 0);  // a stream of its own, not the per-touchdown one
+  EXPECT_NE(patch_friction(sc.ground, 3, -1).mu_static, patch_friction(sc.ground, 3, 1).mu_static);
+  EXPECT_EQ(patch_index(0.25, 0.1, 7), 2);
+  EXPECT_EQ(patch_index(-0.05, 0.1, 7), -1);
+  EXPECT_EQ(patch_index(std::nan(""), 0.1, 7), 7);
+}
+
+TEST(FrictionPatches, PairFollowsTheFootsPatchNotTheTouchdowns) {
+  Scenario sc = base();
+  sc.ground.mu_sigma = kSigma;
+  sc.ground.mu_patch_m = 0.1;
+  TouchdownFriction f(sc.ground, 11, 0.25);
+  ASSERT_TRUE(f.patches());
+  EXPECT_EQ(f.patch(), 2);
+  EXPECT_EQ(f.current().mu_static, patch_friction(sc.ground, 11, 2).mu_static);
+  EXPECT_FALSE(f.after_sample(false, 0.5, 0.21));  // the same patch: nothing to put in
+  EXPECT_FALSE(f.after_sample(true, 0.0, 0.2));
+  EXPECT_TRUE(f.after_sample(true, 0.0, 0.1999));  // slid across the border in stance
+  EXPECT_EQ(f.patch(), 1);
+  EXPECT_EQ(f.current().mu_static, patch_friction(sc.ground, 11, 1).mu_static);
+  EXPECT_FALSE(f.after_sample(false, 1.0, 0.15));  // a stance ended: the patch stays
+  EXPECT_EQ(f.touchdown(), 1);
+  EXPECT_EQ(f.current().mu_static, patch_friction(sc.ground, 11, 1).mu_static);
+  // mu_patch_m without a spread changes nothing.
+  sc.ground.mu_sigma = 0.0;
+  TouchdownFriction off(sc.ground, 11, 0.25);
+  EXPECT_FALSE(off.active());
+  EXPECT_FALSE(off.after_sample(true, 0.0, 0.05));
+}
+
 // The first seed whose touchdown-0 and touchdown-1 draws satisfy `want`.
 template <class Want>
 std::uint64_t find_seed(const GroundDef& g, Want want) {
@@ -206,6 +255,118 @@ TEST_P(PerEngine, SnapshotKeepsTheTouchdownCount) {
   const Observation oa = a->observe(), ob = b->observe();
   EXPECT_EQ(x_of(oa.state.foot_pos_m), x_of(ob.state.foot_pos_m));
   EXPECT_EQ(z_of(oa.state.body_pos_m), z_of(ob.state.body_pos_m));
+}
+
+// Friction patches, per engine. The foot's along-slope coordinate at its first touchdown
+// (falling vertically from foot_x) is s = x / cos phi + r tan phi; this puts it mid-patch j.
+double foot_x_mid_patch(const Scenario& sc, long long j) {
+  const double phi = sc.ground.slope_deg * 3.14159265358979323846 / 180.0;
+  return std::cos(phi) * ((static_cast<double>(j) + 0.5) * sc.ground.mu_patch_m - sc.hopper.foot_radius_m * std::tan(phi));
+}
+
+// One patch for the whole run (a huge mu_patch_m): the run is, bit for bit, the run with a
+// uniform friction equal to that patch's draw, through every stance of 0.4 s.
+TEST_P(PerEngine, OnePatchIsUniformFrictionAtItsDraw) {
+  Scenario a = base();
+  a.ground.mu_sigma = kSigma;
+  a.ground.mu_patch_m = 1000.0;
+  a.initial.foot_x_m = foot_x_mid_patch(a, 0);  // 500 m from either border
+  a.sim.duration_s = 0.4;
+  a.sensing.seed = 5;
+  const FrictionPair p0 = patch_friction(a.ground, 5, 0);
+  ASSERT_NE(p0.mu_static, a.ground.mu_static);
+  Scenario b = a;
+  b.ground.mu_sigma = 0.0;
+  b.ground.mu_static = p0.mu_static;
+  b.ground.mu_kinetic = p0.mu_kinetic;
+  const ModelPtr ma = make_model(a), mb = make_model(b);
+  auto ea = create_engine(GetParam(), ma), eb = create_engine(GetParam(), mb);
+  int stances = 0;
+  bool was = false;
+  for (long long n = 0; n < ma->samples(); ++n) {
+    ea->step(Actuation{});
+    eb->step(Actuation{});
+    const Observation oa = ea->observe(), ob = eb->observe();
+    ASSERT_EQ(x_of(oa.state.foot_pos_m), x_of(ob.state.foot_pos_m)) << "sample " << n;
+    ASSERT_EQ(z_of(oa.state.body_pos_m), z_of(ob.state.body_pos_m)) << "sample " << n;
+    ASSERT_EQ(oa.phase, ob.phase) << "sample " << n;
+    const bool st = oa.phase == ContactPhase::stance;
+    if (st && !was) ++stances;
+    was = st;
+  }
+  EXPECT_GE(stances, 1);
+}
+
+// Two touchdowns on two patches hop on their patches' own coefficients: with one seed,
+// a foot that lands mid-patch ja (a draw >= tan phi + 0.1) sticks and one that lands
+// mid-patch jb (a draw <= tan phi - 0.1) slides. A lookup that ignored where the foot is
+// (one patch for every position, or the per-touchdown draw) gives both the same outcome.
+TEST_P(PerEngine, EachPatchSticksOrSlidesByItsOwnDraw) {
+  Scenario sc = base();
+  sc.ground.mu_sigma = kSigma;
+  sc.ground.mu_patch_m = 0.2;
+  sc.sim.duration_s = 0.3;
+  const double th = sc.ground.mu_static;  // tan phi
+  std::uint64_t seed = 0;
+  long long ja = -1, jb = -1;
+  for (; seed < 1000 && (ja < 0 || jb < 0); ++seed) {
+    ja = jb = -1;
+    for (long long j = 2; j < 12; ++j) {
+      const double m = patch_friction(sc.ground, seed, j).mu_static;
+      if (ja < 0 && m > th + 0.1) ja = j;
+      if (jb < 0 && m < th - 0.1) jb = j;
+    }
+    if (ja >= 0 && jb >= 0) break;
+  }
+  ASSERT_TRUE(ja >= 0 && jb >= 0) << "no seed qualifies";
+  sc.sensing.seed = static_cast<double>(seed);
+  for (const auto& [j, slides] : {std::pair{ja, false}, std::pair{jb, true}}) {
+    Scenario s = sc;
+    s.initial.foot_x_m = foot_x_mid_patch(s, j);
+    const ModelPtr m = make_model(s);
+    auto e = create_engine(GetParam(), m);
+    const std::vector<double> d = stance_slides(*e, *m, 1);
+    ASSERT_EQ(d.size(), 1u) << "patch " << j << ": no stance ended (seed " << seed << ")";
+    if (slides) EXPECT_LT(d[0], -1e-3) << "patch " << j << " (seed " << seed << ")";
+    else EXPECT_LT(std::abs(d[0]), 1e-4) << "patch " << j << " (seed " << seed << ")";
+  }
+}
+
+// Seeded and deterministic: the same scenario twice is the same run bit for bit, a snapshot
+// mid-run continues it, and another seed (other patch draws) gives another run.
+TEST_P(PerEngine, PatchRunsAreSeededAndRestorable) {
+  Scenario sc = base();
+  sc.ground.mu_sigma = kSigma;
+  sc.ground.mu_patch_m = 0.002;  // the foot slides across several patches
+  sc.ground.mu_static = 0.5;     // below tan 30: it slides
+  sc.ground.mu_kinetic = 0.4;
+  sc.sim.duration_s = 0.3;
+  sc.sensing.seed = 4;
+  const ModelPtr m = make_model(sc);
+  auto a = create_engine(GetParam(), m), b = create_engine(GetParam(), m);
+  const long long half = m->samples() * 2 / 3;  // in the slide
+  for (long long n = 0; n < half; ++n) {
+    a->step(Actuation{});
+    b->step(Actuation{});
+  }
+  const EngineSnapshot snap = a->save();
+  auto c = create_engine(GetParam(), m);
+  c->restore(snap);
+  for (long long n = half; n < m->samples(); ++n) {
+    a->step(Actuation{});
+    b->step(Actuation{});
+    c->step(Actuation{});
+  }
+  const Observation oa = a->observe(), ob = b->observe(), oc = c->observe();
+  EXPECT_EQ(x_of(oa.state.foot_pos_m), x_of(ob.state.foot_pos_m));
+  EXPECT_EQ(x_of(oa.state.foot_pos_m), x_of(oc.state.foot_pos_m));
+  EXPECT_EQ(z_of(oa.state.body_pos_m), z_of(oc.state.body_pos_m));
+  Scenario other = sc;
+  other.sensing.seed = 5;
+  const ModelPtr mo = make_model(other);
+  auto o = create_engine(GetParam(), mo);
+  for (long long n = 0; n < mo->samples(); ++n) o->step(Actuation{});
+  EXPECT_NE(x_of(o->observe().state.foot_pos_m), x_of(oa.state.foot_pos_m));
 }
 
 std::vector<std::string> engine_names() {

@@ -32,6 +32,7 @@ const std::vector<Row>& rows() {
       {{"mu_kinetic", "1", "kinetic friction coefficient, <= mu_static"}, HOPSLOPE_FIELD(ground.mu_kinetic)},
       {{"restitution", "1", "coefficient of restitution e in [0, 1] (core: 0 only)"}, HOPSLOPE_FIELD(ground.restitution)},
       {{"mu_sigma", "1", "friction spread: sigma of each touchdown's mu_static draw (mu_kinetic scaled alike), from seed and the touchdown count (0 = uniform)"}, HOPSLOPE_FIELD(ground.mu_sigma)},
+      {{"mu_patch_m", "m", "friction patches: > 0 draws mu_sigma per patch of this length along the slope (patch floor(s / mu_patch_m), s the foot's along-slope coordinate) instead of per touchdown (0 = per touchdown)"}, HOPSLOPE_FIELD(ground.mu_patch_m)},
       {{"drop_height_m", "m", "initial foot centre height above the surface point beneath it"}, HOPSLOPE_FIELD(initial.drop_height_m)},
       {{"tilt_deg", "deg", "initial leg tilt alpha0 from vertical, + = body uphill"}, HOPSLOPE_FIELD(initial.tilt_deg)},
       {{"tilt_azimuth_deg", "deg", "heading of the initial lean (body from foot), from +x toward +y; 0 = sagittal"}, HOPSLOPE_FIELD(initial.tilt_azimuth_deg)},
@@ -59,6 +60,9 @@ const std::vector<Row>& rows() {
       {{"assumed_body_mass_kg", "kg", "compensator's belief: body mass it assumes (0 = body_mass_kg)"}, HOPSLOPE_FIELD(control.assumed_body_mass_kg)},
       {{"assumed_foot_mass_kg", "kg", "compensator's belief: foot mass it assumes (0 = foot_mass_kg)"}, HOPSLOPE_FIELD(control.assumed_foot_mass_kg)},
       {{"assumed_spring_k_N_per_m", "N/m", "compensator's belief: leg stiffness it assumes (0 = spring_k_N_per_m)"}, HOPSLOPE_FIELD(control.assumed_spring_k_N_per_m)},
+      {{"slope_estimator", "-", "1: the compensator estimates the slope from its footholds (a line through the stances' foot centres), starting from its believed slope; 0 = off"}, HOPSLOPE_FIELD(control.slope_estimator)},
+      {{"slope_prior_sigma_deg", "deg", "slope estimator: sd of its starting belief (the believed slope), in (0, 90]"}, HOPSLOPE_FIELD(control.slope_prior_sigma_deg)},
+      {{"foothold_sigma_m", "m", "slope estimator: sd it assumes of one foothold's height about the slope line, in [1e-9, 1]"}, HOPSLOPE_FIELD(control.foothold_sigma_m)},
       {{"impact_model", "-", "A(phi), B(phi) from: sticking (eq. 4, default) | normal (eq. 10)"}, nullptr},
       {{"sense_pos_noise_m", "m", "sensing: noise sigma on each axis of the observed body and foot positions"}, HOPSLOPE_FIELD(sensing.pos_noise_m)},
       {{"sense_vel_noise_m_s", "m/s", "sensing: noise sigma on each axis of the observed body and foot velocities"}, HOPSLOPE_FIELD(sensing.vel_noise_m_s)},
@@ -250,6 +254,10 @@ void validate(const Scenario& s) {
     throw ParamError("mu_kinetic", "must not exceed mu_static (" + format_double(g.mu_kinetic) + " > " + format_double(g.mu_static) + ")");
   require_non_negative("mu_sigma", g.mu_sigma);
   require_range("mu_sigma", g.mu_sigma, 0.0, 10.0, "");
+  require_non_negative("mu_patch_m", g.mu_patch_m);
+  require_range("mu_patch_m", g.mu_patch_m, 0.0, 1e6, "m");
+  if (g.mu_patch_m > 0.0 && g.mu_patch_m < 1e-6)
+    throw ParamError("mu_patch_m", "must be 0 (off) or at least 1e-6 m (got " + format_double(g.mu_patch_m) + ")");
   require_non_negative("restitution", g.restitution);
   if (g.restitution > 1.0) throw ParamError("restitution", "must be in [0, 1] (got " + format_double(g.restitution) + ")");
   require_finite("drop_height_m", s.initial.drop_height_m);
@@ -302,6 +310,13 @@ void validate(const Scenario& s) {
   require_range("assumed_slope_error_deg", c.assumed_slope_error_deg, -89.0, 89.0, "deg");
   if (std::abs(g.slope_deg + c.assumed_slope_error_deg) >= 90.0)
     throw ParamError("assumed_slope_error_deg", "the believed slope slope_deg + this must be in (-90, 90) degrees");
+  require_finite("slope_estimator", c.slope_estimator);
+  if (c.slope_estimator != 0.0 && c.slope_estimator != 1.0)
+    throw ParamError("slope_estimator", "must be 0 (off) or 1 (on) (got " + format_double(c.slope_estimator) + ")");
+  require_positive("slope_prior_sigma_deg", c.slope_prior_sigma_deg);
+  require_range("slope_prior_sigma_deg", c.slope_prior_sigma_deg, 0.0, 90.0, "deg");
+  require_positive("foothold_sigma_m", c.foothold_sigma_m);
+  require_range("foothold_sigma_m", c.foothold_sigma_m, 1e-9, 1.0, "m");
   for (const auto& [key, v] : {std::pair<const char*, double>{"assumed_body_mass_kg", c.assumed_body_mass_kg},
                                std::pair<const char*, double>{"assumed_foot_mass_kg", c.assumed_foot_mass_kg}}) {
     if (v != 0.0) require_range(key, v, 1e-4, 1e3, "kg (or 0: the world's)");

@@ -18,7 +18,7 @@ class CoreEngine final : public Engine {
   explicit CoreEngine(const Model& m)
       : model_(make_core_model(m)),
         state_(make_core_state(m)),
-        friction_(m.ground(), m.scenario().sensing.seed),
+        friction_(m.ground(), m.scenario().sensing.seed, m.slope().tangent.dot(m.start().foot_pos_m)),
         three_d_(m.three_d()) {
     const EngineOptions no_options("core", {}, m);  // core has no settings: any "core.*" key is refused
     if (friction_.active()) use(friction_.current());
@@ -27,7 +27,8 @@ class CoreEngine final : public Engine {
   std::string_view name() const override { return "core"; }
 
   // With mu_sigma > 0 the next touchdown's pair goes into the CoreModel's mu_static and
-  // mu_kinetic (all the kernel reads) when a stance ends.
+  // mu_kinetic (all the kernel reads) when a stance ends; with patches (mu_patch_m > 0),
+  // when the foot enters another patch.
   // A run in space takes the 3-D core's sample (core3d.hpp), a planar one the planar
   // kernel's; on a planar scenario the two give the same bits.
   void step(const Actuation& act) override {
@@ -35,7 +36,8 @@ class CoreEngine final : public Engine {
     else core_step(model_, state_, act);
     if (friction_.active() &&
         friction_.after_sample(state_.phase == ContactPhase::stance,
-                               model_.slope.clearance(state_.s.foot_pos_m, model_.hopper.foot_radius_m)))
+                               model_.slope.clearance(state_.s.foot_pos_m, model_.hopper.foot_radius_m),
+                               model_.slope.tangent.dot(state_.s.foot_pos_m)))
       use(friction_.current());
   }
 
@@ -73,7 +75,7 @@ class CoreEngine final : public Engine {
     state_.normal_force_N = r.header().foot_normal_N;
     state_.time_s = snap.time_s;
     if (friction_.active()) {
-      friction_.restore(static_cast<long long>(touchdown), in_stance != 0.0);
+      friction_.restore(static_cast<long long>(touchdown), in_stance != 0.0, model_.slope.tangent.dot(s.foot_pos_m));
       use(friction_.current());
     }
   }
@@ -85,7 +87,10 @@ class CoreEngine final : public Engine {
                                    {"core.impact", "plastic (paper eq. 4: a_f = -v_f/dt)", "restitution must be 0"},
                                    {"core.friction", "Coulomb, mu_static to hold, mu_kinetic to slide", "docs/definition.md section 3"},
                                    {"core.contact", "unilateral: liftoff when N = -n.F <= 0; no position correction", ""}};
-    if (friction_.active())
+    if (friction_.patches())
+      out.push_back({"core.mu_per_patch", "mu_static_j, mu_kinetic_j",
+                     "mu_sigma > 0, mu_patch_m > 0: patch j's pair (docs/realism.md), j = floor(s / mu_patch_m) of the foot's along-slope coordinate s after every sample"});
+    else if (friction_.active())
       out.push_back({"core.mu_per_touchdown", "mu_static_k, mu_kinetic_k",
                      "mu_sigma > 0: each touchdown k's pair is drawn (docs/realism.md), put in when the foot is 1 mm clear after the stance before it"});
     return out;

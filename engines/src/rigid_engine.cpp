@@ -9,7 +9,7 @@ RigidEngine::RigidEngine(std::string_view name, ModelPtr model, std::span<const 
     : name_(name),
       model_(std::move(model)),
       options_(name, options, *model_),
-      friction_(model_->ground(), model_->scenario().sensing.seed),
+      friction_(model_->ground(), model_->scenario().sensing.seed, model_->slope().tangent.dot(model_->start().foot_pos_m)),
       kinetic_(options_.flag(kUseKineticMu.key)),
       mu_(kinetic_ ? friction_.current().mu_kinetic : friction_.current().mu_static) {}
 
@@ -19,9 +19,10 @@ void RigidEngine::step(const Actuation& act) {
   if (!advance(f)) return;
   ++sample_;
   time_s_ = static_cast<double>(sample_) * model_->dt_s();
-  if (friction_.active() &&
-      friction_.after_sample(foot_normal_N_ > 0.0,
-                             model_->slope().clearance(read_state().foot_pos_m, model_->hopper().foot_radius_m))) {
+  if (!friction_.active()) return;
+  const Vec3 foot = read_state().foot_pos_m;
+  if (friction_.after_sample(foot_normal_N_ > 0.0, model_->slope().clearance(foot, model_->hopper().foot_radius_m),
+                             model_->slope().tangent.dot(foot))) {
     mu_ = kinetic_ ? friction_.current().mu_kinetic : friction_.current().mu_static;
     set_mu(mu_);
   }
@@ -61,7 +62,7 @@ void RigidEngine::restore(const EngineSnapshot& snap) {
   foot_normal_N_ = r.header().foot_normal_N;
   body_touched_ = r.header().body_touched;
   if (friction_.active()) {
-    friction_.restore(static_cast<long long>(touchdown), in_stance != 0.0);
+    friction_.restore(static_cast<long long>(touchdown), in_stance != 0.0, model_->slope().tangent.dot(read_state().foot_pos_m));
     mu_ = kinetic_ ? friction_.current().mu_kinetic : friction_.current().mu_static;
     set_mu(mu_);
   }
@@ -70,7 +71,11 @@ void RigidEngine::restore(const EngineSnapshot& snap) {
 std::vector<EngineSetting> RigidEngine::settings() const {
   std::vector<EngineSetting> out = facts();
   for (EngineSetting& s : options_.settings()) out.push_back(std::move(s));
-  if (friction_.active())
+  if (friction_.patches())
+    out.push_back({std::string(name_) + ".mu_per_patch", kinetic_ ? "mu_kinetic_j" : "mu_static_j",
+                   "mu_sigma > 0, mu_patch_m > 0: the Coulomb mu above is replaced by patch j's draw (docs/realism.md), "
+                   "j = floor(s / mu_patch_m) of the foot's along-slope coordinate s after every sample"});
+  else if (friction_.active())
     out.push_back({std::string(name_) + ".mu_per_touchdown", kinetic_ ? "mu_kinetic_k" : "mu_static_k",
                    "mu_sigma > 0: the Coulomb mu above is replaced at every touchdown k by this draw "
                    "(docs/realism.md), put in when the foot is 1 mm clear after the stance before it"});

@@ -45,6 +45,12 @@ struct GroundDef {
   // max(0, mu_static + mu_sigma z_k), its mu_kinetic mu_kinetic times the same ratio, with
   // z_k ~ N(0, 1) drawn from the sensing seed and k. 0: the same friction everywhere.
   double mu_sigma = 0.0;
+  // Friction patches along the slope (docs/realism.md): with this > 0 the draw above is
+  // not per touchdown but per patch: the slope is cut, along its uphill direction, into
+  // patches of this length (m), patch j = floor(s / mu_patch_m) with s the foot centre's
+  // along-slope coordinate, and patch j hops on max(0, mu_static + mu_sigma z_j), z_j
+  // from the seed and j. 0 (default): per touchdown.
+  double mu_patch_m = 0.0;
 };
 
 struct InitialDef {
@@ -103,6 +109,13 @@ struct ControlDef {
   double assumed_body_mass_kg = 0.0;     // 0: body_mass_kg
   double assumed_foot_mass_kg = 0.0;     // 0: foot_mass_kg
   double assumed_spring_k_N_per_m = 0.0; // 0: spring_k_N_per_m
+  // The slope estimator (slope_estimator.hpp, docs/realism.md): 1 = the compensator infers
+  // phi from its footholds, starting from the believed slope above with sd
+  // slope_prior_sigma_deg, each foothold's height taken with sd foothold_sigma_m. 0 (default):
+  // it keeps the believed slope.
+  double slope_estimator = 0.0;
+  double slope_prior_sigma_deg = 30.0;
+  double foothold_sigma_m = 1e-4;
 };
 
 // The sensing and actuation layer between engine and compensator (docs/realism.md).

@@ -53,8 +53,10 @@ class RigidEngine : public Engine {
   virtual std::vector<EngineSetting> facts() const = 0;
   // Friction that varies per touchdown (mu_sigma > 0): called between samples, after the
   // sample whose contact ended a stance (and after a restore), with the one Coulomb
-  // coefficient of the next touchdown; the adapter puts it into its library so that the
-  // next sample's contacts use it. Never called with mu_sigma 0. Must not allocate.
+  // coefficient of the next touchdown (with patches, mu_patch_m > 0: after any sample whose
+  // foot has entered another patch, stance or flight, with that patch's); the adapter puts
+  // it into its library so that the next sample's contacts use it. Never called with
+  // mu_sigma 0. Must not allocate.
   virtual void set_mu(double mu) = 0;
 
   void set_contact(double foot_normal_N, bool body_touched) {

@@ -30,7 +30,8 @@ enum class NoiseStream : std::uint64_t {
   friction,  // per touchdown, not per sample (touchdown_friction.hpp)
   // The lateral components, drawn only for a run in space (so a planar run's streams are
   // those above alone, whatever the build).
-  body_y, foot_y, body_vy, foot_vy
+  body_y, foot_y, body_vy, foot_vy,
+  friction_patch  // per friction patch along the slope, keyed by the patch index
 };
 
 class SensingLayer {
