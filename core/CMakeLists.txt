@@ -7,6 +7,7 @@ add_library(hopslope_core
   src/core_batch.cpp
   src/core3d.cpp
   src/compensator.cpp
+  src/slope_estimator.cpp
   src/hop_cycle.cpp
 )
 target_include_directories(hopslope_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

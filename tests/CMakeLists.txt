@@ -11,6 +11,7 @@ add_executable(core_tests
   determinism_test.cpp
   sensing_test.cpp
   touchdown_friction_test.cpp
+  slope_estimator_test.cpp
   allocation_test.cpp
   alloc_counter.cpp
 )

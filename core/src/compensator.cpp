@@ -93,6 +93,7 @@ Compensator::Compensator(ModelPtr model)
       def_(model_->control()),
       hopper_(model_->believed_hopper()),  // what the robot believes, not the world
       slope_(model_->believed_slope()),
+      estimate_slope_(def_.slope_estimator != 0.0),
       gravity_m_s2_(model_->gravity_m_s2()),
       restitution_(model_->ground().restitution),
       control_period_s_(def_.rate_hz > 0.0 ? 1.0 / def_.rate_hz : 0.0),
@@ -101,6 +102,11 @@ Compensator::Compensator(ModelPtr model)
   // Half a period of the body on the pinned spring: the stance time of an ideal hop,
   // used until the first stance has been measured.
   predicted_stance_s_ = std::numbers::pi * std::sqrt(hopper_.body_mass_kg / std::max(hopper_.spring_k_N_per_m, 1e-12));
+  tele_.slope_rad = slope_.phi_rad;
+  if (estimate_slope_) {
+    estimator_ = SlopeEstimator({slope_.phi_rad, deg_to_rad(def_.slope_prior_sigma_deg), def_.foothold_sigma_m, slope_.heading_rad});
+    tele_.slope_sigma_rad = estimator_.sigma_rad();
+  }
 }
 
 Actuation Compensator::update(const Observation& obs) {
@@ -122,7 +128,18 @@ Actuation Compensator::control_tick(const Observation& obs) {
   // eq. (11) and its servo go on as if the foot had not touched.
   const bool first = !started_;
   started_ = true;
-  switch (cycle_.update(obs)) {
+  const HopEvent event = cycle_.update(obs);
+  // The estimator sees the same observations and events; a new estimate (at a liftoff)
+  // is in place before that liftoff's flight is planned.
+  if (estimate_slope_) {
+    if (estimator_.update(obs, event, cycle_.in_contact())) {
+      slope_ = Slope::from_degrees(rad_to_deg(estimator_.phi_rad()), rad_to_deg(slope_.heading_rad));
+      tele_.slope_rad = slope_.phi_rad;
+      tele_.slope_sigma_rad = estimator_.sigma_rad();
+    }
+    tele_.footholds = estimator_.footholds();
+  }
+  switch (event) {
     case HopEvent::touchdown:
       touchdown_time_s_ = obs.time_s;
       window_started_ = false;

@@ -126,6 +126,11 @@ json run_json(const RunResult& r) {
                       {"last_B_per_s", finite_or_null(c.ab.b_per_s)},
                       {"last_alpha_target_across_deg", finite_or_null(rad_to_deg(c.alpha_target_across_rad))},
                       {"last_alpha0_across_deg", finite_or_null(rad_to_deg(c.alpha0_across_rad))}};
+  if (r.scenario.control.slope_estimator != 0.0) {  // only then: the default output is unchanged
+    j["compensator"]["slope_estimate_deg"] = finite_or_null(rad_to_deg(c.slope_rad));
+    j["compensator"]["slope_estimate_sigma_deg"] = finite_or_null(rad_to_deg(c.slope_sigma_rad));
+    j["compensator"]["footholds"] = c.footholds;
+  }
   j["params"] = params_json(r.scenario);
   json settings = json::object();
   for (const EngineSetting& s : r.settings) settings[s.key] = {{"value", s.value}, {"note", s.note}};
@@ -255,6 +260,10 @@ std::string run_text(const RunResult& r, const std::string& written) {
       << ", zeroed " << c.cone_zeroed_ticks << "; force-limited " << c.force_limited_ticks << " ticks\n";
     const std::string blocked = compensator_blocked_reason(c, sc.control, sc.ground.slope_deg);
     if (!blocked.empty()) o << "  compensator could not act:  " << blocked << "\n";
+    if (sc.control.slope_estimator != 0.0)
+      o << "  slope estimate              " << fixed(rad_to_deg(c.slope_rad), 3) << " deg (sd "
+        << fixed(rad_to_deg(c.slope_sigma_rad), 3) << " deg) from " << c.footholds << " footholds; world "
+        << fixed(sc.ground.slope_deg, 3) << " deg\n";
   }
   if (!written.empty()) o << "  wrote                       " << written << "\n";
   return o.str();

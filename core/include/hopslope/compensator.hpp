@@ -17,6 +17,7 @@
 #include "hopslope/hopper.hpp"
 #include "hopslope/model.hpp"
 #include "hopslope/params.hpp"
+#include "hopslope/slope_estimator.hpp"
 
 namespace hopslope {
 
@@ -67,6 +68,11 @@ struct CompensatorTelemetry {
   long long cone_scaled_ticks = 0; // ... of which the friction-cone limit scaled down (0 < k < 1)
   long long cone_zeroed_ticks = 0; // ... of which it zeroed (k = 0)
   long long force_limited_ticks = 0;  // ticks whose command was clipped to max_force_N
+  // The slope the compensator works with (the believed one; with slope_estimator, its
+  // latest estimate), its estimate's sd and the footholds it has seen (0 without it).
+  double slope_rad = 0.0;
+  double slope_sigma_rad = 0.0;
+  int footholds = 0;
 };
 
 // Whether the compensator could act as its mode asks, and why not. Derived from the
@@ -101,7 +107,11 @@ class Compensator {
   ModelPtr model_;
   const ControlDef& def_;
   const HopperDef& hopper_;
-  const Slope& slope_;
+  // The believed slope, by value: with slope_estimator it is replaced by the estimate at
+  // each liftoff (before the flight is planned), and only here.
+  Slope slope_;
+  SlopeEstimator estimator_;
+  bool estimate_slope_;
   double gravity_m_s2_;
   double restitution_;
   double control_period_s_;
