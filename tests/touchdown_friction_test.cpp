@@ -299,35 +299,45 @@ TEST_P(PerEngine, OnePatchIsUniformFrictionAtItsDraw) {
 
 // Two touchdowns on two patches hop on their patches' own coefficients: with one seed,
 // a foot that lands mid-patch ja (a draw >= tan phi + 0.1) sticks and one that lands
-// mid-patch jb (a draw <= tan phi - 0.1) slides. A lookup that ignored where the foot is
-// (one patch for every position, or the per-touchdown draw) gives both the same outcome.
+// mid-patch jb (a draw <= tan phi - 0.1) slides. The patches are 2 cm long, so the foot
+// crosses two borders on its way down (its along-slope coordinate falls by
+// (drop - r / cos phi) sin phi = 4.7 cm), and the patch it starts over is picked with a
+// draw on the other side of tan phi: an engine that kept the start's coefficient, or a
+// lookup that ignored where the foot is, fails one of the two.
 TEST_P(PerEngine, EachPatchSticksOrSlidesByItsOwnDraw) {
   Scenario sc = base();
   sc.ground.mu_sigma = kSigma;
-  sc.ground.mu_patch_m = 0.2;
+  sc.ground.mu_patch_m = 0.02;
   sc.sim.duration_s = 0.3;
   const double th = sc.ground.mu_static;  // tan phi
+  const auto start_patch = [&](long long j) {
+    Scenario s = sc;
+    s.initial.foot_x_m = foot_x_mid_patch(s, j);
+    return patch_index(make_model(s)->slope().tangent.dot(make_model(s)->start().foot_pos_m), s.ground.mu_patch_m, 0);
+  };
+  const auto sticks = [&](std::uint64_t seed, long long j) { return patch_friction(sc.ground, seed, j).mu_static > th + 0.1; };
+  const auto slides = [&](std::uint64_t seed, long long j) { return patch_friction(sc.ground, seed, j).mu_static < th - 0.1; };
   std::uint64_t seed = 0;
   long long ja = -1, jb = -1;
-  for (; seed < 1000 && (ja < 0 || jb < 0); ++seed) {
+  for (; seed < 1000; ++seed) {
     ja = jb = -1;
-    for (long long j = 2; j < 12; ++j) {
-      const double m = patch_friction(sc.ground, seed, j).mu_static;
-      if (ja < 0 && m > th + 0.1) ja = j;
-      if (jb < 0 && m < th - 0.1) jb = j;
+    for (long long j = 2; j < 40; ++j) {
+      if (start_patch(j) == j) continue;
+      if (ja < 0 && sticks(seed, j) && slides(seed, start_patch(j))) ja = j;
+      if (jb < 0 && slides(seed, j) && sticks(seed, start_patch(j))) jb = j;
     }
     if (ja >= 0 && jb >= 0) break;
   }
   ASSERT_TRUE(ja >= 0 && jb >= 0) << "no seed qualifies";
   sc.sensing.seed = static_cast<double>(seed);
-  for (const auto& [j, slides] : {std::pair{ja, false}, std::pair{jb, true}}) {
+  for (const auto& [j, slide] : {std::pair{ja, false}, std::pair{jb, true}}) {
     Scenario s = sc;
     s.initial.foot_x_m = foot_x_mid_patch(s, j);
     const ModelPtr m = make_model(s);
     auto e = create_engine(GetParam(), m);
     const std::vector<double> d = stance_slides(*e, *m, 1);
     ASSERT_EQ(d.size(), 1u) << "patch " << j << ": no stance ended (seed " << seed << ")";
-    if (slides) EXPECT_LT(d[0], -1e-3) << "patch " << j << " (seed " << seed << ")";
+    if (slide) EXPECT_LT(d[0], -1e-3) << "patch " << j << " (seed " << seed << ")";
     else EXPECT_LT(std::abs(d[0]), 1e-4) << "patch " << j << " (seed " << seed << ")";
   }
 }
