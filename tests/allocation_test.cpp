@@ -72,5 +72,27 @@ TEST(Allocation, StepLoopWithSensingLayerAllocatesNothing) {
   EXPECT_GT(steps, 1000);
 }
 
+// Friction patches (set_mu() whenever the foot enters another patch) and the slope
+// estimator (a new estimate at each liftoff) allocate nothing either, on every engine:
+// 1.2 s, through two stances, so that the estimator has produced an estimate.
+TEST(Allocation, StepLoopWithPatchesAndSlopeEstimatorAllocatesNothing) {
+  if (!testing::allocation_counting_enabled()) GTEST_SKIP() << "sanitizer build";
+  for (const EngineInfo& info : engine_registry()) {
+    Scenario sc = load_scenario("slope30");
+    apply_overrides(sc, {"control=both", "tilt_deg=3", "mu_sigma=0.01", "mu_patch_m=0.002", "seed=3",
+                         "assumed_slope_error_deg=-30", "slope_estimator=1"});
+    auto engine = create_engine(info.name, sc);
+    Compensator comp(sc);
+    MetricsAccumulator metrics(sc, engine->observe());
+    HealthMonitor health(sc, engine->observe());
+    const long long before = testing::allocation_count();
+    const long long steps = run_loop(*engine, comp, metrics, 240000, {}, nullptr, 1, &health);
+    const long long allocated = testing::allocation_count() - before;
+    EXPECT_EQ(allocated, 0) << info.name << ": " << allocated << " allocations in " << steps << " steps";
+    EXPECT_EQ(steps, 240000) << info.name;
+    EXPECT_GE(comp.telemetry().footholds, 2) << info.name;
+  }
+}
+
 }  // namespace
 }  // namespace hopslope
