@@ -30,7 +30,7 @@ check "the example installs" test -e "$prefix/lib/hopslope/plugins/libhopslope_c
 hopslope="$prefix/bin/hopslope"
 "$hopslope" conformance --engine core_plugin > "$tmp/conf.txt" 2> "$tmp/conf.err"
 check "installed hopslope: conformance --engine core_plugin exits 0" test $? -eq 0 || cat "$tmp/conf.txt" "$tmp/conf.err"
-check "installed hopslope: 14 of 14 checks passed" grep -q "^14 of 14 checks passed" "$tmp/conf.txt"
+check "installed hopslope: 17 of 17 checks passed" grep -q "^17 of 17 checks passed" "$tmp/conf.txt"
 check "loaded from the install's plugin folder" grep -q "plugin $prefix/bin/../lib/hopslope/plugins/libhopslope_core_plugin.so\|plugin .*prefix/lib/hopslope/plugins/libhopslope_core_plugin.so" "$tmp/conf.txt"
 "$hopslope" compare --engines core,core_plugin --tilts 0 --set duration_s=0.2 --out "$tmp/cmp" > "$tmp/cmp.txt" 2>&1
 check "installed hopslope: compare with the plugin exits 0" test $? -eq 0 || cat "$tmp/cmp.txt"

@@ -27,7 +27,7 @@ done
 # The example plugin passes the conformance suite, with core's tolerances, in text and JSON.
 "$bin" conformance --plugin "$good" > "$tmp/conf.txt" 2> "$tmp/conf.err"
 check "conformance of the example plugin exits 0 (got $?)" test $? -eq 0
-check "conformance prints 14 of 14" grep -q "^14 of 14 checks passed" "$tmp/conf.txt"
+check "conformance prints 17 of 17 (3 in space skipped: no 3-D scene)" grep -q "^17 of 17 checks passed" "$tmp/conf.txt"
 check "conformance prints each tolerance" grep -q "flight_com_error_m .* tolerance 1e-12 .*ok" "$tmp/conf.txt"
 check "conformance names the plugin file" grep -q "plugin .*libhopslope_core_plugin.so" "$tmp/conf.txt"
 "$bin" conformance --plugin "$good" --json > "$tmp/conf.json" 2> /dev/null
@@ -35,7 +35,7 @@ check "conformance --json exits 0" test $? -eq 0
 check "conformance --json: every check passed, each measure with its tolerance" "$py" -c "
 import json, sys
 j = json.load(open(sys.argv[1]))
-assert j['engine'] == 'core_plugin' and j['passed'] and j['checks_run'] == 14, j
+assert j['engine'] == 'core_plugin' and j['passed'] and j['checks_run'] == 17 and j['checks_skipped'] == 3, j
 for c in j['checks']:
     assert c['passed'] and not c['failures'], c
     for m in c['measures']:

@@ -271,13 +271,18 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   CLI::App* conf_cmd = app.add_subcommand(
       "conformance",
       "run the engine conformance suite (the checks the ctest tests run: free flight, flat drop, the foot on the "
-      "slope, the match with core before touchdown, save/restore, determinism, declared capabilities) on one "
+      "slope, the match with core before touchdown, save/restore, determinism, declared capabilities; in space, for "
+      "an engine with a 3-D scene: free flight, sticking in every direction, sliding at an angle to the fall line) on one "
       "engine, built in or from --plugin, with the tolerances the engine declares; exit 1 if a check fails");
   conf_cmd->add_option("--engine", conf.engine, "engine to check (default: the engine of the one --plugin)");
   conf_cmd->add_option("--check", conf.checks, "run only this check (repeatable; default: all)");
+  conf_cmd->add_option("--set", conf.common.sets,
+                       "an engine setting of the engine checked, <engine>.<key>=value (repeatable), put into every "
+                       "run of that engine; the tolerances stay those declared for its defaults");
   conf_cmd->add_flag("--json", conf.common.json, "print one JSON object on stdout instead of the table");
   add_plugin_option(conf_cmd, conf.common);
-  conf_cmd->footer("Each check prints its measures, each with its tolerance: a measure passes when |value| <= tolerance. "
+  conf_cmd->footer("Each check prints its measures, each with its tolerance: a measure passes when |value| <= tolerance; a "
+                   "check that does not apply to the engine (in space, on an engine without a 3-D scene) prints SKIP and why. "
                    "Exit status: 0 every check passed, 1 a check failed, 2 bad input (an unknown engine, a plugin "
                    "that cannot be loaded).");
 

@@ -41,11 +41,18 @@ class Recorder {
     return condition;
   }
   void fail(const std::string& why) { r_.failures.push_back(why); }
+  void skip(const std::string& why) { r_.skipped = why; }
   CheckResult take() { return std::move(r_); }
 
  private:
   CheckResult r_;
 };
+
+// The engine under test for `sc`, with the target's settings (Target::settings) put in.
+std::unique_ptr<Engine> create(const Target& t, Scenario sc) {
+  for (const auto& [key, value] : t.settings) set_param(sc, key, value);
+  return t.engines->create(t.engine, sc);
+}
 
 struct Series {
   std::vector<Observation> obs;
@@ -77,7 +84,7 @@ Scenario free_flight() {
 CheckResult free_flight_com(const Target& t) {
   Recorder rec("FreeFlightCentreOfMassOnTheParabola");
   const Scenario sc = free_flight();
-  auto engine = t.engines->create(t.engine, sc);
+  auto engine = create(t, sc);
   const auto n = std::llround(sc.sim.duration_s / sc.sim.dt_s);
   const Series s = record(*engine, n);
   const Vec3 c0 = com_pos(sc.hopper, s.obs.front().state);
@@ -95,7 +102,7 @@ CheckResult free_flight_com(const Target& t) {
 CheckResult free_flight_spring(const Target& t) {
   Recorder rec("FreeFlightSpringFrequencyAndEnergy");
   const Scenario sc = free_flight();
-  auto engine = t.engines->create(t.engine, sc);
+  auto engine = create(t, sc);
   const auto n = std::llround(sc.sim.duration_s / sc.sim.dt_s);
   const Series s = record(*engine, n);
   const HopperDef& h = sc.hopper;
@@ -131,7 +138,7 @@ CheckResult flat_drop(const Target& t) {
   set(sc, "slope_deg", 0.0);
   set(sc, "tilt_deg", 0.0);
   set(sc, "drop_height_m", 0.2);
-  auto engine = t.engines->create(t.engine, sc);
+  auto engine = create(t, sc);
   const HopperDef& h = sc.hopper;
   const double g = sc.sim.gravity_m_s2;
   double t_td = -1.0, t_lo = -1.0;
@@ -200,7 +207,7 @@ double slide_distance(Engine& engine, const Scenario& sc, double settle_s, doubl
 CheckResult foot_holds(const Target& t) {
   Recorder rec("FootHoldsWhenMuAtLeastTanPhi");
   const Scenario sc = foot_alone(0.7);  // tan 30° = 0.577
-  auto engine = t.engines->create(t.engine, sc);
+  auto engine = create(t, sc);
   bool in_stance = false;
   const double slip = slide_distance(*engine, sc, 0.005, 0.1, &in_stance);
   rec.require(in_stance, "the foot left the slope");
@@ -212,7 +219,7 @@ CheckResult foot_slides(const Target& t) {
   Recorder rec("FootSlidesAtTheCoulombAcceleration");
   const double mu = 0.3;
   const Scenario sc = foot_alone(mu);
-  auto engine = t.engines->create(t.engine, sc);
+  auto engine = create(t, sc);
   const double phi = deg_to_rad(sc.ground.slope_deg);
   const double a_exact = sc.sim.gravity_m_s2 * (std::sin(phi) - mu * std::cos(phi));
   // Velocity along the slope at two times, so that the start of the slide does not matter.
@@ -232,8 +239,8 @@ CheckResult foot_landing(const Target& t) {
   Recorder rec("FootLandingInsideTheConeStopsWhereItLands");
   const double tan_phi = std::tan(deg_to_rad(base().ground.slope_deg));
   if (!rec.require(0.6 > tan_phi, "both landings must be inside the friction cone")) return rec.take();
-  const FootLanding a = land_foot_on_slope(*t.engines, t.engine, 0.6);
-  const FootLanding b = land_foot_on_slope(*t.engines, t.engine, 0.8);
+  const FootLanding a = land_foot_on_slope(*t.engines, t.engine, 0.6, t.settings);
+  const FootLanding b = land_foot_on_slope(*t.engines, t.engine, 0.8, t.settings);
   for (const FootLanding* l : {&a, &b}) {
     const std::string mu = l == &a ? "0.6" : "0.8";
     if (!rec.require(l->touchdown_s >= 0.0, "the foot never landed (mu = " + mu + ")")) return rec.take();
@@ -250,7 +257,7 @@ CheckResult foot_landing(const Target& t) {
 // Steps the engine and core side by side until either touches down; the worst position gap.
 double worst_gap_before_touchdown(const Target& t, const char* core_integrator, long long* steps_out) {
   const Scenario sc = base();
-  auto engine = t.engines->create(t.engine, sc);
+  auto engine = create(t, sc);
   Scenario core_sc = sc;
   set_param(core_sc, "integrator", core_integrator);
   auto core = t.engines->create("core", core_sc);
@@ -292,7 +299,7 @@ CheckResult matches_core(const Target& t) {
 CheckResult save_restore(const Target& t) {
   Recorder rec("SaveRestoreRepeatsTheRun");
   Scenario sc = base();
-  auto engine = t.engines->create(t.engine, sc);
+  auto engine = create(t, sc);
   // Into the first stance, where the contact state matters.
   for (int i = 0; i < 70000; ++i) engine->step({});
   const EngineSnapshot snap = engine->save();
@@ -313,7 +320,7 @@ CheckResult save_restore(const Target& t) {
 CheckResult restore_refuses(const Target& t) {
   Recorder rec("RestoreRefusesABadSnapshot");
   const Scenario sc = base();
-  auto engine = t.engines->create(t.engine, sc);
+  auto engine = create(t, sc);
   for (int i = 0; i < 100; ++i) engine->step({});
   const EngineSnapshot good = engine->save();
   auto refused = [&](const EngineSnapshot& bad, const std::string& what) {
@@ -348,8 +355,8 @@ CheckResult restore_refuses(const Target& t) {
 CheckResult deterministic(const Target& t) {
   Recorder rec("DeterministicAcrossInstances");
   const Scenario sc = base();
-  auto a = t.engines->create(t.engine, sc);
-  auto b = t.engines->create(t.engine, sc);
+  auto a = create(t, sc);
+  auto b = create(t, sc);
   for (int i = 0; i < 100000; ++i) {
     const Actuation act{Vec3{1e-3 * std::sin(i * 1e-3), 0.0, 0.0}};
     a->step(act);
@@ -367,7 +374,7 @@ CheckResult deterministic(const Target& t) {
 
 CheckResult reports_settings(const Target& t) {
   Recorder rec("ReportsItsSettings");
-  auto engine = t.engines->create(t.engine, base());
+  auto engine = create(t, base());
   const auto settings = engine->settings();
   rec.require(!settings.empty(), "settings() is empty");
   for (const EngineSetting& s : settings) {
@@ -387,13 +394,13 @@ CheckResult declared_capabilities(const Target& t) {
   set(bouncy, "restitution", 0.3);
   if (caps.restitution) {
     try {
-      t.engines->create(t.engine, bouncy);
+      create(t, bouncy);
     } catch (const ParamError& e) {
       rec.fail(std::string("restitution 0.3 refused though declared: ") + e.what());
     }
   } else {
     try {
-      t.engines->create(t.engine, bouncy);
+      create(t, bouncy);
       rec.fail("restitution 0.3 accepted though not declared");
     } catch (const ParamError& e) {
       rec.require(e.key() == "restitution", "refused with key '" + e.key() + "', not 'restitution'");
@@ -411,8 +418,8 @@ CheckResult declared_capabilities(const Target& t) {
     set(hold, "mu_kinetic", 0.3);
     Scenario slide = hold;
     set_param(slide, t.engine + ".use_kinetic_mu", "1");
-    auto a = t.engines->create(t.engine, hold);
-    auto b = t.engines->create(t.engine, slide);
+    auto a = create(t, hold);
+    auto b = create(t, slide);
     bool in_stance = false;
     rec.within("hold_with_mu_static_m", slide_distance(*a, hold, 0.005, 0.05, &in_stance), 1e-6,
                "mu_static 0.7 should hold");
@@ -421,7 +428,7 @@ CheckResult declared_capabilities(const Target& t) {
                                   num(slid) + " m");
   } else {
     try {
-      t.engines->create(t.engine, kinetic);
+      create(t, kinetic);
       rec.fail(t.engine + ".use_kinetic_mu accepted by an engine that declares static and kinetic friction");
     } catch (const ParamError&) {
     }
@@ -434,9 +441,231 @@ CheckResult rejects_unknown_option(const Target& t) {
   Scenario sc = base();
   set_param(sc, t.engine + ".no_such_setting", "1");
   try {
-    t.engines->create(t.engine, sc);
+    create(t, sc);
     rec.fail(t.engine + ".no_such_setting=1 was accepted");
   } catch (const ParamError&) {
+  }
+  return rec.take();
+}
+
+
+// ---- In space: engines with a 3-D scene (EngineCapabilities::three_d). ----
+// The fall line of the slope in these checks is at this heading: along neither x nor y.
+constexpr double kHeadingDeg = 30.0;
+
+// True (and the check skipped, saying why) if the engine has no 3-D scene.
+bool skip_unless_3d(const Target& t, Recorder& rec) {
+  const EngineInfo* info = t.engines->find(t.engine);
+  if (info != nullptr && info->capabilities.three_d) return false;
+  rec.skip("engine '" + t.engine + "' has no 3-D scene (EngineCapabilities::three_d is false): the check in space does not apply");
+  return true;
+}
+
+Slope slope_of(const Scenario& sc) { return Slope::from_degrees(sc.ground.slope_deg, sc.ground.slope_heading_deg); }
+
+// The angle between two vectors, degrees (0 for a zero vector: the caller checks sizes).
+double angle_deg(const Vec3& a, const Vec3& b) { return rad_to_deg(std::atan2(a.cross(b).norm(), a.dot(b))); }
+
+// The part of v in the slope's plane.
+Vec3 in_plane(const Slope& sl, const Vec3& v) { return v - sl.normal.dot(v) * sl.normal; }
+
+// The hopper thrown off a slope whose fall line is at kHeadingDeg: the leg starts 4 cm
+// compressed, leaning 20° at azimuth 250° (19° from the slope normal, inside the friction
+// cone of mu 0.9 and of its pyramid), with the foot resting 1 µm above the slope; the spring
+// launches it with a velocity along the fall line, across it and up.
+Scenario launch_in_space() {
+  Scenario sc = base();
+  set(sc, "slope_heading_deg", kHeadingDeg);
+  set(sc, "tilt_deg", 20.0);
+  set(sc, "tilt_azimuth_deg", 250.0);
+  set(sc, "leg_stretch_m", -0.04);
+  set(sc, "mu_static", 0.9);
+  set(sc, "mu_kinetic", 0.9);
+  set(sc, "drop_height_m", sc.hopper.foot_radius_m / std::cos(deg_to_rad(sc.ground.slope_deg)) + 1e-6);
+  return sc;
+}
+
+CheckResult free_flight_3d(const Target& t) {
+  Recorder rec("FreeFlightInSpaceCentreOfMassOnTheParabola");
+  if (skip_unless_3d(t, rec)) return rec.take();
+  const Scenario sc = launch_in_space();
+  auto engine = create(t, sc);
+  const Slope sl = slope_of(sc);
+  const HopperDef& h = sc.hopper;
+  const double g = sc.sim.gravity_m_s2;
+  // The launch: stance, then the foot in flight 1 mm clear of the slope (within 0.1 s).
+  bool touched = false, launched = false;
+  const auto n_launch = std::llround(0.1 / sc.sim.dt_s);
+  for (long long i = 0; i < n_launch && !launched; ++i) {
+    engine->step({});
+    const Observation o = engine->observe();
+    touched = touched || o.phase == ContactPhase::stance;
+    launched = touched && o.phase == ContactPhase::flight && sl.clearance(o.state.foot_pos_m, h.foot_radius_m) > 1e-3;
+  }
+  if (!rec.require(touched, "the foot never touched the slope: no launch")) return rec.take();
+  if (!rec.require(launched, "the hopper did not leave the slope within 0.1 s")) return rec.take();
+  const Observation o0 = engine->observe();
+  const Vec3 c0 = com_pos(h, o0.state), v0 = com_vel(h, o0.state);
+  // In space: the centre of mass moves along the fall line's heading, across it and up.
+  if (!rec.require(std::abs(sl.along_h(v0)) > 0.1 && std::abs(sl.across_h(v0)) > 0.1 && z_of(v0) > 0.1,
+                   "the launch velocity is not in space: along " + num(sl.along_h(v0)) + ", across " +
+                       num(sl.across_h(v0)) + ", up " + num(z_of(v0)) + " m/s (each must exceed 0.1)"))
+    return rec.take();
+  Vec3 worst = Vec3::Zero();
+  const auto n = std::llround(0.2 / sc.sim.dt_s);
+  for (long long i = 0; i < n; ++i) {
+    engine->step({});
+    const Observation o = engine->observe();
+    if (!rec.require(o.phase == ContactPhase::flight && !engine->contact().body_touched_ground,
+                     "contact at t = " + num(o.time_s) + " s in the flight"))
+      return rec.take();
+    const double tt = o.time_s - o0.time_s;
+    const Vec3 exact = c0 + tt * v0 + Vec3{0.0, 0.0, -0.5 * g * tt * tt};
+    worst = worst.cwiseMax((com_pos(h, o.state) - exact).cwiseAbs());
+  }
+  const std::string what = "worst over 0.2 s after the launch, launched at (" + num(x_of(v0)) + ", " + num(y_of(v0)) + ", " +
+                           num(z_of(v0)) + ") m/s";
+  rec.within("flight3d_com_error_x_m", x_of(worst), t.tol.flight_com_m, what);
+  rec.within("flight3d_com_error_y_m", y_of(worst), t.tol.flight_com_m, what);
+  rec.within("flight3d_com_error_z_m", z_of(worst), t.tol.flight_com_m, what);
+  return rec.take();
+}
+
+// The foot alone (foot_alone()) on the slope with its fall line at kHeadingDeg.
+Scenario foot_alone_in_space(double mu, double clearance_m = 1e-6) {
+  Scenario sc = foot_alone(mu, clearance_m);
+  set(sc, "slope_heading_deg", kHeadingDeg);
+  return sc;
+}
+
+CheckResult cone_hold_3d(const Target& t) {
+  Recorder rec("FootSticksInsideTheConeInEveryDirection");
+  if (skip_unless_3d(t, rec)) return rec.take();
+  const double mu = 0.6, load_share = 0.8;
+  const int directions = 16;
+  const Scenario sc = foot_alone_in_space(mu);
+  auto engine = create(t, sc);
+  const Slope sl = slope_of(sc);
+  const HopperDef& h = sc.hopper;
+  const double g = sc.sim.gravity_m_s2;
+  // At rest first (mu 0.6 > tan 30°: gravity alone does not move it).
+  for (long long i = 0; i < std::llround(0.005 / sc.sim.dt_s); ++i) engine->step({});
+  if (!rec.require(engine->observe().phase == ContactPhase::stance, "the foot is not resting on the slope after 5 ms")) return rec.take();
+  const EngineSnapshot rest = engine->save();
+  const Vec3 p0 = engine->observe().state.foot_pos_m;
+  const double normal = h.foot_mass_kg * g * std::cos(sl.phi_rad);
+  const Vec3 gravity_t = -(h.foot_mass_kg * g * std::sin(sl.phi_rad)) * sl.tangent;  // gravity's part in the plane
+  const auto n = std::llround(0.02 / sc.sim.dt_s);
+  double worst = 0.0, worst_theta = 0.0;
+  for (int k = 0; k < directions; ++k) {
+    // The net tangential load (gravity plus pull) at theta from downhill toward `across`.
+    const double theta = 2.0 * std::numbers::pi * k / directions;
+    const Vec3 load = (load_share * mu * normal) * (std::cos(theta) * -sl.tangent + std::sin(theta) * sl.across);
+    const Actuation act{-(load - gravity_t)};  // the pair puts −force_on_body_N on the foot
+    engine->restore(rest);
+    bool stance = true;
+    double moved = 0.0;
+    for (long long i = 0; i < n; ++i) {
+      engine->step(act);
+      const Observation o = engine->observe();
+      stance = stance && o.phase == ContactPhase::stance;
+      moved = std::max(moved, in_plane(sl, o.state.foot_pos_m - p0).norm());
+    }
+    rec.require(stance, "the foot left the slope under the load at theta = " + num(rad_to_deg(theta)) + " deg");
+    if (moved > worst || k == 0) {
+      worst = moved;
+      worst_theta = rad_to_deg(theta);
+    }
+  }
+  rec.within("cone_hold_displacement_m", worst, t.tol.cone_hold_m,
+             "worst over " + std::to_string(directions) + " load directions at 0.8 mu N, 0.02 s each; at theta = " +
+                 num(worst_theta) + " deg from downhill");
+  return rec.take();
+}
+
+}  // namespace
+
+// ---- The foot sliding at an angle to the fall line. ----
+SlideMeasure measure_slide(const EngineSet& engines, const std::string& engine_name, double angle_deg_from_downhill,
+                           const std::vector<std::pair<std::string, std::string>>& overrides) {
+  const double mu = kSlideMu, speed = 0.5;
+  Scenario sc = foot_alone_in_space(mu);
+  for (const auto& [key, value] : overrides) set_param(sc, key, value);
+  auto engine = engines.create(engine_name, sc);
+  const Slope sl = slope_of(sc);
+  const HopperDef& h = sc.hopper;
+  const double g = sc.sim.gravity_m_s2, dt = sc.sim.dt_s;
+  const double beta = deg_to_rad(angle_deg_from_downhill);
+  const Vec3 downhill = -sl.tangent;
+  const Vec3 v_target = speed * (std::cos(beta) * downhill + std::sin(beta) * sl.across);
+  SlideMeasure out;
+  // Onto the slope first (5 ms; it starts sliding downhill, mu < tan 30°).
+  for (long long i = 0; i < std::llround(0.005 / dt); ++i) engine->step({});
+  // The push: 15 ms of a pull in the slope's plane on the foot that drives its tangential
+  // velocity to v_target (time constant 0.5 ms, at most 0.25 N).
+  for (long long i = 0; i < std::llround(0.015 / dt); ++i) {
+    const Vec3 v_t = in_plane(sl, engine->observe().state.foot_vel_m_s);
+    Vec3 pull = (h.foot_mass_kg / 5e-4) * (v_target - v_t);
+    if (pull.norm() > 0.25) pull *= 0.25 / pull.norm();
+    engine->step(Actuation{-pull});
+  }
+  // Released: 1 ms for the contact to settle, then 2 ms measured.
+  for (long long i = 0; i < std::llround(0.001 / dt); ++i) engine->step({});
+  const auto n = std::llround(0.002 / dt);
+  Observation prev = engine->observe();
+  const Observation first = prev;
+  Vec3 exact_sum = Vec3::Zero();
+  out.in_stance = prev.phase == ContactPhase::stance;
+  for (long long i = 0; i < n; ++i) {
+    engine->step({});
+    const Observation o = engine->observe();
+    out.in_stance = out.in_stance && o.phase == ContactPhase::stance;
+    out.flight_samples += o.phase == ContactPhase::flight ? 1 : 0;
+    out.max_clearance_m = std::max(out.max_clearance_m, sl.clearance(o.state.foot_pos_m, h.foot_radius_m));
+    // The exact Coulomb acceleration at the sample's mean velocity.
+    const Vec3 v_mid = in_plane(sl, 0.5 * (prev.state.foot_vel_m_s + o.state.foot_vel_m_s));
+    const Vec3 v_hat = v_mid / v_mid.norm();
+    exact_sum += -(g * std::sin(sl.phi_rad)) * sl.tangent - (mu * g * std::cos(sl.phi_rad)) * v_hat;
+    prev = o;
+  }
+  const Vec3 v_a = in_plane(sl, first.state.foot_vel_m_s), v_b = in_plane(sl, prev.state.foot_vel_m_s);
+  const Vec3 v_mean = 0.5 * (v_a + v_b);
+  out.speed_m_s = v_mean.norm();
+  out.angle_deg = rad_to_deg(std::atan2(sl.across.dot(v_mean), downhill.dot(v_mean)));
+  const Vec3 a_meas = (v_b - v_a) / (prev.time_s - first.time_s);
+  const Vec3 a_exact = exact_sum / static_cast<double>(n);
+  const Vec3 gravity_t = -(g * std::sin(sl.phi_rad)) * sl.tangent;
+  // Friction per unit mass, measured and exact (−mu g cos(phi) along the mean −v̂).
+  const Vec3 f_meas = a_meas - gravity_t, f_exact = a_exact - gravity_t;
+  out.direction_error_deg = angle_deg(f_meas, f_exact);
+  // Signed: + when the measured friction is turned from −v̂ toward the slope's normal × −v̂
+  // (counter-clockwise seen from above the slope).
+  if (sl.normal.dot(f_exact.cross(f_meas)) < 0.0) out.direction_error_deg = -out.direction_error_deg;
+  out.decel_rel_error = (a_meas - a_exact).norm() / a_exact.norm();
+  out.friction_rel_error = f_meas.norm() / f_exact.norm() - 1.0;
+  return out;
+}
+
+namespace {
+
+CheckResult slide_3d(const Target& t) {
+  Recorder rec("FootSlidesAtAnAngleToTheFallLine");
+  if (skip_unless_3d(t, rec)) return rec.take();
+  for (double angle : kSlideAnglesDeg) {
+    const std::string at = "_at_" + num(angle) + "deg";
+    const SlideMeasure m = measure_slide(*t.engines, t.engine, angle, t.settings);
+    rec.require(m.in_stance, "the foot left the slope while sliding at " + num(angle) + " deg: " +
+                                 std::to_string(m.flight_samples) + " of the 400 measured samples in flight, clearance up to " +
+                                 num(m.max_clearance_m) + " m (its measures are taken all the same)");
+    // The set-up: sliding at the angle it was pushed to (within 2°), at about 0.5 m/s.
+    if (!rec.require(std::abs(m.angle_deg - angle) < 2.0 && m.speed_m_s > 0.4,
+                     "the push did not set the slide up: " + num(m.speed_m_s) + " m/s at " + num(m.angle_deg) +
+                         " deg from downhill, wanted 0.5 m/s at " + num(angle) + " deg"))
+      continue;
+    rec.within("slide_direction_error_deg" + at, m.direction_error_deg, t.tol.slide_direction_deg,
+               "friction force against the exact -v_hat, sliding at " + num(m.angle_deg) + " deg from downhill");
+    rec.within("slide_decel_rel_error" + at, m.decel_rel_error, t.tol.slide_decel_rel,
+               "|a - a_Coulomb| / |a_Coulomb|; friction magnitude " + num(m.friction_rel_error) + " rel");
   }
   return rec.take();
 }
@@ -498,6 +727,15 @@ const std::vector<Check>& checks() {
       {"ReportsItsSettings", "settings() lists '<engine>.<key>' settings with values", &reports_settings},
       {"DeclaredCapabilitiesHold", "declared restitution and friction model hold", &declared_capabilities},
       {"RejectsUnknownEngineOption", "an unknown '<engine>.<key>' setting is refused", &rejects_unknown_option},
+      {"FreeFlightInSpaceCentreOfMassOnTheParabola",
+       "in space: thrown off a slope at a 30 deg heading, centre of mass on the exact parabola in x, y, z for 0.2 s",
+       &free_flight_3d},
+      {"FootSticksInsideTheConeInEveryDirection",
+       "in space: the foot resting on a slope at a 30 deg heading sticks under a load of 0.8 mu N in 16 directions",
+       &cone_hold_3d},
+      {"FootSlidesAtAnAngleToTheFallLine",
+       "in space: the foot sliding at 0-135 deg to the fall line: friction direction and deceleration against Coulomb",
+       &slide_3d},
   };
   return all;
 }

@@ -23,6 +23,17 @@ ConformanceTolerances bullet_conformance_tolerances() {
   // cap (bullet_solver.hpp) makes it stop where its path meets the slope, whatever mu.
   t.landing_stop_m = 1e-9;
   t.landing_mu_shift_m = 1e-9;
+  // In space. Sticking in 16 directions at 0.8 mu N: measured 9.5e-23 m (default 1e-6 stands;
+  // the two friction rows are each bounded by mu N, a box around the cone, so inside the
+  // cone they always hold).
+  // Sliding: Bullet's first friction direction is the slip of the step's velocity (forces
+  // and gravity already added), the second across it has nothing to remove, so the friction
+  // is -mu N v_hat at the end-of-sample velocity: Coulomb's, half a sample's turn of v_hat
+  // after the check's mid-sample reference, g sin(phi) dt / (2 |v|) <= 0.0018 deg at 0.4 m/s
+  // (measured 0.0014 deg at 90 deg, the same with friction_directions 1); the deceleration
+  // by mu g cos(phi) times that over g (sin phi - mu cos phi): 3.3e-5 (measured 1.3e-5).
+  t.slide_direction_deg = 0.002;
+  t.slide_decel_rel = 5e-5;
   return t;
 }
 

@@ -26,6 +26,16 @@ ConformanceTolerances core_conformance_tolerances() {
       .landing_mu_shift_m = 0.0,
       .pre_touchdown_vs_core_m = 0.0, // itself
       .restore_repeat_m = 0.0,        // bitwise
+      // In space: the circular cone sticks exactly in every direction (measured 0).
+      .cone_hold_m = 0.0,
+      // Sliding: the circular cone is Coulomb's, so only the reference's timing is left. The
+      // check takes the exact -v_hat at each sample's mean velocity; core takes it at the
+      // sample's start, half a sample's turn of v_hat earlier: gravity across the slip turns it
+      // by at most g sin(phi) dt / (2 |v|) = 3.07e-5 rad = 0.0018 deg at the 0.4 m/s the check
+      // accepts (measured 0.0014 deg at 90 deg). The deceleration differs by mu g cos(phi) times
+      // that angle, over the smallest |a| = g (sin phi - mu cos phi): 3.3e-5 (measured 1.3e-5).
+      .slide_direction_deg = 0.002,
+      .slide_decel_rel = 5e-5,
   };
 }
 

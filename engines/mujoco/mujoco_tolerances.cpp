@@ -27,6 +27,19 @@ ConformanceTolerances mujoco_conformance_tolerances() {
   t.landing_stop_m = 2.5e-6;
   // save()/restore() restores qpos, qvel, time and qacc_warmstart: bitwise.
   t.restore_repeat_m = 0.0;
+  // In space, with the default elliptic cone (circular for isotropic mu). Sticking in 16
+  // directions at 0.8 mu N: measured 3.0e-7 m over 0.02 s, the regularised friction's creep
+  // (as for the hold slip above): the default 1e-6 stands. With the pyramidal cone
+  // (mujoco.elliptic_cone = 0) the foot does NOT hold everywhere: MuJoCo's pyramid has its
+  // edges on the circle, so between them it holds only cos(45 deg) = 0.71 mu N, and at
+  // 0.8 mu N the foot slid 0.88 mm (docs/engines.md).
+  // Sliding: the direction is Coulomb's to the soft contact's regularisation: measured up to
+  // 0.0042 deg (at 90 deg; half a sample's turn of v_hat is 0.0014 deg), and the deceleration
+  // within 1.8e-3 rel (at 0 deg: the friction 0.16 % below mu N, the regularised friction
+  // slightly inside the cone while it slips). Tolerances: those measured values with 2.4x and
+  // 2.8x margin, for the soft contact's dependence on the set-up.
+  t.slide_direction_deg = 0.01;
+  t.slide_decel_rel = 5e-3;
   return t;
 }
 

@@ -12,6 +12,7 @@ void run(const char* name, const std::string& engine) {
   ASSERT_NE(check, nullptr) << "no conformance check " << name;
   const conformance::Target t = conformance::target_for(EngineSet::builtin(), engine);
   const conformance::CheckResult r = conformance::run_check(*check, t);
+  if (!r.skipped.empty()) GTEST_SKIP() << r.skipped;
   for (const conformance::Measure& m : r.measures) ::testing::Test::RecordProperty(m.quantity, format_double(m.value));
   for (const std::string& f : r.failures) ADD_FAILURE() << f;
 }
@@ -33,6 +34,9 @@ HOPSLOPE_CONFORMANCE_CASE(DeterministicAcrossInstances)
 HOPSLOPE_CONFORMANCE_CASE(ReportsItsSettings)
 HOPSLOPE_CONFORMANCE_CASE(DeclaredCapabilitiesHold)
 HOPSLOPE_CONFORMANCE_CASE(RejectsUnknownEngineOption)
+HOPSLOPE_CONFORMANCE_CASE(FreeFlightInSpaceCentreOfMassOnTheParabola)
+HOPSLOPE_CONFORMANCE_CASE(FootSticksInsideTheConeInEveryDirection)
+HOPSLOPE_CONFORMANCE_CASE(FootSlidesAtAnAngleToTheFallLine)
 
 // Every check of the library has a case above (a check added there and not here fails).
 TEST(ConformanceSuite, EveryCheckHasAGoogleTestCase) {

@@ -24,6 +24,9 @@ struct CheckResult {
   std::string name;                   // e.g. "FreeFlightCentreOfMassOnTheParabola"
   std::vector<Measure> measures;      // each with its tolerance
   std::vector<std::string> failures;  // one line per failed condition; empty = passed
+  // Not empty: the check does not apply to this engine, and says why (a check in space on
+  // an engine without a 3-D scene); it has no measures and counts as passed.
+  std::string skipped;
   bool passed() const { return failures.empty(); }
 };
 
@@ -34,6 +37,10 @@ struct Target {
   const EngineSet* engines = nullptr;
   std::string engine;
   ConformanceTolerances tol;
+  // Engine settings ("<engine>.<key>", value as text) put into every scenario the engine
+  // under test is created with (not the reference core's): to measure a non-default setting
+  // (`hopslope conformance --set`). The tolerances stay the ones declared for the defaults.
+  std::vector<std::pair<std::string, std::string>> settings;
 };
 // The target for `engine` with the tolerances it declares; throws ParamError("engine")
 // if it is not in the set.
@@ -63,5 +70,26 @@ struct FootLanding {
 };
 FootLanding land_foot_on_slope(const EngineSet& engines, const std::string& engine, double mu,
                                const std::vector<std::pair<std::string, std::string>>& set = {});
+
+// The foot alone sliding at an angle to the fall line of a slope at a 30° heading (the check
+// FootSlidesAtAnAngleToTheFallLine; shared with the engines' own tests): resting 1 µm above
+// slope30's 30° slope with Coulomb mu kSlideMu, pushed for 10 ms by a pull in the slope's plane
+// to 0.5 m/s at `angle_deg_from_downhill` (from the fall line, downhill, toward the slope's
+// `across`), released for 1 ms, then measured over 2 ms against the exact Coulomb slide
+// a = −g sin(phi) t − mu g cos(phi) v̂ (t uphill along the fall line, v̂ the slip direction).
+inline constexpr double kSlideMu = 0.3;
+inline constexpr double kSlideAnglesDeg[] = {0.0, 30.0, 60.0, 90.0, 135.0};
+struct SlideMeasure {
+  bool in_stance = false;            // in stance every sample of the measured 2 ms
+  long long flight_samples = 0;      // samples in flight among them
+  double max_clearance_m = 0.0;      // the foot's largest clearance from the slope over them
+  double speed_m_s = 0.0;            // mean slip speed over them
+  double angle_deg = 0.0;            // the slip's mean angle from downhill (the set-up)
+  double direction_error_deg = 0.0;  // friction force against −v̂, signed (+ counter-clockwise seen from above)
+  double decel_rel_error = 0.0;      // |a − a_exact| / |a_exact|, a the tangential acceleration
+  double friction_rel_error = 0.0;   // |f| / (mu g cos phi) − 1, f the friction per unit mass
+};
+SlideMeasure measure_slide(const EngineSet& engines, const std::string& engine, double angle_deg_from_downhill,
+                           const std::vector<std::pair<std::string, std::string>>& set = {});
 
 }  // namespace hopslope::conformance

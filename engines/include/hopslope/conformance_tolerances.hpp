@@ -39,6 +39,20 @@ struct ConformanceTolerances {
   // save(), 5000 steps, restore(), the same 5000 steps: max position difference.
   // 0 means bitwise: the snapshot holds everything the step reads.
   double restore_repeat_m = 0.0;
+
+  // ---- In space (engines with EngineCapabilities::three_d; the free flight in space is
+  // held to flight_com_m on each of x, y and z). ----
+  // The foot alone resting on a slope whose fall line is at a heading, a constant pull
+  // making the net tangential load 0.8 mu N in each of 16 directions of the slope plane:
+  // its worst displacement in the slope plane over 0.02 s of pull (inside the cone it sticks).
+  double cone_hold_m = 1e-6;
+  // The foot sliding at an angle to the fall line: the angle between the friction force and
+  // the exact Coulomb direction −v̂ (degrees), and the deceleration's error against
+  // a = −g sin(phi) t + ... − mu g cos(phi) v̂, relative to |a|. A friction model that is no
+  // circular cone (a pyramid, two independent directions) shows up here: an engine's values
+  // are its friction model's, written down with why, never a tuned bound.
+  double slide_direction_deg = 1e-6;
+  double slide_decel_rel = 1e-6;
 };
 
 // Tolerances for an engine that integrates with semi-implicit Euler (v += a·dt, then
