@@ -705,7 +705,7 @@ FootLanding land_foot_on_slope(const EngineSet& engines, const std::string& engi
 Target target_for(const EngineSet& engines, const std::string& engine) {
   const EngineInfo* info = engines.find(engine);
   if (info == nullptr) engines.create(engine, ModelPtr());  // throws, listing the engines
-  return {&engines, engine, info->conformance};
+  return {&engines, engine, info->conformance, {}};
 }
 
 const std::vector<Check>& checks() {
