@@ -13,8 +13,8 @@
 namespace hopslope::bench {
 namespace {
 
-void engine_run(benchmark::State& state, const EngineCase& c) {
-  const Scenario sc = slope30();
+// One case's whole run per iteration (its set-up untimed), on scenario `sc`.
+void case_run(benchmark::State& state, const Scenario& sc, const EngineCase& c) {
   double taken = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -25,6 +25,8 @@ void engine_run(benchmark::State& state, const EngineCase& c) {
   set_rate_counters(state, taken, sc.sim.dt_s);
 }
 
+void engine_run(benchmark::State& state, const EngineCase& c) { case_run(state, slope30(), c); }
+
 // The price of the third dimension on each engine: slope30 with both steps through its
 // planar scene, the same planar scenario through its 3-D scene (scene_3d = 1) and
 // slope30_3d (the lean at 45 deg, motion in space).
@@ -32,14 +34,7 @@ void scene_run(benchmark::State& state, const Scenario& sc, const std::string& e
   EngineCase c;
   c.engine = engine;
   c.control = ControlMode::both;
-  double taken = 0.0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    EngineCaseRun run(sc, c);
-    state.ResumeTiming();
-    taken += static_cast<double>(run.run());
-  }
-  set_rate_counters(state, taken, sc.sim.dt_s);
+  case_run(state, sc, c);
 }
 
 }  // namespace

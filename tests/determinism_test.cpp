@@ -53,41 +53,34 @@ TEST(Determinism, TwoIdenticalRunsAreBitwiseIdentical) {
   }
 }
 
-TEST(Determinism, GoldenCoreState) {
-  // slope30, control both, 3 s: a hash of the final state's bits. If this changes,
-  // the core's arithmetic changed: say so in the commit, and update the value.
+// slope30, control both, 3 s on the core (`scene_3d` 0: the planar kernel; 1: the 3-D core's
+// sample and the compensator's cross section): the golden hash of the final state's x and z,
+// in the order (and so the bytes) of the planar state it was first taken of; the y
+// components of a planar run are exactly 0.
+void expect_golden_core_state(const char* scene_3d) {
   Scenario sc = load_scenario("slope30");
   set_param(sc, "control", "both");
+  set_param(sc, "scene_3d", scene_3d);
   auto engine = create_engine("core", sc);
   Compensator comp(sc);
   MetricsAccumulator metrics(sc, engine->observe());
   run_loop(*engine, comp, metrics, sample_count(sc), {}, nullptr, 1);
-  // The x and z of the four vectors, in the order (and so the bytes) of the planar state
-  // this hash was first taken of; a planar run's y components are exactly 0.
   const HopperState s = engine->observe().state;
   const double xz[] = {x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s),
                        x_of(s.foot_pos_m), z_of(s.foot_pos_m), x_of(s.foot_vel_m_s), z_of(s.foot_vel_m_s)};
   const std::uint64_t h = fnv1a(xz, sizeof xz);
-  EXPECT_EQ(h, kGoldenCoreBothHash) << "hash 0x" << std::hex << h;
+  EXPECT_EQ(h, kGoldenCoreBothHash) << "scene_3d " << scene_3d << ": hash 0x" << std::hex << h;
   for (const Vec3* v : {&s.body_pos_m, &s.body_vel_m_s, &s.foot_pos_m, &s.foot_vel_m_s}) EXPECT_EQ(y_of(*v), 0.0);
 }
 
+TEST(Determinism, GoldenCoreState) {
+  // If this changes, the core's arithmetic changed: say so in the commit, and update the value.
+  expect_golden_core_state("0");
+}
+
 TEST(Determinism, GoldenCoreStateThroughTheThreeDPath) {
-  // The same planar run in space (scene_3d = 1: the 3-D core's sample and the compensator's
-  // cross section): the same bits.
-  Scenario sc = load_scenario("slope30");
-  set_param(sc, "control", "both");
-  set_param(sc, "scene_3d", "1");
-  auto engine = create_engine("core", sc);
-  Compensator comp(sc);
-  MetricsAccumulator metrics(sc, engine->observe());
-  run_loop(*engine, comp, metrics, sample_count(sc), {}, nullptr, 1);
-  const HopperState s = engine->observe().state;
-  const double xz[] = {x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s),
-                       x_of(s.foot_pos_m), z_of(s.foot_pos_m), x_of(s.foot_vel_m_s), z_of(s.foot_vel_m_s)};
-  const std::uint64_t h = fnv1a(xz, sizeof xz);
-  EXPECT_EQ(h, kGoldenCoreBothHash) << "hash 0x" << std::hex << h;
-  for (const Vec3* v : {&s.body_pos_m, &s.body_vel_m_s, &s.foot_pos_m, &s.foot_vel_m_s}) EXPECT_EQ(y_of(*v), 0.0);
+  // The same planar run in space: the same bits.
+  expect_golden_core_state("1");
 }
 
 }  // namespace
