@@ -41,19 +41,26 @@ void register_raw_benchmarks();
 namespace hopslope::bench {
 
 // The scenes used by the adapter-overhead benchmarks: slope30, control none, from the
-// start: the first flight only, or 0.5 s (flight, touchdown and 0.15 s of contact).
+// start: the first flight only, or 0.5 s (flight, touchdown and 0.15 s of contact); each
+// through the engine's planar scene and, for an engine with the three_d capability, the
+// same scenario through its 3-D scene (scene_3d = 1: no plane constraints).
 constexpr long long kMixedSteps = 100000;
+Scenario overhead_scenario(bool scene_3d);
 
 // Through the Engine interface, actuation zero: step() only (`full` false) or step() +
 // observe() + contact() each sample (what run_loop asks of an engine). Final state out.
-HopperState interface_run(const std::string& engine, long long steps, bool full);
-// Registers overhead/<engine>/iface_step/<scene> and overhead/<engine>/iface_full/<scene>.
-void register_interface_overhead(const std::string& engine);
-// Registers overhead/<engine>/raw/{flight,mixed} for an engine folder's raw loop
-// (`raw_run(steps)`: the adapter's scene stepped straight against the SDK, final state out)
-// with the counter same_state_as_adapter, and the engine's interface overhead.
-void register_raw_loop(const std::string& engine, HopperState (*raw_run)(long long steps));
+HopperState interface_run(const std::string& engine, long long steps, bool full, bool scene_3d);
+// Registers overhead/<engine>/iface_step{,_3d}/<scene> and overhead/<engine>/iface_full{,_3d}/<scene>.
+void register_interface_overhead(const std::string& engine, bool scene_3d);
+// An engine folder's raw loop: the adapter's scene for `sc` stepped straight against the
+// SDK for `steps` samples, final state out.
+using RawRun = HopperState (*)(const Scenario& sc, long long steps);
+// Registers overhead/<engine>/raw/{flight,mixed} (planar scene) and, when `three_d`,
+// overhead/<engine>/raw_3d/{flight,mixed} (the 3-D scene) with the counter
+// same_state_as_adapter, and the engine's interface overhead for the same scenes.
+void register_raw_loop(const std::string& engine, RawRun raw_run, bool three_d);
 // Counter `same_state_as_adapter`: 1 if `raw` equals the adapter's final state bit for bit.
-void check_same_state(benchmark::State& state, const std::string& engine, long long steps, const HopperState& raw);
+void check_same_state(benchmark::State& state, const std::string& engine, long long steps, const HopperState& raw,
+                      bool scene_3d);
 
 }  // namespace hopslope::bench

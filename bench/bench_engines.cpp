@@ -65,8 +65,14 @@ void register_engine_benchmarks() {
 
 namespace hopslope::bench {
 
-HopperState interface_run(const std::string& engine, long long steps, bool full) {
-  const Scenario sc = slope30("none");
+Scenario overhead_scenario(bool scene_3d) {
+  Scenario sc = slope30("none");
+  if (scene_3d) set_param(sc, "scene_3d", "1");
+  return sc;
+}
+
+HopperState interface_run(const std::string& engine, long long steps, bool full, bool scene_3d) {
+  const Scenario sc = overhead_scenario(scene_3d);
   std::unique_ptr<Engine> e = create_engine(engine, sc);
   const Actuation zero{};
   double sink = 0.0;
@@ -84,20 +90,20 @@ HopperState interface_run(const std::string& engine, long long steps, bool full)
 
 namespace {
 
-void interface_bench(benchmark::State& state, const std::string& engine, long long steps, bool full) {
-  const Scenario sc = slope30("none");
-  for (auto _ : state) benchmark::DoNotOptimize(interface_run(engine, steps, full));
+void interface_bench(benchmark::State& state, const std::string& engine, long long steps, bool full, bool scene_3d) {
+  const Scenario sc = overhead_scenario(scene_3d);
+  for (auto _ : state) benchmark::DoNotOptimize(interface_run(engine, steps, full, scene_3d));
   set_rate_counters(state, static_cast<double>(steps) * static_cast<double>(state.iterations()), sc.sim.dt_s);
 }
 
 }  // namespace
 
-void register_interface_overhead(const std::string& engine) {
+void register_interface_overhead(const std::string& engine, bool scene_3d) {
   for (bool full : {false, true})
     for (long long steps : {kFlightSteps, kMixedSteps}) {
-      const std::string name = "overhead/" + engine + (full ? "/iface_full/" : "/iface_step/") +
+      const std::string name = "overhead/" + engine + (full ? "/iface_full" : "/iface_step") + (scene_3d ? "_3d/" : "/") +
                                (steps == kFlightSteps ? "flight" : "mixed");
-      benchmark::RegisterBenchmark(name.c_str(), interface_bench, engine, steps, full)
+      benchmark::RegisterBenchmark(name.c_str(), interface_bench, engine, steps, full, scene_3d)
           ->Unit(benchmark::kMillisecond)
           ->MinTime(0.3);
     }
@@ -105,25 +111,31 @@ void register_interface_overhead(const std::string& engine) {
 
 namespace {
 
-void raw_bench(benchmark::State& state, const std::string& engine, HopperState (*raw_run)(long long), long long steps) {
+void raw_bench(benchmark::State& state, const std::string& engine, RawRun raw_run, long long steps, bool scene_3d) {
   HopperState last{};
-  for (auto _ : state) last = raw_run(steps);
+  for (auto _ : state) last = raw_run(overhead_scenario(scene_3d), steps);
   set_rate_counters(state, static_cast<double>(steps) * static_cast<double>(state.iterations()), slope30().sim.dt_s);
-  check_same_state(state, engine, steps, last);
+  check_same_state(state, engine, steps, last, scene_3d);
 }
 
 }  // namespace
 
-void register_raw_loop(const std::string& engine, HopperState (*raw_run)(long long)) {
-  for (long long steps : {kFlightSteps, kMixedSteps}) {
-    const std::string name = "overhead/" + engine + "/raw/" + (steps == kFlightSteps ? "flight" : "mixed");
-    benchmark::RegisterBenchmark(name.c_str(), raw_bench, engine, raw_run, steps)->Unit(benchmark::kMillisecond)->MinTime(0.3);
+void register_raw_loop(const std::string& engine, RawRun raw_run, bool three_d) {
+  for (bool scene_3d : {false, true}) {
+    if (scene_3d && !three_d) continue;
+    for (long long steps : {kFlightSteps, kMixedSteps}) {
+      const std::string name = "overhead/" + engine + (scene_3d ? "/raw_3d/" : "/raw/") + (steps == kFlightSteps ? "flight" : "mixed");
+      benchmark::RegisterBenchmark(name.c_str(), raw_bench, engine, raw_run, steps, scene_3d)
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(0.3);
+    }
+    register_interface_overhead(engine, scene_3d);
   }
-  register_interface_overhead(engine);
 }
 
-void check_same_state(benchmark::State& state, const std::string& engine, long long steps, const HopperState& raw) {
-  const HopperState a = interface_run(engine, steps, false);
+void check_same_state(benchmark::State& state, const std::string& engine, long long steps, const HopperState& raw,
+                      bool scene_3d) {
+  const HopperState a = interface_run(engine, steps, false, scene_3d);
   const bool same = a.body_pos_m == raw.body_pos_m && a.body_vel_m_s == raw.body_vel_m_s &&
                     a.foot_pos_m == raw.foot_pos_m && a.foot_vel_m_s == raw.foot_vel_m_s;
   state.counters["same_state_as_adapter"] = same ? 1.0 : 0.0;

@@ -32,7 +32,10 @@ double touchdown_angle_eq11(double alpha_d, double alpha0, double flight_time_s,
   return (alpha_d * ab.b_per_s - ab.a_rad_s + alpha0 * inv_t) / (ab.b_per_s + inv_t);
 }
 
-double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2, Slope slope) {
+namespace {
+// predict_flight_time_s()'s body, inlined into the compensator's per-sample path.
+[[gnu::always_inline]] inline double flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2,
+                                                   const Slope& slope) {
   // Clearance of the foot on a ballistic arc at the centre-of-mass velocity:
   // c(τ) = c0 + (n·v)τ − ½·g·cos φ·τ²; the positive root.
   const HopperState& s = obs.state;
@@ -48,6 +51,11 @@ double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, do
   if (disc <= 0.0) return 0.0;
   return std::max(0.0, (vn + std::sqrt(disc)) / gn);
 }
+}  // namespace
+
+double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2, const Slope& slope) {
+  return flight_time_s(obs, hopper, gravity_m_s2, slope);
+}
 
 namespace {
 // One vertical section of the hopper as a planar state: (horizontal coordinate, z) of the
@@ -60,12 +68,12 @@ struct Section {
   double angle() const { return std::atan2(x_of(d), z_of(d)); }            // leg_angle_rad() in it
   double rate() const { return cross(d, dd) / d.dot(d); }                  // leg_rate_rad_s() in it
 };
-Section fall_line_section(const Slope& sl, const HopperState& s) {
+[[gnu::always_inline]] inline Section fall_line_section(const Slope& sl, const HopperState& s) {
   const Vec3 d = s.body_pos_m - s.foot_pos_m;
   const Vec3 dd = s.body_vel_m_s - s.foot_vel_m_s;
   return {Vec2{sl.along_h(d), z_of(d)}, Vec2{sl.along_h(dd), z_of(dd)}};
 }
-Section cross_section(const Slope& sl, const HopperState& s) {
+[[gnu::always_inline]] inline Section cross_section(const Slope& sl, const HopperState& s) {
   const Vec3 d = s.body_pos_m - s.foot_pos_m;
   const Vec3 dd = s.body_vel_m_s - s.foot_vel_m_s;
   return {Vec2{sl.across_h(d), z_of(d)}, Vec2{sl.across_h(dd), z_of(dd)}};
@@ -170,7 +178,7 @@ void Compensator::begin_flight(const Observation& obs) {
   ++tele_.flights;
   const Section along = fall_line_section(slope_, obs.state);
   const double alpha0 = along.angle();
-  const double t_flight = std::max(predict_flight_time_s(obs, hopper_, gravity_m_s2_, slope_),
+  const double t_flight = std::max(flight_time_s(obs, hopper_, gravity_m_s2_, slope_),
                                    def_.min_horizon_s);
   // The foot's velocity at the predicted touchdown: ballistic at the centre of mass's velocity.
   const Vec3 v_com = com_vel(hopper_, obs.state);
@@ -197,7 +205,7 @@ void Compensator::begin_flight(const Observation& obs) {
 namespace {
 // The rate servo of eqs. (7)–(8) in one section: the couple that turns the section's leg
 // angle toward `target` over t_rem, as a force across the section's leg.
-Vec2 section_servo(const Section& sec, double target_rad, double t_rem_s, double reduced_mass, double servo_time_s) {
+[[gnu::always_inline]] inline Vec2 section_servo(const Section& sec, double target_rad, double t_rem_s, double reduced_mass, double servo_time_s) {
   const double omega_cmd = (target_rad - sec.angle()) / t_rem_s;
   const double inertia = reduced_mass * sec.d.dot(sec.d);
   const double couple = inertia * (omega_cmd - sec.rate()) / servo_time_s;
@@ -213,7 +221,7 @@ Actuation Compensator::flight_command(const Observation& obs) {
   // predicted touchdown: eq. (8) taken literally lands the leg still spinning at ω0,
   // and that spin becomes a tipping rate in stance.
   const HopperState& s = obs.state;
-  const double t_rem = std::max(predict_flight_time_s(obs, hopper_, gravity_m_s2_, slope_) - def_.arrive_early_s,
+  const double t_rem = std::max(flight_time_s(obs, hopper_, gravity_m_s2_, slope_) - def_.arrive_early_s,
                                 def_.min_horizon_s);
   const double mu = reduced_mass_kg(hopper_);
   const Vec2 f_along = section_servo(fall_line_section(slope_, s), tele_.alpha_target_rad, t_rem, mu, def_.servo_time_s);

@@ -1,4 +1,4 @@
-// Adapter overhead, Bullet: the slope30 scene stepped straight against Bullet's API. The
+// Adapter overhead, Bullet: the slope30 scene (planar, and through the 3-D scene with scene_3d = 1) stepped straight against Bullet's API. The
 // scene is the adapter's own (bullet_scene.hpp, every bullet.* option at its default), so
 // the final state must equal the adapter's bit for bit (counter same_state_as_adapter).
 // The raw loop does what any user of Bullet must do for this hopper each sample: read the
@@ -11,8 +11,8 @@
 namespace hopslope::bench {
 namespace {
 
-HopperState raw_run(long long steps) {
-  const ModelPtr model = make_model(slope30("none"));
+HopperState raw_run(const Scenario& sc, long long steps) {
+  const ModelPtr model = make_model(sc);
   const EngineOptions defaults("bullet", bullet::kOptions, *model);
   bullet::Scene scene(*model, defaults, model->ground().mu_static);
   for (long long n = 0; n < steps; ++n) scene.step(internal_forces(model->hopper(), scene.state(), Actuation{}));
@@ -21,6 +21,6 @@ HopperState raw_run(long long steps) {
 
 }  // namespace
 
-void register_raw_bullet() { register_raw_loop("bullet", &raw_run); }
+void register_raw_bullet() { register_raw_loop("bullet", &raw_run, true); }
 
 }  // namespace hopslope::bench

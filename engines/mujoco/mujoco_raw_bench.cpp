@@ -1,4 +1,4 @@
-// Adapter overhead, MuJoCo: the slope30 scene stepped straight against MuJoCo's API. The
+// Adapter overhead, MuJoCo: the slope30 scene (planar, and through the 3-D scene with scene_3d = 1) stepped straight against MuJoCo's API. The
 // scene is the adapter's own (mujoco_scene.hpp: the same MJCF with every mujoco.* option at
 // its default, the same loading and start state, the same mj_kinematics call), so the
 // final state must equal the adapter's bit for bit (counter same_state_as_adapter).
@@ -18,8 +18,8 @@
 namespace hopslope::bench {
 namespace {
 
-HopperState raw_run(long long steps) {
-  const hopslope::ModelPtr model = make_model(slope30("none"));
+HopperState raw_run(const Scenario& sc, long long steps) {
+  const hopslope::ModelPtr model = make_model(sc);
   const EngineOptions defaults("mujoco", mujoco::kOptions, *model);
   const mujoco::MjModelPtr mj = mujoco::load_model(mujoco::make_mjcf(*model, defaults, model->ground().mu_static), model->three_d());
   const mujoco::DataPtr data(mj_makeData(mj.get()));
@@ -42,6 +42,6 @@ HopperState raw_run(long long steps) {
 
 }  // namespace
 
-void register_raw_mujoco() { register_raw_loop("mujoco", &raw_run); }
+void register_raw_mujoco() { register_raw_loop("mujoco", &raw_run, true); }
 
 }  // namespace hopslope::bench

@@ -1,4 +1,4 @@
-// Adapter overhead, ODE: the slope30 scene stepped straight against ODE's API. The scene is
+// Adapter overhead, ODE: the slope30 scene (planar, and through the 3-D scene with scene_3d = 1) stepped straight against ODE's API. The scene is
 // the adapter's own (ode_scene.hpp, every ode.* option at its default: the same world,
 // spheres, Plane2D joints, contact template, priming steps and collide-and-step sample),
 // so the final state must equal the adapter's bit for bit (counter same_state_as_adapter).
@@ -14,8 +14,8 @@
 namespace hopslope::bench {
 namespace {
 
-HopperState raw_run(long long steps) {
-  const ModelPtr model = make_model(slope30("none"));
+HopperState raw_run(const Scenario& sc, long long steps) {
+  const ModelPtr model = make_model(sc);
   const EngineOptions defaults("ode", ode::kOptions, *model);
   if (dInitODE2(0) == 0 || dAllocateODEDataForThread(dAllocateMaskAll) == 0)
     throw std::runtime_error("raw ode: dInitODE2 / dAllocateODEDataForThread failed");
@@ -32,6 +32,6 @@ HopperState raw_run(long long steps) {
 
 }  // namespace
 
-void register_raw_ode() { register_raw_loop("ode", &raw_run); }
+void register_raw_ode() { register_raw_loop("ode", &raw_run, true); }
 
 }  // namespace hopslope::bench

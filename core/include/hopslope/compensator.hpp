@@ -46,7 +46,7 @@ double touchdown_angle_eq11(double alpha_d, double alpha0, double flight_time_s,
 
 // Time until the foot reaches the slope on a ballistic arc at the centre of mass's
 // velocity (leg held); 0 if that arc does not leave the surface.
-double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2, Slope slope);
+double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2, const Slope& slope);
 
 // What the compensator decided at its last tick, and how often its limits acted, for
 // telemetry and tests. Counts are in control ticks (every sample at the default rate).
