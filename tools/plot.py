@@ -49,13 +49,30 @@ def slope_deg_guess(d):
     return None
 
 
-def paths(files, out, slope_deg):
+def panel_grid(files, out, name, height, draw, xlabel, ylabel, legend_loc):
+    """One panel per trajectory file, three to a row: draw(ax, d, path) fills a panel and
+    returns its title; the grid is written to DIR/name."""
     n = len(files)
     cols = min(n, 3)
     rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.6 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, height * rows), squeeze=False)
     for ax, path in zip(axes.flat, files):
-        d = read(path)
+        ax.set_title(draw(ax, read(path), path), fontsize=9)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc=legend_loc)
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=110)
+    plt.close(fig)
+
+
+def paths(files, out, slope_deg):
+    """The side view: x-z paths of body and foot with the slope line."""
+    def draw(ax, d, path):
         ax.plot(d["body_x_m"], d["body_z_m"], lw=0.8, label="body")
         ax.plot(d["foot_x_m"], d["foot_z_m"], lw=0.8, label="foot")
         xs = d["body_x_m"] + d["foot_x_m"]
@@ -64,18 +81,8 @@ def paths(files, out, slope_deg):
         phi = math.radians(slope_deg)
         sx = [lo - pad, hi + pad]
         ax.plot(sx, [x * math.tan(phi) for x in sx], color="0.4", lw=1.5, label=f"slope {slope_deg:g} deg")
-        drift = d["drift_m"][-1]
-        ax.set_title(f"{label_of(path)}\ndrift {drift * 1e3:.3g} mm", fontsize=9)
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("z (m)")
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper left")
-    for ax in list(axes.flat)[n:]:
-        ax.axis("off")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "paths.png"), dpi=110)
-    plt.close(fig)
+        return f"{label_of(path)}\ndrift {d['drift_m'][-1] * 1e3:.3g} mm"
+    panel_grid(files, out, "paths.png", 4.6, draw, "x (m)", "z (m)", "upper left")
 
 
 def in_space(d):
@@ -84,12 +91,7 @@ def in_space(d):
 
 def top(files, out, heading_deg):
     """The top view: x-y paths of body and foot about their start, in mm."""
-    n = len(files)
-    cols = min(n, 3)
-    rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.4 * rows), squeeze=False)
-    for ax, path in zip(axes.flat, files):
-        d = read(path)
+    def draw(ax, d, path):
         bx0, by0 = d["body_x_m"][0], d["body_y_m"][0]
         for who, color in (("body", "C0"), ("foot", "C1")):
             ax.plot([(x - bx0) * 1e3 for x in d[who + "_x_m"]], [(y - by0) * 1e3 for y in d[who + "_y_m"]],
@@ -102,17 +104,8 @@ def top(files, out, heading_deg):
                     arrowprops=dict(arrowstyle="->", color="0.4"))
         ax.text(0.82 * span * math.cos(h), 0.82 * span * math.sin(h), "uphill", color="0.4", fontsize=7)
         along, across = d["drift_m"][-1], d.get("drift_across_m", [0.0])[-1]
-        ax.set_title(f"{label_of(path)}\nalong {along * 1e3:.3g} mm, across {across * 1e3:.3g} mm", fontsize=9)
-        ax.set_xlabel("x - x_b(0) (mm)")
-        ax.set_ylabel("y - y_b(0) (mm)")
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="lower left")
-    for ax in list(axes.flat)[n:]:
-        ax.axis("off")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "top.png"), dpi=110)
-    plt.close(fig)
+        return f"{label_of(path)}\nalong {along * 1e3:.3g} mm, across {across * 1e3:.3g} mm"
+    panel_grid(files, out, "top.png", 4.4, draw, "x - x_b(0) (mm)", "y - y_b(0) (mm)", "lower left")
 
 
 STYLES = {"none": "-", "step1": "--", "both": ":", "damping": "-."}
