@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
@@ -52,24 +55,52 @@ TEST_P(CompensatorOnEngine, BothStandsInSpace) {
 // A planar scenario through the 3-D path (scene_3d = 1: the 3-D core, the rigid scenes
 // without their plane locks, the compensator's cross section): on core, Bullet and ODE the
 // same run to the last bit; MuJoCo's solver sees a third slide joint and differs
-// (docs/engines.md), but holds in both.
+// (docs/engines.md), but holds in both. Checked off slope30's defaults too: other slopes,
+// a larger lean, a level floor, another friction and time step, and without control.
 TEST_P(CompensatorOnEngine, PlanarScenarioThroughTheThreeDPath) {
-  Scenario sc = load_scenario("slope30");
-  set_param(sc, "control", "both");
-  set_param(sc, "duration_s", "1");
-  const RunResult planar = run_scenario(sc, GetParam());
-  set_param(sc, "scene_3d", "1");
-  const RunResult space = run_scenario(sc, GetParam());
-  EXPECT_FALSE(planar.metrics.fell);
-  EXPECT_FALSE(space.metrics.fell);
-  EXPECT_EQ(space.metrics.drift_across_m, 0.0);
-  if (GetParam() == "mujoco") return;
-  EXPECT_EQ(planar.metrics.drift_m, space.metrics.drift_m);
-  EXPECT_EQ(planar.metrics.energy_final_J, space.metrics.energy_final_J);
-  EXPECT_EQ(planar.metrics.actuator_work_J, space.metrics.actuator_work_J);
-  EXPECT_EQ(planar.metrics.peak_penetration_m, space.metrics.peak_penetration_m);
-  EXPECT_EQ(planar.metrics.hops, space.metrics.hops);
-  EXPECT_EQ(planar.metrics.bounces, space.metrics.bounces);
+  struct Case {
+    const char* control;
+    std::vector<std::pair<const char*, const char*>> set;
+    bool holds;  // with control: stands for the 1 s
+  };
+  const std::vector<Case> cases = {
+      {"both", {}, true},
+      {"both", {{"slope_deg", "10"}, {"tilt_deg", "1"}}, true},
+      {"both", {{"slope_deg", "20"}, {"mu_static", "0.8"}, {"dt_s", "2e-5"}}, true},
+      {"both", {{"slope_deg", "0"}, {"tilt_deg", "2"}}, true},
+      {"none", {{"slope_deg", "20"}, {"tilt_deg", "1"}}, false},
+  };
+  for (const Case& c : cases) {
+    Scenario sc = load_scenario("slope30");
+    set_param(sc, "control", c.control);
+    set_param(sc, "duration_s", "1");
+    std::string name = c.control;
+    for (const auto& [k, v] : c.set) {
+      set_param(sc, k, v);
+      name += std::string(" ") + k + "=" + v;
+    }
+    const RunResult planar = run_scenario(sc, GetParam());
+    set_param(sc, "scene_3d", "1");
+    const RunResult space = run_scenario(sc, GetParam());
+    ASSERT_EQ(planar.status, RunStatus::ok) << name << ": " << planar.status_reason;
+    ASSERT_EQ(space.status, RunStatus::ok) << name << ": " << space.status_reason;
+    if (c.holds) {
+      EXPECT_FALSE(planar.metrics.fell) << name;
+      EXPECT_FALSE(space.metrics.fell) << name;
+    }
+    EXPECT_EQ(space.metrics.drift_across_m, 0.0) << name;
+    if (GetParam() == "mujoco") continue;
+    EXPECT_EQ(planar.metrics.drift_m, space.metrics.drift_m) << name;
+    EXPECT_EQ(planar.metrics.com_drift_m, space.metrics.com_drift_m) << name;
+    EXPECT_EQ(planar.metrics.energy_final_J, space.metrics.energy_final_J) << name;
+    EXPECT_EQ(planar.metrics.actuator_work_J, space.metrics.actuator_work_J) << name;
+    EXPECT_EQ(planar.metrics.peak_penetration_m, space.metrics.peak_penetration_m) << name;
+    EXPECT_EQ(planar.metrics.foot_slip_path_m, space.metrics.foot_slip_path_m) << name;
+    EXPECT_EQ(planar.metrics.fell, space.metrics.fell) << name;
+    EXPECT_EQ(planar.metrics.sim_time_s, space.metrics.sim_time_s) << name;
+    EXPECT_EQ(planar.metrics.hops, space.metrics.hops) << name;
+    EXPECT_EQ(planar.metrics.bounces, space.metrics.bounces) << name;
+  }
 }
 
 std::vector<std::string> engine_names() {
