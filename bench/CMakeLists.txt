@@ -30,3 +30,10 @@ target_link_libraries(hopslope_bench_plugin PRIVATE hopslope_engine_api hopslope
 target_compile_definitions(hopslope_bench_plugin PRIVATE
   HOPSLOPE_BENCH_PLUGIN="$<TARGET_FILE:hopslope_plugin_core_plugin>")
 add_dependencies(hopslope_bench_plugin hopslope_plugin_core_plugin)
+
+# A study (bench/README.md, "The SIMD bound"): the real kernel in registers beside a sketch
+# of the per-sample pipeline as SIMD lanes, the lower bound on what the sweep's core lanes
+# could reach. The one target that reaches into core/src, for the kernel and its lanes.
+add_executable(hopslope_bench_simd_bound simd_bound.cpp)
+target_include_directories(hopslope_bench_simd_bound PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(hopslope_bench_simd_bound PRIVATE hopslope_core benchmark::benchmark hopslope_warnings)
