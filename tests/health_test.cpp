@@ -138,6 +138,49 @@ TEST(Health, NonFiniteCommandNeverReachesAnEngine) {
   EXPECT_EQ(health.failed_sample(), 2);
 }
 
+// Each of the twelve state components and three command components, alone +inf, -inf or
+// NaN, fails the finiteness tests; the largest finite values pass them.
+TEST(Health, EveryNonFiniteComponentIsCaughtAndNoFiniteOne) {
+  const Scenario sc = load_scenario("slope30");
+  auto engine = create_engine("core", sc);
+  const Observation start = engine->observe();
+  const double big = std::numeric_limits<double>::max();
+  for (const double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()}) {
+    for (int c = 0; c < 15; ++c) {
+      Observation obs = start;
+      obs.time_s = 5e-6;
+      Actuation act{};
+      Vec3* v[5] = {&obs.state.body_pos_m, &obs.state.body_vel_m_s, &obs.state.foot_pos_m, &obs.state.foot_vel_m_s,
+                    &act.force_on_body_N};
+      (*v[c / 3])[c % 3] = bad;
+      HealthMonitor health(sc, start);
+      if (c < 12) {
+        EXPECT_FALSE(health.check(1, obs, engine->contact(), act, *engine)) << "component " << c << " = " << bad;
+        EXPECT_EQ(health.reason(), "state is not finite") << "component " << c;
+      } else {
+        EXPECT_FALSE(health.check_command(1, obs.time_s, act)) << "component " << c << " = " << bad;
+        EXPECT_EQ(health.reason(), "actuator command is not finite") << "component " << c;
+      }
+      EXPECT_EQ(health.status(), RunStatus::diverged);
+    }
+  }
+  // Finite, however large: the finiteness tests pass (the energy check may fail, and says so).
+  for (int c = 0; c < 15; ++c) {
+    Observation obs = start;
+    obs.time_s = 5e-6;
+    Actuation act{};
+    Vec3* v[5] = {&obs.state.body_pos_m, &obs.state.body_vel_m_s, &obs.state.foot_pos_m, &obs.state.foot_vel_m_s,
+                  &act.force_on_body_N};
+    (*v[c / 3])[c % 3] = (c % 2 == 0) ? big : -big;
+    HealthMonitor health(sc, start);
+    EXPECT_TRUE(health.check_command(1, obs.time_s, act)) << "component " << c;
+    health.check(1, obs, engine->contact(), act, *engine);
+    EXPECT_NE(health.reason(), "state is not finite") << "component " << c;
+    EXPECT_NE(health.reason(), "actuator command is not finite") << "component " << c;
+  }
+}
+
 // Stepped directly with a non-finite command (as no run does), no engine crashes and the
 // monitor ends the run: a non-finite state on core and Bullet; MuJoCo's own warning (bad
 // qacc), which it would otherwise print on stdout and log to MUJOCO_LOG.TXT, as engine_error.

@@ -18,10 +18,15 @@ const char* to_string(RunStatus s) {
 
 namespace {
 
-bool finite(const Vec3& v) { return std::isfinite(x_of(v)) && std::isfinite(y_of(v)) && std::isfinite(z_of(v)); }
+// x − x is +0 for a finite x and NaN for ±inf or NaN, so a sum of such differences is
+// finite exactly when every term's x is: one test instead of one per component.
+double nan_unless_finite(const Vec3& v) { return (x_of(v) - x_of(v)) + (y_of(v) - y_of(v)) + (z_of(v) - z_of(v)); }
+
+bool finite(const Vec3& v) { return std::isfinite(nan_unless_finite(v)); }
 
 bool finite(const HopperState& s) {
-  return finite(s.body_pos_m) && finite(s.body_vel_m_s) && finite(s.foot_pos_m) && finite(s.foot_vel_m_s);
+  return std::isfinite((nan_unless_finite(s.body_pos_m) + nan_unless_finite(s.body_vel_m_s)) +
+                       (nan_unless_finite(s.foot_pos_m) + nan_unless_finite(s.foot_vel_m_s)));
 }
 
 }  // namespace
@@ -33,7 +38,6 @@ HealthMonitor::HealthMonitor(const ModelPtr& model, const Observation& first)
       energy0_j_(mechanical_energy_J(hopper_, gravity_, first.state)),
       energy_scale_j_(0.0),
       penetration_limit_m_(hopper_.foot_radius_m),
-      prev_(first.state),
       last_ok_(first) {
   // The energy the robot has above the slope point under its starting foot: E0 less the
   // potential energy of the whole robot at that surface height.
@@ -85,9 +89,10 @@ bool HealthMonitor::check(long long sample, const Observation& obs, const Contac
   }
 
   // Actuator work over the sample, as the metrics count it: P · (mean relative velocity) dt.
-  const Vec3 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev_.body_vel_m_s - prev_.foot_vel_m_s));
+  // The previous sample's state is last_ok_'s: a check that fails ends the checking.
+  const HopperState& prev = last_ok_.state;
+  const Vec3 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev.body_vel_m_s - prev.foot_vel_m_s));
   work_j_ += applied.force_on_body_N.dot(rel_vel) * dt_s_;
-  prev_ = s;
   const double excess = mechanical_energy_J(hopper_, gravity_, s) - energy0_j_ - work_j_;
   if (!std::isfinite(excess)) return fail(RunStatus::diverged, "energy is not finite", sample, obs.time_s);
   max_excess_j_ = std::max(max_excess_j_, excess);

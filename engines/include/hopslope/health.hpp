@@ -72,7 +72,6 @@ class HealthMonitor {
   double energy0_j_;
   double energy_scale_j_;
   double penetration_limit_m_;
-  HopperState prev_;
   Observation last_ok_;
   long long last_ok_sample_ = 0;
   double work_j_ = 0.0;
