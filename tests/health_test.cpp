@@ -144,38 +144,41 @@ TEST(Health, EveryNonFiniteComponentIsCaughtAndNoFiniteOne) {
   const Scenario sc = load_scenario("slope30");
   auto engine = create_engine("core", sc);
   const Observation start = engine->observe();
-  const double big = std::numeric_limits<double>::max();
+  // The start one sample on, with component c (0-11 the state's, 12-14 the command's) set to x.
+  struct Input {
+    Observation obs;
+    Actuation act;
+  };
+  const auto with = [&](int c, double x) {
+    Input in{start, Actuation{}};
+    in.obs.time_s = 5e-6;
+    Vec3* v[5] = {&in.obs.state.body_pos_m, &in.obs.state.body_vel_m_s, &in.obs.state.foot_pos_m,
+                  &in.obs.state.foot_vel_m_s, &in.act.force_on_body_N};
+    (*v[c / 3])[c % 3] = x;
+    return in;
+  };
   for (const double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                            std::numeric_limits<double>::quiet_NaN()}) {
     for (int c = 0; c < 15; ++c) {
-      Observation obs = start;
-      obs.time_s = 5e-6;
-      Actuation act{};
-      Vec3* v[5] = {&obs.state.body_pos_m, &obs.state.body_vel_m_s, &obs.state.foot_pos_m, &obs.state.foot_vel_m_s,
-                    &act.force_on_body_N};
-      (*v[c / 3])[c % 3] = bad;
+      const Input in = with(c, bad);
       HealthMonitor health(sc, start);
       if (c < 12) {
-        EXPECT_FALSE(health.check(1, obs, engine->contact(), act, *engine)) << "component " << c << " = " << bad;
+        EXPECT_FALSE(health.check(1, in.obs, engine->contact(), in.act, *engine)) << "component " << c << " = " << bad;
         EXPECT_EQ(health.reason(), "state is not finite") << "component " << c;
       } else {
-        EXPECT_FALSE(health.check_command(1, obs.time_s, act)) << "component " << c << " = " << bad;
+        EXPECT_FALSE(health.check_command(1, in.obs.time_s, in.act)) << "component " << c << " = " << bad;
         EXPECT_EQ(health.reason(), "actuator command is not finite") << "component " << c;
       }
       EXPECT_EQ(health.status(), RunStatus::diverged);
     }
   }
   // Finite, however large: the finiteness tests pass (the energy check may fail, and says so).
+  const double big = std::numeric_limits<double>::max();
   for (int c = 0; c < 15; ++c) {
-    Observation obs = start;
-    obs.time_s = 5e-6;
-    Actuation act{};
-    Vec3* v[5] = {&obs.state.body_pos_m, &obs.state.body_vel_m_s, &obs.state.foot_pos_m, &obs.state.foot_vel_m_s,
-                  &act.force_on_body_N};
-    (*v[c / 3])[c % 3] = (c % 2 == 0) ? big : -big;
+    const Input in = with(c, c % 2 == 0 ? big : -big);
     HealthMonitor health(sc, start);
-    EXPECT_TRUE(health.check_command(1, obs.time_s, act)) << "component " << c;
-    health.check(1, obs, engine->contact(), act, *engine);
+    EXPECT_TRUE(health.check_command(1, in.obs.time_s, in.act)) << "component " << c;
+    health.check(1, in.obs, engine->contact(), in.act, *engine);
     EXPECT_NE(health.reason(), "state is not finite") << "component " << c;
     EXPECT_NE(health.reason(), "actuator command is not finite") << "component " << c;
   }
