@@ -1,5 +1,5 @@
-// Adapter overhead, Bullet: the slope30 scene (planar, and through the 3-D scene with scene_3d = 1) stepped straight against Bullet's API. The
-// scene is the adapter's own (bullet_scene.hpp, every bullet.* option at its default), so
+// Adapter overhead, Bullet: the slope30 scene stepped straight against Bullet's API, once
+// through the planar scene and once through the 3-D scene (scene_3d = 1). The scene is the adapter's own (bullet_scene.hpp, every bullet.* option at its default), so
 // the final state must equal the adapter's bit for bit (counter same_state_as_adapter).
 // The raw loop does what any user of Bullet must do for this hopper each sample: read the
 // state, compute the leg spring (hopslope::internal_forces), apply the two forces and step.

@@ -1,5 +1,5 @@
-// Adapter overhead, MuJoCo: the slope30 scene (planar, and through the 3-D scene with scene_3d = 1) stepped straight against MuJoCo's API. The
-// scene is the adapter's own (mujoco_scene.hpp: the same MJCF with every mujoco.* option at
+// Adapter overhead, MuJoCo: the slope30 scene stepped straight against MuJoCo's API, once
+// through the planar scene and once through the 3-D scene (scene_3d = 1). The scene is the adapter's own (mujoco_scene.hpp: the same MJCF with every mujoco.* option at
 // its default, the same loading and start state, the same mj_kinematics call), so the
 // final state must equal the adapter's bit for bit (counter same_state_as_adapter).
 // The raw loop does what any user of MuJoCo must do for this hopper each sample: read
