@@ -4,7 +4,7 @@
 //
 // The sweep's lanes today (tools/src/sweep_core_lanes.cpp) run the kernel as AVX2 lanes,
 // but the compensator, the two hop cycles, the metrics and the health check per lane in
-// scalar code: about 1 470 instructions and 110 ns a sample. Here the real kernel
+// scalar code: about 1 435 instructions and 110 ns a sample. Here the real kernel
 // (core/src/core_kernel.hpp, AVX2, two interleaved vectors of 4 lanes, state in registers)
 // runs beside a sketch of that per-sample work on the same lanes:
 //  - the compensator: step 1's flight servo (flight-time prediction, leg angle, leg rate,

@@ -1,8 +1,9 @@
 // Adapter overhead, ODE: the slope30 scene stepped straight against ODE's API, once through
 // the planar scene and once through the 3-D scene (scene_3d = 1). The scene is the
 // adapter's own (ode_scene.hpp, every ode.* option at its default: the same world,
-// spheres, Plane2D joints or, in 3-D, one AMotor per sphere, contact template, priming steps and collide-and-step sample),
-// so the final state must equal the adapter's bit for bit (counter same_state_as_adapter).
+// spheres, Plane2D joints or, in 3-D, one AMotor per sphere, contact template, priming
+// steps and collide-and-step sample), so the final state must equal the adapter's bit for
+// bit (counter same_state_as_adapter).
 // The raw loop does what any user of ODE must do for this hopper each sample: read the two
 // states, compute the leg spring (hopslope::internal_forces), apply the two forces, empty
 // the contact group, collide and step. What the adapter adds: the virtual call, ODE's
