@@ -47,33 +47,37 @@ namespace {
 
 using core_kernel::Consts;
 using core_kernel::Lane;
-using O = simd_lanes::Avx2Ops;
-using V = O::V;
-using M = O::M;
 
 enum class Atan { none, glibc, vector };
 
-[[gnu::target("avx2")]] inline V vector_atan2(V y, V x) {
+// Vectors by reference: the template carries no target attribute, so it must not pass
+// or return a 32- or 64-byte vector by value (GCC's -Wpsabi); it is inlined anyway.
+template <class O>
+[[gnu::always_inline]] inline void vector_atan2(const typename O::V& y, const typename O::V& x, typename O::V& out) {
+  using V = typename O::V;
+  using M = typename O::M;
   const V ax = O::abs(x), ay = O::abs(y);
   const M swap = ay > ax;
   const V q = O::sel(swap, ax, ay) / O::sel(swap, ay, ax);
   const V q2 = q * q;
-  V p = O::splat(-1.0 / 19.0);
+  V p = V{} + -1.0 / 19.0;  // broadcasts as V{} + x: O::splat, emitted out of line here, trips -Wpsabi
   for (int i = 17; i >= 3; i -= 2) p = (((i / 2) % 2 == 0) ? 1.0 : -1.0) / i + q2 * p;
   p = q + q * q2 * p;
   V r = O::sel(swap, std::numbers::pi / 2.0 - p, p);
   r = O::sel(x < 0.0, std::numbers::pi - r, r);
-  return O::sel(y < 0.0, -r, r);
+  out = O::sel(y < 0.0, -r, r);
 }
 
-// `groups` groups of 2 × 4 lanes, `steps` samples each; returns a sum of the results so
-// that nothing is optimised away.
-template <Atan kAtan>
-[[gnu::target("avx2"), gnu::flatten]] double pipeline(const Consts& c, long long steps, int groups) {
+// `groups` groups of 2 vectors of lanes, `steps` samples each; returns a sum of the
+// results so that nothing is optimised away. Inlined into the ISA's wrapper below.
+template <class O, Atan kAtan>
+[[gnu::always_inline]] inline double pipeline(const Consts& c, long long steps, int groups) {
+  using V = typename O::V;
+  using M = typename O::M;
   constexpr double mb = 0.095, mf = 0.005, mtot = mb + mf, mu = mb * mf / mtot, g = 9.81;
   constexpr double gamma = 7.0, servo = 0.005, max_force = 2.0, k = 500.0, d0 = 0.1, body_radius = 0.01;
   const double nx = c.nx(), nz = c.nz(), rho = c.rho(), tan_phi = -nx / nz;
-  const V zero = O::splat(0.0);
+  const V zero{};
   double sink = 0.0;
   for (int gi = 0; gi < groups; ++gi) {
     Lane<O> s[2];
@@ -83,13 +87,13 @@ template <Atan kAtan>
     for (int j = 0; j < 2; ++j) {
       // slope30's start: the foot 0.6 m above the surface point under it, the leg upright,
       // each lane a few micrometres apart.
-      s[j] = {zero, O::splat(0.7), zero, zero, zero, O::splat(0.6), zero, zero, zero, zero, M{}, zero, M{}, M{}};
+      s[j] = {zero, (zero + 0.7), zero, zero, zero, (zero + 0.6), zero, zero, zero, zero, M{}, zero, M{}, M{}};
       for (int l = 0; l < O::width; ++l) s[j].bpx[l] = 1e-6 * (4 * j + l);
       work[j] = energy_max[j] = apex[j] = peak_force[j] = peak_couple[j] = impulse[j] = penetration[j] = zero;
       contact_start[j] = zero;
       was_stance[j] = bad[j] = M{};
     }
-    const V target = O::splat(-0.3);
+    const V target = (zero + -0.3);
     for (long long n = 0; n < steps; ++n) {
       for (int j = 0; j < 2; ++j) {
         Lane<O>& L = s[j];
@@ -98,15 +102,15 @@ template <Atan kAtan>
         const V c0 = (nx * L.fpx + nz * L.fpz) - rho;
         const V vcx = (mb * L.bvx + mf * L.fvx) / mtot, vcz = (mb * L.bvz + mf * L.fvz) / mtot;
         const V vn = nx * vcx + nz * vcz;
-        const V gn = O::splat(g * nz);
+        const V gn = (zero + g * nz);
         const V disc = vn * vn + 2.0 * gn * c0;
         const V t_flight = O::sel(disc <= 0.0, zero, (vn + O::sqrt(O::abs(disc))) / gn);
-        const V t_rem = O::sel(t_flight - 0.05 < 0.01, O::splat(0.01), t_flight - 0.05);
+        const V t_rem = O::sel(t_flight - 0.05 < 0.01, (zero + 0.01), t_flight - 0.05);
         V angle = dx;
         if constexpr (kAtan == Atan::glibc) {
           for (int l = 0; l < O::width; ++l) angle[l] = std::atan2(dx[l], dz[l]);
         } else if constexpr (kAtan == Atan::vector) {
-          angle = vector_atan2(dx, dz);
+          vector_atan2<O>(dx, dz, angle);
         }
         const V d2 = dx * dx + dz * dz;
         const V rate = (dz * ddx - dx * ddz) / d2;
@@ -116,7 +120,7 @@ template <Atan kAtan>
         V fx = O::sel(L.stance, -gamma * L.bvx, across * dz);
         V fz = O::sel(L.stance, zero, -across * dx);
         const V mag = O::sqrt(fx * fx + fz * fz);
-        const V scale = O::sel(mag > max_force, max_force / mag, O::splat(1.0));
+        const V scale = O::sel(mag > max_force, max_force / mag, (zero + 1.0));
         fx = fx * scale;
         fz = fz * scale;
         bad[j] = O::mor(bad[j], O::mor((fx - fx) != 0.0, (fz - fz) != 0.0));
@@ -140,7 +144,7 @@ template <Atan kAtan>
         // Two hop cycles.
         for (int h = 0; h < 2; ++h) {
           const M changed = L.stance != was_stance[j];
-          if (O::any(changed)) contact_start[j] = O::sel(changed, O::splat(static_cast<double>(n)), contact_start[j]);
+          if (O::any(changed)) contact_start[j] = O::sel(changed, (zero + static_cast<double>(n)), contact_start[j]);
           const V u = nx * ex + nz * ez, v = nz * ex - nx * ez;
           const V r = O::abs(ex) + O::abs(ez);
           const M below = O::mand(u > 0.0, O::abs(v) + 1e-9 * r <= u * 1.7 * (1.0 - 1e-9));
@@ -167,9 +171,19 @@ template <Atan kAtan>
 }
 
 template <Atan kAtan>
+[[gnu::target("avx2"), gnu::flatten]] double pipeline_avx2(const Consts& c, long long steps, int groups) {
+  return pipeline<simd_lanes::Avx2Ops, kAtan>(c, steps, groups);
+}
+template <Atan kAtan>
+[[gnu::target("avx512f"), gnu::flatten]] double pipeline_avx512(const Consts& c, long long steps, int groups) {
+  return pipeline<simd_lanes::Avx512Ops, kAtan>(c, steps, groups);
+}
+
+// kWidth: 4 (AVX2) or 8 (AVX-512F) doubles a vector.
+template <int kWidth, Atan kAtan>
 void simd_bound(benchmark::State& state) {
-  if (!__builtin_cpu_supports("avx2")) {
-    state.SkipWithError("this CPU has no AVX2");
+  if (!__builtin_cpu_supports(kWidth == 8 ? "avx512f" : "avx2")) {
+    state.SkipWithError(kWidth == 8 ? "this CPU has no AVX-512F" : "this CPU has no AVX2");
     return;
   }
   CoreModel m;
@@ -186,9 +200,10 @@ void simd_bound(benchmark::State& state) {
   m.integrator = Integrator::semi_implicit_euler;
   const Consts c = core_kernel::consts_of(m);
   constexpr long long kSteps = 600000;  // 3 s at 200 kHz: flights and stances
-  constexpr int kGroups = 2;            // 16 lanes per thread
-  for (auto _ : state) benchmark::DoNotOptimize(pipeline<kAtan>(c, kSteps, kGroups));
-  const double lane_steps = static_cast<double>(kSteps) * kGroups * 2 * O::width * static_cast<double>(state.iterations());
+  constexpr int kGroups = 2;            // 2 × 2 vectors: 16 lanes per thread (AVX2), 32 (AVX-512)
+  for (auto _ : state)
+    benchmark::DoNotOptimize(kWidth == 8 ? pipeline_avx512<kAtan>(c, kSteps, kGroups) : pipeline_avx2<kAtan>(c, kSteps, kGroups));
+  const double lane_steps = static_cast<double>(kSteps) * kGroups * 2 * kWidth * static_cast<double>(state.iterations());
   state.counters["steps_per_s"] = benchmark::Counter(lane_steps, benchmark::Counter::kIsRate);
 }
 
@@ -199,9 +214,12 @@ int main(int argc, char** argv) {
   using hopslope::bench::Atan;
   using hopslope::bench::simd_bound;
   const std::pair<const char*, void (*)(benchmark::State&)> cases[] = {
-      {"simd_bound/avx2/atan2:none", &simd_bound<Atan::none>},
-      {"simd_bound/avx2/atan2:glibc", &simd_bound<Atan::glibc>},
-      {"simd_bound/avx2/atan2:vector", &simd_bound<Atan::vector>},
+      {"simd_bound/avx2/atan2:none", &simd_bound<4, Atan::none>},
+      {"simd_bound/avx2/atan2:glibc", &simd_bound<4, Atan::glibc>},
+      {"simd_bound/avx2/atan2:vector", &simd_bound<4, Atan::vector>},
+      {"simd_bound/avx512/atan2:none", &simd_bound<8, Atan::none>},
+      {"simd_bound/avx512/atan2:glibc", &simd_bound<8, Atan::glibc>},
+      {"simd_bound/avx512/atan2:vector", &simd_bound<8, Atan::vector>},
   };
   for (const auto& [name, fn] : cases)
     benchmark::RegisterBenchmark(name, fn)->Unit(benchmark::kMillisecond)->Threads(1)->Threads(2)->UseRealTime();
