@@ -32,12 +32,16 @@ void lanes_bench(benchmark::State& state, std::string control, std::size_t lanes
   std::vector<const Scenario*> ptrs;
   for (const Scenario& sc : cases) ptrs.push_back(&sc);
   double steps = 0;
+  CoreLaneStats stats;
   for (auto _ : state) {
-    const std::vector<RunResult> r = run_core_lanes(ptrs);
+    const std::vector<RunResult> r = run_core_lanes(ptrs, nullptr, SimdIsa::best, &stats);
     for (const RunResult& x : r) steps += static_cast<double>(x.metrics.steps);
     benchmark::DoNotOptimize(r.data());
   }
   set_rate_counters(state, steps, cases.front().sim.dt_s);
+  // The share of lane-samples whose health check and metrics the quiet pass computed.
+  state.counters["quiet_share"] =
+      static_cast<double>(stats.quiet_samples) / static_cast<double>(std::max(stats.lane_samples, 1LL));
 }
 
 void single_bench(benchmark::State& state, std::string control) {

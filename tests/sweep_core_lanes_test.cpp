@@ -4,6 +4,7 @@
 // numbers, the status) is compared as text, where doubles are written to round-trip.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,72 @@ TEST(SweepCoreLanes, ScalarKernelAndAnotherModelEqualSingleRuns) {
       cases.push_back(make({"duration_s=0.9", "dt_s=2e-5", "slope_deg=20", "mu_static=0.8",
                             std::string("control=") + mode, std::string("tilt_deg=") + tilt}));
   expect_lanes_equal_single_runs(cases, SimdIsa::scalar);
+}
+
+// Over a range of models (slope, friction, time step) and long enough for several hops,
+// so that apex heights, stance times, slip and the largest tilt are all recorded; on the
+// widest vectors and on the scalar lane. The quiet pass must have computed nearly every
+// sample (a pass that always handed samples back would also give equal results).
+TEST(SweepCoreLanes, HoppingLanesOverARangeOfModelsEqualSingleRuns) {
+  struct Model {
+    std::vector<std::string> sets;
+    SimdIsa isa;
+  };
+  const std::vector<Model> models = {
+      {{"slope_deg=30"}, SimdIsa::best},
+      {{"slope_deg=10", "dt_s=1e-5"}, SimdIsa::best},
+      {{"slope_deg=20", "mu_static=0.8", "mu_kinetic=0.6"}, SimdIsa::scalar},
+      {{"slope_deg=35", "mu_static=1.0", "mu_kinetic=0.8"}, simd_isa_supported(SimdIsa::avx512) ? SimdIsa::avx512 : SimdIsa::sse2},
+      {{"slope_deg=30", "mu_static=0.4", "mu_kinetic=0.3"}, SimdIsa::sse2},  // the foot slides
+      {{"slope_deg=0"}, SimdIsa::best},
+  };
+  int apexes = 0, slipping = 0;
+  for (const Model& m : models) {
+    std::vector<Scenario> cases;
+    for (const char* mode : {"none", "step1", "both"})
+      for (const char* tilt : {"0.006", "1"}) {
+        std::vector<std::string> sets = m.sets;
+        for (const char* kv : {"duration_s=2.5", "dt_s=2e-5"}) sets.insert(sets.begin(), kv);
+        sets.push_back(std::string("control=") + mode);
+        sets.push_back(std::string("tilt_deg=") + tilt);
+        cases.push_back(make(sets));
+      }
+    std::vector<const Scenario*> lanes;
+    for (const Scenario& sc : cases) lanes.push_back(&sc);
+    CoreLaneStats stats;
+    const std::vector<RunResult> batch = run_core_lanes(lanes, nullptr, m.isa, &stats);
+    ASSERT_EQ(batch.size(), cases.size());
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const RunResult single = run_scenario(cases[i], "core");
+      EXPECT_EQ(result_text(batch[i]), result_text(single)) << m.sets.front() << ", lane " << i;
+      apexes += static_cast<int>(single.metrics.apex_heights_m.size());
+      slipping += single.metrics.foot_slip_path_m > 1e-4 ? 1 : 0;
+    }
+    EXPECT_GT(stats.lane_samples, 0);
+    EXPECT_GT(static_cast<double>(stats.quiet_samples), 0.99 * static_cast<double>(stats.lane_samples)) << m.sets.front();
+  }
+  EXPECT_GT(apexes, 20);   // many complete flights were compared
+  EXPECT_GT(slipping, 2);  // and lanes whose foot slipped
+}
+
+// A stop raised before the run ends every lane at the first stop check, as it ends a
+// single run: status interrupted, the metrics to that sample (the lanes' objects are
+// brought up to date from the quiet pass first).
+TEST(SweepCoreLanes, InterruptedLanesEqualInterruptedSingleRuns) {
+  std::vector<Scenario> cases;
+  for (const char* mode : {"none", "both"}) cases.push_back(make({"duration_s=1", std::string("control=") + mode}));
+  std::vector<const Scenario*> lanes;
+  for (const Scenario& sc : cases) lanes.push_back(&sc);
+  const std::atomic<int> stop{2};
+  const std::vector<RunResult> batch = run_core_lanes(lanes, &stop);
+  RunOptions opts;
+  opts.stop = &stop;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const RunResult single = run_scenario(cases[i], "core", opts);
+    EXPECT_EQ(single.status, RunStatus::interrupted);
+    EXPECT_EQ(single.metrics.steps, kStopCheckSamples);
+    EXPECT_EQ(result_text(batch[i]), result_text(single)) << "lane " << i;
+  }
 }
 
 TEST(SweepCoreLanes, LanesOfDifferentModelsAreRefused) {

@@ -124,6 +124,50 @@ bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contac
   return true;
 }
 
+MetricsAccumulator::QuietLane MetricsAccumulator::quiet_lane() const {
+  QuietLane q;
+  q.in_contact = cycle_.in_contact();
+  q.in_stance = cycle_.in_stance();
+  q.hop_pending = cycle_.hop_pending();
+  q.in_real_flight = in_real_flight_;
+  q.have_contact_foot = have_contact_foot_;
+  q.contact_start_s = cycle_.contact_start_s();
+  q.liftoff_s = cycle_.liftoff_s();
+  q.gap_start_s = gap_start_s_;
+  q.steps = m_.steps;
+  q.tan_max_tilt = tan_max_tilt_;
+  q.max_tilt_deg = m_.max_tilt_from_normal_deg;
+  q.apex_candidate_m = apex_candidate_m_;
+  q.slip_path_m = m_.foot_slip_path_m;
+  q.slip_net_m = m_.foot_slip_net_m;
+  q.peak_penetration_m = m_.peak_penetration_m;
+  q.peak_force_N = m_.peak_force_N;
+  q.peak_couple_N_m = m_.peak_couple_N_m;
+  q.work_J = m_.actuator_work_J;
+  q.impulse_N_s = m_.actuator_impulse_N_s;
+  q.max_abs_drift_m = m_.max_abs_drift_m;
+  q.last_contact_foot = last_contact_foot_;
+  q.prev = prev_;
+  return q;
+}
+
+void MetricsAccumulator::set_quiet_lane(const QuietLane& q) {
+  m_.steps = q.steps;
+  tan_max_tilt_ = q.tan_max_tilt;
+  m_.max_tilt_from_normal_deg = q.max_tilt_deg;
+  apex_candidate_m_ = q.apex_candidate_m;
+  m_.foot_slip_path_m = q.slip_path_m;
+  m_.foot_slip_net_m = q.slip_net_m;
+  m_.peak_penetration_m = q.peak_penetration_m;
+  m_.peak_force_N = q.peak_force_N;
+  m_.peak_couple_N_m = q.peak_couple_N_m;
+  m_.actuator_work_J = q.work_J;
+  m_.actuator_impulse_N_s = q.impulse_N_s;
+  m_.max_abs_drift_m = q.max_abs_drift_m;
+  last_contact_foot_ = q.last_contact_foot;
+  prev_ = q.prev;
+}
+
 RunMetrics MetricsAccumulator::finish(const Observation& last) {
   const Vec3 drift = last.state.body_pos_m - body_start_;
   const Vec3 com_drift = com_pos(hopper_, last.state) - com_start_;

@@ -135,6 +135,10 @@ class HopCycle {
   // The leg's tilt at the last update()'s observation (its exact value is computed at
   // most once, by whoever asks first).
   const LegTilt& tilt() const { return tilt_; }
+  // What the next update() decides from without an event (the sweep's SIMD lanes,
+  // sweep_core_lanes.cpp, decide it so for samples they keep from update()).
+  bool hop_pending() const { return hop_pending_; }
+  double tan_fall_tilt() const { return tan_fall_tilt_; }
 
   const HopCycleDef& def() const { return def_; }
 

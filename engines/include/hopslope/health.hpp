@@ -60,6 +60,27 @@ class HealthMonitor {
   double max_penetration_m() const { return max_penetration_m_; }
   double penetration_limit_m() const { return penetration_limit_m_; }
 
+  // What a check() that passes reads and writes besides the sample (the sweep's SIMD
+  // lanes, sweep_core_lanes.cpp, compute checks that pass outside this object, bit for
+  // bit as check() does, and hand every other sample to check()).
+  struct QuietLane {
+    double energy0_J = 0.0, energy_allowance_J = 0.0, penetration_limit_m = 0.0;  // read
+    double work_J = 0.0, max_excess_J = 0.0, max_penetration_m = 0.0;             // written
+    Observation last_ok;
+    long long last_ok_sample = 0;
+  };
+  QuietLane quiet_lane() const {
+    return {energy0_j_, energy_allowance_J(), penetration_limit_m_, work_j_, max_excess_j_, max_penetration_m_, last_ok_,
+            last_ok_sample_};
+  }
+  void set_quiet_lane(const QuietLane& q) {
+    work_j_ = q.work_J;
+    max_excess_j_ = q.max_excess_J;
+    max_penetration_m_ = q.max_penetration_m;
+    last_ok_ = q.last_ok;
+    last_ok_sample_ = q.last_ok_sample;
+  }
+
  private:
   // Keeps the first failure; `value` and `limit` (NaN: none) are the numbers that failed a bound.
   bool fail(RunStatus s, const char* what, long long sample, double time_s, double value = kNoValue,

@@ -71,6 +71,28 @@ class MetricsAccumulator {
   // The last observation given to add() (the first one before any).
   const Observation& last_observation() const { return prev_; }
 
+  // A quiet sample is one at which add() finds no hop-cycle event, no fall, no skip in
+  // progress and no first contact foot: it only advances the accumulators below. The sweep's SIMD lanes (sweep_core_lanes.cpp) compute such
+  // samples outside this object, bit for bit as add() does, and hand every other sample
+  // to add(); QuietLane is what they read (the first line) and write (the rest).
+  struct QuietLane {
+    bool in_contact = false, in_stance = false, hop_pending = false, in_real_flight = false, have_contact_foot = false;
+    double contact_start_s = 0.0, liftoff_s = 0.0, gap_start_s = 0.0;
+    long long steps = 0;
+    double tan_max_tilt = 0.0, max_tilt_deg = 0.0;
+    double apex_candidate_m = 0.0, slip_path_m = 0.0, slip_net_m = 0.0, peak_penetration_m = 0.0, peak_force_N = 0.0,
+           peak_couple_N_m = 0.0, work_J = 0.0, impulse_N_s = 0.0, max_abs_drift_m = 0.0;
+    Vec3 last_contact_foot = Vec3::Zero();
+    Observation prev;
+  };
+  QuietLane quiet_lane() const;
+  void set_quiet_lane(const QuietLane& q);  // writes the second block only
+  const HopCycle& cycle() const { return cycle_; }
+  const Vec3& body_start() const { return body_start_; }
+  const Slope& slope() const { return slope_; }
+  double tan_phi() const { return tan_phi_; }
+  double dt_s() const { return dt_s_; }
+
  private:
   ModelPtr model_;
   const HopperDef& hopper_;
