@@ -39,9 +39,11 @@ void lanes_bench(benchmark::State& state, std::string control, std::size_t lanes
     benchmark::DoNotOptimize(r.data());
   }
   set_rate_counters(state, steps, cases.front().sim.dt_s);
-  // The share of lane-samples whose health check and metrics the quiet pass computed.
-  state.counters["quiet_share"] =
-      static_cast<double>(stats.quiet_samples) / static_cast<double>(std::max(stats.lane_samples, 1LL));
+  // The shares of lane-samples whose command, and whose health check and metrics, the
+  // quiet passes computed.
+  const double all = static_cast<double>(std::max(stats.lane_samples, 1LL));
+  state.counters["quiet_commands"] = static_cast<double>(stats.quiet_commands) / all;
+  state.counters["quiet_checks"] = static_cast<double>(stats.quiet_samples) / all;
 }
 
 void single_bench(benchmark::State& state, std::string control) {

@@ -19,6 +19,12 @@ std::string result_text(const RunResult& r) {
   nlohmann::json j = run_json(r);
   j.erase("wall_s");
   j.erase("steps_per_s");
+  // The compensator's telemetry whole, with what the run JSON leaves out.
+  const CompensatorTelemetry& t = r.control;
+  j["telemetry"] = {t.alpha_target_rad, t.alpha0_rad,        t.flight_time_s,     t.ab.a_rad_s,
+                    t.ab.b_per_s,       t.pre_couple_N_m,    t.friction_scale,    t.flights,
+                    t.bounces,          t.stance_ticks,      t.cone_scaled_ticks, t.cone_zeroed_ticks,
+                    t.force_limited_ticks, t.slope_rad,      t.slope_sigma_rad,   t.footholds};
   return j.dump();
 }
 
@@ -81,18 +87,27 @@ TEST(SweepCoreLanes, HoppingLanesOverARangeOfModelsEqualSingleRuns) {
       {{"slope_deg=35", "mu_static=1.0", "mu_kinetic=0.8"}, simd_isa_supported(SimdIsa::avx512) ? SimdIsa::avx512 : SimdIsa::sse2},
       {{"slope_deg=30", "mu_static=0.4", "mu_kinetic=0.3"}, SimdIsa::sse2},  // the foot slides
       {{"slope_deg=0"}, SimdIsa::best},
+      {{"slope_deg=25", "max_force_N=0.05"}, SimdIsa::best},  // commands clipped to max_force_N
   };
   int apexes = 0, slipping = 0;
+  long long scaled = 0, zeroed = 0, limited = 0;
+  int mid_stance = 0;
   for (const Model& m : models) {
     std::vector<Scenario> cases;
-    for (const char* mode : {"none", "step1", "both"})
-      for (const char* tilt : {"0.006", "1"}) {
-        std::vector<std::string> sets = m.sets;
-        for (const char* kv : {"duration_s=2.5", "dt_s=2e-5"}) sets.insert(sets.begin(), kv);
-        sets.push_back(std::string("control=") + mode);
-        sets.push_back(std::string("tilt_deg=") + tilt);
-        cases.push_back(make(sets));
-      }
+    const auto add = [&](std::vector<std::string> sets) {
+      sets.insert(sets.end(), m.sets.begin(), m.sets.end());
+      for (const char* kv : {"duration_s=2.5", "dt_s=2e-5"}) sets.insert(sets.begin(), kv);
+      cases.push_back(make(sets));
+    };
+    for (const char* mode : {"none", "step1", "damping", "both"})
+      for (const char* tilt : {"0.006", "1"}) add({std::string("control=") + mode, std::string("tilt_deg=") + tilt});
+    // The friction-cone limit scales and zeroes stance commands.
+    add({"control=both", "assumed_mu=0.45", "friction_use=0.9"});
+    add({"control=both", "assumed_mu=0.2"});
+    // Runs that end inside the first stance (the telemetry's last friction scale is then a
+    // stance's, not the 0 of the unloading leg before a liftoff).
+    add({"control=both", "duration_s=0.37"});
+    add({"control=damping", "duration_s=0.38", "assumed_mu=0.45", "friction_use=0.9"});
     std::vector<const Scenario*> lanes;
     for (const Scenario& sc : cases) lanes.push_back(&sc);
     CoreLaneStats stats;
@@ -103,12 +118,21 @@ TEST(SweepCoreLanes, HoppingLanesOverARangeOfModelsEqualSingleRuns) {
       EXPECT_EQ(result_text(batch[i]), result_text(single)) << m.sets.front() << ", lane " << i;
       apexes += static_cast<int>(single.metrics.apex_heights_m.size());
       slipping += single.metrics.foot_slip_path_m > 1e-4 ? 1 : 0;
+      scaled += single.control.cone_scaled_ticks;
+      zeroed += single.control.cone_zeroed_ticks;
+      limited += single.control.force_limited_ticks;
+      mid_stance += single.control.friction_scale > 0.0 ? 1 : 0;
     }
     EXPECT_GT(stats.lane_samples, 0);
     EXPECT_GT(static_cast<double>(stats.quiet_samples), 0.99 * static_cast<double>(stats.lane_samples)) << m.sets.front();
+    EXPECT_GT(static_cast<double>(stats.quiet_commands), 0.99 * static_cast<double>(stats.lane_samples)) << m.sets.front();
   }
   EXPECT_GT(apexes, 20);   // many complete flights were compared
   EXPECT_GT(slipping, 2);  // and lanes whose foot slipped
+  EXPECT_GT(scaled, 100);  // commands the friction cone scaled,
+  EXPECT_GT(zeroed, 100);  // zeroed,
+  EXPECT_GT(limited, 100); // and clipped to max_force_N
+  EXPECT_GT(mid_stance, 3);
 }
 
 // A stop raised before the run ends every lane at the first stop check, as it ends a

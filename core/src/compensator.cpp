@@ -130,6 +130,36 @@ Actuation Compensator::update(const Observation& obs) {
   return held_;
 }
 
+Compensator::QuietLane Compensator::quiet_lane() const {
+  QuietLane q;
+  q.capable = !three_d_ && !estimate_slope_ && control_period_s_ == 0.0;
+  q.started = started_;
+  q.in_contact = cycle_.in_contact();
+  q.in_stance = cycle_.in_stance();
+  q.hop_pending = cycle_.hop_pending();
+  q.window_started = window_started_;
+  q.contact_start_s = cycle_.contact_start_s();
+  q.liftoff_s = cycle_.liftoff_s();
+  q.touchdown_time_s = touchdown_time_s_;
+  q.predicted_stance_s = predicted_stance_s_;
+  q.alpha_target_rad = tele_.alpha_target_rad;
+  q.pre_couple_N_m = tele_.pre_couple_N_m;
+  q.stance_ticks = tele_.stance_ticks;
+  q.cone_scaled_ticks = tele_.cone_scaled_ticks;
+  q.cone_zeroed_ticks = tele_.cone_zeroed_ticks;
+  q.force_limited_ticks = tele_.force_limited_ticks;
+  q.friction_scale = tele_.friction_scale;
+  return q;
+}
+
+void Compensator::set_quiet_lane(const QuietLane& q) {
+  tele_.stance_ticks = q.stance_ticks;
+  tele_.cone_scaled_ticks = q.cone_scaled_ticks;
+  tele_.cone_zeroed_ticks = q.cone_zeroed_ticks;
+  tele_.force_limited_ticks = q.force_limited_ticks;
+  tele_.friction_scale = q.friction_scale;
+}
+
 Actuation Compensator::control_tick(const Observation& obs) {
   // The hop cycle decides what a contact is: a bounce (a contact too short to carry the
   // body) neither ends the flight nor predicts the next stance; the flight's plan of

@@ -57,12 +57,13 @@ struct LaneRun {
   Actuation act{};
   long long steps = 0;
   bool live = false;
-  // The quiet pass (below): whether this lane takes part, whether the arrays hold samples
-  // its objects have not seen, and what write_objects() gives them then.
+  // The quiet passes (below): whether this lane takes part, whether the arrays hold
+  // samples its objects have not seen, and what write_objects() gives them then.
   bool quiet_capable = false;
-  bool dirty = false;
-  CoreState cur;     // the state after the sample
-  Observation prev;  // the observation before it
+  bool comp_capable = false;
+  bool dirty = false;       // the metrics' and the health check's fields
+  bool comp_dirty = false;  // the compensator's counters
+  Observation prev;         // the observation before the sample
   long long prev_sample = 0;
   long long metric_steps = 0;
 };
@@ -89,28 +90,41 @@ void finish_lane(LaneRun& L, RunResult& r) {
 }
 
 // ---- Quiet samples as SIMD lanes. ----
-// After each sample, health.check() and metrics.add() of most lanes only advance a few
-// accumulators: no check fails, the hop cycle has no event, no skip is in progress, the
-// tilt is no new maximum (MetricsAccumulator::QuietLane, HealthMonitor::QuietLane). The
-// quiet pass computes those samples for every lane at once, with the same IEEE
-// operations in the same order as check(), add(), HopCycle::update(), LegTilt and
-// core_contact_report() (the planar state's y components are +0 and enter every dot
-// product, norm and cross product as they do there), and says which lanes were quiet;
-// every other lane's sample goes to the objects themselves, which are brought up to date
-// from these arrays first and read back after. So each lane's result is the single run's
-// bit for bit (tests/sweep_core_lanes_test.cpp).
+// Most samples of most lanes are quiet: the compensator's tick has no hop-cycle event and
+// opens no stance window (Compensator::QuietLane), and after the step the health check
+// passes and the metrics' hop cycle has no event, no skip is in progress and no first
+// contact foot is recorded (MetricsAccumulator::QuietLane, HealthMonitor::QuietLane). Two
+// passes compute such samples for every lane at once: the command before the step, and
+// the checks and accumulators after it. They do the same IEEE operations in the same
+// order as Compensator::update(), HealthMonitor::check(), MetricsAccumulator::add(),
+// HopCycle::update(), LegTilt and core_contact_report() (the planar state's y components
+// are +0 and enter every dot product, norm and cross product as they do there, and each
+// atan2 is glibc's, per lane), and say which lanes were quiet. Every other lane's sample
+// goes to the objects themselves, which are brought up to date from the arrays first and
+// read back after. So each lane's result is the single run's bit for bit
+// (tests/sweep_core_lanes_test.cpp compares whole run JSONs over a range of models).
 
-// The arrays, one entry per lane, padded to a multiple of 8. Masks are 0 or ~0.
+// The arrays, one entry per lane, padded as the batch's. Masks are 0 or ~0. The state
+// after the sample and the actuation's x and z are the batch's own (CoreBatch::View).
 struct QuietArrays {
-#define HOPSLOPE_QUIET_DOUBLES(X)                                                                         \
-  X(bpx) X(bpz) X(bvx) X(bvz) X(fpx) X(fpz) X(fvx) X(fvz) X(t)               /* the state after the sample */ \
-  X(pbpx) X(pbpz) X(pbvx) X(pbvz) X(pfpx) X(pfpz) X(pfvx) X(pfvz)           /* and before it */             \
-  X(ax) X(ay) X(az)                                                          /* the actuation applied */     \
-  X(e0) X(allow) X(tan_fall) X(bx0) X(by0)                                   /* per-lane constants */        \
-  X(cstart) X(liftoff) X(gap_start)                                         /* read */                      \
-  X(tan_max) X(max_tilt) X(apex) X(path) X(net) X(ppen) X(pforce) X(pcouple) X(mwork) X(imp) X(maxd) X(lcfx) X(lcfy) X(lcfz)       \
-  X(hwork) X(maxex) X(hpen)                                                  /* written */
-#define HOPSLOPE_QUIET_MASKS(X) X(contact) X(live) X(quiet) X(in_contact) X(in_stance) X(hop_pending) X(in_flight) X(have_cf)
+#define HOPSLOPE_QUIET_DOUBLES(X)                                                                       \
+  X(pbpx) X(pbpz) X(pbvx) X(pbvz) X(pfpx) X(pfpz) X(pfvx) X(pfvz) /* the state before the sample */  \
+  X(ay)                                                          /* the actuation's y */             \
+  X(e0) X(allow) X(tan_fall) X(bx0) X(by0)                       /* per-lane constants */            \
+  X(cstart) X(liftoff) X(gap_start)                              /* read */                          \
+  X(tan_max) X(max_tilt) X(apex) X(path) X(net) X(ppen) X(pforce) X(pcouple) X(mwork) X(imp) X(maxd) \
+  X(lcfx) X(lcfy) X(lcfz) X(hwork) X(maxex) X(hpen)              /* written */                       \
+  /* the compensator: its constants (the believed hopper and slope, the control's settings) */      \
+  X(c_mu) X(c_rf) X(c_m) X(c_mb) X(c_mf) X(c_k) X(c_d0) X(c_gn) X(c_arrive) X(c_minh) X(c_servo)       \
+  X(c_fmax) X(c_gamma) X(c_wdur) X(c_cfr) X(c_bmax) X(c_tanfall) X(c_rb)                             \
+  X(snx) X(sny) X(snz) X(stx) X(sty) X(stz) X(sax) X(say) X(saz)                                     \
+  /* what it reads, and writes */                                                                    \
+  X(c_cstart) X(c_liftoff) X(c_td) X(c_pred) X(c_target) X(c_pre)                                    \
+  X(c_stance_ticks) X(c_scaled) X(c_zeroed) X(c_limited) X(c_fscale)
+#define HOPSLOPE_QUIET_MASKS(X)                                                                           \
+  X(pstance) X(live) X(quiet) X(in_contact) X(in_stance) X(hop_pending) X(in_flight) X(have_cf)                     \
+  X(c_live) X(c_quiet) X(c_none) X(c_flight) X(c_stance) X(c_both) X(c_in_contact) X(c_in_stance)       \
+  X(c_hop_pending) X(c_window)
 #define HOPSLOPE_DECLARE_DOUBLE(n) std::vector<double> n;
 #define HOPSLOPE_DECLARE_MASK(n) std::vector<long long> n;
   HOPSLOPE_QUIET_DOUBLES(HOPSLOPE_DECLARE_DOUBLE)
@@ -127,87 +141,222 @@ struct QuietArrays {
 
 // What every lane of the batch shares: the model's constants as each check reads them.
 struct QuietConsts {
-  double nx, ny, nz, rho, rb;        // core_contact_report(): the model's slope and spheres
+  double nx, ny, nz, rho, rb;  // core_contact_report(): the model's slope and spheres
   double cnx, cny, cnz, ctx, cty, ctz, cax, cay, caz, crb, bounce_max, cphi;  // the metrics' hop cycle
-  double mtx, mty, mtz, max_, may, maz, tan_phi, dt;                    // the metrics' slope, dt
-  double mb, mf, k, d0, g, hdt;      // the health check: energy, dt
+  double mtx, mty, mtz, max_, may, maz, tan_phi, dt;                          // the metrics' slope, dt
+  double mb, mf, k, d0, g, hdt;  // the health check: energy, dt
 };
 
-static long long mask_of(bool b) { return b ? ~0LL : 0LL; }
+long long mask_of(bool b) { return b ? ~0LL : 0LL; }
 
 template <class O>
-[[gnu::always_inline]] inline void ld(typename O::V& v, const std::vector<double>& a, std::size_t i) {
+[[gnu::always_inline]] inline void ld(typename O::V& v, const double* a, std::size_t i) {
   if constexpr (O::width == 1) v = a[i];
-  else std::memcpy(&v, a.data() + i, sizeof v);
+  else std::memcpy(&v, a + i, sizeof v);
 }
 template <class O>
-[[gnu::always_inline]] inline void ldm(typename O::M& m, const std::vector<long long>& a, std::size_t i) {
+[[gnu::always_inline]] inline void ldm(typename O::M& m, const long long* a, std::size_t i) {
   if constexpr (O::width == 1) m = a[i] != 0;
-  else std::memcpy(&m, a.data() + i, sizeof m);
+  else std::memcpy(&m, a + i, sizeof m);
 }
 // a[i] = m ? v : a[i]
 template <class O>
-[[gnu::always_inline]] inline void st(std::vector<double>& a, std::size_t i, const typename O::M& m, const typename O::V& v) {
+[[gnu::always_inline]] inline void st(double* a, std::size_t i, const typename O::M& m, const typename O::V& v) {
   typename O::V old;
   ld<O>(old, a, i);
   const typename O::V x = O::sel(m, v, old);
   if constexpr (O::width == 1) a[i] = x;
-  else std::memcpy(a.data() + i, &x, sizeof x);
+  else std::memcpy(a + i, &x, sizeof x);
 }
 template <class O>
-[[gnu::always_inline]] inline void stm(std::vector<long long>& a, std::size_t i, const typename O::M& m) {
+[[gnu::always_inline]] inline void stm(long long* a, std::size_t i, const typename O::M& m) {
   if constexpr (O::width == 1) a[i] = m ? ~0LL : 0LL;
-  else std::memcpy(a.data() + i, &m, sizeof m);
+  else std::memcpy(a + i, &m, sizeof m);
 }
 
+// Loads of the batch's state after the sample (or before the next one) and of the arrays.
+#define HOPSLOPE_LOAD_STATE(v)                                                                          \
+  V bpx, bpz, bvx, bvz, fpx, fpz, fvx, fvz;                                                              \
+  M contact;                                                                                             \
+  ld<O>(bpx, v.bpx, i), ld<O>(bpz, v.bpz, i), ld<O>(bvx, v.bvx, i), ld<O>(bvz, v.bvz, i);                \
+  ld<O>(fpx, v.fpx, i), ld<O>(fpz, v.fpz, i), ld<O>(fvx, v.fvx, i), ld<O>(fvz, v.fvz, i);                \
+  ldm<O>(contact, v.stance, i);
+#define HOPSLOPE_LD(n) V n; ld<O>(n, q.n.data(), i);
+#define HOPSLOPE_LDM(n) M n; ldm<O>(n, q.n.data(), i);
+// std::max(a, b): (a < b) ? b : a; std::min(a, b): (b < a) ? b : a. Eigen's dot product of
+// two Vec3: (x·x' + y·y') + z·z'. (Macros, not lambdas: a lambda returning a vector is a
+// function of its own, outside the wrapper's target, whose vector return GCC's -Wpsabi
+// rightly flags.)
+#define HOPSLOPE_MAX(a, b) O::sel((a) < (b), (b), (a))
+#define HOPSLOPE_MIN(a, b) O::sel((b) < (a), (b), (a))
+#define HOPSLOPE_DOT3(ax_, ay_, az_, bx_, by_, bz_) (((ax_) * (bx_) + (ay_) * (by_)) + (az_) * (bz_))
+// LegTilt::certainly_below(q) of the tilt whose u, tangential and r are in scope.
+#define HOPSLOPE_BELOW(qq) O::mand(O::mand((qq) < 10.0, u > 0.0), tangential + 1e-9 * r <= u * (qq) * (1.0 - 1e-9))
+
+// ---- The command: Compensator::update() of a quiet tick. ----
 template <class O>
-inline void quiet_group(const QuietConsts& k, QuietArrays& q, std::size_t i) {
+inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t, double g, std::size_t i) {
+  using V = typename O::V;
+  using M = typename O::M;
+  const V zero{};
+  HOPSLOPE_LOAD_STATE(view)
+  HOPSLOPE_QUIET_DOUBLES(HOPSLOPE_LD)
+  HOPSLOPE_QUIET_MASKS(HOPSLOPE_LDM)
+  (void)quiet, (void)live, (void)in_contact, (void)in_stance, (void)hop_pending, (void)in_flight, (void)have_cf;
+  (void)c_quiet;
+
+  // The compensator's hop cycle (no body contact given): the same contact, no loading, no
+  // fall, no hop completed.
+  const V dx = bpx - fpx, dy = zero - zero, dz = bpz - fpz;
+  const V u = HOPSLOPE_DOT3(snx, sny, snz, dx, dy, dz);
+  const V v = HOPSLOPE_DOT3(stx, sty, stz, dx, dy, dz);
+  const V w = HOPSLOPE_DOT3(sax, say, saz, dx, dy, dz);
+  const V r = (O::abs(dx) + O::abs(dy)) + O::abs(dz);
+  const V tangential = O::sel(w == 0.0, O::abs(v), O::sqrt(v * v + w * w));
+  const M loads = O::mand(O::mand(contact, O::mnot(c_in_stance)), t - c_cstart >= c_bmax);
+  const M hops = O::mand(c_hop_pending, t - c_liftoff >= c_bmax);
+  const V clear_b = HOPSLOPE_DOT3(snx, sny, snz, bpx, zero, bpz) - c_rb;
+  M ok = O::mand(c_live, contact == c_in_contact);
+  ok = O::mand(ok, O::mnot(O::mor(O::mor(loads, hops), clear_b <= 0.0)));
+  ok = O::mand(ok, HOPSLOPE_BELOW(c_tanfall));
+
+  // Flight (step 1, modes step1 and both): flight_time_s(), then section_servo() in the
+  // fall-line section (d = (dx, dz) in the plane).
+  const M fly = O::mand(ok, O::mand(O::mnot(contact), c_flight));
+  V fx = zero, fy = zero, fz = zero;
+  const V ddx = bvx - fvx, ddz = bvz - fvz;
+  const V d2 = dx * dx + dz * dz;
+  const V len = O::sqrt(d2);
+  if (O::any(fly)) {
+    const V c0 = HOPSLOPE_DOT3(snx, sny, snz, fpx, zero, fpz) - c_rf;
+    const V vcx = (c_mb * bvx + c_mf * fvx) / c_m;
+    const V vcy = (c_mb * zero + c_mf * zero) / c_m;
+    const V vcz = (c_mb * bvz + c_mf * fvz) / c_m;
+    const V vn = HOPSLOPE_DOT3(snx, sny, snz, vcx, vcy, vcz);
+    const V disc = vn * vn + 2.0 * c_gn * c0;
+    const V tq = (vn + O::sqrt(O::sel(disc <= 0.0, zero, disc))) / c_gn;
+    const V tf = O::sel(disc <= 0.0, zero, HOPSLOPE_MAX(zero, tq));
+    const V t_rem = HOPSLOPE_MAX(tf - c_arrive, c_minh);
+    V angle = zero;
+    if constexpr (O::width == 1) {
+      angle = std::atan2(dx, dz);
+    } else {
+      for (int l = 0; l < O::width; ++l)
+        if (fly[l] != 0) angle[l] = std::atan2(dx[l], dz[l]);
+    }
+    const V omega = (c_target - angle) / t_rem;
+    const V inertia = c_mu * d2;
+    const V rate = (dz * ddx - dx * ddz) / d2;
+    const V couple = inertia * (omega - rate) / c_servo;
+    fx = O::sel(fly, (couple / len) * (dz / len), fx);
+    fz = O::sel(fly, (couple / len) * (-dx / len), fz);
+  }
+  // Stance (modes damping and both): eq. (14), the pre-couple window (mode both), the
+  // friction cone (its planar branch).
+  const M stand = O::mand(ok, O::mand(contact, c_stance));
+  V kf = zero + 1.0;
+  M zeroed = O::mand(stand, O::mnot(stand)), scaled = zeroed;
+  if (O::any(stand)) {
+    const V since_td = t - c_td;
+    // The window opens: update() (an event).
+    ok = O::mand(ok, O::mnot(O::mand(O::mand(stand, c_both), O::mand(O::mnot(c_window), since_td >= c_pred - c_wdur))));
+    const M pre = O::mand(stand, O::mand(c_both, c_window));
+    const V gx = -c_gamma * bvx;
+    const V px = (c_pre / len) * (dz / len), pz = (c_pre / len) * (-dx / len);
+    const V sx = O::sel(pre, gx + px, gx), sy = O::sel(pre, zero + zero, zero), sz = O::sel(pre, zero + pz, zero);
+    // within_friction_cone(): f0 = m_f·g + the spring's force on the foot (no actuation).
+    const V len3 = O::sqrt((dx * dx + dy * dy) + dz * dz);
+    const V scale = (-c_k * (len3 - c_d0)) / len3;
+    const M has_len = len3 > 0.0;
+    const V sbx = O::sel(has_len, scale * dx, zero), sby = O::sel(has_len, scale * dy, zero),
+            sbz = O::sel(has_len, scale * dz, zero);
+    const V f0x = c_mf * 0.0 + (-sbx - zero), f0y = c_mf * 0.0 + (-sby - zero), f0z = c_mf * -g + (-sbz - zero);
+    const V n0 = -HOPSLOPE_DOT3(snx, sny, snz, f0x, f0y, f0z);
+    const V t0 = HOPSLOPE_DOT3(stx, sty, stz, f0x, f0y, f0z);
+    const V a = HOPSLOPE_DOT3(snx, sny, snz, sx, sy, sz);
+    const V b = HOPSLOPE_DOT3(stx, sty, stz, sx, sy, sz);
+    const V ps0 = t0 - c_cfr * n0, ps1 = -t0 - c_cfr * n0;
+    const V qs0 = -b - c_cfr * a, qs1 = b - c_cfr * a;
+    // k = 1; for i in 0, 1: if ps[i] > 0 { k = 0; break; } if qs[i] > 0: k = min(k, -ps[i]/qs[i])
+    const M out0 = ps0 > 0.0;
+    V kk = O::sel(qs0 > 0.0, HOPSLOPE_MIN(kf, -ps0 / qs0), kf);
+    const M out1 = ps1 > 0.0;
+    kk = O::sel(qs1 > 0.0, HOPSLOPE_MIN(kk, -ps1 / qs1), kk);
+    kk = O::sel(O::mor(out0, out1), zero, kk);
+    kf = O::sel(stand, kk, kf);
+    zeroed = O::mand(stand, kk == 0.0);
+    scaled = O::mand(stand, O::mand(O::mnot(kk == 0.0), kk < 1.0));
+    fx = O::sel(stand, kk * sx, fx);
+    fy = O::sel(stand, kk * sy, fy);
+    fz = O::sel(stand, kk * sz, fz);
+  }
+  // limit(): flight and stance commands.
+  const M limited = O::mor(fly, stand);
+  const V mag = O::sqrt((fx * fx + fy * fy) + fz * fz);
+  const M clip = O::mand(limited, O::mand(mag > c_fmax, mag > 0.0));
+  const V s = c_fmax / mag;
+  fx = O::sel(clip, fx * s, fx);
+  fy = O::sel(clip, fy * s, fy);
+  fz = O::sel(clip, fz * s, fz);
+  // Mode none: no command, no tick at all. A command that is not finite: update() (and
+  // check_command()).
+  ok = O::mand(ok, ((fx - fx) + (fy - fy)) + (fz - fz) == 0.0);
+  ok = O::mor(ok, c_none);
+  const V one = zero + 1.0;
+  stm<O>(q.c_quiet.data(), i, ok);
+  st<O>(view.actx, i, ok, fx);
+  st<O>(q.ay.data(), i, ok, fy);
+  st<O>(view.actz, i, ok, fz);
+  st<O>(q.c_stance_ticks.data(), i, O::mand(ok, stand), c_stance_ticks + one);
+  st<O>(q.c_zeroed.data(), i, O::mand(ok, zeroed), c_zeroed + one);
+  st<O>(q.c_scaled.data(), i, O::mand(ok, scaled), c_scaled + one);
+  st<O>(q.c_fscale.data(), i, O::mand(ok, stand), kf);
+  st<O>(q.c_limited.data(), i, O::mand(ok, clip), c_limited + one);
+}
+
+// ---- After the step: HealthMonitor::check() that passes, MetricsAccumulator::add() without an event. ----
+template <class O>
+inline void after_group(const CoreBatch::View& view, const QuietConsts& k, QuietArrays& q, double t, std::size_t i) {
   using V = typename O::V;
   using M = typename O::M;
   const V zero{};  // +0: the y of every planar position and velocity
-#define HOPSLOPE_LD(n) V n; ld<O>(n, q.n, i);
-#define HOPSLOPE_LDM(n) M n; ldm<O>(n, q.n, i);
+  HOPSLOPE_LOAD_STATE(view)
+  V ax, az;
+  ld<O>(ax, view.actx, i), ld<O>(az, view.actz, i);
   HOPSLOPE_QUIET_DOUBLES(HOPSLOPE_LD)
   HOPSLOPE_QUIET_MASKS(HOPSLOPE_LDM)
-#undef HOPSLOPE_LD
-#undef HOPSLOPE_LDM
-  (void)quiet;
-  // std::max(a, b): (a < b) ? b : a. Eigen's dot product of two Vec3: (x·x' + y·y') + z·z'.
-  // (Macros, not lambdas: a lambda returning a vector is a function of its own, outside
-  // the wrapper's target, whose vector return GCC's -Wpsabi rightly flags.)
-#define HOPSLOPE_MAX(a, b) O::sel((a) < (b), (b), (a))
-#define HOPSLOPE_DOT3(ax_, ay_, az_, bx_, by_, bz_) (((ax_) * (bx_) + (ay_) * (by_)) + (az_) * (bz_))
+  (void)quiet, (void)c_quiet, (void)c_live, (void)c_none, (void)c_flight, (void)c_stance, (void)c_both;
+  (void)c_in_contact, (void)c_in_stance, (void)c_hop_pending, (void)c_window;
 
   // core_contact_report(): penetration and the body's touch.
   const V clear_f = HOPSLOPE_DOT3(zero + k.nx, zero + k.ny, zero + k.nz, fpx, zero, fpz) - k.rho;
   const V pen = O::sel(clear_f < 0.0, -clear_f, zero);
   const M body_touch = HOPSLOPE_DOT3(zero + k.nx, zero + k.ny, zero + k.nz, bpx, zero, bpz) - k.rb <= 0.0;
 
-  // HealthMonitor::check() that passes.
+  // HealthMonitor::check().
   const V fin = ((((bpx - bpx) + (bpz - bpz)) + ((bvx - bvx) + (bvz - bvz))) +
                  (((fpx - fpx) + (fpz - fpz)) + ((fvx - fvx) + (fvz - fvz)))) +
-                (((ax - ax) + (ay - ay)) + ((az - az) + (t - t)));
+                ((ax - ax) + (ay - ay)) + ((az - az) + (t - t));
   const V rvx = 0.5 * ((bvx - fvx) + (pbvx - pfvx));
   const V rvy = 0.5 * ((zero - zero) + (zero - zero));
   const V rvz = 0.5 * ((bvz - fvz) + (pbvz - pfvz));
   const V hwork1 = hwork + HOPSLOPE_DOT3(ax, ay, az, rvx, rvy, rvz) * k.hdt;
   const V dx = bpx - fpx, dy = zero - zero, dz = bpz - fpz;
   const V stretch = O::sqrt((dx * dx + dy * dy) + dz * dz) - k.d0;
-  const V energy = 0.5 * k.mb * HOPSLOPE_DOT3(bvx, zero, bvz, bvx, zero, bvz) + 0.5 * k.mf * HOPSLOPE_DOT3(fvx, zero, fvz, fvx, zero, fvz) +
-                   k.g * (k.mb * bpz + k.mf * fpz) + 0.5 * k.k * stretch * stretch;
+  const V energy = 0.5 * k.mb * HOPSLOPE_DOT3(bvx, zero, bvz, bvx, zero, bvz) +
+                   0.5 * k.mf * HOPSLOPE_DOT3(fvx, zero, fvz, fvx, zero, fvz) + k.g * (k.mb * bpz + k.mf * fpz) +
+                   0.5 * k.k * stretch * stretch;
   const V excess = energy - e0 - hwork1;
-  const M ok_health = O::mand(O::mand(fin == 0.0, excess - excess == 0.0),
-                              O::mand(O::mnot(excess > allow), pen <= k.rho));
+  const M ok_health =
+      O::mand(O::mand(fin == 0.0, excess - excess == 0.0), O::mand(O::mnot(excess > allow), pen <= k.rho));
 
-  // HopCycle::update() of the metrics without an event: the same contact, no loading, no
-  // fall, no hop completed.
+  // HopCycle::update() of the metrics: the same contact, no loading, no fall, no hop
+  // completed.
   const V u = HOPSLOPE_DOT3(zero + k.cnx, zero + k.cny, zero + k.cnz, dx, dy, dz);
   const V v = HOPSLOPE_DOT3(zero + k.ctx, zero + k.cty, zero + k.ctz, dx, dy, dz);
   const V w = HOPSLOPE_DOT3(zero + k.cax, zero + k.cay, zero + k.caz, dx, dy, dz);
   const V r = (O::abs(dx) + O::abs(dy)) + O::abs(dz);
   const V tangential = O::sel(w == 0.0, O::abs(v), O::sqrt(v * v + w * w));
-  // LegTilt::certainly_below(q)
-#define HOPSLOPE_BELOW(qq) O::mand(O::mand((qq) < 10.0, u > 0.0), tangential + 1e-9 * r <= u * (qq) * (1.0 - 1e-9))
   const M loads = O::mand(O::mand(contact, O::mnot(in_stance)), t - cstart >= k.bounce_max);
   const M hops = O::mand(hop_pending, t - liftoff >= k.bounce_max);
   const V clear_b = HOPSLOPE_DOT3(zero + k.cnx, zero + k.cny, zero + k.cnz, bpx, zero, bpz) - k.crb;
@@ -215,7 +364,7 @@ inline void quiet_group(const QuietConsts& k, QuietArrays& q, std::size_t i) {
   ok = O::mand(ok, O::mnot(O::mor(O::mor(loads, hops), O::mor(body_touch, clear_b <= 0.0))));
   ok = O::mand(ok, HOPSLOPE_BELOW(tan_fall));
 
-  // MetricsAccumulator::add() without an event.
+  // MetricsAccumulator::add().
   const V height = bpz - bpx * k.tan_phi;
   const V apex1 = O::sel(in_flight, HOPSLOPE_MAX(apex, height), apex);
   const V dfx = fpx - pfpx, dfy = zero - zero, dfz = fpz - pfpz;
@@ -259,48 +408,70 @@ inline void quiet_group(const QuietConsts& k, QuietArrays& q, std::size_t i) {
   const V hx = bpx - bx0, hy = zero - by0;
   const V maxd1 = HOPSLOPE_MAX(maxd, O::sel(hy == 0.0, O::abs(hx), O::sqrt(hx * hx + hy * hy)));
 
-  stm<O>(q.quiet, i, ok);
-  st<O>(q.hwork, i, ok, hwork1);
-  st<O>(q.maxex, i, ok, HOPSLOPE_MAX(maxex, excess));
-  st<O>(q.hpen, i, ok, HOPSLOPE_MAX(hpen, pen));
-  st<O>(q.apex, i, ok, apex1);
-  st<O>(q.path, i, ok, path1);
-  st<O>(q.net, i, ok, net1);
-  st<O>(q.lcfx, i, O::mand(ok, contact), fpx);
-  st<O>(q.lcfy, i, O::mand(ok, contact), zero);
-  st<O>(q.lcfz, i, O::mand(ok, contact), fpz);
-  st<O>(q.ppen, i, ok, ppen1);
-  st<O>(q.pforce, i, ok, pforce1);
-  st<O>(q.pcouple, i, ok, pcouple1);
-  st<O>(q.mwork, i, ok, mwork1);
-  st<O>(q.imp, i, ok, imp1);
-  st<O>(q.maxd, i, ok, maxd1);
-  st<O>(q.max_tilt, i, ok, max_tilt1);
-  st<O>(q.tan_max, i, ok, tan_max1);
+  stm<O>(q.quiet.data(), i, ok);
+  st<O>(q.hwork.data(), i, ok, hwork1);
+  st<O>(q.maxex.data(), i, ok, HOPSLOPE_MAX(maxex, excess));
+  st<O>(q.hpen.data(), i, ok, HOPSLOPE_MAX(hpen, pen));
+  st<O>(q.apex.data(), i, ok, apex1);
+  st<O>(q.path.data(), i, ok, path1);
+  st<O>(q.net.data(), i, ok, net1);
+  st<O>(q.lcfx.data(), i, O::mand(ok, contact), fpx);
+  st<O>(q.lcfy.data(), i, O::mand(ok, contact), zero);
+  st<O>(q.lcfz.data(), i, O::mand(ok, contact), fpz);
+  st<O>(q.ppen.data(), i, ok, ppen1);
+  st<O>(q.pforce.data(), i, ok, pforce1);
+  st<O>(q.pcouple.data(), i, ok, pcouple1);
+  st<O>(q.mwork.data(), i, ok, mwork1);
+  st<O>(q.imp.data(), i, ok, imp1);
+  st<O>(q.maxd.data(), i, ok, maxd1);
+  st<O>(q.max_tilt.data(), i, ok, max_tilt1);
+  st<O>(q.tan_max.data(), i, ok, tan_max1);
+}
+#undef HOPSLOPE_LOAD_STATE
+#undef HOPSLOPE_LD
+#undef HOPSLOPE_LDM
 #undef HOPSLOPE_MAX
+#undef HOPSLOPE_MIN
 #undef HOPSLOPE_DOT3
 #undef HOPSLOPE_BELOW
-}
 
+// Both passes over every lane, on one instruction set.
 template <class O>
-inline void quiet_all(const QuietConsts& k, QuietArrays& q, std::size_t n) {
-  for (std::size_t i = 0; i < n; i += O::width) quiet_group<O>(k, q, i);
+inline void command_all(const CoreBatch::View& v, QuietArrays& q, double t, double g) {
+  for (std::size_t i = 0; i < v.padded; i += O::width) command_group<O>(v, q, t, g, i);
 }
-[[gnu::flatten]] void quiet_scalar(const QuietConsts& k, QuietArrays& q, std::size_t n) {
-  quiet_all<core_kernel::ScalarOps>(k, q, n);
+template <class O>
+inline void after_all(const CoreBatch::View& v, const QuietConsts& k, QuietArrays& q, double t) {
+  for (std::size_t i = 0; i < v.padded; i += O::width) after_group<O>(v, k, q, t, i);
 }
-[[gnu::flatten]] void quiet_sse2(const QuietConsts& k, QuietArrays& q, std::size_t n) {
-  quiet_all<simd_lanes::Sse2Ops>(k, q, n);
-}
-[[gnu::target("avx2"), gnu::flatten]] void quiet_avx2(const QuietConsts& k, QuietArrays& q, std::size_t n) {
-  quiet_all<simd_lanes::Avx2Ops>(k, q, n);
-}
-[[gnu::target("avx512f"), gnu::flatten]] void quiet_avx512(const QuietConsts& k, QuietArrays& q, std::size_t n) {
-  quiet_all<simd_lanes::Avx512Ops>(k, q, n);
+struct QuietPasses {
+  void (*command)(const CoreBatch::View&, QuietArrays&, double, double);
+  void (*after)(const CoreBatch::View&, const QuietConsts&, QuietArrays&, double);
+};
+#define HOPSLOPE_PASSES(name, ops, ...)                                                                        \
+  __VA_ARGS__ void command_##name(const CoreBatch::View& v, QuietArrays& q, double t, double g) {                   \
+    command_all<ops>(v, q, t, g);                                                                              \
+  }                                                                                                            \
+  __VA_ARGS__ void after_##name(const CoreBatch::View& v, const QuietConsts& k, QuietArrays& q, double t) {          \
+    after_all<ops>(v, k, q, t);                                                                                \
+  }
+HOPSLOPE_PASSES(scalar, core_kernel::ScalarOps, [[gnu::flatten]])
+HOPSLOPE_PASSES(sse2, simd_lanes::Sse2Ops, [[gnu::flatten]])
+HOPSLOPE_PASSES(avx2, simd_lanes::Avx2Ops, [[gnu::target("avx2"), gnu::flatten]])
+HOPSLOPE_PASSES(avx512, simd_lanes::Avx512Ops, [[gnu::target("avx512f"), gnu::flatten]])
+#undef HOPSLOPE_PASSES
+
+QuietPasses quiet_passes(SimdIsa isa) {
+  switch (isa) {
+    case SimdIsa::avx512: return {&command_avx512, &after_avx512};
+    case SimdIsa::avx2: return {&command_avx2, &after_avx2};
+    case SimdIsa::sse2: return {&command_sse2, &after_sse2};
+    default: return {&command_scalar, &after_scalar};
+  }
 }
 
 // The objects' fields into lane i of the arrays, and back.
-void read_objects(const LaneRun& L, QuietArrays& q, std::size_t i) {
+void read_metrics(const LaneRun& L, QuietArrays& q, std::size_t i) {
   const MetricsAccumulator::QuietLane m = L.metrics->quiet_lane();
   const HealthMonitor::QuietLane h = L.health->quiet_lane();
   q.in_contact[i] = mask_of(m.in_contact);
@@ -331,10 +502,9 @@ void read_objects(const LaneRun& L, QuietArrays& q, std::size_t i) {
   q.maxex[i] = h.max_excess_J;
   q.hpen[i] = h.max_penetration_m;
 }
-void write_objects(const QuietArrays& q, std::size_t i, const Observation& prev, long long steps, long long prev_sample,
-                   LaneRun& L) {
+void write_metrics(const QuietArrays& q, std::size_t i, LaneRun& L) {
   MetricsAccumulator::QuietLane m;
-  m.steps = steps;
+  m.steps = L.metric_steps;
   m.tan_max_tilt = q.tan_max[i];
   m.max_tilt_deg = q.max_tilt[i];
   m.apex_candidate_m = q.apex[i];
@@ -347,19 +517,79 @@ void write_objects(const QuietArrays& q, std::size_t i, const Observation& prev,
   m.impulse_N_s = q.imp[i];
   m.max_abs_drift_m = q.maxd[i];
   m.last_contact_foot = Vec3{q.lcfx[i], q.lcfy[i], q.lcfz[i]};
-  m.prev = prev;
+  m.prev = L.prev;
   L.metrics->set_quiet_lane(m);
   HealthMonitor::QuietLane h;
   h.work_J = q.hwork[i];
   h.max_excess_J = q.maxex[i];
   h.max_penetration_m = q.hpen[i];
-  h.last_ok = prev;
-  h.last_ok_sample = prev_sample;
+  h.last_ok = L.prev;
+  h.last_ok_sample = L.prev_sample;
   L.health->set_quiet_lane(h);
+}
+void read_comp(const Compensator& c, bool capable, QuietArrays& q, std::size_t i) {
+  const Compensator::QuietLane x = c.quiet_lane();
+  q.c_in_contact[i] = mask_of(x.in_contact);
+  q.c_in_stance[i] = mask_of(x.in_stance);
+  q.c_hop_pending[i] = mask_of(x.hop_pending);
+  q.c_window[i] = mask_of(x.window_started);
+  q.c_cstart[i] = x.contact_start_s;
+  q.c_liftoff[i] = x.liftoff_s;
+  q.c_td[i] = x.touchdown_time_s;
+  q.c_pred[i] = x.predicted_stance_s;
+  q.c_target[i] = x.alpha_target_rad;
+  q.c_pre[i] = x.pre_couple_N_m;
+  q.c_stance_ticks[i] = static_cast<double>(x.stance_ticks);
+  q.c_scaled[i] = static_cast<double>(x.cone_scaled_ticks);
+  q.c_zeroed[i] = static_cast<double>(x.cone_zeroed_ticks);
+  q.c_limited[i] = static_cast<double>(x.force_limited_ticks);
+  q.c_fscale[i] = x.friction_scale;
+  // A tick before the first is update()'s (it plans the first flight).
+  q.c_live[i] = mask_of(capable && x.started);
+}
+void write_comp(const QuietArrays& q, std::size_t i, Compensator& c) {
+  Compensator::QuietLane x;
+  x.stance_ticks = static_cast<long long>(q.c_stance_ticks[i]);
+  x.cone_scaled_ticks = static_cast<long long>(q.c_scaled[i]);
+  x.cone_zeroed_ticks = static_cast<long long>(q.c_zeroed[i]);
+  x.force_limited_ticks = static_cast<long long>(q.c_limited[i]);
+  x.friction_scale = q.c_fscale[i];
+  c.set_quiet_lane(x);
+}
+// The compensator's constants into lane i (once).
+void comp_constants(const Compensator& c, QuietArrays& q, std::size_t i) {
+  const ControlDef& d = c.def();
+  const HopperDef& h = c.believed_hopper();
+  const Slope& sl = c.believed_slope();
+  const HopCycle& cy = c.cycle();
+  q.c_none[i] = mask_of(d.mode == ControlMode::none);
+  q.c_flight[i] = mask_of(d.mode == ControlMode::step1 || d.mode == ControlMode::both);
+  q.c_stance[i] = mask_of(d.mode == ControlMode::damping || d.mode == ControlMode::both);
+  q.c_both[i] = mask_of(d.mode == ControlMode::both);
+  q.c_mu[i] = reduced_mass_kg(h);
+  q.c_rf[i] = h.foot_radius_m;
+  q.c_m[i] = h.body_mass_kg + h.foot_mass_kg;
+  q.c_mb[i] = h.body_mass_kg;
+  q.c_mf[i] = h.foot_mass_kg;
+  q.c_k[i] = h.spring_k_N_per_m;
+  q.c_d0[i] = h.rest_length_m;
+  q.c_gn[i] = c.gravity_m_s2() * z_of(sl.normal);
+  q.c_arrive[i] = d.arrive_early_s;
+  q.c_minh[i] = d.min_horizon_s;
+  q.c_servo[i] = d.servo_time_s;
+  q.c_fmax[i] = h.max_force_N;
+  q.c_gamma[i] = d.gamma_kg_per_s;
+  q.c_wdur[i] = d.stance_window_s;
+  q.c_cfr[i] = d.friction_use * d.assumed_mu;
+  q.c_bmax[i] = cy.def().bounce_max_s;
+  q.c_tanfall[i] = cy.tan_fall_tilt();
+  q.c_rb[i] = cy.def().body_radius_m;
+  q.snx[i] = x_of(sl.normal), q.sny[i] = y_of(sl.normal), q.snz[i] = z_of(sl.normal);
+  q.stx[i] = x_of(sl.tangent), q.sty[i] = y_of(sl.tangent), q.stz[i] = z_of(sl.tangent);
+  q.sax[i] = x_of(sl.across), q.say[i] = y_of(sl.across), q.saz[i] = z_of(sl.across);
 }
 
 }  // namespace
-
 std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes, const std::atomic<int>* stop,
                                       SimdIsa isa, CoreLaneStats* stats) {
   std::vector<RunResult> results(lanes.size());
@@ -371,8 +601,13 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
     validate(*sc);
     if (core_model_key(*sc) != key) throw ParamError("lanes", "the scenarios of one core batch must share one model");
   }
+  const SimdIsa pass_isa = isa == SimdIsa::best ? best_simd_isa() : isa;
+  if (!simd_isa_supported(pass_isa)) throw ParamError("isa", std::string(to_string(pass_isa)) + " is not supported here");
+  const QuietPasses passes = quiet_passes(pass_isa);
   const CoreModel model = make_core_model(*lanes.front());
   CoreBatch batch(model, lanes.size());
+  const CoreBatch::View view = batch.view();
+  QuietArrays q(view.padded);
   std::vector<LaneRun> run(lanes.size());
   std::size_t live = 0;
   long long longest = 0;
@@ -398,19 +633,24 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
     }
     ++live;
     longest = std::max(longest, L.steps);
+    // The passes take planar slopes (the lanes' y components are then +0, which they rely
+    // on), lanes that start at sample 0 (their time is the batch's sample count times dt)
+    // and a core engine without a fault (it never has one).
+    const MetricsAccumulator& m = *L.metrics;
+    L.quiet_capable = model.slope.planar() && m.slope().planar() && m.cycle().def().slope.planar() &&
+                      L.start.sample == 0 && L.engine->fault().empty();
+    L.comp_capable = L.quiet_capable && !L.sensing && L.comp->quiet_lane().capable;
+    q.live[i] = mask_of(L.quiet_capable);
+    q.tan_fall[i] = m.cycle().tan_fall_tilt();
+    q.bx0[i] = x_of(m.body_start());
+    q.by0[i] = y_of(m.body_start());
+    read_metrics(L, q, i);
+    comp_constants(*L.comp, q, i);
+    q.c_none[i] = mask_of(q.c_none[i] != 0 && L.comp_capable);
+    read_comp(*L.comp, L.comp_capable, q, i);
   }
-  // The quiet pass: for planar slopes (the lanes' y components are then +0, which the
-  // pass relies on) and a core engine without a fault, which never has one.
-  const SimdIsa quiet_isa = isa == SimdIsa::best ? best_simd_isa() : isa;
-  if (!simd_isa_supported(quiet_isa)) throw ParamError("isa", std::string(to_string(quiet_isa)) + " is not supported here");
-  void (*const quiet_pass)(const QuietConsts&, QuietArrays&, std::size_t) =
-      quiet_isa == SimdIsa::avx512 ? &quiet_avx512
-      : quiet_isa == SimdIsa::avx2 ? &quiet_avx2
-      : quiet_isa == SimdIsa::sse2 ? &quiet_sse2
-                                   : &quiet_scalar;
-  const std::size_t padded = (lanes.size() + 7) / 8 * 8;
-  QuietArrays q(padded);
   QuietConsts k{};
+  double gravity = 0.0;
   {
     const MetricsAccumulator& m0 = *run.front().metrics;
     const HopCycleDef& cd = m0.cycle().def();
@@ -425,107 +665,132 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
          m0.tan_phi(), m0.dt_s(),
          model.hopper.body_mass_kg, model.hopper.foot_mass_kg, model.hopper.spring_k_N_per_m,
          model.hopper.rest_length_m, model.gravity_m_s2, model.dt_s};
+    gravity = run.front().comp->gravity_m_s2();
   }
-  for (std::size_t i = 0; i < run.size(); ++i) {
-    LaneRun& L = run[i];
-    if (!L.live) continue;
-    const MetricsAccumulator& m = *L.metrics;
-    L.quiet_capable = model.slope.planar() && m.slope().planar() && m.cycle().def().slope.planar() && L.engine->fault().empty();
-    L.prev = L.obs;
-    q.live[i] = mask_of(L.quiet_capable);
-    q.tan_fall[i] = m.cycle().tan_fall_tilt();
-    q.bx0[i] = x_of(m.body_start());
-    q.by0[i] = y_of(m.body_start());
-    q.pbpx[i] = x_of(L.obs.state.body_pos_m), q.pbpz[i] = z_of(L.obs.state.body_pos_m);
-    q.pbvx[i] = x_of(L.obs.state.body_vel_m_s), q.pbvz[i] = z_of(L.obs.state.body_vel_m_s);
-    q.pfpx[i] = x_of(L.obs.state.foot_pos_m), q.pfpz[i] = z_of(L.obs.state.foot_pos_m);
-    q.pfvx[i] = x_of(L.obs.state.foot_vel_m_s), q.pfvz[i] = z_of(L.obs.state.foot_vel_m_s);
-    read_objects(L, q, i);
-  }
-  // Brings lane i's objects up to the arrays.
-  auto sync = [&](std::size_t i) {
-    LaneRun& L = run[i];
-    if (!L.dirty) return;
-    write_objects(q, i, L.prev, L.metric_steps, L.prev_sample, L);
-    L.dirty = false;
+  const auto observe = [&](std::size_t i) {
+    const CoreState st = batch.state(i);
+    return Observation{st.time_s, st.s, st.phase};
   };
-  long long lane_samples = 0, quiet_samples = 0;
+  // The observation at sample n - 1, from the arrays of the state before the sample.
+  const auto observe_prev = [&](std::size_t i, long long n) {
+    const HopperState s{Vec3{q.pbpx[i], 0.0, q.pbpz[i]}, Vec3{q.pbvx[i], 0.0, q.pbvz[i]}, Vec3{q.pfpx[i], 0.0, q.pfpz[i]},
+                        Vec3{q.pfvx[i], 0.0, q.pfvz[i]}};
+    return Observation{static_cast<double>(n - 1) * model.dt_s, s,
+                       q.pstance[i] != 0 ? ContactPhase::stance : ContactPhase::flight};
+  };
+  // Brings lane i's objects up to the arrays; `last` is the last observation they saw.
+  const auto sync = [&](std::size_t i, const Observation& last, long long last_sample) {
+    LaneRun& L = run[i];
+    if (L.dirty) {
+      L.prev = last;
+      L.prev_sample = last_sample;
+      write_metrics(q, i, L);
+      L.dirty = false;
+    }
+    if (L.comp_dirty) {
+      write_comp(q, i, *L.comp);
+      L.comp_dirty = false;
+    }
+  };
+  const auto actuation = [&](std::size_t i) { return Actuation{Vec3{view.actx[i], q.ay[i], view.actz[i]}}; };
+  long long lane_samples = 0, quiet_commands = 0, quiet_samples = 0;
   constexpr long long kStopMask = kStopCheckSamples - 1;
   const Actuation zero{};
   // A finished lane goes back to its start with no force and keeps stepping unseen: a
   // harmless, finite state (no NaN or subnormal slow paths) until the batch ends.
-  auto retire = [&](std::size_t i) {
+  const auto retire = [&](std::size_t i) {
     batch.set_state(i, run[i].start);
     batch.set_actuation(i, zero);
+    q.ay[i] = 0.0;
     q.live[i] = 0;
+    q.c_live[i] = 0;
+    q.c_none[i] = 0;
     --live;
   };
   for (long long n = 0; live > 0 && n < longest;) {
+    // The command of every lane: the quiet pass, then update() for the others.
+    passes.command(view, q, static_cast<double>(n) * model.dt_s, gravity);
     for (std::size_t i = 0; i < run.size(); ++i) {
       LaneRun& L = run[i];
       if (!L.live) continue;
-      L.act = L.sensing ? L.sensing->actuate(L.comp->update(L.seen)) : L.comp->update(L.obs);
-      if (!L.health->check_command(n + 1, L.obs.time_s, L.act)) {
-        sync(i);
+      if (q.c_quiet[i] != 0) {
+        ++quiet_commands;
+        L.comp_dirty = true;
+        continue;
+      }
+      if (L.comp_dirty) {
+        write_comp(q, i, *L.comp);
+        L.comp_dirty = false;
+      }
+      const Observation obs = n == 0 ? L.obs : observe(i);
+      L.act = L.sensing ? L.sensing->actuate(L.comp->update(L.seen)) : L.comp->update(obs);
+      if (L.comp_capable) read_comp(*L.comp, true, q, i);
+      if (!L.health->check_command(n + 1, obs.time_s, L.act)) {
+        L.obs = obs;
+        sync(i, obs, n);
         finish_lane(L, results[i]);
         retire(i);
         continue;
       }
-      batch.set_actuation(i, L.act);
-      q.ax[i] = x_of(L.act.force_on_body_N);
+      view.actx[i] = x_of(L.act.force_on_body_N);
       q.ay[i] = y_of(L.act.force_on_body_N);
-      q.az[i] = z_of(L.act.force_on_body_N);
+      view.actz[i] = z_of(L.act.force_on_body_N);
     }
     if (live == 0) break;
+    std::memcpy(q.pbpx.data(), view.bpx, view.padded * sizeof(double));
+    std::memcpy(q.pbpz.data(), view.bpz, view.padded * sizeof(double));
+    std::memcpy(q.pbvx.data(), view.bvx, view.padded * sizeof(double));
+    std::memcpy(q.pbvz.data(), view.bvz, view.padded * sizeof(double));
+    std::memcpy(q.pfpx.data(), view.fpx, view.padded * sizeof(double));
+    std::memcpy(q.pfpz.data(), view.fpz, view.padded * sizeof(double));
+    std::memcpy(q.pfvx.data(), view.fvx, view.padded * sizeof(double));
+    std::memcpy(q.pfvz.data(), view.fvz, view.padded * sizeof(double));
+    std::memcpy(q.pstance.data(), view.stance, view.padded * sizeof(long long));
     batch.run(1, 1, isa);
     ++n;
     const bool check_stop = (n & kStopMask) == 0 && stop != nullptr && stop->load(std::memory_order_relaxed) != 0;
+    // The checks and the metrics of every lane: the quiet pass, then check() and add()
+    // for the others.
+    passes.after(view, k, q, static_cast<double>(n) * model.dt_s);
     for (std::size_t i = 0; i < run.size(); ++i) {
       LaneRun& L = run[i];
       if (!L.live) continue;
-      L.cur = batch.state(i);
-      const HopperState& s = L.cur.s;
-      L.obs = {L.cur.time_s, s, L.cur.phase};
-      if (L.sensing) L.seen = L.sensing->sense(n, L.obs);
-      q.bpx[i] = x_of(s.body_pos_m), q.bpz[i] = z_of(s.body_pos_m);
-      q.bvx[i] = x_of(s.body_vel_m_s), q.bvz[i] = z_of(s.body_vel_m_s);
-      q.fpx[i] = x_of(s.foot_pos_m), q.fpz[i] = z_of(s.foot_pos_m);
-      q.fvx[i] = x_of(s.foot_vel_m_s), q.fvz[i] = z_of(s.foot_vel_m_s);
-      q.t[i] = L.cur.time_s;
-      q.contact[i] = mask_of(L.cur.phase == ContactPhase::stance);
-    }
-    quiet_pass(k, q, padded);
-    for (std::size_t i = 0; i < run.size(); ++i) {
-      LaneRun& L = run[i];
-      if (!L.live) continue;
-      bool end = false;
       ++lane_samples;
-      if (q.quiet[i] != 0) {
+      bool end = false;
+      if (q.quiet[i] != 0 && !L.sensing) {
         ++quiet_samples;
         ++L.metric_steps;
         L.dirty = true;
       } else {
-        sync(i);
-        const ContactReport contact = core_contact_report(model, L.cur);
-        end = !L.health->check(n, L.obs, contact, L.act, *L.engine);
-        if (!end) end = !L.metrics->add(L.obs, contact, L.act);
-        if (L.quiet_capable) {
-          read_objects(L, q, i);
-          L.metric_steps = L.metrics->quiet_lane().steps;
+        const CoreState st = batch.state(i);
+        L.obs = {st.time_s, st.s, st.phase};
+        if (L.sensing) L.seen = L.sensing->sense(n, L.obs);
+        if (q.quiet[i] != 0) {
+          ++quiet_samples;
+          ++L.metric_steps;
+          L.dirty = true;
+        } else {
+          if (L.dirty) sync(i, observe_prev(i, n), n - 1);
+          const ContactReport contact = core_contact_report(model, st);
+          const Actuation act = actuation(i);
+          end = !L.health->check(n, L.obs, contact, act, *L.engine);
+          if (!end) end = !L.metrics->add(L.obs, contact, act);
+          if (L.quiet_capable) {
+            read_metrics(L, q, i);
+            L.metric_steps = L.metrics->quiet_lane().steps;
+          }
         }
       }
-      L.prev = L.obs;
-      L.prev_sample = n;
-      q.pbpx[i] = q.bpx[i], q.pbpz[i] = q.bpz[i], q.pbvx[i] = q.bvx[i], q.pbvz[i] = q.bvz[i];
-      q.pfpx[i] = q.fpx[i], q.pfpz[i] = q.fpz[i], q.pfvx[i] = q.fvx[i], q.pfvz[i] = q.fvz[i];
       if (!end && check_stop) {  // run_loop checks the stop flag before its loop condition
-        sync(i);
+        L.obs = observe(i);
+        sync(i, L.obs, n);
         L.health->interrupt(n, L.obs.time_s);
         end = true;
       }
       if (!end && n >= L.steps) end = true;
       if (end) {
-        sync(i);
+        L.obs = observe(i);
+        sync(i, L.obs, n);
         finish_lane(L, results[i]);
         retire(i);
       }
@@ -533,6 +798,7 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
   }
   if (stats != nullptr) {
     stats->lane_samples += lane_samples;
+    stats->quiet_commands += quiet_commands;
     stats->quiet_samples += quiet_samples;
   }
   return results;

@@ -95,6 +95,29 @@ class Compensator {
 
   const CompensatorTelemetry& telemetry() const { return tele_; }
 
+  // A quiet tick is one at which control_tick() finds no hop-cycle event, no fall, no
+  // first tick and no stance window opening: it computes a command and advances only the
+  // counters below. The sweep's SIMD lanes (sweep_core_lanes.cpp) compute such ticks
+  // outside this object, bit for bit as update() does, for a compensator that is
+  // `capable` (a planar model, no slope estimator, a tick every sample), and hand every
+  // other tick to update(). QuietLane is what they read (up to pre_couple_N_m) and write.
+  struct QuietLane {
+    bool capable = false;
+    bool started = false, in_contact = false, in_stance = false, hop_pending = false, window_started = false;
+    double contact_start_s = 0.0, liftoff_s = 0.0, touchdown_time_s = 0.0, predicted_stance_s = 0.0,
+           alpha_target_rad = 0.0, pre_couple_N_m = 0.0;
+    long long stance_ticks = 0, cone_scaled_ticks = 0, cone_zeroed_ticks = 0, force_limited_ticks = 0;
+    double friction_scale = 1.0;
+  };
+  QuietLane quiet_lane() const;
+  void set_quiet_lane(const QuietLane& q);  // the counters and friction_scale only
+  // What a quiet tick computes from (the believed hopper and slope, the control's settings).
+  const ControlDef& def() const { return def_; }
+  const HopperDef& believed_hopper() const { return hopper_; }
+  const Slope& believed_slope() const { return slope_; }
+  const HopCycle& cycle() const { return cycle_; }
+  double gravity_m_s2() const { return gravity_m_s2_; }
+
  private:
   Actuation control_tick(const Observation& obs);
   void begin_flight(const Observation& obs);

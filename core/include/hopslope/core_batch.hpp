@@ -42,6 +42,23 @@ class CoreBatch {
   // Held over every sample of the next run() calls (default: zero).
   void set_actuation(std::size_t lane, const Actuation& act);
 
+  // The arrays themselves, size() rounded up to `padded` (a multiple of 16) entries each;
+  // the phase as a mask (0, or ~0 in stance). For callers that keep per-lane work of their
+  // own beside the batch on the same vector lanes (the sweep's core lanes): they read the
+  // state and write the actuation here instead of through state() and set_actuation().
+  // Every lane's time is its sample count times dt, as state() gives it.
+  struct View {
+    const double *bpx, *bpz, *bvx, *bvz, *fpx, *fpz, *fvx, *fvz;
+    const long long* stance;
+    double *actx, *actz;
+    std::size_t padded;
+  };
+  View view() {
+    return {bpx_.data(), bpz_.data(), bvx_.data(), bvz_.data(), fpx_.data(), fpz_.data(), fvx_.data(), fvz_.data(),
+            stance_.data(), actx_.data(), actz_.data(), padded_};
+  }
+  long long sample(std::size_t lane) const { return sample_[lane]; }
+
   // Advances every lane `steps` samples. threads <= 0: std::thread::hardware_concurrency().
   // Throws ParamError if `isa` is not supported here.
   void run(long long steps, int threads = 0, SimdIsa isa = SimdIsa::best);

@@ -27,11 +27,13 @@ inline bool core_lane_capable(const Scenario& sc) { return sc.ground.mu_sigma ==
 // Runs every scenario on the core model, one lane each, on the calling thread. All
 // scenarios must have the same core_model_key() (ParamError otherwise). `stop`: as in
 // RunOptions (the remaining lanes end with status interrupted).
-// `stats`, when given, counts the lane-samples and those of them that the quiet pass
-// computed (sweep_core_lanes.cpp): the rest went through HealthMonitor::check() and
-// MetricsAccumulator::add() themselves.
+// `stats`, when given, counts the lane-samples and those of them whose command, and whose
+// checks and metrics, the quiet passes computed (sweep_core_lanes.cpp): the rest went
+// through Compensator::update(), HealthMonitor::check() and MetricsAccumulator::add()
+// themselves.
 struct CoreLaneStats {
   long long lane_samples = 0;
+  long long quiet_commands = 0;
   long long quiet_samples = 0;
 };
 std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes, const std::atomic<int>* stop = nullptr,
