@@ -243,6 +243,9 @@ namespace {
 }
 }  // namespace
 
+// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
+// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
+// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Actuation Compensator::flight_command(const Observation& obs) {
   if (def_.mode == ControlMode::damping) return {};
   // Step 1, eqs. (7)–(8): the spin rate that reaches alpha_d*, ω0 = (α* − α)/T,
@@ -261,6 +264,9 @@ Actuation Compensator::flight_command(const Observation& obs) {
   return limit(in_space(slope_, f_along, f_across));
 }
 
+// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
+// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
+// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Actuation Compensator::stance_command(const Observation& obs) {
   if (def_.mode == ControlMode::step1) return {};
   const HopperState& s = obs.state;
@@ -306,6 +312,9 @@ Actuation Compensator::stance_command(const Observation& obs) {
   return limit(within_friction_cone(s, force));
 }
 
+// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
+// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
+// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Vec3 Compensator::within_friction_cone(const HopperState& s, Vec3 force) {
   // The foot's non-contact force with the command scaled by k in [0, 1]:
   // F(k) = F0 − k·P, F0 = m_f·g + spring. Keep |F_t(k)| ≤ c·N(k), c = use·mu, with
@@ -375,6 +384,9 @@ Vec3 Compensator::within_friction_cone(const HopperState& s, Vec3 force) {
   return k * force;
 }
 
+// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
+// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
+// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Actuation Compensator::limit(Vec3 force) {
   const double mag = force.norm();
   if (mag > hopper_.max_force_N && mag > 0.0) {

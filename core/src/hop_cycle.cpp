@@ -16,6 +16,9 @@ HopCycleDef hop_cycle_def(const Scenario& sc) {
   return d;
 }
 
+// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
+// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
+// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 HopEvent HopCycle::update(const Observation& obs, bool body_contact) {
   const bool contact = obs.phase == ContactPhase::stance;
   const double t = obs.time_s;

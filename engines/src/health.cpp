@@ -72,6 +72,9 @@ void HealthMonitor::interrupt(long long sample, double time_s) {
   fail(RunStatus::interrupted, "stopped by a signal", sample, time_s);
 }
 
+// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
+// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
+// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 bool HealthMonitor::check(long long sample, const Observation& obs, const ContactReport& contact,
                           const Actuation& applied, const Engine& engine) {
   if (status_ != RunStatus::ok) return false;

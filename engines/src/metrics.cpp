@@ -32,6 +32,9 @@ MetricsAccumulator::MetricsAccumulator(ModelPtr model, const Observation& first)
   }
 }
 
+// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
+// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
+// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 bool MetricsAccumulator::add(const Observation& obs, const ContactReport& contact, const Actuation& applied) {
   const HopperState& s = obs.state;
   ++m_.steps;

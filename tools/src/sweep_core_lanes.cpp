@@ -1,5 +1,12 @@
 // Core-model runs as lanes of one CoreBatch, each with its own compensator (see
-// sweep_core_lanes.hpp). The per-lane bookkeeping is run_scenario()'s, in the same order.
+// sweep_core_lanes.hpp). The per-lane bookkeeping is run_scenario()'s, in the same order;
+// its quiet samples go through the SIMD passes below.
+//
+// Keeping the passes right: they repeat, operation for operation, Compensator::update()'s
+// quiet tick, HealthMonitor::check(), MetricsAccumulator::add(), HopCycle::update(),
+// LegTilt and core_contact_report(). A change to any of those needs the same change here;
+// tests/sweep_core_lanes_test.cpp then compares whole run JSONs and the compensator's
+// telemetry against single runs over a range of models and modes, and fails on any bit.
 #include "hopslope/sweep_core_lanes.hpp"
 
 #include <cmath>
@@ -435,25 +442,27 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
 #undef HOPSLOPE_DOT3
 #undef HOPSLOPE_BELOW
 
-// Both passes over every lane, on one instruction set.
+// Both passes over the vectors that hold the batch's `lanes` lanes (not its padding), on
+// one instruction set.
 template <class O>
-inline void command_all(const CoreBatch::View& v, QuietArrays& q, double t, double g) {
-  for (std::size_t i = 0; i < v.padded; i += O::width) command_group<O>(v, q, t, g, i);
+inline void command_all(const CoreBatch::View& v, std::size_t lanes, QuietArrays& q, double t, double g) {
+  for (std::size_t i = 0; i < lanes; i += O::width) command_group<O>(v, q, t, g, i);
 }
 template <class O>
-inline void after_all(const CoreBatch::View& v, const QuietConsts& k, QuietArrays& q, double t) {
-  for (std::size_t i = 0; i < v.padded; i += O::width) after_group<O>(v, k, q, t, i);
+inline void after_all(const CoreBatch::View& v, std::size_t lanes, const QuietConsts& k, QuietArrays& q, double t) {
+  for (std::size_t i = 0; i < lanes; i += O::width) after_group<O>(v, k, q, t, i);
 }
 struct QuietPasses {
-  void (*command)(const CoreBatch::View&, QuietArrays&, double, double);
-  void (*after)(const CoreBatch::View&, const QuietConsts&, QuietArrays&, double);
+  void (*command)(const CoreBatch::View&, std::size_t, QuietArrays&, double, double);
+  void (*after)(const CoreBatch::View&, std::size_t, const QuietConsts&, QuietArrays&, double);
 };
 #define HOPSLOPE_PASSES(name, ops, ...)                                                                        \
-  __VA_ARGS__ void command_##name(const CoreBatch::View& v, QuietArrays& q, double t, double g) {                   \
-    command_all<ops>(v, q, t, g);                                                                              \
+  __VA_ARGS__ void command_##name(const CoreBatch::View& v, std::size_t n, QuietArrays& q, double t, double g) {     \
+    command_all<ops>(v, n, q, t, g);                                                                           \
   }                                                                                                            \
-  __VA_ARGS__ void after_##name(const CoreBatch::View& v, const QuietConsts& k, QuietArrays& q, double t) {          \
-    after_all<ops>(v, k, q, t);                                                                                \
+  __VA_ARGS__ void after_##name(const CoreBatch::View& v, std::size_t n, const QuietConsts& k, QuietArrays& q,      \
+                                double t) {                                                                    \
+    after_all<ops>(v, n, k, q, t);                                                                             \
   }
 HOPSLOPE_PASSES(scalar, core_kernel::ScalarOps, [[gnu::flatten]])
 HOPSLOPE_PASSES(sse2, simd_lanes::Sse2Ops, [[gnu::flatten]])
@@ -709,7 +718,7 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
   };
   for (long long n = 0; live > 0 && n < longest;) {
     // The command of every lane: the quiet pass, then update() for the others.
-    passes.command(view, q, static_cast<double>(n) * model.dt_s, gravity);
+    passes.command(view, run.size(), q, static_cast<double>(n) * model.dt_s, gravity);
     for (std::size_t i = 0; i < run.size(); ++i) {
       LaneRun& L = run[i];
       if (!L.live) continue;
@@ -751,7 +760,7 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
     const bool check_stop = (n & kStopMask) == 0 && stop != nullptr && stop->load(std::memory_order_relaxed) != 0;
     // The checks and the metrics of every lane: the quiet pass, then check() and add()
     // for the others.
-    passes.after(view, k, q, static_cast<double>(n) * model.dt_s);
+    passes.after(view, run.size(), k, q, static_cast<double>(n) * model.dt_s);
     for (std::size_t i = 0; i < run.size(); ++i) {
       LaneRun& L = run[i];
       if (!L.live) continue;

@@ -6,6 +6,9 @@
 
 namespace hopslope {
 
+// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
+// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
+// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 inline ContactReport core_contact_report(const CoreModel& m, const CoreState& st) {
   ContactReport r;
   r.normal_force_N = st.normal_force_N;

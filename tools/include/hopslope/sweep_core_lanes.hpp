@@ -3,7 +3,11 @@
 // compensator, metrics and health monitor: the same per-sample sequence as run_scenario()
 // (update, check the command, step, observe, check, add), so every lane's RunResult equals
 // run_scenario(sc, "core") bit for bit, except wall_s and steps_per_s, which a batch does
-// not measure per lane (tests/sweep_core_lanes_test.cpp checks the equality).
+// not measure per lane (tests/sweep_core_lanes_test.cpp checks the equality). The samples
+// at which nothing happens (no hop-cycle event, no stance window opening, no failed
+// check; nearly all of them) are computed for all lanes at once on SIMD lanes, by two
+// passes that repeat those objects' arithmetic operation for operation; the others go to
+// the objects themselves (sweep_core_lanes.cpp).
 #include <atomic>
 #include <string>
 #include <vector>
