@@ -27,14 +27,18 @@ std::vector<Scenario> lane_scenarios(const std::string& control, std::size_t lan
   return out;
 }
 
-void lanes_bench(benchmark::State& state, std::string control, std::size_t lanes) {
+void lanes_bench(benchmark::State& state, std::string control, std::size_t lanes, SimdIsa isa) {
+  if (!simd_isa_supported(isa)) {
+    state.SkipWithError("this CPU (or an unoptimised build) has no such SIMD instruction set");
+    return;
+  }
   const std::vector<Scenario> cases = lane_scenarios(control, lanes);
   std::vector<const Scenario*> ptrs;
   for (const Scenario& sc : cases) ptrs.push_back(&sc);
   double steps = 0;
   CoreLaneStats stats;
   for (auto _ : state) {
-    const std::vector<RunResult> r = run_core_lanes(ptrs, nullptr, SimdIsa::best, &stats);
+    const std::vector<RunResult> r = run_core_lanes(ptrs, nullptr, isa, &stats);
     for (const RunResult& x : r) steps += static_cast<double>(x.metrics.steps);
     benchmark::DoNotOptimize(r.data());
   }
@@ -81,7 +85,11 @@ void kernel_per_sample_bench(benchmark::State& state, std::size_t lanes) {
 void register_sweep_benchmarks() {
   for (const char* mode : {"none", "both"}) {
     benchmark::RegisterBenchmark((std::string("sweep_core/lanes64/") + mode).c_str(), lanes_bench, std::string(mode),
-                                 std::size_t{64})
+                                 std::size_t{64}, SimdIsa::best)
+        ->Unit(benchmark::kMillisecond);
+    // The kernel and the quiet passes on 8-wide vectors instead of SimdIsa::best's AVX2.
+    benchmark::RegisterBenchmark((std::string("sweep_core/lanes64_avx512/") + mode).c_str(), lanes_bench,
+                                 std::string(mode), std::size_t{64}, SimdIsa::avx512)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((std::string("sweep_core/run_scenario/") + mode).c_str(), single_bench,
                                  std::string(mode))

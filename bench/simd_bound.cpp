@@ -1,12 +1,12 @@
-// A study, not the product's path: how fast could the sweep's core lanes go if the whole
-// per-sample pipeline ran as SIMD lanes beside the kernel? This is the question behind
-// the sweep target of 1e8 hopper-steps/s on 2 cores (bench/README.md, "The SIMD bound").
+// A study, not the product's path: how fast could the sweep's core lanes go with the whole
+// per-sample pipeline on SIMD lanes beside the kernel? This is the question behind the
+// sweep target of 1e8 hopper-steps/s on 2 cores (bench/README.md, "The SIMD bound").
 //
-// The sweep's lanes today (tools/src/sweep_core_lanes.cpp) run the kernel as AVX2 lanes,
-// but the compensator, the two hop cycles, the metrics and the health check per lane in
-// scalar code: about 1 435 instructions and 110 ns a sample. Here the real kernel
-// (core/src/core_kernel.hpp, AVX2, two interleaved vectors of 4 lanes, state in registers)
-// runs beside a sketch of that per-sample work on the same lanes:
+// The sweep's lanes (tools/src/sweep_core_lanes.cpp) now do that for real, with glibc's
+// atan2 per lane; this sketch came first and stays as the bound to compare them with. Here
+// the real kernel (core/src/core_kernel.hpp, two interleaved vectors of 4 lanes with AVX2
+// or of 8 with AVX-512F, state in registers) runs beside a sketch of the per-sample work
+// on the same lanes:
 //  - the compensator: step 1's flight servo (flight-time prediction, leg angle, leg rate,
 //    the couple, the force limit) in flight, eq. (14) damping in stance;
 //  - the health check: finiteness of the state and the command, actuator work, mechanical
