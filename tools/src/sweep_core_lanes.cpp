@@ -199,6 +199,23 @@ template <class O>
 #define HOPSLOPE_DOT3(ax_, ay_, az_, bx_, by_, bz_) (((ax_) * (bx_) + (ay_) * (by_)) + (az_) * (bz_))
 // LegTilt::certainly_below(q) of the tilt whose u, tangential and r are in scope.
 #define HOPSLOPE_BELOW(qq) O::mand(O::mand((qq) < 10.0, u > 0.0), tangential + 1e-9 * r <= u * (qq) * (1.0 - 1e-9))
+// HopCycle::update() of the state in scope (dx, dy, dz, bpx, bpz, contact, t) for a cycle
+// whose slope has normal n, tangent tt and cross direction a (each x, y, z): LegTilt's u, v,
+// w, r and tangential, and `name`, the mask of lanes at which update() finds no event and
+// no fall (the same contact, no loading, no hop completed, the body clear of the slope, a
+// tilt certainly below tan_fall_).
+#define HOPSLOPE_HOP_CYCLE(name, nx_, ny_, nz_, tx_, ty_, tz_, ax_, ay_, az_, in_contact_, in_stance_, cstart_,      \
+                           hop_pending_, liftoff_, bounce_max_, body_radius_, tan_fall_)                            \
+  const V u = HOPSLOPE_DOT3(nx_, ny_, nz_, dx, dy, dz);                                                            \
+  const V v = HOPSLOPE_DOT3(tx_, ty_, tz_, dx, dy, dz);                                                            \
+  const V w = HOPSLOPE_DOT3(ax_, ay_, az_, dx, dy, dz);                                                            \
+  const V r = (O::abs(dx) + O::abs(dy)) + O::abs(dz);                                                              \
+  const V tangential = O::sel(w == 0.0, O::abs(v), O::sqrt(v * v + w * w));                                        \
+  const M name = O::mand(                                                                                          \
+      O::mand(contact == (in_contact_),                                                                            \
+              O::mnot(O::mor(O::mand(O::mand(contact, O::mnot(in_stance_)), t - (cstart_) >= (bounce_max_)),      \
+                             O::mand(hop_pending_, t - (liftoff_) >= (bounce_max_))))),                             \
+      O::mand(O::mnot(HOPSLOPE_DOT3(nx_, ny_, nz_, bpx, zero, bpz) - (body_radius_) <= 0.0), HOPSLOPE_BELOW(tan_fall_)));
 
 // ---- The command: Compensator::update() of a quiet tick. ----
 template <class O>
@@ -215,17 +232,9 @@ inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t,
   // The compensator's hop cycle (no body contact given): the same contact, no loading, no
   // fall, no hop completed.
   const V dx = bpx - fpx, dy = zero - zero, dz = bpz - fpz;
-  const V u = HOPSLOPE_DOT3(snx, sny, snz, dx, dy, dz);
-  const V v = HOPSLOPE_DOT3(stx, sty, stz, dx, dy, dz);
-  const V w = HOPSLOPE_DOT3(sax, say, saz, dx, dy, dz);
-  const V r = (O::abs(dx) + O::abs(dy)) + O::abs(dz);
-  const V tangential = O::sel(w == 0.0, O::abs(v), O::sqrt(v * v + w * w));
-  const M loads = O::mand(O::mand(contact, O::mnot(c_in_stance)), t - c_cstart >= c_bmax);
-  const M hops = O::mand(c_hop_pending, t - c_liftoff >= c_bmax);
-  const V clear_b = HOPSLOPE_DOT3(snx, sny, snz, bpx, zero, bpz) - c_rb;
-  M ok = O::mand(c_live, contact == c_in_contact);
-  ok = O::mand(ok, O::mnot(O::mor(O::mor(loads, hops), clear_b <= 0.0)));
-  ok = O::mand(ok, HOPSLOPE_BELOW(c_tanfall));
+  HOPSLOPE_HOP_CYCLE(no_event, snx, sny, snz, stx, sty, stz, sax, say, saz, c_in_contact, c_in_stance, c_cstart,
+                     c_hop_pending, c_liftoff, c_bmax, c_rb, c_tanfall)
+  M ok = O::mand(c_live, no_event);
 
   // Flight (step 1, modes step1 and both): flight_time_s(), then section_servo() in the
   // fall-line section (d = (dx, dz) in the plane).
@@ -359,17 +368,10 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
 
   // HopCycle::update() of the metrics: the same contact, no loading, no fall, no hop
   // completed.
-  const V u = HOPSLOPE_DOT3(zero + k.cnx, zero + k.cny, zero + k.cnz, dx, dy, dz);
-  const V v = HOPSLOPE_DOT3(zero + k.ctx, zero + k.cty, zero + k.ctz, dx, dy, dz);
-  const V w = HOPSLOPE_DOT3(zero + k.cax, zero + k.cay, zero + k.caz, dx, dy, dz);
-  const V r = (O::abs(dx) + O::abs(dy)) + O::abs(dz);
-  const V tangential = O::sel(w == 0.0, O::abs(v), O::sqrt(v * v + w * w));
-  const M loads = O::mand(O::mand(contact, O::mnot(in_stance)), t - cstart >= k.bounce_max);
-  const M hops = O::mand(hop_pending, t - liftoff >= k.bounce_max);
-  const V clear_b = HOPSLOPE_DOT3(zero + k.cnx, zero + k.cny, zero + k.cnz, bpx, zero, bpz) - k.crb;
-  M ok = O::mand(live, O::mand(ok_health, contact == in_contact));
-  ok = O::mand(ok, O::mnot(O::mor(O::mor(loads, hops), O::mor(body_touch, clear_b <= 0.0))));
-  ok = O::mand(ok, HOPSLOPE_BELOW(tan_fall));
+  HOPSLOPE_HOP_CYCLE(no_event, zero + k.cnx, zero + k.cny, zero + k.cnz, zero + k.ctx, zero + k.cty, zero + k.ctz,
+                     zero + k.cax, zero + k.cay, zero + k.caz, in_contact, in_stance, cstart, hop_pending, liftoff,
+                     k.bounce_max, k.crb, tan_fall)
+  M ok = O::mand(live, O::mand(ok_health, O::mand(no_event, O::mnot(body_touch))));
 
   // MetricsAccumulator::add().
   const V height = bpz - bpx * k.tan_phi;
@@ -441,6 +443,7 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
 #undef HOPSLOPE_MIN
 #undef HOPSLOPE_DOT3
 #undef HOPSLOPE_BELOW
+#undef HOPSLOPE_HOP_CYCLE
 
 // Both passes over the vectors that hold the batch's `lanes` lanes (not its padding), on
 // one instruction set.
