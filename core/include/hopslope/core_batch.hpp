@@ -57,7 +57,6 @@ class CoreBatch {
     return {bpx_.data(), bpz_.data(), bvx_.data(), bvz_.data(), fpx_.data(), fpz_.data(), fvx_.data(), fvz_.data(),
             stance_.data(), actx_.data(), actz_.data(), padded_};
   }
-  long long sample(std::size_t lane) const { return sample_[lane]; }
 
   // Advances every lane `steps` samples. threads <= 0: std::thread::hardware_concurrency().
   // Throws ParamError if `isa` is not supported here.

@@ -64,14 +64,13 @@ class HealthMonitor {
   // lanes, sweep_core_lanes.cpp, compute checks that pass outside this object, bit for
   // bit as check() does, and hand every other sample to check()).
   struct QuietLane {
-    double energy0_J = 0.0, energy_allowance_J = 0.0, penetration_limit_m = 0.0;  // read
-    double work_J = 0.0, max_excess_J = 0.0, max_penetration_m = 0.0;             // written
+    double energy0_J = 0.0, energy_allowance_J = 0.0;                  // read
+    double work_J = 0.0, max_excess_J = 0.0, max_penetration_m = 0.0;  // written
     Observation last_ok;
     long long last_ok_sample = 0;
   };
   QuietLane quiet_lane() const {
-    return {energy0_j_, energy_allowance_J(), penetration_limit_m_, work_j_, max_excess_j_, max_penetration_m_, last_ok_,
-            last_ok_sample_};
+    return {energy0_j_, energy_allowance_J(), work_j_, max_excess_j_, max_penetration_m_, last_ok_, last_ok_sample_};
   }
   void set_quiet_lane(const QuietLane& q) {
     work_j_ = q.work_J;

@@ -72,9 +72,10 @@ class MetricsAccumulator {
   const Observation& last_observation() const { return prev_; }
 
   // A quiet sample is one at which add() finds no hop-cycle event, no fall, no skip in
-  // progress and no first contact foot: it only advances the accumulators below. The sweep's SIMD lanes (sweep_core_lanes.cpp) compute such
-  // samples outside this object, bit for bit as add() does, and hand every other sample
-  // to add(); QuietLane is what they read (the first line) and write (the rest).
+  // progress and no first contact foot: it only advances the accumulators below. The
+  // sweep's SIMD lanes (sweep_core_lanes.cpp) compute such samples outside this object,
+  // bit for bit as add() does, and hand every other sample to add(); QuietLane is what
+  // they read (its first two lines) and write (the rest).
   struct QuietLane {
     bool in_contact = false, in_stance = false, hop_pending = false, in_real_flight = false, have_contact_foot = false;
     double contact_start_s = 0.0, liftoff_s = 0.0, gap_start_s = 0.0;
@@ -86,7 +87,7 @@ class MetricsAccumulator {
     Observation prev;
   };
   QuietLane quiet_lane() const;
-  void set_quiet_lane(const QuietLane& q);  // writes the second block only
+  void set_quiet_lane(const QuietLane& q);  // writes all but the first two lines
   const HopCycle& cycle() const { return cycle_; }
   const Vec3& body_start() const { return body_start_; }
   const Slope& slope() const { return slope_; }
