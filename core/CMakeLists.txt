@@ -9,6 +9,7 @@ add_library(hopslope_core
   src/compensator.cpp
   src/slope_estimator.cpp
   src/hop_cycle.cpp
+  src/leg_atan2.cpp
 )
 target_include_directories(hopslope_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

@@ -29,6 +29,13 @@ target_link_libraries(core_batch_test PRIVATE hopslope_core hopslope_scenarios G
   hopslope_warnings)
 gtest_discover_tests(core_batch_test DISCOVERY_TIMEOUT 60)
 
+# hopslope's atan2 against libquadmath's atan2q (GCC's, beside libstdc++), on every lane
+# type; it reads the kernel's private lane types.
+add_executable(atan2_test atan2_test.cpp)
+target_include_directories(atan2_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(atan2_test PRIVATE hopslope_core GTest::gtest GTest::gtest_main quadmath hopslope_warnings)
+gtest_discover_tests(atan2_test DISCOVERY_TIMEOUT 60)
+
 # Design rules: SDK headers only inside their adapter's folder, no engine named in the
 # engine-agnostic code, one registry line per engine.
 add_test(NAME layout_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh ${PROJECT_SOURCE_DIR})

@@ -65,7 +65,7 @@ namespace {
 struct Section {
   Vec2 d = Vec2::Zero();
   Vec2 dd = Vec2::Zero();
-  double angle() const { return std::atan2(x_of(d), z_of(d)); }            // leg_angle_rad() in it
+  double angle() const { return atan2_dd(x_of(d), z_of(d)); }              // leg_angle_rad() in it
   double rate() const { return cross(d, dd) / d.dot(d); }                  // leg_rate_rad_s() in it
 };
 [[gnu::always_inline]] inline Section fall_line_section(const Slope& sl, const HopperState& s) {

@@ -117,7 +117,7 @@ constexpr std::size_t kMaxGroup = 8 * kInterleave;  // widest vector times the i
                                                         long long n) {
   batch_kernel<Avx2Ops, kInterleave>(c, a, f, l, n);
 }
-[[gnu::target("avx512f"), gnu::flatten]] void batch_avx512(const Consts& c, const Soa& a, std::size_t f,
+[[gnu::target(HOPSLOPE_AVX512_TARGET), gnu::flatten]] void batch_avx512(const Consts& c, const Soa& a, std::size_t f,
                                                              std::size_t l, long long n) {
   batch_kernel<Avx512Ops, kInterleave>(c, a, f, l, n);
 }
@@ -154,8 +154,9 @@ bool simd_isa_supported(SimdIsa isa) {
     case SimdIsa::scalar:
     case SimdIsa::sse2: return true;
 #if defined(__OPTIMIZE__)
-    case SimdIsa::avx2: return __builtin_cpu_supports("avx2") != 0;
-    case SimdIsa::avx512: return __builtin_cpu_supports("avx512f") != 0;
+    // The sweep's quiet passes on AVX2 use fused multiply-adds (hopslope::atan2_dd).
+    case SimdIsa::avx2: return __builtin_cpu_supports("avx2") != 0 && __builtin_cpu_supports("fma") != 0;
+    case SimdIsa::avx512: return __builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512dq") != 0;
 #else
     // The AVX kernels depend on `flatten` inlining the generic kernel into the
     // target-specific wrapper, which GCC does only when optimising. Unoptimised (Debug,
@@ -169,11 +170,11 @@ bool simd_isa_supported(SimdIsa isa) {
 }
 
 SimdIsa best_simd_isa() {
-  // AVX2 before AVX-512: the kernel is bound by the divider and the square root, whose
-  // per-double throughput is no better on 8-wide vectors, and the 8-wide kernel measured
-  // slower (bench/README.md: 1.2e8 against 2.0e8 hopper-steps/s on one core).
-  if (simd_isa_supported(SimdIsa::avx2)) return SimdIsa::avx2;
+  // The widest the CPU has. AVX-512 measured 2.2 times AVX2 for the kernel and 1.6 times
+  // for the sweep's core lanes on one core (bench/README.md), once its selects and mask
+  // operations stopped being split into single lanes (simd_lanes.hpp).
   if (simd_isa_supported(SimdIsa::avx512)) return SimdIsa::avx512;
+  if (simd_isa_supported(SimdIsa::avx2)) return SimdIsa::avx2;
   return SimdIsa::sse2;
 }
 
@@ -190,9 +191,9 @@ int simd_width(SimdIsa isa) {
 CoreBatch::CoreBatch(const CoreModel& m, std::size_t lanes) : model_(m), lanes_(lanes) {
   if (lanes == 0) throw ParamError("lanes", "a batch needs at least one hopper");
   padded_ = (lanes + kMaxGroup - 1) / kMaxGroup * kMaxGroup;
-  for (std::vector<double>* v : {&bpx_, &bpz_, &bvx_, &bvz_, &fpx_, &fpz_, &fvx_, &fvz_, &actx_, &actz_, &normal_})
+  for (LaneArray<double>* v : {&bpx_, &bpz_, &bvx_, &bvz_, &fpx_, &fpz_, &fvx_, &fvz_, &actx_, &actz_, &normal_})
     v->assign(padded_, 0.0);
-  for (std::vector<long long>* v : {&stance_, &touchdown_, &sliding_}) v->assign(padded_, 0);
+  for (LaneArray<long long>* v : {&stance_, &touchdown_, &sliding_}) v->assign(padded_, 0);
   sample_.assign(lanes_, 0);
   // Padding lanes run a harmless copy of lane 0 (finite numbers, no NaN or subnormal
   // slow paths); set_state() keeps them in step with it.

@@ -35,6 +35,11 @@ struct ScalarOps {
   static V splat(double x) { return x; }
   static V sqrt(V x) { return std::sqrt(x); }
   static V abs(V x) { return std::abs(x); }
+  static V fma(V a, V b, V c) { return std::fma(a, b, c); }
+  // num/den rounded to float, divided in float (leg_atan2.hpp's estimate).
+  static void quotient_estimate(V& out, const V& num, const V& den) {
+    out = static_cast<double>(static_cast<float>(num) / static_cast<float>(den));
+  }
   static V sel(M m, V a, V b) { return m ? a : b; }
   static bool any(M m) { return m; }
   static M mand(M a, M b) { return a && b; }

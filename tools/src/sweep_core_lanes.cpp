@@ -24,6 +24,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 #include "core_kernel.hpp"  // ScalarOps
 #include "simd_lanes.hpp"
+#include "leg_atan2.hpp"
 
 namespace hopslope {
 
@@ -64,15 +65,13 @@ struct LaneRun {
   Actuation act{};
   long long steps = 0;
   bool live = false;
-  // The quiet passes (below): whether this lane takes part, whether the arrays hold
-  // samples its objects have not seen, and what write_objects() gives them then.
+  // The quiet passes (below): whether this lane takes part, and what write_metrics() gives
+  // its objects with the arrays' fields (whether the arrays hold samples the objects have
+  // not seen is QuietArrays' m_dirty and c_dirty).
   bool quiet_capable = false;
   bool comp_capable = false;
-  bool dirty = false;       // the metrics' and the health check's fields
-  bool comp_dirty = false;  // the compensator's counters
-  Observation prev;         // the observation before the sample
+  Observation prev;  // the observation before the sample
   long long prev_sample = 0;
-  long long metric_steps = 0;
 };
 
 // run_scenario()'s ending: status, metrics to the last healthy sample, telemetry, health.
@@ -121,6 +120,7 @@ struct QuietArrays {
   X(cstart) X(liftoff) X(gap_start)                              /* read */                          \
   X(tan_max) X(max_tilt) X(apex) X(path) X(net) X(ppen) X(pforce) X(pcouple) X(mwork) X(imp) X(maxd) \
   X(lcfx) X(lcfy) X(lcfz) X(hwork) X(maxex) X(hpen)              /* written */                       \
+  X(msteps)                                      /* the metrics' sample count (exact below 2^53) */  \
   /* the compensator: its constants (the believed hopper and slope, the control's settings) */      \
   X(c_mu) X(c_rf) X(c_m) X(c_mb) X(c_mf) X(c_k) X(c_d0) X(c_gn) X(c_arrive) X(c_minh) X(c_servo)       \
   X(c_fmax) X(c_gamma) X(c_wdur) X(c_cfr) X(c_bmax) X(c_tanfall) X(c_rb)                             \
@@ -131,9 +131,11 @@ struct QuietArrays {
 #define HOPSLOPE_QUIET_MASKS(X)                                                                           \
   X(pstance) X(live) X(quiet) X(in_contact) X(in_stance) X(hop_pending) X(in_flight) X(have_cf)                     \
   X(c_live) X(c_quiet) X(c_none) X(c_flight) X(c_stance) X(c_both) X(c_in_contact) X(c_in_stance)       \
-  X(c_hop_pending) X(c_window)
-#define HOPSLOPE_DECLARE_DOUBLE(n) std::vector<double> n;
-#define HOPSLOPE_DECLARE_MASK(n) std::vector<long long> n;
+  X(c_hop_pending) X(c_window)                                                                          \
+  X(run_live) X(plain) /* the lane is running; it has no sensing layer */                              \
+  X(m_dirty) X(c_dirty) /* the arrays hold metrics, checks, compensator state its objects lack */
+#define HOPSLOPE_DECLARE_DOUBLE(n) LaneArray<double> n;
+#define HOPSLOPE_DECLARE_MASK(n) LaneArray<long long> n;
   HOPSLOPE_QUIET_DOUBLES(HOPSLOPE_DECLARE_DOUBLE)
   HOPSLOPE_QUIET_MASKS(HOPSLOPE_DECLARE_MASK)
 #undef HOPSLOPE_DECLARE_DOUBLE
@@ -197,6 +199,9 @@ template <class O>
 #define HOPSLOPE_MAX(a, b) O::sel((a) < (b), (b), (a))
 #define HOPSLOPE_MIN(a, b) O::sel((b) < (a), (b), (a))
 #define HOPSLOPE_DOT3(ax_, ay_, az_, bx_, by_, bz_) (((ax_) * (bx_) + (ay_) * (by_)) + (az_) * (bz_))
+// `cond ? a : sqrt(sq)` per lane, the square root taken only when a lane needs it (in the
+// plane the objects' norms of vectors with one nonzero component take `a`).
+#define HOPSLOPE_SEL_SQRT(cond, a, sq) (O::any(O::mnot(cond)) ? O::sel((cond), (a), O::sqrt(sq)) : (a))
 // LegTilt::certainly_below(q) of the tilt whose u, tangential and r are in scope.
 #define HOPSLOPE_BELOW(qq) O::mand(O::mand((qq) < 10.0, u > 0.0), tangential + 1e-9 * r <= u * (qq) * (1.0 - 1e-9))
 // HopCycle::update() of the state in scope (dx, dy, dz, bpx, bpz, contact, t) for a cycle
@@ -210,7 +215,7 @@ template <class O>
   const V v = HOPSLOPE_DOT3(tx_, ty_, tz_, dx, dy, dz);                                                            \
   const V w = HOPSLOPE_DOT3(ax_, ay_, az_, dx, dy, dz);                                                            \
   const V r = (O::abs(dx) + O::abs(dy)) + O::abs(dz);                                                              \
-  const V tangential = O::sel(w == 0.0, O::abs(v), O::sqrt(v * v + w * w));                                        \
+  const V tangential = HOPSLOPE_SEL_SQRT(w == 0.0, O::abs(v), v * v + w * w);                                       \
   const M name = O::mand(                                                                                          \
       O::mand(contact == (in_contact_),                                                                            \
               O::mnot(O::mor(O::mand(O::mand(contact, O::mnot(in_stance_)), t - (cstart_) >= (bounce_max_)),      \
@@ -219,7 +224,8 @@ template <class O>
 
 // ---- The command: Compensator::update() of a quiet tick. ----
 template <class O>
-inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t, double g, std::size_t i) {
+inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t, double g, std::size_t i,
+                          bool& attention) {
   using V = typename O::V;
   using M = typename O::M;
   const V zero{};
@@ -227,7 +233,7 @@ inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t,
   HOPSLOPE_QUIET_DOUBLES(HOPSLOPE_LD)
   HOPSLOPE_QUIET_MASKS(HOPSLOPE_LDM)
   (void)quiet, (void)live, (void)in_contact, (void)in_stance, (void)hop_pending, (void)in_flight, (void)have_cf;
-  (void)c_quiet;
+  (void)c_quiet, (void)msteps, (void)plain, (void)m_dirty;
 
   // The compensator's hop cycle (no body contact given): the same contact, no loading, no
   // fall, no hop completed.
@@ -253,12 +259,15 @@ inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t,
     const V tq = (vn + O::sqrt(O::sel(disc <= 0.0, zero, disc))) / c_gn;
     const V tf = O::sel(disc <= 0.0, zero, HOPSLOPE_MAX(zero, tq));
     const V t_rem = HOPSLOPE_MAX(tf - c_arrive, c_minh);
-    V angle = zero;
+    // leg_angle_rad(): atan2_dd() on the lanes (std::atan2 where it leaves them to it).
+    V angle;
+    M in_range;
+    leg_atan2::atan2_lanes<O>(angle, in_range, dx, dz);
     if constexpr (O::width == 1) {
-      angle = std::atan2(dx, dz);
-    } else {
+      if (!in_range) angle = std::atan2(dx, dz);
+    } else if (O::any(O::mand(fly, O::mnot(in_range)))) {
       for (int l = 0; l < O::width; ++l)
-        if (fly[l] != 0) angle[l] = std::atan2(dx[l], dz[l]);
+        if (fly[l] != 0 && in_range[l] == 0) angle[l] = std::atan2(dx[l], dz[l]);
     }
     const V omega = (c_target - angle) / t_rem;
     const V inertia = c_mu * d2;
@@ -281,7 +290,9 @@ inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t,
     const V px = (c_pre / len) * (dz / len), pz = (c_pre / len) * (-dx / len);
     const V sx = O::sel(pre, gx + px, gx), sy = O::sel(pre, zero + zero, zero), sz = O::sel(pre, zero + pz, zero);
     // within_friction_cone(): f0 = m_f·g + the spring's force on the foot (no actuation).
-    const V len3 = O::sqrt((dx * dx + dy * dy) + dz * dz);
+    // |d| as within_friction_cone() forms it, (dx² + dy²) + dz²: with dy = +0 that is d2,
+    // bit for bit (dx² + +0 = dx²), so its square root is len.
+    const V len3 = len;
     const V scale = (-c_k * (len3 - c_d0)) / len3;
     const M has_len = len3 > 0.0;
     const V sbx = O::sel(has_len, scale * dx, zero), sby = O::sel(has_len, scale * dy, zero),
@@ -310,16 +321,21 @@ inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t,
   const M limited = O::mor(fly, stand);
   const V mag = O::sqrt((fx * fx + fy * fy) + fz * fz);
   const M clip = O::mand(limited, O::mand(mag > c_fmax, mag > 0.0));
-  const V s = c_fmax / mag;
-  fx = O::sel(clip, fx * s, fx);
-  fy = O::sel(clip, fy * s, fy);
-  fz = O::sel(clip, fz * s, fz);
+  if (O::any(clip)) {
+    const V s = c_fmax / mag;
+    fx = O::sel(clip, fx * s, fx);
+    fy = O::sel(clip, fy * s, fy);
+    fz = O::sel(clip, fz * s, fz);
+  }
   // Mode none: no command, no tick at all. A command that is not finite: update() (and
   // check_command()).
   ok = O::mand(ok, ((fx - fx) + (fy - fy)) + (fz - fz) == 0.0);
   ok = O::mor(ok, c_none);
   const V one = zero + 1.0;
   stm<O>(q.c_quiet.data(), i, ok);
+  stm<O>(q.c_dirty.data(), i, O::mor(c_dirty, ok));
+  // A running lane whose command update() computes.
+  if (O::any(O::mand(run_live, O::mnot(ok)))) attention = true;
   st<O>(view.actx, i, ok, fx);
   st<O>(q.ay.data(), i, ok, fy);
   st<O>(view.actz, i, ok, fz);
@@ -332,7 +348,8 @@ inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t,
 
 // ---- After the step: HealthMonitor::check() that passes, MetricsAccumulator::add() without an event. ----
 template <class O>
-inline void after_group(const CoreBatch::View& view, const QuietConsts& k, QuietArrays& q, double t, std::size_t i) {
+inline void after_group(const CoreBatch::View& view, const QuietConsts& k, QuietArrays& q, double t, std::size_t i,
+                        bool& attention) {
   using V = typename O::V;
   using M = typename O::M;
   const V zero{};  // +0: the y of every planar position and velocity
@@ -342,7 +359,7 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
   HOPSLOPE_QUIET_DOUBLES(HOPSLOPE_LD)
   HOPSLOPE_QUIET_MASKS(HOPSLOPE_LDM)
   (void)quiet, (void)c_quiet, (void)c_live, (void)c_none, (void)c_flight, (void)c_stance, (void)c_both;
-  (void)c_in_contact, (void)c_in_stance, (void)c_hop_pending, (void)c_window;
+  (void)c_in_contact, (void)c_in_stance, (void)c_hop_pending, (void)c_window, (void)c_dirty;
 
   // core_contact_report(): penetration and the body's touch.
   const V clear_f = HOPSLOPE_DOT3(zero + k.nx, zero + k.ny, zero + k.nz, fpx, zero, fpz) - k.rho;
@@ -380,7 +397,7 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
   const V ds = HOPSLOPE_DOT3(zero + k.mtx, zero + k.mty, zero + k.mtz, dfx, dfy, dfz);
   const V dc = HOPSLOPE_DOT3(zero + k.max_, zero + k.may, zero + k.maz, dfx, dfy, dfz);
   const M slips = O::mand(in_contact, contact);
-  const V path1 = O::sel(slips, path + O::sel(dc == 0.0, O::abs(ds), O::sqrt(ds * ds + dc * dc)), path);
+  const V path1 = O::sel(slips, path + HOPSLOPE_SEL_SQRT(dc == 0.0, O::abs(ds), ds * ds + dc * dc), path);
   const V net1 = O::sel(slips, net + ds, net);
   ok = O::mand(ok, O::mor(slips, O::mnot(gap_start >= 0.0)));  // a skip in progress: add()
   ok = O::mand(ok, O::mor(O::mnot(contact), have_cf));         // the first contact foot: add()
@@ -389,7 +406,7 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
   const V pforce1 = HOPSLOPE_MAX(pforce, pmag);
   const V ddx = pbpx - pfpx, ddy = zero - zero, ddz = pbpz - pfpz;
   const V cx = ddy * az - ddz * ay, cy = ddz * ax - ddx * az, cz = ddx * ay - ddy * ax;
-  const V couple = O::sel(O::mand(cx == 0.0, cz == 0.0), O::abs(cy), O::sqrt((cx * cx + cy * cy) + cz * cz));
+  const V couple = HOPSLOPE_SEL_SQRT(O::mand(cx == 0.0, cz == 0.0), O::abs(cy), (cx * cx + cy * cy) + cz * cz);
   const V pcouple1 = HOPSLOPE_MAX(pcouple, couple);
   const V mwork1 = mwork + HOPSLOPE_DOT3(ax, ay, az, rvx, rvy, rvz) * k.dt;
   const V imp1 = imp + pmag * k.dt;
@@ -400,24 +417,32 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
   V max_tilt1 = max_tilt, tan_max1 = tan_max;
   if (O::any(O::mand(ok, new_max))) {
     const V tan_tilt = O::sel(u > 0.0, tangential / u, zero + std::numeric_limits<double>::infinity());
+    V angle;
+    M in_range;
+    leg_atan2::atan2_lanes<O>(angle, in_range, dx, dz);
     if constexpr (O::width == 1) {
       if (ok && new_max) {
-        max_tilt1 = HOPSLOPE_MAX(max_tilt, rad_to_deg(std::abs(std::atan2(dx, dz) + k.cphi)));
+        if (!in_range) angle = std::atan2(dx, dz);
+        max_tilt1 = HOPSLOPE_MAX(max_tilt, rad_to_deg(std::abs(angle + k.cphi)));
         tan_max1 = HOPSLOPE_MAX(tan_max, tan_tilt);
       }
     } else {
       for (int l = 0; l < O::width; ++l) {
         if (ok[l] == 0 || new_max[l] == 0) continue;
-        const double deg = rad_to_deg(std::abs(std::atan2(dx[l], dz[l]) + k.cphi));
+        const double deg = rad_to_deg(std::abs((in_range[l] != 0 ? angle[l] : std::atan2(dx[l], dz[l])) + k.cphi));
         max_tilt1[l] = max_tilt[l] < deg ? deg : max_tilt[l];
         tan_max1[l] = tan_max[l] < tan_tilt[l] ? tan_tilt[l] : tan_max[l];
       }
     }
   }
   const V hx = bpx - bx0, hy = zero - by0;
-  const V maxd1 = HOPSLOPE_MAX(maxd, O::sel(hy == 0.0, O::abs(hx), O::sqrt(hx * hx + hy * hy)));
+  const V maxd1 = HOPSLOPE_MAX(maxd, HOPSLOPE_SEL_SQRT(hy == 0.0, O::abs(hx), hx * hx + hy * hy));
 
   stm<O>(q.quiet.data(), i, ok);
+  stm<O>(q.m_dirty.data(), i, O::mor(m_dirty, ok));
+  st<O>(q.msteps.data(), i, ok, msteps + 1.0);
+  // A running lane whose sample check() and add() take, or whose sensing layer senses.
+  if (O::any(O::mand(run_live, O::mnot(O::mand(ok, plain))))) attention = true;
   st<O>(q.hwork.data(), i, ok, hwork1);
   st<O>(q.maxex.data(), i, ok, HOPSLOPE_MAX(maxex, excess));
   st<O>(q.hpen.data(), i, ok, HOPSLOPE_MAX(hpen, pen));
@@ -442,35 +467,42 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
 #undef HOPSLOPE_MAX
 #undef HOPSLOPE_MIN
 #undef HOPSLOPE_DOT3
+#undef HOPSLOPE_SEL_SQRT
 #undef HOPSLOPE_BELOW
 #undef HOPSLOPE_HOP_CYCLE
 
 // Both passes over the vectors that hold the batch's `lanes` lanes (not its padding), on
 // one instruction set.
+// Each returns whether a running lane needs the objects (the loops of run_core_lanes()
+// below then look at every lane; otherwise at none).
 template <class O>
-inline void command_all(const CoreBatch::View& v, std::size_t lanes, QuietArrays& q, double t, double g) {
-  for (std::size_t i = 0; i < lanes; i += O::width) command_group<O>(v, q, t, g, i);
+inline bool command_all(const CoreBatch::View& v, std::size_t lanes, QuietArrays& q, double t, double g) {
+  bool attention = false;
+  for (std::size_t i = 0; i < lanes; i += O::width) command_group<O>(v, q, t, g, i, attention);
+  return attention;
 }
 template <class O>
-inline void after_all(const CoreBatch::View& v, std::size_t lanes, const QuietConsts& k, QuietArrays& q, double t) {
-  for (std::size_t i = 0; i < lanes; i += O::width) after_group<O>(v, k, q, t, i);
+inline bool after_all(const CoreBatch::View& v, std::size_t lanes, const QuietConsts& k, QuietArrays& q, double t) {
+  bool attention = false;
+  for (std::size_t i = 0; i < lanes; i += O::width) after_group<O>(v, k, q, t, i, attention);
+  return attention;
 }
 struct QuietPasses {
-  void (*command)(const CoreBatch::View&, std::size_t, QuietArrays&, double, double);
-  void (*after)(const CoreBatch::View&, std::size_t, const QuietConsts&, QuietArrays&, double);
+  bool (*command)(const CoreBatch::View&, std::size_t, QuietArrays&, double, double);
+  bool (*after)(const CoreBatch::View&, std::size_t, const QuietConsts&, QuietArrays&, double);
 };
 #define HOPSLOPE_PASSES(name, ops, ...)                                                                        \
-  __VA_ARGS__ void command_##name(const CoreBatch::View& v, std::size_t n, QuietArrays& q, double t, double g) {     \
-    command_all<ops>(v, n, q, t, g);                                                                           \
+  __VA_ARGS__ bool command_##name(const CoreBatch::View& v, std::size_t n, QuietArrays& q, double t, double g) {     \
+    return command_all<ops>(v, n, q, t, g);                                                                    \
   }                                                                                                            \
-  __VA_ARGS__ void after_##name(const CoreBatch::View& v, std::size_t n, const QuietConsts& k, QuietArrays& q,      \
+  __VA_ARGS__ bool after_##name(const CoreBatch::View& v, std::size_t n, const QuietConsts& k, QuietArrays& q,      \
                                 double t) {                                                                    \
-    after_all<ops>(v, n, k, q, t);                                                                             \
+    return after_all<ops>(v, n, k, q, t);                                                                      \
   }
 HOPSLOPE_PASSES(scalar, core_kernel::ScalarOps, [[gnu::flatten]])
 HOPSLOPE_PASSES(sse2, simd_lanes::Sse2Ops, [[gnu::flatten]])
-HOPSLOPE_PASSES(avx2, simd_lanes::Avx2Ops, [[gnu::target("avx2"), gnu::flatten]])
-HOPSLOPE_PASSES(avx512, simd_lanes::Avx512Ops, [[gnu::target("avx512f"), gnu::flatten]])
+HOPSLOPE_PASSES(avx2, simd_lanes::Avx2Ops, [[gnu::target("avx2,fma"), gnu::flatten]])
+HOPSLOPE_PASSES(avx512, simd_lanes::Avx512Ops, [[gnu::target(HOPSLOPE_AVX512_TARGET), gnu::flatten]])
 #undef HOPSLOPE_PASSES
 
 QuietPasses quiet_passes(SimdIsa isa) {
@@ -516,7 +548,7 @@ void read_metrics(const LaneRun& L, QuietArrays& q, std::size_t i) {
 }
 void write_metrics(const QuietArrays& q, std::size_t i, LaneRun& L) {
   MetricsAccumulator::QuietLane m;
-  m.steps = L.metric_steps;
+  m.steps = static_cast<long long>(q.msteps[i]);
   m.tan_max_tilt = q.tan_max[i];
   m.max_tilt_deg = q.max_tilt[i];
   m.apex_candidate_m = q.apex[i];
@@ -644,6 +676,8 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
       continue;
     }
     ++live;
+    q.run_live[i] = ~0LL;
+    q.plain[i] = mask_of(!L.sensing);
     longest = std::max(longest, L.steps);
     // The passes take planar slopes (the lanes' y components are then +0, which they rely
     // on), lanes that start at sample 0 (their time is the batch's sample count times dt)
@@ -693,15 +727,15 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
   // Brings lane i's objects up to the arrays; `last` is the last observation they saw.
   const auto sync = [&](std::size_t i, const Observation& last, long long last_sample) {
     LaneRun& L = run[i];
-    if (L.dirty) {
+    if (q.m_dirty[i] != 0) {
       L.prev = last;
       L.prev_sample = last_sample;
       write_metrics(q, i, L);
-      L.dirty = false;
+      q.m_dirty[i] = 0;
     }
-    if (L.comp_dirty) {
+    if (q.c_dirty[i] != 0) {
       write_comp(q, i, *L.comp);
-      L.comp_dirty = false;
+      q.c_dirty[i] = 0;
     }
   };
   const auto actuation = [&](std::size_t i) { return Actuation{Vec3{view.actx[i], q.ay[i], view.actz[i]}}; };
@@ -710,6 +744,14 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
   const Actuation zero{};
   // A finished lane goes back to its start with no force and keeps stepping unseen: a
   // harmless, finite state (no NaN or subnormal slow paths) until the batch ends.
+  // The earliest sample at which a running lane ends.
+  const auto first_end = [&] {
+    long long e = std::numeric_limits<long long>::max();
+    for (const LaneRun& L : run)
+      if (L.live) e = std::min(e, L.steps);
+    return e;
+  };
+  long long next_end = first_end();
   const auto retire = [&](std::size_t i) {
     batch.set_state(i, run[i].start);
     batch.set_actuation(i, zero);
@@ -717,37 +759,42 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
     q.live[i] = 0;
     q.c_live[i] = 0;
     q.c_none[i] = 0;
+    q.run_live[i] = 0;
     --live;
   };
   for (long long n = 0; live > 0 && n < longest;) {
-    // The command of every lane: the quiet pass, then update() for the others.
-    passes.command(view, run.size(), q, static_cast<double>(n) * model.dt_s, gravity);
-    for (std::size_t i = 0; i < run.size(); ++i) {
-      LaneRun& L = run[i];
-      if (!L.live) continue;
-      if (q.c_quiet[i] != 0) {
-        ++quiet_commands;
-        L.comp_dirty = true;
-        continue;
+    // The command of every lane: the quiet pass, then update() for the others (when the
+    // pass found any).
+    const long long live_before_command = static_cast<long long>(live);
+    long long loud_commands = 0;
+    bool retired = false;
+    if (passes.command(view, run.size(), q, static_cast<double>(n) * model.dt_s, gravity)) {
+      for (std::size_t i = 0; i < run.size(); ++i) {
+        LaneRun& L = run[i];
+        if (!L.live || q.c_quiet[i] != 0) continue;
+        ++loud_commands;
+        if (q.c_dirty[i] != 0) {
+          write_comp(q, i, *L.comp);
+          q.c_dirty[i] = 0;
+        }
+        const Observation obs = n == 0 ? L.obs : observe(i);
+        L.act = L.sensing ? L.sensing->actuate(L.comp->update(L.seen)) : L.comp->update(obs);
+        if (L.comp_capable) read_comp(*L.comp, true, q, i);
+        if (!L.health->check_command(n + 1, obs.time_s, L.act)) {
+          L.obs = obs;
+          sync(i, obs, n);
+          finish_lane(L, results[i]);
+          retire(i);
+          retired = true;
+          continue;
+        }
+        view.actx[i] = x_of(L.act.force_on_body_N);
+        q.ay[i] = y_of(L.act.force_on_body_N);
+        view.actz[i] = z_of(L.act.force_on_body_N);
       }
-      if (L.comp_dirty) {
-        write_comp(q, i, *L.comp);
-        L.comp_dirty = false;
-      }
-      const Observation obs = n == 0 ? L.obs : observe(i);
-      L.act = L.sensing ? L.sensing->actuate(L.comp->update(L.seen)) : L.comp->update(obs);
-      if (L.comp_capable) read_comp(*L.comp, true, q, i);
-      if (!L.health->check_command(n + 1, obs.time_s, L.act)) {
-        L.obs = obs;
-        sync(i, obs, n);
-        finish_lane(L, results[i]);
-        retire(i);
-        continue;
-      }
-      view.actx[i] = x_of(L.act.force_on_body_N);
-      q.ay[i] = y_of(L.act.force_on_body_N);
-      view.actz[i] = z_of(L.act.force_on_body_N);
     }
+    quiet_commands += live_before_command - loud_commands;
+    if (retired) next_end = first_end();
     if (live == 0) break;
     std::memcpy(q.pbpx.data(), view.bpx, view.padded * sizeof(double));
     std::memcpy(q.pbpz.data(), view.bpz, view.padded * sizeof(double));
@@ -762,51 +809,53 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
     ++n;
     const bool check_stop = (n & kStopMask) == 0 && stop != nullptr && stop->load(std::memory_order_relaxed) != 0;
     // The checks and the metrics of every lane: the quiet pass, then check() and add()
-    // for the others.
-    passes.after(view, run.size(), k, q, static_cast<double>(n) * model.dt_s);
-    for (std::size_t i = 0; i < run.size(); ++i) {
-      LaneRun& L = run[i];
-      if (!L.live) continue;
-      ++lane_samples;
-      bool end = false;
-      if (q.quiet[i] != 0 && !L.sensing) {
-        ++quiet_samples;
-        ++L.metric_steps;
-        L.dirty = true;
-      } else {
-        const CoreState st = batch.state(i);
-        L.obs = {st.time_s, st.s, st.phase};
-        if (L.sensing) L.seen = L.sensing->sense(n, L.obs);
-        if (q.quiet[i] != 0) {
-          ++quiet_samples;
-          ++L.metric_steps;
-          L.dirty = true;
-        } else {
-          if (L.dirty) sync(i, observe_prev(i, n), n - 1);
-          const ContactReport contact = core_contact_report(model, st);
-          const Actuation act = actuation(i);
-          end = !L.health->check(n, L.obs, contact, act, *L.engine);
-          if (!end) end = !L.metrics->add(L.obs, contact, act);
-          if (L.quiet_capable) {
-            read_metrics(L, q, i);
-            L.metric_steps = L.metrics->quiet_lane().steps;
+    // for the others, the sensing layers, the lanes' ends and an interruption. The pass
+    // counts a quiet sample in the lane's metrics (msteps) and marks its arrays dirty.
+    const bool attention = passes.after(view, run.size(), k, q, static_cast<double>(n) * model.dt_s);
+    const long long live_before_after = static_cast<long long>(live);
+    lane_samples += live_before_after;
+    long long loud_samples = 0;
+    if (attention || check_stop || n >= next_end) {
+      retired = false;
+      for (std::size_t i = 0; i < run.size(); ++i) {
+        LaneRun& L = run[i];
+        if (!L.live) continue;
+        bool end = false;
+        if (q.quiet[i] == 0 || L.sensing) {
+          const CoreState st = batch.state(i);
+          L.obs = {st.time_s, st.s, st.phase};
+          if (L.sensing) L.seen = L.sensing->sense(n, L.obs);
+          if (q.quiet[i] == 0) {
+            ++loud_samples;
+            if (q.m_dirty[i] != 0) sync(i, observe_prev(i, n), n - 1);
+            const ContactReport contact = core_contact_report(model, st);
+            const Actuation act = actuation(i);
+            end = !L.health->check(n, L.obs, contact, act, *L.engine);
+            if (!end) end = !L.metrics->add(L.obs, contact, act);
+            if (L.quiet_capable) {
+              read_metrics(L, q, i);
+              q.msteps[i] = static_cast<double>(L.metrics->quiet_lane().steps);
+            }
           }
         }
+        if (!end && check_stop) {  // run_loop checks the stop flag before its loop condition
+          L.obs = observe(i);
+          sync(i, L.obs, n);
+          L.health->interrupt(n, L.obs.time_s);
+          end = true;
+        }
+        if (!end && n >= L.steps) end = true;
+        if (end) {
+          L.obs = observe(i);
+          sync(i, L.obs, n);
+          finish_lane(L, results[i]);
+          retire(i);
+          retired = true;
+        }
       }
-      if (!end && check_stop) {  // run_loop checks the stop flag before its loop condition
-        L.obs = observe(i);
-        sync(i, L.obs, n);
-        L.health->interrupt(n, L.obs.time_s);
-        end = true;
-      }
-      if (!end && n >= L.steps) end = true;
-      if (end) {
-        L.obs = observe(i);
-        sync(i, L.obs, n);
-        finish_lane(L, results[i]);
-        retire(i);
-      }
+      if (retired) next_end = first_end();
     }
+    quiet_samples += live_before_after - loud_samples;
   }
   if (stats != nullptr) {
     stats->lane_samples += lane_samples;

@@ -11,11 +11,31 @@
 //    checks both against an independent reference).
 // Nothing here allocates while stepping.
 #include <cstddef>
+#include <new>
 #include <vector>
 
 #include "hopslope/core_model.hpp"
 
 namespace hopslope {
+
+// An allocator whose arrays start on a 64-byte boundary (a cache line, and one AVX-512
+// vector), so that no vector load or store of the SoA arrays straddles two cache lines.
+template <class T>
+struct CacheLineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlign{64};
+  CacheLineAllocator() = default;
+  template <class U>
+  CacheLineAllocator(const CacheLineAllocator<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
+  void deallocate(T* p, std::size_t n) { ::operator delete(p, n * sizeof(T), kAlign); }
+  template <class U>
+  bool operator==(const CacheLineAllocator<U>&) const {
+    return true;
+  }
+};
+template <class T>
+using LaneArray = std::vector<T, CacheLineAllocator<T>>;
 
 // `steps` samples of core_step(m, st, act), bitwise identical, faster.
 void core_run(const CoreModel& m, CoreState& st, const Actuation& act, long long steps);
@@ -70,8 +90,8 @@ class CoreBatch {
   std::size_t padded_;  // a multiple of the widest vector times the interleave
   // One array per state component (SoA), `padded_` long. Phase and the flags are
   // 0 or ~0 (all bits set), the mask form of a vector compare.
-  std::vector<double> bpx_, bpz_, bvx_, bvz_, fpx_, fpz_, fvx_, fvz_, actx_, actz_, normal_;
-  std::vector<long long> stance_, touchdown_, sliding_, sample_;
+  LaneArray<double> bpx_, bpz_, bvx_, bvz_, fpx_, fpz_, fvx_, fvz_, actx_, actz_, normal_;
+  LaneArray<long long> stance_, touchdown_, sliding_, sample_;
 };
 
 }  // namespace hopslope

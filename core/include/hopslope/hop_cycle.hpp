@@ -65,8 +65,8 @@ class LegTilt {
   // std::abs(leg_angle_rad(s) + phi), in space atan2(|d_t|, n·d); computed once.
   double exact() const {
     if (!have_exact_) {
-      exact_ = in_plane_ ? std::abs(std::atan2(dx_, dz_) + phi_)  // d = r_b - r_f as leg_angle_rad() forms it
-                         : std::atan2(tangential(), u_);
+      exact_ = in_plane_ ? std::abs(atan2_dd(dx_, dz_) + phi_)  // d = r_b - r_f as leg_angle_rad() forms it
+                         : atan2_dd(tangential(), u_);
       have_exact_ = true;
     }
     return exact_;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "hopslope/atan2.hpp"
 #include "hopslope/params.hpp"
 #include "hopslope/vec.hpp"
 
@@ -100,7 +101,7 @@ inline InternalForces internal_forces(const HopperDef& h, const HopperState& s, 
 // in the x–z plane (the planar scenarios' leg angle; in space, that of the leg's x–z part).
 inline double leg_angle_rad(const HopperState& s) {
   const Vec3 d = s.body_pos_m - s.foot_pos_m;
-  return std::atan2(x_of(d), z_of(d));
+  return atan2_dd(x_of(d), z_of(d));
 }
 
 // Unit vector across the leg in the direction of growing alpha: d/dalpha of d̂.

@@ -1,0 +1,169 @@
+// hopslope::atan2_dd() (core/src/leg_atan2.hpp) against libquadmath's atan2q (113-bit),
+// on every lane type, and at the inputs it leaves to std::atan2.
+#pragma GCC diagnostic ignored "-Wpsabi"
+#include <gtest/gtest.h>
+#include <quadmath.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core_kernel.hpp"
+#include "hopslope/atan2.hpp"
+#include "hopslope/core_batch.hpp"
+#include "leg_atan2.hpp"
+#include "simd_lanes.hpp"
+
+namespace hopslope {
+namespace {
+
+std::uint64_t bits(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+// Inputs of several kinds: leg vectors (|y| < x, x ~ 0.2 m), every quadrant, near 45°,
+// near the table's points k/64, on both sides of x = 0, and magnitudes from 2^-90 to 2^90.
+std::vector<std::pair<double, double>> inputs(std::size_t n) {
+  std::mt19937_64 g(20261220);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<std::pair<double, double>> v;
+  v.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double y = 0.0, x = 0.0;
+    switch (i % 6) {
+      case 0: x = 0.2 + 0.1 * U(g), y = 0.15 * U(g); break;
+      case 1: x = U(g), y = U(g); break;
+      case 2: x = U(g), y = x * (1.0 + 1e-3 * U(g)) * (g() & 1 ? 1.0 : -1.0); break;
+      case 3: x = U(g), y = static_cast<double>(g() % 65) / 64.0 * x * (1.0 + 1e-9 * U(g)); break;
+      case 4: x = -0.2 + 0.1 * U(g), y = 0.3 * U(g); break;
+      default:
+        x = std::ldexp(U(g), static_cast<int>(g() % 180) - 90);
+        y = std::ldexp(U(g), static_cast<int>(g() % 180) - 90);
+    }
+    v.emplace_back(y, x);
+  }
+  return v;
+}
+
+TEST(Atan2Dd, WithinItsErrorBoundOfTheTrueValue) {
+  const auto in = inputs(600000);
+  double max_ulps = 0.0;
+  std::size_t not_nearest = 0, checked = 0;
+  for (const auto& [y, x] : in) {
+    const double z = atan2_dd(y, x);
+    const __float128 t = atan2q(static_cast<__float128>(y), static_cast<__float128>(x));
+    const double nearest = static_cast<double>(t);
+    const double ulp = std::abs(std::nextafter(nearest, std::numeric_limits<double>::infinity()) - nearest);
+    const double err = static_cast<double>(fabsq(t - static_cast<__float128>(z))) / ulp;
+    max_ulps = std::max(max_ulps, err);
+    if (z != nearest) ++not_nearest;
+    ++checked;
+  }
+  // The documented bound: the last rounding (0.5 ulp) plus 2^-68 of the result (2^-15 ulp).
+  EXPECT_LE(max_ulps, 0.5 + std::ldexp(1.0, -15)) << "max error " << max_ulps << " ulp";
+  EXPECT_GT(max_ulps, 0.49);  // the measure itself: rounding to double costs up to 0.5 ulp
+  // Not the nearest double only where the true value lies within 2^-15 ulp of a midpoint
+  // between two doubles, about 2^-14 of uniformly placed values.
+  EXPECT_LT(static_cast<double>(not_nearest), 4e-4 * static_cast<double>(checked)) << not_nearest;
+  std::printf("atan2_dd: %zu inputs, max error %.6f ulp, %zu not the nearest double\n", checked, max_ulps,
+              not_nearest);
+}
+
+TEST(Atan2Dd, LeavesZerosInfinitiesNanAndExtremeMagnitudesToStdAtan2) {
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const double vals[] = {0.0, -0.0, 1.0, -1.0, inf, -inf, nan, 0x1p-1074, 0x1p-1000, 0x1p-200, 0x1p200, 1e300, 0.25};
+  for (double y : vals)
+    for (double x : vals) {
+      const double z = atan2_dd(y, x);
+      if (std::isnan(std::atan2(y, x))) {
+        EXPECT_TRUE(std::isnan(z)) << y << ", " << x;
+        continue;
+      }
+      const bool ordinary = std::isfinite(x) && std::isfinite(y) && x != 0.0 && std::abs(x) <= 0x1p100 &&
+                            std::abs(y) <= 0x1p100 && std::max(std::abs(x), std::abs(y)) >= 0x1p-100 &&
+                            (y == 0.0 || std::min(std::abs(x), std::abs(y)) >= 0x1p-900);
+      if (!ordinary) EXPECT_EQ(bits(z), bits(std::atan2(y, x))) << y << ", " << x;
+      else EXPECT_LE(std::abs(z - std::atan2(y, x)), 2.5e-16 * std::abs(z)) << y << ", " << x;
+    }
+  // Signed zeros and the half-turn, as C gives them.
+  EXPECT_EQ(bits(atan2_dd(0.0, 1.0)), bits(0.0));
+  EXPECT_EQ(bits(atan2_dd(-0.0, 1.0)), bits(-0.0));
+  EXPECT_EQ(atan2_dd(0.0, -1.0), std::atan2(0.0, -1.0));
+  EXPECT_EQ(atan2_dd(-0.0, -1.0), std::atan2(-0.0, -1.0));
+  EXPECT_EQ(atan2_dd(1.0, 1.0), std::atan2(1.0, 1.0));  // pi/4, correctly rounded by both
+}
+
+// Every lane type gives atan2_dd()'s bits, and the same in-range flags.
+template <class O>
+void lanes(const std::vector<std::pair<double, double>>& in, std::vector<double>& out, std::vector<int>& ok) {
+  typename O::V y, x, z;
+  typename O::M m;
+  for (std::size_t i = 0; i + O::width <= in.size(); i += O::width) {
+    for (int l = 0; l < O::width; ++l) y[l] = in[i + l].first, x[l] = in[i + l].second;
+    leg_atan2::atan2_lanes<O>(z, m, y, x);
+    for (int l = 0; l < O::width; ++l) out[i + l] = z[l], ok[i + l] = m[l] != 0;
+  }
+}
+[[gnu::flatten]] void lanes_sse2(const std::vector<std::pair<double, double>>& in, std::vector<double>& out,
+                                 std::vector<int>& ok) {
+  lanes<simd_lanes::Sse2Ops>(in, out, ok);
+}
+[[gnu::target("avx2,fma"), gnu::flatten]] void lanes_avx2(const std::vector<std::pair<double, double>>& in,
+                                                           std::vector<double>& out, std::vector<int>& ok) {
+  lanes<simd_lanes::Avx2Ops>(in, out, ok);
+}
+[[gnu::target(HOPSLOPE_AVX512_TARGET), gnu::flatten]] void lanes_avx512(
+    const std::vector<std::pair<double, double>>& in, std::vector<double>& out, std::vector<int>& ok) {
+  lanes<simd_lanes::Avx512Ops>(in, out, ok);
+}
+
+TEST(Atan2Dd, EveryLaneTypeGivesTheSameBits) {
+  auto in = inputs(80000);
+  // Out-of-range lanes among them: x = 0, an infinity, a NaN, a tiny and a huge value.
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < in.size(); i += 97) in[i].second = (i / 97) % 2 ? 0.0 : inf;
+  for (std::size_t i = 5; i < in.size(); i += 89) in[i].first = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 7; i < in.size(); i += 83) in[i].first = 0x1p-950;
+  for (std::size_t i = 9; i < in.size(); i += 79) in[i].second = 0x1p120;
+  std::vector<double> want(in.size());
+  std::vector<int> want_ok(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    double z;
+    bool m;
+    leg_atan2::atan2_lanes<core_kernel::ScalarOps>(z, m, in[i].first, in[i].second);
+    want_ok[i] = m;
+    want[i] = m ? z : 0.0;
+    if (m) {
+      EXPECT_EQ(bits(z), bits(atan2_dd(in[i].first, in[i].second)));
+    }
+  }
+  struct Kind {
+    const char* name;
+    SimdIsa isa;
+    void (*f)(const std::vector<std::pair<double, double>>&, std::vector<double>&, std::vector<int>&);
+  };
+  int ran = 0;
+  for (const Kind& k : {Kind{"sse2", SimdIsa::sse2, &lanes_sse2}, Kind{"avx2", SimdIsa::avx2, &lanes_avx2},
+                        Kind{"avx512", SimdIsa::avx512, &lanes_avx512}}) {
+    if (!simd_isa_supported(k.isa)) continue;
+    ++ran;
+    std::vector<double> got(in.size());
+    std::vector<int> got_ok(in.size());
+    k.f(in, got, got_ok);
+    std::size_t diff = 0;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      EXPECT_EQ(got_ok[i], want_ok[i]) << k.name << " lane " << i;
+      if (want_ok[i] && bits(got[i]) != bits(want[i])) ++diff;
+    }
+    EXPECT_EQ(diff, 0U) << k.name;
+  }
+  EXPECT_GE(ran, 1);
+}
+
+}  // namespace
+}  // namespace hopslope
