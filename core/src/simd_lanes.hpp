@@ -120,7 +120,8 @@ struct Avx2Ops : VecOpsBase<v4d> {
 struct Avx512Ops : VecOpsBase<v8d> {
   HOPSLOPE_TARGET_LANE_OPS(HOPSLOPE_AVX512_TARGET)
   // Selects and mask operations as intrinsics: GCC 12 splits `m ? a : b` and `a & b` of
-  // 64-byte mask vectors into single lanes even with AVX-512 enabled.
+  // 64-byte mask vectors into single lanes even with AVX-512F and DQ (wherever the mask
+  // was not formed by a compare in the same function).
   [[gnu::target(HOPSLOPE_AVX512_TARGET)]] static V sel(M m, V a, V b) {
     const __m512i mi = reinterpret_cast<__m512i>(m);
     return reinterpret_cast<V>(_mm512_mask_blend_pd(_mm512_test_epi64_mask(mi, mi), reinterpret_cast<__m512d>(b),
@@ -135,6 +136,11 @@ struct Avx512Ops : VecOpsBase<v8d> {
   [[gnu::target(HOPSLOPE_AVX512_TARGET)]] static M mnot(M a) {
     const __m512i x = reinterpret_cast<__m512i>(a);
     return reinterpret_cast<M>(_mm512_ternarylogic_epi64(x, x, x, 0x55));  // ~x
+  }
+  // p[l] = v[l] where m[l] is set, one masked store.
+  [[gnu::target(HOPSLOPE_AVX512_TARGET)]] static void store_where(double* p, M m, V v) {
+    const __m512i mi = reinterpret_cast<__m512i>(m);
+    _mm512_mask_storeu_pd(p, _mm512_test_epi64_mask(mi, mi), reinterpret_cast<__m512d>(v));
   }
   [[gnu::target(HOPSLOPE_AVX512_TARGET)]] static V sqrt(V x) {
     const __m512d v = reinterpret_cast<__m512d>(x);

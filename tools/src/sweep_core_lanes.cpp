@@ -121,6 +121,7 @@ struct QuietArrays {
   X(tan_max) X(max_tilt) X(apex) X(path) X(net) X(ppen) X(pforce) X(pcouple) X(mwork) X(imp) X(maxd) \
   X(lcfx) X(lcfy) X(lcfz) X(hwork) X(maxex) X(hpen)              /* written */                       \
   X(msteps)                                      /* the metrics' sample count (exact below 2^53) */  \
+  X(k_trem) X(k_angle)                           /* the command pass's first half, for its second */  \
   /* the compensator: its constants (the believed hopper and slope, the control's settings) */      \
   X(c_mu) X(c_rf) X(c_m) X(c_mb) X(c_mf) X(c_k) X(c_d0) X(c_gn) X(c_arrive) X(c_minh) X(c_servo)       \
   X(c_fmax) X(c_gamma) X(c_wdur) X(c_cfr) X(c_bmax) X(c_tanfall) X(c_rb)                             \
@@ -133,7 +134,8 @@ struct QuietArrays {
   X(c_live) X(c_quiet) X(c_none) X(c_flight) X(c_stance) X(c_both) X(c_in_contact) X(c_in_stance)       \
   X(c_hop_pending) X(c_window)                                                                          \
   X(run_live) X(plain) /* the lane is running; it has no sensing layer */                              \
-  X(m_dirty) X(c_dirty) /* the arrays hold metrics, checks, compensator state its objects lack */
+  X(m_dirty) X(c_dirty) /* the arrays hold metrics, checks, compensator state its objects lack */    \
+  X(k_ok) X(k_fly)
 #define HOPSLOPE_DECLARE_DOUBLE(n) LaneArray<double> n;
 #define HOPSLOPE_DECLARE_MASK(n) LaneArray<long long> n;
   HOPSLOPE_QUIET_DOUBLES(HOPSLOPE_DECLARE_DOUBLE)
@@ -171,11 +173,20 @@ template <class O>
 // a[i] = m ? v : a[i]
 template <class O>
 [[gnu::always_inline]] inline void st(double* a, std::size_t i, const typename O::M& m, const typename O::V& v) {
+  if constexpr (requires { O::store_where(a, m, v); }) {
+    O::store_where(a + i, m, v);
+    return;
+  }
   typename O::V old;
   ld<O>(old, a, i);
   const typename O::V x = O::sel(m, v, old);
   if constexpr (O::width == 1) a[i] = x;
   else std::memcpy(a + i, &x, sizeof x);
+}
+template <class O>
+[[gnu::always_inline]] inline void stv(double* a, std::size_t i, const typename O::V& v) {
+  if constexpr (O::width == 1) a[i] = v;
+  else std::memcpy(a + i, &v, sizeof v);
 }
 template <class O>
 [[gnu::always_inline]] inline void stm(long long* a, std::size_t i, const typename O::M& m) {
@@ -223,7 +234,10 @@ template <class O>
       O::mand(O::mnot(HOPSLOPE_DOT3(nx_, ny_, nz_, bpx, zero, bpz) - (body_radius_) <= 0.0), HOPSLOPE_BELOW(tan_fall_)));
 
 // ---- The command: Compensator::update() of a quiet tick. ----
-template <class O>
+// In two halves, each a loop over the vectors (command_all() below): the first ends with the
+// flight time and the leg angle, the second starts from them. Each half's chain of divides
+// and square roots is then short enough for the CPU to overlap several vectors' chains.
+template <class O, int kHalf>
 inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t, double g, std::size_t i,
                           bool& attention) {
   using V = typename O::V;
@@ -234,41 +248,53 @@ inline void command_group(const CoreBatch::View& view, QuietArrays& q, double t,
   HOPSLOPE_QUIET_MASKS(HOPSLOPE_LDM)
   (void)quiet, (void)live, (void)in_contact, (void)in_stance, (void)hop_pending, (void)in_flight, (void)have_cf;
   (void)c_quiet, (void)msteps, (void)plain, (void)m_dirty;
-
-  // The compensator's hop cycle (no body contact given): the same contact, no loading, no
-  // fall, no hop completed.
   const V dx = bpx - fpx, dy = zero - zero, dz = bpz - fpz;
-  HOPSLOPE_HOP_CYCLE(no_event, snx, sny, snz, stx, sty, stz, sax, say, saz, c_in_contact, c_in_stance, c_cstart,
-                     c_hop_pending, c_liftoff, c_bmax, c_rb, c_tanfall)
-  M ok = O::mand(c_live, no_event);
-
-  // Flight (step 1, modes step1 and both): flight_time_s(), then section_servo() in the
-  // fall-line section (d = (dx, dz) in the plane).
-  const M fly = O::mand(ok, O::mand(O::mnot(contact), c_flight));
+  M ok, fly;
+  V t_rem, angle;
+  if constexpr (kHalf == 1) {
+    (void)k_ok, (void)k_fly, (void)k_trem, (void)k_angle;
+    // The compensator's hop cycle (no body contact given): the same contact, no loading, no
+    // fall, no hop completed.
+    HOPSLOPE_HOP_CYCLE(no_event, snx, sny, snz, stx, sty, stz, sax, say, saz, c_in_contact, c_in_stance, c_cstart,
+                       c_hop_pending, c_liftoff, c_bmax, c_rb, c_tanfall)
+    ok = O::mand(c_live, no_event);
+    // Flight (step 1, modes step1 and both): flight_time_s(), then section_servo() in the
+    // fall-line section (d = (dx, dz) in the plane).
+    fly = O::mand(ok, O::mand(O::mnot(contact), c_flight));
+    t_rem = zero, angle = zero;
+    if (O::any(fly)) {
+      const V c0 = HOPSLOPE_DOT3(snx, sny, snz, fpx, zero, fpz) - c_rf;
+      const V vcx = (c_mb * bvx + c_mf * fvx) / c_m;
+      // (c_mb·0 + c_mf·0)/c_m, the planar velocity's y: +0, the masses being positive and
+      // finite (validate() holds them to 1e-4 … 1e3 kg).
+      const V vcy = zero;
+      const V vcz = (c_mb * bvz + c_mf * fvz) / c_m;
+      const V vn = HOPSLOPE_DOT3(snx, sny, snz, vcx, vcy, vcz);
+      const V disc = vn * vn + 2.0 * c_gn * c0;
+      const V tq = (vn + O::sqrt(O::sel(disc <= 0.0, zero, disc))) / c_gn;
+      const V tf = O::sel(disc <= 0.0, zero, HOPSLOPE_MAX(zero, tq));
+      t_rem = HOPSLOPE_MAX(tf - c_arrive, c_minh);
+      // leg_angle_rad(): atan2_dd() on the lanes (std::atan2 where it leaves them to it).
+      M in_range;
+      leg_atan2::atan2_lanes<O>(angle, in_range, dx, dz);
+      if constexpr (O::width == 1) {
+        if (!in_range) angle = std::atan2(dx, dz);
+      } else if (O::any(O::mand(fly, O::mnot(in_range)))) {
+        for (int l = 0; l < O::width; ++l)
+          if (fly[l] != 0 && in_range[l] == 0) angle[l] = std::atan2(dx[l], dz[l]);
+      }
+    }
+    stm<O>(q.k_ok.data(), i, ok), stm<O>(q.k_fly.data(), i, fly);
+    stv<O>(q.k_trem.data(), i, t_rem), stv<O>(q.k_angle.data(), i, angle);
+    return;
+  } else {
+    ok = k_ok, fly = k_fly, t_rem = k_trem, angle = k_angle;
+  }
   V fx = zero, fy = zero, fz = zero;
   const V ddx = bvx - fvx, ddz = bvz - fvz;
   const V d2 = dx * dx + dz * dz;
   const V len = O::sqrt(d2);
   if (O::any(fly)) {
-    const V c0 = HOPSLOPE_DOT3(snx, sny, snz, fpx, zero, fpz) - c_rf;
-    const V vcx = (c_mb * bvx + c_mf * fvx) / c_m;
-    const V vcy = (c_mb * zero + c_mf * zero) / c_m;
-    const V vcz = (c_mb * bvz + c_mf * fvz) / c_m;
-    const V vn = HOPSLOPE_DOT3(snx, sny, snz, vcx, vcy, vcz);
-    const V disc = vn * vn + 2.0 * c_gn * c0;
-    const V tq = (vn + O::sqrt(O::sel(disc <= 0.0, zero, disc))) / c_gn;
-    const V tf = O::sel(disc <= 0.0, zero, HOPSLOPE_MAX(zero, tq));
-    const V t_rem = HOPSLOPE_MAX(tf - c_arrive, c_minh);
-    // leg_angle_rad(): atan2_dd() on the lanes (std::atan2 where it leaves them to it).
-    V angle;
-    M in_range;
-    leg_atan2::atan2_lanes<O>(angle, in_range, dx, dz);
-    if constexpr (O::width == 1) {
-      if (!in_range) angle = std::atan2(dx, dz);
-    } else if (O::any(O::mand(fly, O::mnot(in_range)))) {
-      for (int l = 0; l < O::width; ++l)
-        if (fly[l] != 0 && in_range[l] == 0) angle[l] = std::atan2(dx[l], dz[l]);
-    }
     const V omega = (c_target - angle) / t_rem;
     const V inertia = c_mu * d2;
     const V rate = (dz * ddx - dx * ddz) / d2;
@@ -478,7 +504,8 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
 template <class O>
 inline bool command_all(const CoreBatch::View& v, std::size_t lanes, QuietArrays& q, double t, double g) {
   bool attention = false;
-  for (std::size_t i = 0; i < lanes; i += O::width) command_group<O>(v, q, t, g, i, attention);
+  for (std::size_t i = 0; i < lanes; i += O::width) command_group<O, 1>(v, q, t, g, i, attention);
+  for (std::size_t i = 0; i < lanes; i += O::width) command_group<O, 2>(v, q, t, g, i, attention);
   return attention;
 }
 template <class O>
