@@ -80,7 +80,10 @@ const Dd kAtanK64[65] = {
 
 }  // namespace leg_atan2
 
-double atan2_dd(double y, double x) {
+// Two builds of the same operations, chosen once by the loader: with FMA instructions where
+// the CPU has them, std::fma() (exact in both) calling the C library's otherwise. The build
+// has -ffp-contract=off, so neither contracts any other multiply-add: the same bits.
+[[gnu::target_clones("fma", "default")]] double atan2_dd(double y, double x) {
   double out;
   bool in_range;
   leg_atan2::atan2_lanes<core_kernel::ScalarOps>(out, in_range, y, x);
