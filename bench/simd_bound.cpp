@@ -40,6 +40,7 @@
 // than the translation unit's default; everything is inlined into one AVX2 function.
 #pragma GCC diagnostic ignored "-Wpsabi"
 #include "core_kernel.hpp"
+#include "hopslope/core_batch.hpp"
 #include "simd_lanes.hpp"
 
 namespace hopslope::bench {
@@ -175,15 +176,15 @@ template <Atan kAtan>
   return pipeline<simd_lanes::Avx2Ops, kAtan>(c, steps, groups);
 }
 template <Atan kAtan>
-[[gnu::target("avx512f"), gnu::flatten]] double pipeline_avx512(const Consts& c, long long steps, int groups) {
+[[gnu::target(HOPSLOPE_AVX512_TARGET), gnu::flatten]] double pipeline_avx512(const Consts& c, long long steps, int groups) {
   return pipeline<simd_lanes::Avx512Ops, kAtan>(c, steps, groups);
 }
 
 // kWidth: 4 (AVX2) or 8 (AVX-512F) doubles a vector.
 template <int kWidth, Atan kAtan>
 void simd_bound(benchmark::State& state) {
-  if (!__builtin_cpu_supports(kWidth == 8 ? "avx512f" : "avx2")) {
-    state.SkipWithError(kWidth == 8 ? "this CPU has no AVX-512F" : "this CPU has no AVX2");
+  if (kWidth == 8 ? !simd_isa_supported(SimdIsa::avx512) : !__builtin_cpu_supports("avx2")) {
+    state.SkipWithError(kWidth == 8 ? "this CPU has no AVX-512F and DQ" : "this CPU has no AVX2");
     return;
   }
   CoreModel m;
