@@ -1,9 +1,9 @@
 #pragma once
 // The kernel's vector lanes: GCC vectors of 2, 4 or 8 doubles (SSE2, AVX2, AVX-512) with
 // the operations core_kernel.hpp's templates ask of a lane type (its `double` lane,
-// ScalarOps, is there). Private to hopslope_core, and to the one benchmark study that runs
-// the kernel in registers beside a sketch of the per-sample pipeline
-// (bench/simd_bound.cpp).
+// ScalarOps, is there). Private to hopslope_core, the sweep's core lanes
+// (tools/src/sweep_core_lanes.cpp), tests/atan2_test.cpp and the benchmark study that runs
+// the kernel in registers beside a sketch of the per-sample pipeline (bench/simd_bound.cpp).
 //
 // The AVX types carry target attributes on their intrinsic wrappers; every caller that
 // instantiates the kernel with them must be compiled inside a function with that target
@@ -14,9 +14,9 @@
 #include <cmath>
 #include <cstring>
 
-// The instruction sets the AVX-512 lanes are compiled for: AVX-512F and DQ (DQ moves
-// compare masks between mask registers and vectors, vpmovm2q/vpmovq2m, which GCC needs to
-// keep a 64-byte select or mask operation whole). simd_isa_supported() checks both.
+// The instruction sets the AVX-512 lanes are compiled for: AVX-512F and DQ (with DQ, GCC
+// moves a compare's result from a mask register into a vector in one vpmovm2q; every
+// AVX-512 CPU but the Xeon Phi has it). simd_isa_supported() checks both.
 #define HOPSLOPE_AVX512_TARGET "avx512f,avx512dq"
 
 namespace hopslope::simd_lanes {
