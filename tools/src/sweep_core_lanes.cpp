@@ -105,7 +105,7 @@ void finish_lane(LaneRun& L, RunResult& r) {
 // order as Compensator::update(), HealthMonitor::check(), MetricsAccumulator::add(),
 // HopCycle::update(), LegTilt and core_contact_report() (the planar state's y components
 // are +0 and enter every dot product, norm and cross product as they do there, and each
-// atan2 is glibc's, per lane), and say which lanes were quiet. Every other lane's sample
+// atan2 is hopslope::atan2_dd on the lanes, as in the objects), and say which lanes were quiet. Every other lane's sample
 // goes to the objects themselves, which are brought up to date from the arrays first and
 // read back after. So each lane's result is the single run's bit for bit
 // (tests/sweep_core_lanes_test.cpp compares whole run JSONs over a range of models).
@@ -437,7 +437,7 @@ inline void after_group(const CoreBatch::View& view, const QuietConsts& k, Quiet
   const V mwork1 = mwork + HOPSLOPE_DOT3(ax, ay, az, rvx, rvy, rvz) * k.dt;
   const V imp1 = imp + pmag * k.dt;
   // The largest tilt: a tilt not certainly below the largest so far is computed exactly,
-  // LegTilt::exact() in the plane (an atan2 per lane, as add() calls it).
+  // LegTilt::exact() in the plane (atan2_dd on the lanes, as add() calls it).
   const M new_max = O::mand(ok, O::mnot(HOPSLOPE_BELOW(tan_max)));
   ok = O::mand(ok, O::mor(O::mnot(new_max), O::mand(w == 0.0, dy == 0.0)));  // out of the plane: add()
   V max_tilt1 = max_tilt, tan_max1 = tan_max;
