@@ -74,6 +74,18 @@ TEST(Atan2Dd, WithinItsErrorBoundOfTheTrueValue) {
               not_nearest);
 }
 
+// The table itself: hi is the double nearest atan(k/64), hi + lo within 2^-104 of it
+// (the method's error bound assumes 2^-106 relative; libquadmath's atan2q is good to ~2^-112).
+TEST(Atan2Dd, TableHoldsAtanOfKOver64InDoubleDouble) {
+  for (int k = 0; k <= 64; ++k) {
+    const __float128 t = atan2q(static_cast<__float128>(k), static_cast<__float128>(64));
+    const leg_atan2::Dd& e = leg_atan2::kAtanK64[k];
+    EXPECT_EQ(e.hi, static_cast<double>(t)) << "k " << k;
+    const double err = static_cast<double>(fabsq(static_cast<__float128>(e.hi) + static_cast<__float128>(e.lo) - t));
+    EXPECT_LE(err, std::ldexp(1.0, -104) * static_cast<double>(t)) << "k " << k;
+  }
+}
+
 TEST(Atan2Dd, LeavesZerosInfinitiesNanAndExtremeMagnitudesToStdAtan2) {
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   const double vals[] = {0.0, -0.0, 1.0, -1.0, inf, -inf, nan, 0x1p-1074, 0x1p-1000, 0x1p-200, 0x1p200, 1e300, 0.25};
