@@ -83,7 +83,7 @@ set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)
 
 # Engine plugins: the loader's refusals (each one message, exit 2, nothing written) with
 # deliberately broken plugins built here, and the example plugin through every command.
-foreach(_variant broken_abi broken_layout no_entry throwing clash frozen)
+foreach(_variant broken_abi broken_layout no_entry throwing clash frozen segv_step abort_step exit0_step hang_step)
   hopslope_add_engine_plugin(${_variant} SOURCES plugins/broken_plugin.cpp
     OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins NO_INSTALL)
   string(TOUPPER ${_variant} _define)
@@ -92,6 +92,10 @@ endforeach()
 add_test(NAME plugin_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:hopslope>
   ${CMAKE_CURRENT_BINARY_DIR}/plugins $<TARGET_FILE:hopslope_plugin_core_plugin>)
 set_tests_properties(plugin_cli PROPERTIES TIMEOUT 300)
+# Case isolation: plugins that segfault, abort, exit(0) or hang in step() (tests/plugins).
+add_test(NAME isolation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isolation_test.sh $<TARGET_FILE:hopslope>
+  ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+set_tests_properties(isolation PROPERTIES TIMEOUT 300)
 
 # cmake --install, then the example plugin built out of tree against the installed package
 # and loaded by the installed binary (tests/install_test.sh).

@@ -62,8 +62,10 @@ check "unknown engine lists the built ones" grep -q "core" "$tmp/stderr"
 check "missing scenario file exits 2" test $? -eq 2
 "$bin" run --control sometimes > /dev/null 2> "$tmp/stderr"
 check "bad control mode exits 2" test $? -eq 2
+# A destination the file system refuses (here /proc) is a failure to write, exit 1, not bad
+# input; it still fails before the run.
 "$bin" run --out /proc/hopslope_no_such_dir > /dev/null 2> "$tmp/stderr"
-check "unwritable --out exits 2 before running" test $? -eq 2
+check "unwritable --out exits 1 before running" test $? -eq 1
 check "unwritable --out names --out" grep -q -- "--out" "$tmp/stderr"
 "$bin" run --bogus-flag > /dev/null 2>&1
 check "unknown flag exits 2" test $? -eq 2

@@ -263,7 +263,7 @@ kill -TERM $pid
 wait $pid
 check "SIGTERM mid-run: exit 143" test $? -eq 143
 timeout 5 "$bin" bench --engines core --out /proc/hopslope_no_such_dir > /dev/null 2> "$tmp/stderr"
-check "bench checks --out before its runs: exit 2 at once" test $? -eq 2
+check "bench checks --out before its runs: exit 1 (a refusing file system) at once" test $? -eq 1
 "$bin" bench --jobs 2 > /dev/null 2>&1
 check "bench --jobs is not offered (exit 2)" test $? -eq 2
 printf '{"name": "a,b\\nc\\"d", "params": {"duration_s": 0.05}}' > "$tmp/csv_name.json"

@@ -10,6 +10,7 @@ add_library(hopslope_tools
   src/sweep_core_lanes.cpp
   src/cmd_conformance.cpp
   src/plugins.cpp
+  src/isolation.cpp
 )
 target_include_directories(hopslope_tools PUBLIC include)
 # The sweep's core lanes (src/sweep_core_lanes.cpp) run their quiet pass on the kernel's

@@ -1,5 +1,8 @@
 // hopslope: run the paper's hopper on the core model and on every built engine.
 #include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
@@ -9,6 +12,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <new>
 #include <string>
@@ -16,6 +20,9 @@
 #include <thread>
 
 #include "hopslope/commands.hpp"
+#include "hopslope/isolation.hpp"
+#include "hopslope/runner.hpp"
+#include "hopslope/scenario_io.hpp"
 #include "hopslope/output.hpp"
 #include "hopslope/params.hpp"
 #include "hopslope/sweep_cli.hpp"
@@ -59,6 +66,23 @@ class SignalStop {
   SignalStop(const SignalStop&) = delete;
   SignalStop& operator=(const SignalStop&) = delete;
   const std::atomic<int>* flag() const { return &stop_; }
+  // In a forked worker (isolation.hpp), which has no signal thread: one that turns the
+  // SIGINT/SIGTERM the parent forwards into the same stop flag, so the worker unwinds
+  // (its temporary result folder removed) as the whole command would.
+  void start_in_worker() {
+    try {
+      std::thread([this] {
+        for (;;) {
+          int sig = 0;
+          if (sigwait(&set_, &sig) != 0) continue;
+          int expected = 0;
+          stop_.compare_exchange_strong(expected, sig);
+        }
+      }).detach();
+    } catch (const std::system_error&) {
+      pthread_sigmask(SIG_UNBLOCK, &set_, nullptr);
+    }
+  }
 
  private:
   sigset_t set_{};
@@ -98,13 +122,29 @@ class PrivateStdout {
   PrivateStdout(const PrivateStdout&) = delete;
   PrivateStdout& operator=(const PrivateStdout&) = delete;
 
+  // Whether our stdout can take the output, as far as can be known before writing: a pipe
+  // whose reader is gone (EPIPE) or /dev/full (ENOSPC) cannot. Checked before a command
+  // runs, so that it fails before it publishes anything rather than after.
+  int known_unwritable() const {
+    const int fd = file_ != nullptr ? ::fileno(file_) : STDOUT_FILENO;
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) return errno;
+    if (S_ISCHR(st.st_mode) && major(st.st_rdev) == 1 && minor(st.st_rdev) == 7) return ENOSPC;
+    if (S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode)) {
+      pollfd p{fd, POLLOUT, 0};
+      if (::poll(&p, 1, 0) == 1 && (p.revents & (POLLERR | POLLHUP)) != 0) return EPIPE;
+    }
+    return 0;
+  }
+
   // Flushes and closes our stdout; false (errno set) if any byte was not written.
   bool close() {
     std::cout.flush();
     bool ok = !std::cout.fail();
     if (file_ == nullptr) return ok && std::fflush(stdout) == 0 && std::ferror(stdout) == 0;
+    errno = 0;
     ok = std::fflush(file_) == 0 && std::ferror(file_) == 0 && ok;
-    const int err = errno;
+    const int err = buf_.error != 0 ? buf_.error : (errno != 0 ? errno : EIO);
     std::cout.rdbuf(old_);
     old_ = nullptr;
     const bool closed = std::fclose(file_) == 0;
@@ -115,16 +155,30 @@ class PrivateStdout {
   }
 
  private:
+  // Keeps the errno of the first failed write: by the time the failure is reported, later
+  // calls have overwritten errno (a message ending "failed: Success").
   struct FileBuf : std::streambuf {
     FILE* file = nullptr;
+    int error = 0;
+    void note() {
+      if (error == 0) error = errno != 0 ? errno : EIO;
+    }
     int_type overflow(int_type c) override {
       if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
-      return std::fputc(traits_type::to_char_type(c), file) == EOF ? traits_type::eof() : c;
+      if (std::fputc(traits_type::to_char_type(c), file) != EOF) return c;
+      note();
+      return traits_type::eof();
     }
     std::streamsize xsputn(const char* s, std::streamsize n) override {
-      return static_cast<std::streamsize>(std::fwrite(s, 1, static_cast<std::size_t>(n), file));
+      const std::size_t w = std::fwrite(s, 1, static_cast<std::size_t>(n), file);
+      if (w != static_cast<std::size_t>(n)) note();
+      return static_cast<std::streamsize>(w);
     }
-    int sync() override { return std::fflush(file) == 0 ? 0 : -1; }
+    int sync() override {
+      if (std::fflush(file) == 0) return 0;
+      note();
+      return -1;
+    }
   };
   FILE* file_ = nullptr;
   FileBuf buf_;
@@ -133,10 +187,11 @@ class PrivateStdout {
 
 // Every byte for stdout and stderr is flushed and checked before exit: a full disk, a
 // closed or broken pipe, /dev/full all exit 1 with a message (on stderr, if it works).
-int finish(int rc, PrivateStdout& out) {
-  errno = 0;
+int finish(int rc, PrivateStdout& out, bool published = false) {
   if (!out.close()) {
-    std::fprintf(stderr, "hopslope: error: writing standard output failed: %s\n", std::strerror(errno));
+    const int err = errno != 0 ? errno : EIO;
+    std::fprintf(stderr, "hopslope: error: writing standard output failed: %s%s\n", std::strerror(err),
+                 rc == 0 && published ? " (the --out folder was published whole before)" : "");
     rc = rc == 0 ? 1 : rc;
   }
   std::cerr.flush();
@@ -159,7 +214,8 @@ bool standard_fds_open() {
 
 void add_plugin_option(CLI::App* app, hopslope::cli::CommonArgs& c) {
   app->add_option("--plugin", c.plugins,
-                  "load an engine plugin (a shared library built against an installed hopslope): a path, or a name "
+                  "load an engine plugin (a shared library built against an installed hopslope): a path, which must contain a /, e.g. ./x.so, "
+                  "or a bare name "
                   "looked up as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, then <prefix>/lib/hopslope/plugins "
                   "(repeatable). An engine named with --engine(s) that is not built in is looked up there too.");
 }
@@ -178,10 +234,17 @@ void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario 
   app->add_flag("!--no-plots", c.plots, "with --out: do not run the plotting script");
   if (with_jobs)
     app->add_option("--jobs", c.jobs, "parallel runs (default: all cores); results do not depend on it")
-        ->check(CLI::NonNegativeNumber);
+        ->check(hopslope::sweep::whole_number(0));
 }
 
-int run_main(int argc, char** argv, const std::atomic<int>* stop);
+// What a forked worker needs of main(): its signal thread restarted, its stdout closed.
+struct WorkerHooks {
+  SignalStop* signals = nullptr;
+  PrivateStdout* out = nullptr;
+  bool* out_given = nullptr;  // set by run_main: the command has --out (a folder it publishes)
+};
+
+int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHooks& hooks);
 
 }  // namespace
 
@@ -193,20 +256,96 @@ int main(int argc, char** argv) {
   ::signal(SIGPIPE, SIG_IGN);  // a closed pipe is a write error we report, not a silent death
   PrivateStdout out;
   int rc = 1;
+  bool out_given = false;
   {
     SignalStop signals;
-    rc = run_main(argc, argv, signals.flag());
+    rc = run_main(argc, argv, signals.flag(), WorkerHooks{&signals, &out, &out_given});
     if (rc == 0 && signals.flag()->load() != 0) {
       std::fprintf(stderr, "hopslope: interrupted by signal %d after the result was complete\n", signals.flag()->load());
       rc = 128 + signals.flag()->load();
     }
   }
-  return finish(rc, out);
+  return finish(rc, out, out_given);
 }
 
 namespace {
 
-int run_main(int argc, char** argv, const std::atomic<int>* stop) {
+// --isolate and --case-timeout of run, compare and paper.
+struct IsolationArgs {
+  std::string mode;     // "" = plugins
+  std::string timeout;  // "" = the default
+};
+
+void add_isolation(CLI::App* app, IsolationArgs& a) {
+  app->add_option("--isolate", a.mode,
+                  "plugins | all | none: run the command's runs in a worker process when it uses an engine plugin "
+                  "(default), always, or never; a worker that crashes, exits or hangs is reported in one line, exit 1");
+  app->add_option("--case-timeout", a.timeout,
+                  "seconds: with isolation, the worker's wall-time limit (default for run: 60 s + 1 ms per sample; for "
+                  "compare and paper: none); 0: no limit");
+}
+
+// The first option of the selected (sub)commands given an empty value ("" if none).
+std::string empty_option(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->count() == 0 || o->get_type_size() == 0) continue;  // not given, or a flag
+    for (const std::string& r : o->results())
+      if (r.empty()) return o->get_name();
+  }
+  for (const CLI::App* sub : app.get_subcommands()) {
+    const std::string e = empty_option(*sub);
+    if (!e.empty()) return e;
+  }
+  return "";
+}
+
+// Error handling shared by the command and its worker: one line, the exit status.
+template <class F>
+int guarded(F&& f) {
+  try {
+    return f();
+  } catch (const hopslope::ParamError& e) {
+    std::cerr << "hopslope: bad input: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const hopslope::Interrupted& e) {
+    std::cerr << "hopslope: " << e.what() << "; nothing written\n";
+    return 128 + e.signal();
+  } catch (const std::bad_alloc&) {
+    std::fputs("hopslope: error: out of memory; nothing written\n", stderr);
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "hopslope: error: " << one_line(e.what()) << "\n";
+    return 1;
+  }
+}
+
+// The command in a worker process (isolation.hpp): the worker prints and publishes
+// everything itself and returns its exit status; a worker that dies, exits early or
+// hangs is reported here in one line with exit status 1.
+int run_isolated(const char* command, const std::function<int()>& body, double timeout_s,
+                 const std::atomic<int>* stop, const WorkerHooks& hooks) {
+  const hopslope::WorkerResult w = hopslope::run_in_worker(
+      [&] {
+        hooks.signals->start_in_worker();
+        int rc = guarded(body);
+        rc = finish(rc, *hooks.out, *hooks.out_given);
+        return std::to_string(rc);
+      },
+      timeout_s, stop, 0.5, [stop](int pid) { ::kill(pid, stop->load()); });
+  switch (w.status) {
+    case hopslope::WorkerStatus::ok: return std::stoi(w.bytes);
+    case hopslope::WorkerStatus::interrupted:
+      std::fprintf(stderr, "hopslope: interrupted by signal %d (the %s worker was killed); nothing written\n",
+                   stop->load(), command);
+      return 128 + stop->load();
+    default:
+      std::fprintf(stderr, "hopslope: %s: %s; its worker process %s; nothing written\n", command,
+                   hopslope::to_string(w.status), one_line(w.describe()).c_str());
+      return 1;
+  }
+}
+
+int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHooks& hooks) {
   namespace cli = hopslope::cli;
   CLI::App app{
       "hopslope: the slope-hopping spring-mass robot of Roberts et al., on the paper's own discrete-time model "
@@ -221,6 +360,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   run_cmd->add_option("--engine", run.engine, "engine to run ('hopslope engines' lists them)")->capture_default_str();
   run_cmd->add_option("--control", run.control, "compensator mode: none | step1 | damping | both (default: the scenario's)");
   add_common(run_cmd, run.common, true, false);
+  IsolationArgs run_iso, paper_iso, compare_iso;
+  add_isolation(run_cmd, run_iso);
   run_cmd->footer(
       "With --out DIR: DIR/run.json (the JSON of --json), DIR/trajectory.csv (every <decimation>-th sample; "
       "--set decimation=N), DIR/paths.png (x-z paths) and DIR/drift.png (drift against time); for a run in space "
@@ -235,6 +376,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
       ->delimiter(',')
       ->capture_default_str();
   add_common(paper_cmd, paper.common, false);
+  add_isolation(paper_cmd, paper_iso);
 
   cli::CompareArgs compare;
   CLI::App* compare_cmd = app.add_subcommand(
@@ -247,6 +389,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
       ->delimiter(',')
       ->capture_default_str();
   add_common(compare_cmd, compare.common);
+  add_isolation(compare_cmd, compare_iso);
   compare_cmd->footer(
       "With --out DIR: runs.json, summary.csv, report.md, traj_<engine>_<mode>.csv, paths.png (x-z paths per engine "
       "and mode, like the paper's Figs. 2-4) and drift.png (drift against time, all engines); for a scenario in space "
@@ -261,7 +404,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   bench_cmd->add_flag("--accuracy", bench.accuracy, "also sweep dt: error against the finest dt and against core");
   bench_cmd->add_option("--dts", bench.dts_s, "dt values (s) for --accuracy")->delimiter(',')->capture_default_str();
   bench_cmd->add_option("--repeat", bench.repeat, "time each case N times, keep the fastest")
-      ->check(CLI::PositiveNumber)
+      ->check(hopslope::sweep::whole_number(1))
       ->capture_default_str();
   add_common(bench_cmd, bench.common, true, false);  // one case at a time: --jobs would change nothing
   bench_cmd->footer("With --out DIR: throughput.csv, machine.csv, bench.txt and, with --accuracy, accuracy.csv and "
@@ -300,9 +443,34 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    // CLI11's own errors in the one-line form of every other refusal.
+    std::cerr << "hopslope: bad input: " << one_line(e.what()) << " (--help lists the options)\n";
+    return 2;
+  }
+  for (const CLI::App* sub = &app; sub != nullptr;) {
+    const CLI::Option* o = sub->get_option_no_throw("--out");
+    if (o != nullptr && o->count() > 0) *hooks.out_given = true;
+    const auto subs = sub->get_subcommands();
+    sub = subs.empty() ? nullptr : subs.front();
+  }
+  // Standard output that is known not to take the output fails the command before it runs
+  // (and publishes) anything.
+  if (const int err = hooks.out->known_unwritable(); err != 0) {
+    std::fprintf(stderr, "hopslope: error: writing standard output failed: %s (known before the command ran); nothing run\n", std::strerror(err));
+    return 1;
+  }
+  // An option given an empty value is refused, never taken as not given (--out "" is not
+  // "no --out").
+  if (const std::string empty = empty_option(app); !empty.empty()) {
+    std::cerr << "hopslope: bad input: " << empty << ": empty value\n";
+    return 2;
   }
   for (cli::CommonArgs* c : {&run.common, &paper.common, &compare.common, &bench.common, &conf.common}) c->stop = stop;
   // The engines of this command: the built-in ones and the plugins it names, owned here
@@ -310,7 +478,19 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   hopslope::EngineSet engines = hopslope::EngineSet::builtin();
   hopslope::PluginSet plugins;
   plugins.set_install_plugin_dir(cli::install_plugin_dir());
-  try {
+  const auto dispatch = [&]() -> int {
+    if (*run_cmd) return cli::cmd_run(run);
+    if (*paper_cmd) return cli::cmd_paper(paper);
+    if (*compare_cmd) return cli::cmd_compare(compare);
+    if (*bench_cmd) return cli::cmd_bench(bench);
+    if (*params_cmd) return cli::cmd_params(params_args);
+    if (*conf_cmd) return cli::cmd_conformance(conf);
+    if (*engines_cmd) return cli::cmd_engines(engines_args);
+    if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc)) return rc;
+    return 1;
+  };
+  bool any_plugin = false;
+  const int rc = guarded([&]() -> int {
     struct Use {
       CLI::App* cmd;
       cli::CommonArgs* common;
@@ -322,6 +502,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
                          Use{params_cmd, &params_args, {}}}) {
       if (!*u.cmd) continue;
       const std::vector<std::string> loaded = cli::load_plugins(u.common->plugins, u.wanted, plugins, engines);
+      any_plugin = any_plugin || !loaded.empty();
       u.common->engines = &engines;
       if (u.cmd == conf_cmd && conf.engine.empty()) {
         if (conf.common.plugins.size() != 1)
@@ -329,28 +510,27 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
         conf.engine = loaded.front();
       }
     }
-    if (*run_cmd) return cli::cmd_run(run);
-    if (*paper_cmd) return cli::cmd_paper(paper);
-    if (*compare_cmd) return cli::cmd_compare(compare);
-    if (*bench_cmd) return cli::cmd_bench(bench);
-    if (*params_cmd) return cli::cmd_params(params_args);
-    if (*conf_cmd) return cli::cmd_conformance(conf);
-    if (*engines_cmd) return cli::cmd_engines(engines_args);
-    if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc)) return rc;
-  } catch (const hopslope::ParamError& e) {
-    std::cerr << "hopslope: bad input: " << one_line(e.what()) << "\n";
-    return 2;
-  } catch (const hopslope::Interrupted& e) {
-    std::cerr << "hopslope: " << e.what() << "; nothing written\n";
-    return 128 + e.signal();
-  } catch (const std::bad_alloc&) {
-    std::fputs("hopslope: error: out of memory; nothing written\n", stderr);
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "hopslope: error: " << one_line(e.what()) << "\n";
-    return 1;
-  }
-  return 1;
+    // run, compare and paper in a worker process when they use a plugin (or --isolate all).
+    for (auto [cmd, iso] : {std::pair{run_cmd, &run_iso}, std::pair{compare_cmd, &compare_iso},
+                            std::pair{paper_cmd, &paper_iso}}) {
+      if (!*cmd) continue;
+      const hopslope::IsolateMode mode =
+          iso->mode.empty() ? hopslope::IsolateMode::plugins : hopslope::parse_isolate_mode(iso->mode, "--isolate");
+      double timeout = iso->timeout.empty() ? -1.0 : hopslope::parse_case_timeout(iso->timeout, "--case-timeout");
+      if (mode == hopslope::IsolateMode::none || (mode == hopslope::IsolateMode::plugins && !any_plugin)) break;
+      if (timeout < 0 && cmd == run_cmd) {
+        hopslope::Scenario sc = hopslope::load_scenario(run.common.scenario);
+        if (!run.control.empty()) hopslope::set_param(sc, "control", run.control);
+        hopslope::apply_overrides(sc, run.common.sets);
+        timeout = hopslope::default_case_timeout_s(hopslope::sample_count(sc));
+      }
+      const std::string name = cmd->get_name();
+      return run_isolated(name.c_str(), [&]() -> int { return dispatch(); }, timeout < 0 ? 0.0 : timeout, stop,
+                          hooks);
+    }
+    return dispatch();
+  });
+  return rc;
 }
 
 }  // namespace

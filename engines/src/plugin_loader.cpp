@@ -56,16 +56,18 @@ std::string PluginSet::find_in_search_path(const std::string& name) const {
 std::string PluginSet::load(const std::string& spec, EngineSet& engines, const std::string& key) {
   if (spec.empty()) throw ParamError(key, "empty plugin path");
   std::string path;
-  if (spec.find('/') != std::string::npos || is_regular_file(spec)) {
+  // A path must contain a '/' (./NAME for the current folder): a bare name is only ever
+  // looked up on the plugin search path, so a file planted in the current folder is not loaded.
+  if (spec.find('/') != std::string::npos) {
     path = spec;
   } else {
     path = find_in_search_path(spec);
     if (path.empty()) {
       std::string dirs;
       for (const std::string& d : search_path(install_dir_)) dirs += (dirs.empty() ? "" : ":") + d;
-      throw ParamError(key, "no plugin '" + spec + "' (no file of that name here, and no libhopslope_" + spec +
-                                ".so in the plugin search path: " + (dirs.empty() ? "empty" : dirs) +
-                                "; HOPSLOPE_PLUGIN_PATH adds folders)");
+      throw ParamError(key, "no plugin '" + spec + "' (no libhopslope_" + spec + ".so or " + spec +
+                                " in the plugin search path: " + (dirs.empty() ? "empty" : dirs) +
+                                "; HOPSLOPE_PLUGIN_PATH adds folders; a file path needs a '/', e.g. ./" + spec + ")");
     }
   }
   if (!is_regular_file(path)) {

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "hopslope/scenario_io.hpp"
+#include "hopslope/json_input.hpp"
 
 namespace hopslope {
 namespace detail {
@@ -86,6 +87,12 @@ class DomBuilder {
   bool binary(json::binary_t& v) { return put(json::binary(std::move(v))); }
   bool start_object(std::size_t) { return open(json::object()); }
   bool key(json::string_t& k) {
+    if (!stack_.empty() && stack_.back()->is_object() && stack_.back()->contains(k)) {
+      failed_ = true;
+      duplicate_ = true;
+      key_ = std::move(k);
+      return false;  // a key given twice: an error, not "the last one wins"
+    }
     key_ = std::move(k);
     return true;
   }
@@ -100,6 +107,8 @@ class DomBuilder {
   }
 
   bool failed() const { return failed_; }
+  bool duplicate() const { return duplicate_; }
+  const std::string& duplicate_key() const { return key_; }
   std::size_t position() const { return position_; }
   bool overflow() const { return overflow_; }
 
@@ -132,6 +141,7 @@ class DomBuilder {
   std::vector<json*> stack_;
   std::string key_;
   bool failed_ = false;
+  bool duplicate_ = false;
   std::size_t position_ = 0;
   bool overflow_ = false;
 };
@@ -140,7 +150,22 @@ class DomBuilder {
 // (1-based: the character that failed; past the end for an unfinished document). The
 // reason is read from the text itself, in the project's words; the column is that of the
 // offending word or character.
-[[noreturn]] void throw_syntax_error(const std::string& source, std::string_view text, const DomBuilder& b) {
+[[noreturn]] void throw_at(const std::string& what, std::string_view text, std::size_t at, const std::string& reason) {
+  std::size_t line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < at && i < text.size(); ++i)
+    if (text[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    }
+  const std::size_t column = at - line_start + 1;
+  throw ParamError(what, "line " + std::to_string(line) + ", column " + std::to_string(column) + ": " + reason);
+}
+
+[[noreturn]] void throw_syntax_error(const std::string& what, std::string_view text, const DomBuilder& b) {
+  if (b.duplicate())
+    throw ParamError(what, "the key '" + printable(b.duplicate_key(), 60) +
+                               "' appears twice in one object (each key once: none silently wins)");
   std::size_t at = b.position() == 0 ? 0 : std::min(b.position() - 1, text.size());
   const auto word_char = [](char c) {
     return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '+' || c == '-' ||
@@ -178,31 +203,34 @@ class DomBuilder {
       at = start;
     } else {
       const auto c = static_cast<unsigned char>(text[at]);
-      char what[48];
-      if (c >= 0x21 && c < 0x7f) std::snprintf(what, sizeof what, "unexpected character '%c'", c);
-      else std::snprintf(what, sizeof what, "unexpected byte 0x%02x", c);
-      reason = what;
+      char desc[48];
+      if (c >= 0x21 && c < 0x7f) std::snprintf(desc, sizeof desc, "unexpected character '%c'", c);
+      else std::snprintf(desc, sizeof desc, "unexpected byte 0x%02x", c);
+      reason = desc;
     }
   }
-  std::size_t line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < at; ++i)
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  const std::size_t column = at - line_start + 1;
-  throw ParamError("scenario " + printable(source), "line " + std::to_string(line) + ", column " +
-                                                        std::to_string(column) + ": " + reason);
+  throw_at(what, text, at, reason);
 }
 
 json parse_json(const std::string& source, const std::string& text) {
+  return parse_input_json("scenario " + printable(source), text, false);
+}
+
+}  // namespace
+
+json parse_input_json(const std::string& what, const std::string& text, bool comments) {
+  // nlohmann's lexer takes a NUL byte for the end of the input, so that whatever follows
+  // it would be ignored: refused here, where it is.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw_at(what, text, nul, "unexpected byte 0x00 (a NUL byte; nothing after it would be read)");
   json root;
   DomBuilder builder(root);
-  const bool ok = json::sax_parse(text, &builder);
-  if (!ok || builder.failed()) throw_syntax_error(source, text, builder);
+  const bool ok = json::sax_parse(text, &builder, json::input_format_t::json, /*strict=*/true, comments);
+  if (!ok || builder.failed()) throw_syntax_error(what, text, builder);
   return root;
 }
+
+namespace {
 
 json read_json(const std::string& name_or_path) {
   if (is_path(name_or_path)) return parse_json(name_or_path, read_file(name_or_path));

@@ -5,6 +5,15 @@
 //   THROWING        a valid plugin whose factory throws (an SDK that fails to start)
 //   CLASH           a valid plugin whose engine is named like a built-in one ("core")
 //   FROZEN          a valid plugin whose engine never moves: it loads, and fails conformance
+// and, for case isolation (tests/isolation_test.sh), frozen engines that misbehave in step()
+// when the scenario's slope_deg lies in [4.5, 5.5) (one case of a 0..9 degree sweep):
+//   SEGV_STEP       dereferences a null pointer (SIGSEGV)
+//   ABORT_STEP      calls std::abort() (SIGABRT)
+//   EXIT0_STEP      calls std::exit(0) in the middle of the run
+//   HANG_STEP       never returns (sleeps forever; SIGINT/SIGTERM are blocked in hopslope's threads)
+#include <unistd.h>
+
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string_view>
@@ -18,11 +27,29 @@ namespace {
 // An engine that stays where it starts (FROZEN): a loadable plugin that is not conforming.
 class FrozenEngine final : public hopslope::Engine {
  public:
-  explicit FrozenEngine(const hopslope::Model& m) : obs_{0.0, m.start(), hopslope::ContactPhase::flight} {
+  explicit FrozenEngine(const hopslope::Model& m)
+      : obs_{0.0, m.start(), hopslope::ContactPhase::flight},
+        misbehave_(m.ground().slope_deg >= 4.5 && m.ground().slope_deg < 5.5) {
     const hopslope::EngineOptions no_options("frozen", {}, m);
   }
   std::string_view name() const override { return "frozen"; }
-  void step(const hopslope::Actuation&) override { obs_.time_s += 5e-6; }
+  void step(const hopslope::Actuation&) override {
+    obs_.time_s += 5e-6;
+#if defined(SEGV_STEP) || defined(ABORT_STEP) || defined(EXIT0_STEP) || defined(HANG_STEP)
+    if (misbehave_ && obs_.time_s > 1e-3) {
+#if defined(SEGV_STEP)
+      volatile int* volatile null = nullptr;
+      *null = 1;
+#elif defined(ABORT_STEP)
+      std::abort();
+#elif defined(EXIT0_STEP)
+      std::exit(0);
+#else
+      for (;;) ::sleep(1);
+#endif
+    }
+#endif
+  }
   hopslope::Observation observe() const override { return obs_; }
   hopslope::ContactReport contact() const override { return {}; }
   hopslope::EngineSnapshot save() const override { return {obs_.time_s, {}}; }
@@ -31,10 +58,11 @@ class FrozenEngine final : public hopslope::Engine {
 
  private:
   hopslope::Observation obs_;
+  bool misbehave_;
 };
 
 std::unique_ptr<hopslope::Engine> make_engine([[maybe_unused]] hopslope::ModelPtr model) {
-#ifdef FROZEN
+#if defined(FROZEN) || defined(SEGV_STEP) || defined(ABORT_STEP) || defined(EXIT0_STEP) || defined(HANG_STEP)
   return std::make_unique<FrozenEngine>(*model);
 #endif
 #ifdef THROWING
@@ -49,6 +77,14 @@ constexpr const char* kName =
     "core";
 #elif defined(FROZEN)
     "frozen";
+#elif defined(SEGV_STEP)
+    "segv";
+#elif defined(ABORT_STEP)
+    "abort";
+#elif defined(EXIT0_STEP)
+    "exit0";
+#elif defined(HANG_STEP)
+    "hang";
 #else
     "broken";
 #endif

@@ -36,6 +36,10 @@ constexpr double kMaxTrajectoryRows = 2e7;
 // keep in memory.
 void check_run_size(const Scenario& sc, const CommonArgs& c, bool records_trajectory) {
   const double samples = sc.sim.duration_s / sc.sim.dt_s;
+  // A run shorter than one sample is refused rather than rounded up to one.
+  if (sc.sim.duration_s < sc.sim.dt_s)
+    throw ParamError("duration_s", "is shorter than one sample (dt_s = " + format_double(sc.sim.dt_s) +
+                                       " s): no run to make");
   if (samples > kMaxSamplesUnconfirmed && !c.yes) {
     throw ParamError("duration_s", format_double(std::round(samples)) + " samples (duration_s / dt_s) is more than " +
                                        format_double(kMaxSamplesUnconfirmed) + " per run; add --yes to run it");

@@ -30,6 +30,14 @@ constexpr const char* kMarker = ".hopslope-result";
 
 std::string errno_text(int err) { return std::strerror(err); }
 
+// A destination that cannot be created or written: bad input (exit 2) when the path itself
+// is wrong (a file in the way, a name too long, a link loop), a failure to write (exit 1)
+// when the file system refuses it (read-only, permissions, full, I/O).
+[[noreturn]] void throw_destination_error(const std::string& what, int err) {
+  if (err == ENOTDIR || err == ENAMETOOLONG || err == ELOOP) throw ParamError("--out", what + ": " + errno_text(err));
+  throw OutputError("--out: " + what + ": " + errno_text(err) + "; nothing written");
+}
+
 // What hopslope wrote into result folders before they carried the marker: such a folder
 // may be replaced too.
 bool is_hopslope_file(const std::string& n) {
@@ -167,7 +175,7 @@ ResultFolder::ResultFolder(const std::string& dir, const std::atomic<int>* stop)
     }
     for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
       if (::mkdir(it->c_str(), 0755) != 0 && errno != EEXIST)
-        throw ParamError("--out", "cannot create '" + it->string() + "': " + errno_text(errno));
+        throw_destination_error("cannot create '" + it->string() + "'", errno);
       created_parents_.push_back(it->string());
     }
     parent_fd_ = ::open(parent_path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -180,7 +188,7 @@ ResultFolder::ResultFolder(const std::string& dir, const std::atomic<int>* stop)
       lock_fd_ = ::openat(parent_fd_, lock_name_.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
       if (lock_fd_ < 0) {
         if (errno == ELOOP) throw ParamError("--out", "'" + parent_path_ + "/" + lock_name_ + "' is a symbolic link");
-        throw ParamError("--out", "cannot write in '" + parent_path_ + "': " + errno_text(errno));
+        throw_destination_error("cannot write in '" + parent_path_ + "'", errno);
       }
       if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
         const int err = errno;

@@ -1,6 +1,7 @@
 #include "hopslope/sweep_cli.hpp"
 
 #include "hopslope/commands.hpp"
+#include "hopslope/isolation.hpp"
 #include "hopslope/params.hpp"
 #include "hopslope/sweep_run.hpp"
 
@@ -13,6 +14,7 @@ struct SweepCli {
   SweepArgs run;
   MergeArgs merge_args;
   PlotArgs plot_args;
+  std::string case_timeout_text;
 };
 
 std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
@@ -26,17 +28,24 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
   s->add_option("--engines", c->run.engines, "comma-separated engines: replaces the spec's engine axis")
       ->delimiter(',');
   s->add_option("--plugin", c->run.plugins,
-                "load an engine plugin (a path, or a name looked up as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, "
+                "load an engine plugin (a path, which must contain a /, or a bare name looked up only as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, "
                 "then <prefix>/lib/hopslope/plugins; repeatable): its engine joins the default engine axis and may be "
                 "named in the spec, in --engines and in <engine>.<key> settings. An engine named with --engines that is "
                 "not built in is looked up there too. --resume needs the same plugins again");
   s->add_option("--jobs", c->run.jobs, "parallel workers (default: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(hopslope::sweep::whole_number(0));
   s->add_option("--shard", c->run.shard_text,
                 "K/N: run only the cases whose index is K-1 modulo N (the whole contract for clusters)");
   s->add_option("--out", c->run.out,
                 "the sweep folder: sweep.json (the plan), records-K-of-N.jsonl (one fsynced line per case) and, for "
                 "an unsharded sweep, results/ (results.csv, results.jsonl, report.md, maps)");
+  s->add_option("--isolate", c->run.isolate_text,
+                "plugins | all | none: which engines run each case in a worker process, so that a case whose engine "
+                "crashes, exits or hangs is recorded as crashed / exited / timed_out and the sweep goes on (default: "
+                "plugins; the built-in engines are known-safe and run in the sweep's threads)");
+  s->add_option("--case-timeout", c->case_timeout_text,
+                "seconds: an isolated case with no result by then is recorded timed_out and its worker killed (default: "
+                "60 s + 1 ms per sample of the case; 0: no limit)");
   s->add_flag("--resume", c->run.resume, "with --out: run only the cases that have no record yet");
   s->add_flag("--json", c->run.json, "print one JSON object on stdout (the results themselves without --out)");
   s->add_flag("--yes", c->run.yes, "run more than 1e6 cases, or runs of more than 1e8 samples");
@@ -83,6 +92,7 @@ bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, Engine
     if (cli.run.spec.empty()) throw ParamError("sweep", "needs a spec file (hopslope sweep SPEC; --help)");
     SweepArgs a = cli.run;
     a.stop = stop;
+    if (!cli.case_timeout_text.empty()) a.case_timeout_s = parse_case_timeout(cli.case_timeout_text, "--case-timeout");
     cli::load_plugins(a.plugins, a.engines, plugins, engines);
     a.engine_set = &engines;
     rc = cmd_sweep(a);

@@ -26,10 +26,13 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "hopslope/batch.hpp"
 #include "hopslope/engine.hpp"
+#include "hopslope/isolation.hpp"
 #include "hopslope/output.hpp"
 #include "hopslope/report.hpp"
 #include "hopslope/sweep_core_lanes.hpp"
@@ -88,12 +91,16 @@ Manifest manifest_of(const Plan& p) {
   return m;
 }
 
+// Every file read from a sweep or result folder: opened without following a link and
+// without blocking (a FIFO planted in the folder must not hang the command), and refused
+// unless it is a regular file. False with errno set (EINVAL: not a regular file).
 bool read_whole(const std::string& path, std::string& out) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY);
   if (fd < 0) return false;
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
+    errno = EINVAL;
     return false;
   }
   out.clear();
@@ -101,17 +108,29 @@ bool read_whole(const std::string& path, std::string& out) {
   for (;;) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      errno = err;
+      return false;
+    }
+    if (n == 0) break;
     out.append(buf, static_cast<std::size_t>(n));
   }
   ::close(fd);
   return true;
 }
 
+std::string read_error(int err) { return err == EINVAL ? "not a regular file" : std::strerror(err); }
+
 Manifest read_manifest(const std::string& dir) {
   const std::string path = dir + "/sweep.json";
   std::string text;
-  if (!read_whole(path, text)) throw ParamError(dir, "not a sweep folder (no readable sweep.json)");
+  if (!read_whole(path, text)) {
+    const int err = errno;
+    if (err == EINVAL || err == ELOOP) throw ParamError(path, "not a regular file; a sweep's manifest must be one");
+    throw ParamError(dir, "not a sweep folder (no readable sweep.json)");
+  }
   Manifest m;
   try {
     const json j = json::parse(text);
@@ -197,7 +216,11 @@ struct RecordSet {
 void collect_records(const std::string& dir, RecordSet& rs) {
   for (const std::string& f : record_files(dir)) {
     std::string text;
-    if (!read_whole(dir + "/" + f, text)) throw OutputError("cannot read '" + dir + "/" + f + "': " + errno_text(errno));
+    if (!read_whole(dir + "/" + f, text)) {
+      const int err = errno;
+      if (err == EINVAL || err == ELOOP) throw ParamError(dir + "/" + f, "not a regular file; a record log must be one");
+      throw OutputError("cannot read '" + dir + "/" + f + "': " + read_error(err));
+    }
     for (auto& [id, line] : parse_records(text, nullptr)) {
       const auto [it, fresh] = rs.by_id.emplace(id, line);
       if (fresh) continue;
@@ -213,8 +236,15 @@ class RecordLog {
   RecordLog(const std::string& dir, int k, int n) {
     name_ = "records-" + std::to_string(k) + "-of-" + std::to_string(n) + ".jsonl";
     path_ = dir + "/" + name_;
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_NOFOLLOW | O_CLOEXEC, 0644);
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC, 0644);
+    if (fd_ < 0 && errno == ELOOP) throw ParamError(path_, "is a symbolic link; a record log must be a regular file");
     if (fd_ < 0) throw OutputError("cannot open '" + path_ + "': " + errno_text(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      fd_ = -1;
+      throw ParamError(path_, "not a regular file; a record log must be one");
+    }
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
       fd_ = -1;
@@ -591,10 +621,86 @@ std::vector<Unit> make_units(const std::vector<const Case*>& todo, int jobs) {
   return units;
 }
 
+// A case whose worker process died, timed out or returned no result (isolation.hpp).
+std::string worker_line(const std::string& id, const std::string& engine, const WorkerResult& w) {
+  json res = {{"engine", engine},
+              {"status", to_string(w.status)},
+              {"status_reason", "its worker process " + w.describe()},
+              {"drift_m", nullptr}};
+  if (w.status == WorkerStatus::crashed) res["signal"] = w.signal;
+  if (w.status == WorkerStatus::exited) res["exit_status"] = w.exit_status;
+  if (w.status == WorkerStatus::timed_out) res["case_timeout_s"] = w.timeout_s;
+  return json{{"id", id}, {"result", res}}.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+// One unit's runs, in this process: its record lines (interrupted runs left out) and steps.
+void run_unit(const Unit& unit, const std::atomic<int>* stop, const EngineSet& engines,
+              std::vector<std::pair<const Case*, std::string>>& lines, double& steps) {
+  std::vector<RunResult> res;
+  if (unit.cases.front()->engine == "core" && core_lane_capable(unit.cases.front()->scenario)) {
+    std::vector<const Scenario*> lanes;
+    for (const Case* c : unit.cases) lanes.push_back(&c->scenario);
+    res = run_core_lanes(lanes, stop);
+  } else {
+    RunOptions opts;
+    opts.stop = stop;
+    opts.engines = &engines;
+    res.push_back(run_scenario(unit.cases.front()->scenario, unit.cases.front()->engine, opts));
+  }
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    if (res[i].status == RunStatus::interrupted) continue;  // not a result: resume runs it again
+    steps += static_cast<double>(res[i].metrics.steps);
+    lines.emplace_back(unit.cases[i], record_line(unit.cases[i]->id, res[i]));
+  }
+}
+
+bool unit_isolated(const Unit& unit, IsolateMode mode, const EngineSet& engines) {
+  if (mode == IsolateMode::all) return true;
+  if (mode == IsolateMode::none) return false;
+  return !engines.origin(unit.cases.front()->engine).empty();  // a plugin's engine
+}
+
+// The same unit in a worker process: its lines come back through the pipe, a worker that
+// dies or hangs is a record of its own (crashed / exited / timed_out) for each case of the
+// unit; false when the stop flag killed it (nothing recorded).
+bool run_unit_isolated(const Unit& unit, double case_timeout_s, const std::atomic<int>* stop,
+                       const EngineSet& engines, std::vector<std::pair<const Case*, std::string>>& lines,
+                       double& steps) {
+  double limit = 0;
+  for (const Case* c : unit.cases)
+    limit += case_timeout_s < 0 ? default_case_timeout_s(sample_count(c->scenario)) : case_timeout_s;
+  if (case_timeout_s == 0) limit = 0;
+  const WorkerResult w = run_in_worker(
+      [&] {
+        std::vector<std::pair<const Case*, std::string>> l;
+        double s = 0;
+        run_unit(unit, nullptr, engines, l, s);  // the parent watches the stop flag
+        std::string out = format_double(s) + "\n";
+        for (const auto& [c, line] : l) out += line;
+        return out;
+      },
+      limit, stop);
+  if (w.status == WorkerStatus::interrupted) return false;
+  if (w.status == WorkerStatus::failed) throw std::runtime_error(w.bytes);
+  if (w.status != WorkerStatus::ok) {
+    for (const Case* c : unit.cases) lines.emplace_back(c, worker_line(c->id, c->engine, w));
+    return true;
+  }
+  std::size_t p = w.bytes.find('\n');
+  steps = std::strtod(w.bytes.substr(0, p).c_str(), nullptr);
+  for (const Case* c : unit.cases) {
+    const std::size_t q = p == std::string::npos ? p : w.bytes.find('\n', p + 1);
+    if (q == std::string::npos) throw std::runtime_error("its worker process returned a short result");
+    lines.emplace_back(c, w.bytes.substr(p + 1, q - p));
+    p = q;
+  }
+  return true;
+}
+
 // Runs `todo`; each finished case goes to `sink` (a record line, its id, its samples).
 template <class Sink>
 void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic<int>* stop, const EngineSet& engines,
-               Sink&& sink) {
+               IsolateMode isolate, double case_timeout_s, Sink&& sink) {
   const std::vector<Unit> units = make_units(todo, jobs);
   std::atomic<std::size_t> next{0};
   std::mutex mu;
@@ -609,23 +715,15 @@ void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic
       lines.clear();
       double steps = 0;
       try {
-        std::vector<RunResult> res;
-        if (unit.cases.front()->engine == "core" && core_lane_capable(unit.cases.front()->scenario)) {
-          std::vector<const Scenario*> lanes;
-          for (const Case* c : unit.cases) lanes.push_back(&c->scenario);
-          res = run_core_lanes(lanes, stop);
-        } else {
-          RunOptions opts;
-          opts.stop = stop;
-          opts.engines = &engines;
-          res.push_back(run_scenario(unit.cases.front()->scenario, unit.cases.front()->engine, opts));
-        }
-        for (std::size_t i = 0; i < res.size(); ++i) {
-          if (res[i].status == RunStatus::interrupted) continue;  // not a result: resume runs it again
-          steps += static_cast<double>(res[i].metrics.steps);
-          lines.emplace_back(unit.cases[i], record_line(unit.cases[i]->id, res[i]));
-        }
+        if (!unit_isolated(unit, isolate, engines)) run_unit(unit, stop, engines, lines, steps);
+        else if (!run_unit_isolated(unit, case_timeout_s, stop, engines, lines, steps)) return;
       } catch (const std::bad_alloc&) {
+        const std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        next.store(units.size());
+        return;
+      } catch (const std::system_error&) {
+        // No worker process could be started (fork or pipe failed): not the case's fault.
         const std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
         next.store(units.size());
@@ -660,14 +758,22 @@ bool dir_exists(const std::string& p) {
   return ::lstat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-void make_dirs(const std::string& p) {
+// Creates `p` and its missing parents; those it created are added to `created`.
+void make_dirs(const std::string& p, std::vector<std::string>* created = nullptr) {
   std::string cur;
   std::size_t i = 0;
   while (i <= p.size()) {
     const std::size_t s = p.find('/', i);
     cur = p.substr(0, s == std::string::npos ? p.size() : s);
-    if (!cur.empty() && ::mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST)
-      throw ParamError("--out", "cannot create '" + cur + "': " + errno_text(errno));
+    if (!cur.empty() && ::mkdir(cur.c_str(), 0755) == 0) {
+      if (created != nullptr) created->push_back(cur);
+    } else if (!cur.empty() && errno != EEXIST) {
+      const int err = errno;
+      // A wrong path is bad input; a file system that refuses (read-only, full) a failure.
+      if (err == ENOTDIR || err == ENAMETOOLONG || err == ELOOP)
+        throw ParamError("--out", "cannot create '" + cur + "': " + errno_text(err));
+      throw OutputError("--out: cannot create '" + cur + "': " + errno_text(err) + "; nothing written");
+    }
     if (s == std::string::npos) break;
     i = s + 1;
   }
@@ -697,6 +803,7 @@ void parse_shard(const std::string& text, int& k, int& n) {
 }
 
 int cmd_sweep(SweepArgs a) {
+  if (!a.isolate_text.empty()) a.isolate = parse_isolate_mode(a.isolate_text, "--isolate");
   if (!a.shard_text.empty()) parse_shard(a.shard_text, a.shard_k, a.shard_n);
   if (a.resume && a.out.empty()) throw ParamError("--resume", "needs --out DIR (the sweep folder to resume)");
   if (a.shard_n > 1 && a.out.empty()) throw ParamError("--shard", "needs --out DIR (merge the shards' folders)");
@@ -723,8 +830,8 @@ int cmd_sweep(SweepArgs a) {
     if (::lstat(a.out.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
       throw ParamError("--out", "'" + a.out + "' is not a folder");
     if (dir_exists(a.out)) {
-      std::string text;
-      if (read_whole(a.out + "/sweep.json", text)) {
+      struct stat mst {};
+      if (::lstat((a.out + "/sweep.json").c_str(), &mst) == 0) {  // read_manifest refuses a non-regular one
         const Manifest old = read_manifest(a.out);
         if (old.plan_id != plan.plan_id)
           throw ParamError("--out", "'" + a.out + "' holds another sweep (plan " + old.plan_id + ", this one " +
@@ -762,10 +869,23 @@ int cmd_sweep(SweepArgs a) {
                                         " records of this shard; add --resume to run only the missing cases");
       }
     }
-    make_dirs(a.out);
-    std::string existing;
-    if (!read_whole(a.out + "/sweep.json", existing)) write_atomic(a.out, "sweep.json", man.text);
-    log = std::make_unique<RecordLog>(a.out, a.shard_k, a.shard_n);
+    std::vector<std::string> created;
+    make_dirs(a.out, &created);
+    try {
+      std::string existing;
+      if (!read_whole(a.out + "/sweep.json", existing)) write_atomic(a.out, "sweep.json", man.text);
+      log = std::make_unique<RecordLog>(a.out, a.shard_k, a.shard_n);
+    } catch (...) {
+      // A folder this command created and could not fill (a full disk) is removed again:
+      // no empty sweep folder is left behind.
+      if (!created.empty()) {
+        log.reset();
+        ::unlink((a.out + "/sweep.json").c_str());
+        for (const std::string& f : record_files(a.out)) ::unlink((a.out + "/" + f).c_str());
+        for (auto it = created.rbegin(); it != created.rend(); ++it) ::rmdir(it->c_str());
+      }
+      throw;
+    }
     collect_records(a.out, have);  // again, under the lock (another shard may have written)
   }
 
@@ -778,7 +898,7 @@ int cmd_sweep(SweepArgs a) {
                  plan.name.c_str(), plan.cases.size(), mine.size(), a.shard_k, a.shard_n, todo.size(), jobs);
   Progress prog(static_cast<long long>(todo.size()), progress);
   RecordSet fresh;  // without --out: the results in memory
-  run_cases(todo, jobs, a.stop, *spec.engine_set, [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
+  run_cases(todo, jobs, a.stop, *spec.engine_set, a.isolate, a.case_timeout_s, [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
     std::string block;
     for (const auto& [c, line] : lines) block += line;
     if (log) log->append(block);

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <set>
 
 #include "hopslope/engine.hpp"
+#include "hopslope/json_input.hpp"
 #include "hopslope/report.hpp"
 #include "hopslope/scenario_io.hpp"
 #include "hopslope/sweep.hpp"
@@ -59,20 +61,6 @@ std::string read_spec_file(const std::string& path, const SpecError& fail) {
   ::close(fd);
   text.resize(got);
   return text;
-}
-
-// Line and column (1-based) of a byte offset.
-std::pair<std::size_t, std::size_t> line_col(const std::string& text, std::size_t offset) {
-  std::size_t line = 1, col = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return {line, col};
 }
 
 std::string value_text(const json& v, const SpecError& fail, const std::string& what) {
@@ -266,6 +254,51 @@ std::vector<std::vector<double>> unit_points(const Sampling& s) {
   return pts;
 }
 
+// What run and compare refuse, refused in a spec too: a value twice on one axis (an engine,
+// a control mode, a number: duplicated rows), an "also" that sets an axis's own key or
+// another axis's (one value would silently win), two "also"s of one key, and an engine
+// setting (in "set", an axis or an "also") of an engine that is not in the sweep.
+void check_consistency(const Spec& spec, const SpecError& fail) {
+  std::set<std::string> axis_keys;
+  std::vector<std::string> engines;
+  for (const Axis& a : spec.axes) {
+    axis_keys.insert(a.key);
+    if (a.key == "engine") engines = a.values;
+    std::set<std::string> vals;
+    for (const std::string& v : a.values)
+      if (!vals.insert(v).second) {
+        if (a.key == "engine") fail("engines: '" + printable(v) + "' is named twice");
+        if (a.key == "control") fail("controls: '" + printable(v) + "' is named twice");
+        fail("axis '" + printable(a.key) + "': the value " + printable(v) + " appears twice (a duplicated case)");
+      }
+  }
+  for (const SampledAxis& a : spec.sampling.axes) axis_keys.insert(a.key);
+  std::set<std::string> also_keys;
+  std::vector<std::pair<std::string, std::string>> setting_keys;  // (key, where)
+  for (const std::string& s : spec.sets) setting_keys.emplace_back(s.substr(0, s.find('=')), "set");
+  for (const Axis& a : spec.axes) {
+    setting_keys.emplace_back(a.key, "axis");
+    for (const auto& [k, f] : a.also) {
+      if (axis_keys.count(k) != 0)
+        fail("axis '" + printable(a.key) + "': also sets '" + printable(k) + "', which is " +
+             (k == a.key ? "the axis itself" : "another axis") + ": one value would silently win");
+      if (!also_keys.insert(k).second) fail("axis '" + printable(a.key) + "': '" + printable(k) + "' is set by two \"also\"s");
+      setting_keys.emplace_back(k, "axis '" + a.key + "': also");
+    }
+  }
+  for (const SampledAxis& a : spec.sampling.axes) setting_keys.emplace_back(a.key, "sample axis");
+  for (const auto& [k, where] : setting_keys) {
+    const std::size_t dot = k.find('.');
+    if (dot == std::string::npos) continue;
+    const std::string e = k.substr(0, dot);
+    if (std::find(engines.begin(), engines.end(), e) != engines.end()) continue;
+    std::string list;
+    for (const std::string& x : engines) list += (list.empty() ? "" : ", ") + x;
+    fail(where + ": '" + printable(k) + "' is a setting of engine '" + printable(e) +
+         "', which is not in this sweep (engines: " + list + "): it would change nothing");
+  }
+}
+
 }  // namespace
 
 Spec load_spec(const std::string& path, const std::vector<std::string>& engines, const EngineSet& set) {
@@ -274,16 +307,8 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& engines,
   spec.engine_set = &set;
   spec.source = path;
   spec.text = read_spec_file(path, fail);
-  json j;
-  try {
-    j = json::parse(spec.text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    const auto [line, col] = line_col(spec.text, e.byte > 0 ? e.byte - 1 : 0);
-    std::string why = e.what();
-    const std::size_t p = why.find("syntax error");
-    if (p != std::string::npos) why = why.substr(p);
-    fail("line " + std::to_string(line) + ", column " + std::to_string(col) + ": " + printable(why));
-  }
+  // The scenario files' parser: line and column, 1e400, duplicate keys, NUL bytes, trailing bytes.
+  const json j = parse_input_json(fail.where, spec.text, /*comments=*/true);
   if (!j.is_object()) fail("must hold one JSON object");
   only_keys(j, {"name", "question", "scenario", "set", "engines", "controls", "axes", "sample", "plot"}, fail, "");
   auto str = [&](const char* k, std::string& out) {
@@ -358,6 +383,7 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& engines,
     if (!seen.insert(a.key).second) fail("axis '" + printable(a.key) + "' appears twice");
   for (const SampledAxis& a : spec.sampling.axes)
     if (!seen.insert(a.key).second) fail("axis '" + printable(a.key) + "' appears twice");
+  check_consistency(spec, fail);
   if (j.contains("plot")) {
     const json& p = j["plot"];
     if (!p.is_object()) fail("plot: must be an object {\"x\": key, \"y\": key}");
@@ -454,6 +480,9 @@ Plan make_plan(const Spec& spec, bool yes) {
         else ++it;
       }
       validate(c.scenario);
+      if (c.scenario.sim.duration_s < c.scenario.sim.dt_s)
+        throw ParamError("duration_s", "is shorter than one sample (dt_s = " + format_double(c.scenario.sim.dt_s) +
+                                           " s): no run to make");
       if (c.scenario.sim.duration_s / c.scenario.sim.dt_s > kMaxSamplesUnconfirmed && !yes)
         throw ParamError("duration_s", format_double(std::round(c.scenario.sim.duration_s / c.scenario.sim.dt_s)) +
                                            " samples per run is more than " + format_double(kMaxSamplesUnconfirmed) +

@@ -57,9 +57,9 @@ class PluginSet {
   PluginSet(const PluginSet&) = delete;
   PluginSet& operator=(const PluginSet&) = delete;
 
-  // Loads the plugin `spec` and adds its engine to `engines`. A spec with a '/' or one that
-  // names an existing file is a path; otherwise a name looked up in search_path() as
-  // `libhopslope_<spec>.so` (then `<spec>` itself). Throws ParamError(key, ...) with one
+  // Loads the plugin `spec` and adds its engine to `engines`. A spec with a '/' is a path;
+  // any other is a name, looked up only in search_path() as `libhopslope_<spec>.so` (then
+  // `<spec>` itself), never in the current folder. Throws ParamError(key, ...) with one
   // line for: a missing file, a file that is not a loadable shared library, no entry point,
   // an ABI or layout mismatch, an invalid or clashing engine name. Returns the engine name.
   std::string load(const std::string& spec, EngineSet& engines, const std::string& key = "--plugin");

@@ -18,4 +18,18 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app);
 bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, EngineSet& engines, PluginSet& plugins,
                        int& rc);
 
+// A CLI11 check for a whole number from `min` to 10^6 (--jobs: 0 = all cores; --repeat):
+// its message names the bounds in a few digits.
+inline CLI::Validator whole_number(int min) {
+  return CLI::Validator(
+      [min](std::string& s) -> std::string {
+        const std::string bounds = "a whole number from " + std::to_string(min) + " to 1000000";
+        if (s.empty() || s.size() > 7 || s.find_first_not_of("0123456789") != std::string::npos)
+          return "must be " + bounds + " (got '" + s + "')";
+        if (std::stol(s) < min || std::stol(s) > 1000000) return "must be " + bounds + " (got " + s + ")";
+        return "";
+      },
+      "INT", "whole_number");
+}
+
 }  // namespace hopslope::sweep

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "hopslope/isolation.hpp"
 #include "hopslope/sweep.hpp"
 
 namespace hopslope::sweep {
@@ -25,6 +26,13 @@ struct SweepArgs {
   bool plots = true;
   std::string plot_x, plot_y;
   const std::atomic<int>* stop = nullptr;
+  // --isolate: which engines run each case in a worker process (isolation.hpp); a worker
+  // that dies or hangs is a crashed / exited / timed_out record and the sweep goes on.
+  IsolateMode isolate = IsolateMode::plugins;
+  std::string isolate_text;          // as given; parsed by cmd_sweep
+  // --case-timeout: a worker's wall-time limit per case, seconds; < 0 = the default
+  // (default_case_timeout_s of the case's samples), 0 = none.
+  double case_timeout_s = -1;
 };
 int cmd_sweep(SweepArgs a);
 

@@ -1,0 +1,222 @@
+// Case isolation (isolation.hpp): fork, a pipe with a length-prefixed result, and a parent
+// that polls the pipe, the stop flag and the deadline.
+#include "hopslope/isolation.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <system_error>
+
+#include "hopslope/params.hpp"
+
+namespace hopslope {
+namespace {
+
+// Writes all of `s` (the worker's side); false if the pipe broke.
+bool write_all(int fd, const char* p, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+// The worker: runs `work`, sends 'R' or 'E', an 8-byte length and the bytes, and exits.
+[[noreturn]] void worker_main(int fd, const std::function<std::string()>& work) {
+  // Dies with the parent (a parent killed by SIGKILL leaves no worker behind).
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  char tag = 'R';
+  std::string bytes;
+  try {
+    bytes = work();
+  } catch (const std::exception& e) {
+    tag = 'E';
+    bytes = e.what();
+  } catch (...) {
+    tag = 'E';
+    bytes = "an exception that is not a std::exception";
+  }
+  char head[9];
+  head[0] = tag;
+  const std::uint64_t n = bytes.size();
+  std::memcpy(head + 1, &n, sizeof n);
+  const bool ok = write_all(fd, head, sizeof head) && write_all(fd, bytes.data(), bytes.size());
+  ::_exit(ok ? 0 : 1);
+}
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+const char* to_string(WorkerStatus s) {
+  switch (s) {
+    case WorkerStatus::ok: return "ok";
+    case WorkerStatus::failed: return "failed";
+    case WorkerStatus::crashed: return "crashed";
+    case WorkerStatus::exited: return "exited";
+    case WorkerStatus::timed_out: return "timed_out";
+    case WorkerStatus::interrupted: return "interrupted";
+  }
+  return "?";
+}
+
+std::string WorkerResult::describe() const {
+  switch (status) {
+    case WorkerStatus::ok: return "ok";
+    case WorkerStatus::failed: return "failed: " + bytes;
+    case WorkerStatus::crashed: {
+      const char* name = ::strsignal(signal);
+      return "crashed (signal " + std::to_string(signal) + ", " + (name != nullptr ? name : "unknown") + ")";
+    }
+    case WorkerStatus::exited:
+      return "exited (status " + std::to_string(exit_status) + ") before it returned a result";
+    case WorkerStatus::timed_out: return "timed_out (no result within " + format_double(timeout_s) + " s; killed)";
+    case WorkerStatus::interrupted: return "interrupted";
+  }
+  return "?";
+}
+
+IsolateMode parse_isolate_mode(const std::string& text, const std::string& key) {
+  if (text == "plugins") return IsolateMode::plugins;
+  if (text == "all") return IsolateMode::all;
+  if (text == "none") return IsolateMode::none;
+  throw ParamError(key, "must be plugins, all or none (got '" + text + "')");
+}
+
+double default_case_timeout_s(long long samples) { return 60.0 + 1e-3 * static_cast<double>(samples); }
+
+double parse_case_timeout(const std::string& text, const std::string& key) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno != 0 || !std::isfinite(v) || v < 0)
+    throw ParamError(key, "must be a number of seconds >= 0 (0: no limit); got '" + text + "'");
+  return v;
+}
+
+WorkerResult run_in_worker(const std::function<std::string()>& work, double timeout_s, const std::atomic<int>* stop,
+                           double grace_s, const std::function<void(int)>& on_stop) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::system_error(errno, std::generic_category(), "worker pipe");
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int err = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw std::system_error(err, std::generic_category(), "fork of a worker process");
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    worker_main(fds[1], work);
+  }
+  ::close(fds[1]);
+  ::fcntl(fds[0], F_SETFL, ::fcntl(fds[0], F_GETFL) | O_NONBLOCK);
+
+  WorkerResult r;
+  std::string got;  // head and bytes as read
+  bool complete = false;
+  const Clock::time_point t0 = Clock::now();
+  Clock::time_point stop_at{};
+  bool stopping = false;
+  int wstatus = 0;
+  bool reaped = false;
+  // A worker of another thread may hold this pipe's write end too (fork copies every
+  // descriptor), so EOF cannot mark the end: the length prefix does, and waitpid the death.
+  const auto parse = [&] {
+    if (got.size() < 9) return false;
+    std::uint64_t n = 0;
+    std::memcpy(&n, got.data() + 1, sizeof n);
+    return got.size() - 9 >= n;
+  };
+  const auto drain = [&] {
+    char buf[1 << 16];
+    for (;;) {
+      const ssize_t n = ::read(fds[0], buf, sizeof buf);
+      if (n > 0) {
+        got.append(buf, static_cast<std::size_t>(n));
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      return;
+    }
+  };
+  for (;;) {
+    pollfd p{fds[0], POLLIN, 0};
+    ::poll(&p, 1, 20);
+    drain();
+    if (!complete && parse()) complete = true;
+    if (!reaped) {
+      const pid_t w = ::waitpid(pid, &wstatus, WNOHANG);
+      if (w == pid) reaped = true;
+    }
+    if (reaped) {
+      drain();
+      complete = complete || parse();
+      break;
+    }
+    if (complete) {
+      // The bytes are in; the worker is between its write and _exit.
+      while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+      }
+      reaped = true;
+      break;
+    }
+    const Clock::time_point now = Clock::now();
+    if (stop != nullptr && stop->load() != 0 && r.status != WorkerStatus::interrupted) {
+      r.status = WorkerStatus::interrupted;
+      stopping = true;
+      if (on_stop && grace_s > 0) on_stop(static_cast<int>(pid));
+      stop_at = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s));
+    }
+    if (!stopping && timeout_s > 0 && std::chrono::duration<double>(now - t0).count() > timeout_s) {
+      r.status = WorkerStatus::timed_out;
+      r.timeout_s = timeout_s;
+      stopping = true;
+      stop_at = now;
+    }
+    if (stopping && now >= stop_at) {
+      ::kill(pid, SIGKILL);
+      while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+      }
+      reaped = true;
+      drain();
+      complete = parse();
+      break;
+    }
+  }
+  ::close(fds[0]);
+  if (r.status == WorkerStatus::interrupted || r.status == WorkerStatus::timed_out) {
+    // A worker that finished in its grace time still counts: its bytes are whole.
+    if (!(complete && WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0)) return r;
+    r.status = WorkerStatus::ok;
+  }
+  if (complete && WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) {
+    r.status = got[0] == 'E' ? WorkerStatus::failed : WorkerStatus::ok;
+    r.bytes = got.substr(9);
+    return r;
+  }
+  if (WIFSIGNALED(wstatus)) {
+    r.status = WorkerStatus::crashed;
+    r.signal = WTERMSIG(wstatus);
+  } else {
+    r.status = WorkerStatus::exited;
+    r.exit_status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+  }
+  return r;
+}
+
+}  // namespace hopslope
