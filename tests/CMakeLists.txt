@@ -96,6 +96,10 @@ set_tests_properties(plugin_cli PROPERTIES TIMEOUT 300)
 add_test(NAME isolation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isolation_test.sh $<TARGET_FILE:hopslope>
   ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set_tests_properties(isolation PROPERTIES TIMEOUT 300)
+# Special files, one parser policy, records that prove what they are, exit statuses.
+add_test(NAME records_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/records_test.sh $<TARGET_FILE:hopslope>
+  ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+set_tests_properties(records_cli PROPERTIES TIMEOUT 300)
 
 # cmake --install, then the example plugin built out of tree against the installed package
 # and loaded by the installed binary (tests/install_test.sh).

@@ -147,24 +147,48 @@ Manifest read_manifest(const std::string& dir) {
   } catch (const json::exception& e) {
     throw ParamError(dir, std::string("sweep.json is damaged: ") + e.what());
   }
+  // The plan id is the hash of the version, the axes and every case (make_plan): a
+  // manifest whose cases, axes or version were edited no longer matches it.
+  std::string h = std::string("hopslope sweep plan\n") + m.version + "\n";
+  for (const std::string& k : m.axes) h += k + "\t";
+  for (const Manifest::Row& c : m.cases) {
+    h += c.id;
+    for (const std::string& v : c.coords) h += "\t" + v;
+    h += "\n";
+  }
+  if (content_hash(h) != m.plan_id)
+    throw ParamError(path, "its cases do not hash to its plan_id " + m.plan_id + ": the manifest was edited or damaged");
   m.text = text;
   return m;
 }
 
 // ---- Records. ----
+// A record line proves what it is: {"check":"<16 hex>","id":...,"result":...}, where the
+// check is content_hash() of the line's text after it, opening brace restored: an edited
+// or damaged record no longer matches its check. The case id names what the result is of
+// (program version, engine, every parameter and setting, a plugin's file hash).
+constexpr std::size_t kCheckHead = 10;  // {"check":"
+std::string seal(const json& rec) {
+  const std::string body = rec.dump(-1, ' ', false, json::error_handler_t::replace);
+  return "{\"check\":\"" + content_hash(body) + "\"," + body.substr(1) + "\n";
+}
+bool seal_holds(const std::string& line) {
+  if (line.size() < kCheckHead + 19 || line.compare(0, kCheckHead, "{\"check\":\"") != 0 ||
+      line.compare(kCheckHead + 16, 2, "\",") != 0)
+    return false;
+  return content_hash("{" + line.substr(kCheckHead + 18)) == line.substr(kCheckHead, 16);
+}
+
 std::string record_line(const std::string& id, const RunResult& r) {
   json res = run_json(r);
   res.erase("wall_s");       // timings are not results: they differ run to run
   res.erase("steps_per_s");
-  return json{{"id", id}, {"result", res}}.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+  return seal(json{{"id", id}, {"result", res}});
 }
 
 std::string failed_line(const std::string& id, const std::string& engine, const std::string& why) {
-  return json{{"id", id},
-              {"result",
-               {{"engine", engine}, {"status", "failed"}, {"status_reason", why}, {"drift_m", nullptr}}}}
-             .dump(-1, ' ', false, json::error_handler_t::replace) +
-         "\n";
+  return seal(json{{"id", id},
+                   {"result", {{"engine", engine}, {"status", "failed"}, {"status_reason", why}, {"drift_m", nullptr}}}});
 }
 
 bool is_record_file(const std::string& n) {
@@ -184,23 +208,33 @@ std::vector<std::string> record_files(const std::string& dir) {
   return out;
 }
 
-// The complete records of one log: (id, line without its newline); `valid_bytes` is the
-// length of the prefix that holds only complete records.
-std::vector<std::pair<std::string, std::string>> parse_records(const std::string& text, std::size_t* valid_bytes) {
+// The complete records of one log `file`: (id, line without its newline); `valid_bytes` is
+// the length of the prefix that holds only complete records (a torn last line, without its
+// newline, is left out: a kill in the middle of a write). A complete line that is not a
+// record whose check holds was edited or damaged: ParamError naming the file and line.
+std::vector<std::pair<std::string, std::string>> parse_records(const std::string& text, std::size_t* valid_bytes,
+                                                               const std::string& file) {
   std::vector<std::pair<std::string, std::string>> out;
-  std::size_t pos = 0, valid = 0;
+  std::size_t pos = 0, valid = 0, line_no = 0;
   while (pos < text.size()) {
     const std::size_t nl = text.find('\n', pos);
     if (nl == std::string::npos) break;  // a torn last line
     const std::string line = text.substr(pos, nl - pos);
     pos = nl + 1;
+    ++line_no;
+    const auto refuse = [&](const std::string& why) {
+      throw ParamError(file + ":" + std::to_string(line_no),
+                       why + "; the record log was edited or damaged (remove the line to run that case again)");
+    };
+    json j;
     try {
-      const json j = json::parse(line);
-      if (!j.is_object() || !j.contains("id") || !j["id"].is_string() || !j.contains("result")) break;
-      out.emplace_back(j["id"].get<std::string>(), line);
+      j = json::parse(line);
     } catch (const json::exception&) {
-      break;  // a damaged line: nothing after it is trusted
+      refuse("not a JSON record");
     }
+    if (!j.is_object() || !j.contains("id") || !j["id"].is_string() || !j.contains("result")) refuse("not a record");
+    if (!seal_holds(line)) refuse("the record does not match its check");
+    out.emplace_back(j["id"].get<std::string>(), line);
     valid = pos;
   }
   if (valid_bytes != nullptr) *valid_bytes = valid;
@@ -209,8 +243,9 @@ std::vector<std::pair<std::string, std::string>> parse_records(const std::string
 
 struct RecordSet {
   std::map<std::string, std::string> by_id;  // id -> record line
+  std::map<std::string, std::string> where;  // id -> "FILE:LINE" of its first record
   long long duplicates = 0;
-  std::vector<std::string> conflicts;        // ids with two different records
+  std::vector<std::string> conflicts;        // "case ID: FILE:LINE and FILE:LINE", one per conflict
 };
 
 void collect_records(const std::string& dir, RecordSet& rs) {
@@ -221,13 +256,24 @@ void collect_records(const std::string& dir, RecordSet& rs) {
       if (err == EINVAL || err == ELOOP) throw ParamError(dir + "/" + f, "not a regular file; a record log must be one");
       throw OutputError("cannot read '" + dir + "/" + f + "': " + read_error(err));
     }
-    for (auto& [id, line] : parse_records(text, nullptr)) {
+    std::size_t n = 0;
+    for (auto& [id, line] : parse_records(text, nullptr, dir + "/" + f)) {
+      ++n;
+      const std::string at = dir + "/" + f + ":" + std::to_string(n);
       const auto [it, fresh] = rs.by_id.emplace(id, line);
-      if (fresh) continue;
+      if (fresh) {
+        rs.where.emplace(id, at);
+        continue;
+      }
       ++rs.duplicates;
-      if (it->second != line) rs.conflicts.push_back(id);
+      if (it->second != line) rs.conflicts.push_back("case " + id + ": " + rs.where[id] + " and " + at);
     }
   }
+}
+
+std::string rs_conflict_text(const RecordSet& rs) {
+  return rs.conflicts.front() + " hold two different records" +
+         (rs.conflicts.size() > 1 ? " (" + std::to_string(rs.conflicts.size()) + " such cases)" : std::string());
 }
 
 // An append-only log, flock()ed while this process writes it.
@@ -254,7 +300,7 @@ class RecordLog {
     std::string text;
     if (!read_whole(path_, text)) throw OutputError("cannot read '" + path_ + "'");
     std::size_t valid = 0;
-    parse_records(text, &valid);
+    parse_records(text, &valid, path_);
     if (valid != text.size() && ::ftruncate(fd_, static_cast<off_t>(valid)) != 0)
       throw OutputError("cannot truncate '" + path_ + "': " + errno_text(errno));
   }
@@ -630,7 +676,7 @@ std::string worker_line(const std::string& id, const std::string& engine, const 
   if (w.status == WorkerStatus::crashed) res["signal"] = w.signal;
   if (w.status == WorkerStatus::exited) res["exit_status"] = w.exit_status;
   if (w.status == WorkerStatus::timed_out) res["case_timeout_s"] = w.timeout_s;
-  return json{{"id", id}, {"result", res}}.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+  return seal(json{{"id", id}, {"result", res}});
 }
 
 // One unit's runs, in this process: its record lines (interrupted runs left out) and steps.
@@ -836,6 +882,16 @@ int cmd_sweep(SweepArgs a) {
         if (old.plan_id != plan.plan_id)
           throw ParamError("--out", "'" + a.out + "' holds another sweep (plan " + old.plan_id + ", this one " +
                                         plan.plan_id + "); give another folder");
+        if (old.text != man.text) {
+          const char* what = old.name != man.name             ? "name"
+                             : old.question != man.question   ? "question"
+                             : old.spec_text != man.spec_text ? "spec_text"
+                             : old.plot_x != man.plot_x || old.plot_y != man.plot_y ? "plot"
+                                                                                    : "its text";
+          throw ParamError(a.out + "/sweep.json", std::string("disagrees with this spec's plan (") + what +
+                                                      " differs): the manifest was edited, or the spec was; give "
+                                                      "another folder");
+        }
       } else {
         // Empty, or only what a sweep killed before its manifest was in place leaves: the
         // manifest's temporary file (removed here) and empty record logs.
@@ -861,6 +917,8 @@ int cmd_sweep(SweepArgs a) {
         if (!empty) throw ParamError("--out", "'" + a.out + "' is neither empty nor a sweep folder");
       }
       collect_records(a.out, have);
+      if (!have.conflicts.empty())
+        throw ParamError("--resume", rs_conflict_text(have) + ": the folder's records disagree; nothing run");
       if (!have.by_id.empty() && !a.resume) {
         std::size_t in_shard = 0;
         for (const Case* c : mine) in_shard += have.by_id.count(c->id);
@@ -887,6 +945,8 @@ int cmd_sweep(SweepArgs a) {
       throw;
     }
     collect_records(a.out, have);  // again, under the lock (another shard may have written)
+    if (!have.conflicts.empty())
+      throw ParamError("--resume", rs_conflict_text(have) + ": the folder's records disagree; nothing run");
   }
 
   std::vector<const Case*> todo;
@@ -961,8 +1021,7 @@ int cmd_sweep_merge(const MergeArgs& a) {
   check_plot_axes(man, a.plot_x, a.plot_y);
   for (const std::string& d : a.dirs) collect_records(d, rs);
   if (!rs.conflicts.empty())
-    throw OutputError("case " + rs.conflicts.front() + " has two different records (" +
-                      std::to_string(rs.conflicts.size()) +
+    throw OutputError(rs.conflicts.front() + " hold two different records (" + std::to_string(rs.conflicts.size()) +
                       " such cases): the folders were written by different builds or a run is not deterministic; "
                       "nothing written");
   const std::vector<Row> rows = rows_of(man, rs);

@@ -10,7 +10,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
+#include <string_view>
 
 #include "hopslope/engine.hpp"
 #include "hopslope/json_input.hpp"
@@ -27,6 +29,17 @@ namespace hopslope::sweep {
 using nlohmann::json;
 
 const char* program_version() { return HOPSLOPE_VERSION; }
+
+std::string content_hash(std::string_view text) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
 
 namespace {
 
@@ -218,6 +231,27 @@ std::string hex16(std::uint64_t h) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+// The FNV-1a hash of a file's bytes (a plugin's identity), 16 hex digits.
+std::string file_hash(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+  if (fd < 0) throw ParamError(path, std::string("cannot read the plugin to hash it: ") + std::strerror(errno));
+  std::uint64_t h = fnv1a("");
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw ParamError(path, std::string("cannot read the plugin to hash it: ") + std::strerror(err));
+    }
+    if (n == 0) break;
+    h = fnv1a(std::string_view(buf, static_cast<std::size_t>(n)), h);
+  }
+  ::close(fd);
+  return hex16(h);
 }
 
 // splitmix64: a fixed, portable generator (the standard distributions are not portable).
@@ -430,6 +464,7 @@ Plan make_plan(const Spec& spec, bool yes) {
   std::vector<std::size_t> idx(n_axes, 0);
   const auto n_cases = static_cast<std::size_t>(total);
   plan.cases.reserve(n_cases);
+  std::map<std::string, std::string> plugin_ids;  // plugin file -> its content hash
   std::uint64_t plan_hash = fnv1a(std::string("hopslope sweep plan\n") + program_version() + "\n");
   for (const std::string& k : plan.axis_keys) plan_hash = fnv1a(k + "\t", plan_hash);
   for (std::size_t k = 0; k < n_cases; ++k) {
@@ -490,6 +525,13 @@ Plan make_plan(const Spec& spec, bool yes) {
       const std::unique_ptr<Engine> engine = spec.engine_set->create(c.engine, c.scenario);
       std::string key = std::string("hopslope sweep case\nversion=") + program_version() + "\nengine=" + c.engine +
                         "\nparams=" + params_json(c.scenario).dump() + "\nsettings=";
+      // A plugin's engine: the case is also that build of the plugin (its file's content
+      // hash), so that a rebuilt plugin of the same name never shares records with the old.
+      if (const std::string& origin = spec.engine_set->origin(c.engine); !origin.empty()) {
+        auto it = plugin_ids.find(origin);
+        if (it == plugin_ids.end()) it = plugin_ids.emplace(origin, file_hash(origin)).first;
+        key = "plugin=" + it->second + "\n" + key;
+      }
       for (const EngineSetting& s : engine->settings()) key += s.key + "=" + s.value + "\n";
       c.id = hex16(fnv1a(key));
     } catch (const ParamError& e) {

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -92,5 +93,8 @@ Plan make_plan(const Spec& spec, bool yes);
 
 // The program version that enters every case id.
 const char* program_version();
+
+// FNV-1a (64 bits) of `text`, 16 hex digits: the records' checksum (and the hash of case ids).
+std::string content_hash(std::string_view text);
 
 }  // namespace hopslope::sweep
