@@ -58,6 +58,15 @@ add_executable(scenario_fuzz scenario_fuzz.cpp)
 target_link_libraries(scenario_fuzz PRIVATE hopslope_scenarios hopslope_warnings)
 add_test(NAME scenario_fuzz COMMAND scenario_fuzz --cases 10000 --seconds 120)
 set_tests_properties(scenario_fuzz PROPERTIES TIMEOUT 300)
+# Sweep specs under mutated input: 10 000 mutations of the bundled specs (in the sanitizer
+# build, under ASan/UBSan): each loads (and a small one expands into a plan) or is refused
+# with a one-line ParamError, the CLI's exit 0 or 2.
+add_executable(spec_fuzz spec_fuzz.cpp)
+target_link_libraries(spec_fuzz PRIVATE hopslope_tools hopslope_warnings)
+add_test(NAME spec_fuzz COMMAND spec_fuzz --cases 10000 --seconds 120 ${PROJECT_SOURCE_DIR}/sweeps/slope_mu.json
+  ${PROJECT_SOURCE_DIR}/sweeps/tilt_gamma.json ${PROJECT_SOURCE_DIR}/sweeps/dt.json
+  ${PROJECT_SOURCE_DIR}/sweeps/core_throughput.json)
+set_tests_properties(spec_fuzz PROPERTIES TIMEOUT 300)
 
 # The promises of the README, as a user meets them: no shell, output as a transaction
 # (SIGKILL at each step of publishing, SIGINT/SIGTERM, concurrent runs, planted links),

@@ -137,5 +137,16 @@ refused "--jobs -1 (no DBL_MAX)" 2 "a whole number from 0 to 1000000" "$bin" swe
 check "--jobs -1: the message is short" test "$(wc -c < "$tmp/r.err")" -lt 200
 refused "--repeat 0" 2 "a whole number from 1 to 1000000" "$bin" bench --repeat 0
 
+# ---- Denormals are refused (every parameter, engine settings, scenario files, specs). ----
+for kv in body_mass_kg=5e-324 tilt_deg=5e-324 slope_deg=-4.9e-324 ode.erp=5e-324 dt_s=1e-310; do
+  refused "--set $kv" 2 "is a denormal number" "$bin" run --set "$kv" --engine core
+done
+printf '{"params": {"tilt_deg": 5e-324}}' > "$tmp/denorm_sc.json"
+refused "scenario file with a denormal" 2 "tilt_deg: is a denormal number" "$bin" run --scenario "$tmp/denorm_sc.json"
+mk denorm '{"name": "x", "engines": ["core"], "axes": [{"key": "tilt_deg", "values": [5e-324]}]}'
+refused "spec axis with a denormal" 2 "is a denormal number" "$bin" sweep "$tmp/denorm.json"
+"$bin" run --set tilt_deg=2.2250738585072014e-308 --set duration_s=0.01 --json > /dev/null 2>&1
+check "the smallest normal double is accepted" test $? -eq 0
+
 echo "records: $pass passed, $fail failed"
 test "$fail" -eq 0

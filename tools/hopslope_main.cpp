@@ -350,8 +350,13 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
   CLI::App app{
       "hopslope: the slope-hopping spring-mass robot of Roberts et al., on the paper's own discrete-time model "
       "(engine 'core') and rebuilt in rigid-body engines, with the paper's two-step slope compensator.\n"
-      "Exit status: 0 success, 2 bad input (nothing written), 1 other failure (nothing written; for 'run' also a run "
-      "that did not end healthy, whose result carries its status), 130/143 interrupted by SIGINT/SIGTERM."};
+      "Exit status (every subcommand): 0 done; 1 it ran but something failed, and the message says what was and was "
+      "not published (nothing, for a failure before publishing: a read-only or full destination, a failed plot, an "
+      "isolated engine that crashed, exited or timed out; for 'run' also a run that did not end healthy, published "
+      "with its status; 'conformance': a check failed; 'sweep merge': missing cases or conflicting records); 2 bad "
+      "input, one line, nothing written (--out \"\" and other empty values, a run shorter than one sample, "
+      "denormals, malformed scenario files and sweep specs, edited sweep records); 130/143 stopped by SIGINT/SIGTERM "
+      "(worker processes too)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hopslope 0.1.0");
 

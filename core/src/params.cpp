@@ -83,6 +83,14 @@ const std::vector<Row>& rows() {
 
 #undef HOPSLOPE_FIELD
 
+// Denormal (subnormal) numbers are refused for every parameter and engine setting: no
+// quantity of the model is meaningful below 2.2e-308, and a denormal reaching an engine's
+// arithmetic is where its internal limits lie (README, "Input is refused").
+void require_normal(const std::string& key, double v) {
+  if (std::fpclassify(v) == FP_SUBNORMAL)
+    throw ParamError(key, "is a denormal number (" + format_double(v) + "): give 0 or a magnitude of at least 2.2250738585072014e-308");
+}
+
 double parse_number(const std::string& key, const std::string& text) {
   double v = 0.0;
   const char* first = text.data();
@@ -91,6 +99,7 @@ double parse_number(const std::string& key, const std::string& text) {
   const auto res = std::from_chars(first, last, v);
   if (res.ec != std::errc() || res.ptr != last)
     throw ParamError(key, "not a number: '" + text + "'");
+  require_normal(key, v);
   return v;
 }
 
@@ -184,6 +193,7 @@ std::string format_double(double v) {
 }
 
 bool set_number_param(Scenario& s, const std::string& key, double value) {
+  require_normal(key, value);
   if (key.find('.') != std::string::npos) {
     s.engine_options[key] = value;
     return true;
