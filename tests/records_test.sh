@@ -137,6 +137,19 @@ refused "--jobs -1 (no DBL_MAX)" 2 "a whole number from 0 to 1000000" "$bin" swe
 check "--jobs -1: the message is short" test "$(wc -c < "$tmp/r.err")" -lt 200
 refused "--repeat 0" 2 "a whole number from 1 to 1000000" "$bin" bench --repeat 0
 
+# ---- Two sweeps started together into one new folder: the loser meets the lock (or finds
+# the records), never "No such file or directory". ----
+enoent=0
+for i in 1 2 3 4 5 6 7 8; do
+  "$bin" sweep "$tmp/small.json" --out "$tmp/race$i" --no-plots > /dev/null 2> "$tmp/race$i.a" &
+  pa=$!
+  "$bin" sweep "$tmp/small.json" --out "$tmp/race$i" --no-plots > /dev/null 2> "$tmp/race$i.b" &
+  pb=$!
+  wait $pa; wait $pb
+  grep -q "No such file" "$tmp/race$i.a" "$tmp/race$i.b" && enoent=$((enoent + 1))
+done
+check "concurrent sweeps into one folder: no 'No such file or directory' ($enoent of 8)" test $enoent -eq 0
+
 # ---- Denormals are refused (every parameter, engine settings, scenario files, specs). ----
 for kv in body_mass_kg=5e-324 tilt_deg=5e-324 slope_deg=-4.9e-324 ode.erp=5e-324 dt_s=1e-310; do
   refused "--set $kv" 2 "is a denormal number" "$bin" run --set "$kv" --engine core

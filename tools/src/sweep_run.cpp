@@ -11,6 +11,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -902,7 +903,12 @@ int cmd_sweep(SweepArgs a) {
           const std::string n = e->d_name;
           if (n == "." || n == "..") continue;
           if (n.rfind(".sweep.json.", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0) {
-            stale.push_back(n);
+            // .sweep.json.<pid>.tmp: stale only if that process is gone. A live one is a
+            // sweep starting into this folder right now; removing its file made it fail
+            // with "No such file or directory" instead of meeting the record log's lock.
+            const std::string pid = n.substr(12, n.size() - 16);
+            const bool digits = !pid.empty() && pid.size() < 10 && pid.find_first_not_of("0123456789") == std::string::npos;
+            if (!digits || (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH)) stale.push_back(n);
             continue;
           }
           struct stat fst {};
