@@ -10,6 +10,10 @@ bin=$1
 dir=$2
 . "$(dirname "$0")/shell_harness.sh"
 unset HOPSLOPE_PLUGIN_PATH
+# In the sanitizer build, ASan's own SIGSEGV handler would turn the plugin's segfault into a
+# report and exit status 1, and LeakSanitizer would give exit(0) in step() another status:
+# the test is about what the worker's death looks like, so both are left to the kernel.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}handle_segv=0:detect_leaks=0"
 
 spec() {  # spec ENGINE FILE: ten cases, slope 0..9 degrees, 0.02 s each
   cat > "$2" <<JSON
