@@ -81,6 +81,11 @@ gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)
 
+# The physics claims as the paper states them (hopslope paper's reductions) and the
+# tolerance finder on core.
+add_test(NAME claims_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/claims_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(claims_cli PROPERTIES TIMEOUT 300)
+
 # Engine plugins: the loader's refusals (each one message, exit 2, nothing written) with
 # deliberately broken plugins built here, and the example plugin through every command.
 foreach(_variant broken_abi broken_layout no_entry throwing clash frozen)

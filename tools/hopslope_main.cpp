@@ -19,6 +19,7 @@
 #include "hopslope/output.hpp"
 #include "hopslope/params.hpp"
 #include "hopslope/sweep_cli.hpp"
+#include "hopslope/tolerance.hpp"
 
 namespace {
 
@@ -211,8 +212,9 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   CLI::App app{
       "hopslope: the slope-hopping spring-mass robot of Roberts et al., on the paper's own discrete-time model "
       "(engine 'core') and rebuilt in rigid-body engines, with the paper's two-step slope compensator.\n"
-      "Exit status: 0 success, 2 bad input (nothing written), 1 other failure (nothing written; for 'run' also a run "
-      "that did not end healthy, whose result carries its status), 130/143 interrupted by SIGINT/SIGTERM."};
+      "Exit status: 0 success, 2 bad input (nothing written), 1 other failure (nothing written), or for 'run' a run "
+      "that did not end healthy (its result, with its status, is printed and, with --out, published), 130/143 "
+      "interrupted by SIGINT/SIGTERM."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hopslope 0.1.0");
 
@@ -297,6 +299,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
                  "has a 3-D scene), description");
   add_plugin_option(engines_cmd, engines_args);
   const auto sweep_cli = hopslope::sweep::add_sweep_command(app);
+  const auto tolerance_cli = hopslope::tolerance::add_tolerance_command(app);
 
   try {
     app.parse(argc, argv);
@@ -337,6 +340,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
     if (*conf_cmd) return cli::cmd_conformance(conf);
     if (*engines_cmd) return cli::cmd_engines(engines_args);
     if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc)) return rc;
+    if (int rc = 0; hopslope::tolerance::run_tolerance_command(*tolerance_cli, stop, engines, plugins, rc)) return rc;
   } catch (const hopslope::ParamError& e) {
     std::cerr << "hopslope: bad input: " << one_line(e.what()) << "\n";
     return 2;

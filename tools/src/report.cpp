@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 namespace hopslope {
@@ -410,6 +411,46 @@ const PaperRow* PaperRuns::row(const std::string& label) const {
   return nullptr;
 }
 
+std::vector<PaperReduction> paper_reductions(const PaperRuns& p, const RunPlan& plan) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto ratio = [nan](double d, double base) {
+    return std::isfinite(d) && std::isfinite(base) && std::abs(base) > 0.0 ? 100.0 * (std::abs(d) - std::abs(base)) / std::abs(base) : nan;
+  };
+  const auto drift = [&](const char* label) {
+    const PaperRow* row = p.row(label);
+    if (row == nullptr) return nan;
+    const RunResult& r = plan.result(row->key);
+    return r.status == RunStatus::ok ? table_drift(r) : nan;
+  };
+  const auto paper_drift = [&](const char* label) {
+    const PaperRow* row = p.row(label);
+    return row != nullptr ? row->paper_drift_m : nan;
+  };
+  struct Def {
+    const char *comparison, *says, *r, *base, *pr, *pbase;
+    bool extra;
+  };
+  static constexpr Def defs[] = {
+      {"step1 vs none", "a 97% decrease", "step1", "none", "(b)", "(a)", false},
+      {"both vs step1", "99.9% less than if only step 1 is applied", "both", "step1", "(c)", "(b)", false},
+      {"both vs none", "", "both", "none", "(c)", "(a)", true},
+  };
+  std::vector<PaperReduction> out;
+  for (const Def& d : defs) {
+    PaperReduction r;
+    r.comparison = d.comparison;
+    r.paper_says = d.says;
+    r.extra = d.extra;
+    r.paper_pct = ratio(paper_drift(d.r), paper_drift(d.base));
+    r.rows = std::string(d.r) + " vs " + d.base;
+    r.paper_rows = std::string(d.pr) + " vs " + d.pbase;
+    r.hopslope_pct = ratio(drift(d.r), drift(d.base));
+    r.hopslope_paper_rows_pct = ratio(drift(d.pr), drift(d.pbase));
+    out.push_back(r);
+  }
+  return out;
+}
+
 json paper_json(const PaperRuns& p, const RunPlan& plan) {
   json j;
   j["engine"] = p.engine;
@@ -430,6 +471,12 @@ json paper_json(const PaperRuns& p, const RunPlan& plan) {
     rj["sensitivity"] = sens;
     j["runs"].push_back(rj);
   }
+  j["reductions"] = json::array();
+  for (const PaperReduction& r : paper_reductions(p, plan))
+    j["reductions"].push_back({{"comparison", r.comparison}, {"paper_says", r.extra ? json(nullptr) : json(r.paper_says)},
+                               {"extra", r.extra}, {"paper_pct", finite_or_null(r.paper_pct)}, {"rows", r.rows},
+                               {"hopslope_pct", finite_or_null(r.hopslope_pct)}, {"paper_rows", r.paper_rows},
+                               {"hopslope_paper_rows_pct", finite_or_null(r.hopslope_paper_rows_pct)}});
   return j;
 }
 
@@ -448,16 +495,26 @@ std::string paper_text(const PaperRuns& p, const RunPlan& plan) {
                   row.title.c_str());
     t << line;
   }
-  // The reductions the paper states, each against its own baseline row; "n/a" where the
-  // scenario set lacks a row.
-  const auto reduction = [&](const char* label, const char* base) {
-    const PaperRow* r = p.row(label);
-    const PaperRow* b = p.row(base);
-    return r != nullptr && b != nullptr ? pct_cell(plan.result(r->key), plan.result(b->key)) : std::string("n/a");
+  // The reductions as the paper states them, each against its own baseline.
+  const auto pct_text = [](double v, int prec) {
+    if (!std::isfinite(v)) return std::string("n/a");
+    char b[32];
+    std::snprintf(b, sizeof b, "%+.*f %%", prec, v);
+    return std::string(b);
   };
-  t << "\n  reductions against the same alpha0 without control (paper: step1 -97 %, both -99.9 %; (b)->(c) -99.9 %):\n";
-  t << "    step1 vs none: " << reduction("step1", "none") << "    both vs none: " << reduction("both", "none")
-    << "    (c) vs (b): " << reduction("(c)", "(b)") << "\n";
+  t << "\n  reductions, each against the baseline the paper uses (paper: from its own drifts; hopslope: its\n"
+       "  compensator rows at the same alpha0, and its rows of the paper's own runs (a)-(c)):\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "    %-14s %-10s %-9s %-15s %-9s %-11s %s\n", "comparison", "paper", "hopslope", "(rows)",
+                "paper's", "(runs)", "the paper's words");
+  t << line;
+  for (const PaperReduction& r : paper_reductions(p, plan)) {
+    std::snprintf(line, sizeof line, "    %-14s %-10s %-9s %-15s %-9s %-11s %s\n", r.comparison.c_str(),
+                  pct_text(r.paper_pct, 3).c_str(), pct_text(r.hopslope_pct, 2).c_str(), r.rows.c_str(),
+                  pct_text(r.hopslope_paper_rows_pct, 2).c_str(), r.paper_rows.c_str(),
+                  r.extra ? "extra row: the paper does not state it" : ("\"" + r.paper_says + "\"").c_str());
+    t << line;
+  }
   t << "\n  sensitivity: drift after 3 s against the initial tilt alpha0 (deg); F = fell\n  run   ";
   for (double tl : p.tilts_deg) {
     char c[32];

@@ -68,6 +68,23 @@ struct PaperRuns {
   }
   const PaperRow* row(const std::string& label) const;
 };
+// The reductions of the paper's section V, each against the baseline the paper uses for it:
+// step 1 against no control ("a 97% decrease", Fig. 2 -> Fig. 3) and both steps against
+// step 1 ("99.9% less than if only step 1 is applied", Fig. 3 -> Fig. 4), then both
+// against none as an extra row the paper does not state. Each is given three ways: from the
+// paper's own drifts (the rows' paper_drift_m), on hopslope's compensator rows (step1,
+// both, none at the same alpha0) and on hopslope's rows of the paper's own runs ((a), (b),
+// (c)). A percentage is 100 (|d| - |d_base|) / |d_base|; NaN where a row is missing, a run
+// did not end healthy or the baseline drift is 0.
+struct PaperReduction {
+  std::string comparison;  // "step1 vs none", "both vs step1", "both vs none"
+  std::string paper_says;  // the paper's words, or "" for the extra row
+  bool extra = false;      // not a comparison the paper makes
+  double paper_pct = 0.0;  // from the paper's drifts
+  std::string rows, paper_rows;  // "step1 vs none", "(b) vs (a)"
+  double hopslope_pct = 0.0, hopslope_paper_rows_pct = 0.0;
+};
+std::vector<PaperReduction> paper_reductions(const PaperRuns& p, const RunPlan& plan);
 std::string paper_text(const PaperRuns& p, const RunPlan& plan);
 nlohmann::json paper_json(const PaperRuns& p, const RunPlan& plan);
 
