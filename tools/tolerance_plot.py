@@ -30,12 +30,16 @@ def main():
         ps = [l["p"] for l in lv]
         lo = [l["p"] - l["lo"] for l in lv]
         hi = [l["hi"] - l["p"] for l in lv]
-        ax.errorbar(xs, ps, yerr=[lo, hi], fmt="o", capsize=3, label="search (Wilson %g %%)" % (100 * j["confidence"]))
+        if j["deterministic"]:  # one run per level: held (0) or fell (1), no interval
+            ax.plot(xs, ps, "o", label="one run per level (deterministic): 0 held, 1 fell")
+        else:
+            ax.errorbar(xs, ps, yerr=[lo, hi], fmt="o", capsize=3, label="search (Wilson %g %%)" % (100 * j["confidence"]))
         if "validation" in r:
             v = r["validation"]
             ax.errorbar([r["limit"]], [v["p"]], yerr=[[v["p"] - v["lo"]], [v["hi"] - v["p"]]], fmt="s", color="C2",
                         capsize=3, label="held-out seeds %d-%d" % tuple(v["seeds"]))
-        ax.axhline(crit, color="C3", lw=1, ls="--", label="criterion %s" % j["criterion"])
+        if not j["deterministic"]:
+            ax.axhline(crit, color="C3", lw=1, ls="--", label="criterion %s" % j["criterion"])
         if r["limit"] is not None:
             ax.axvline(r["limit"], color="k", lw=1, label="limit %g" % r["limit"])
         if j["scale"] == "log":
