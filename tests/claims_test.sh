@@ -8,10 +8,10 @@ set -u
 bin=$1
 . "$(dirname "$0")/shell_harness.sh"
 
-"$bin" paper --tilts 0.006 --json > "$tmp/paper.json" 2> /dev/null
-check "paper --json exits 0" test $? -eq 0
-"$bin" paper --tilts 0.006 > "$tmp/paper.txt" 2> /dev/null
-check "paper exits 0" test $? -eq 0
+# One run of the paper's cases: the JSON on stdout, the same report's text in the folder.
+"$bin" paper --tilts 0.006 --json --out "$tmp/paper" --no-plots > "$tmp/paper.json" 2> /dev/null
+check "paper --json --out exits 0" test $? -eq 0
+cp "$tmp/paper/paper.txt" "$tmp/paper.txt"
 check "the text has the both-vs-step1 row with the paper's words" grep -q 'both vs step1 .*99.9% less than if only step 1 is applied' "$tmp/paper.txt"
 check "the text has the step1-vs-none row with the paper's words" grep -q 'step1 vs none .*a 97% decrease' "$tmp/paper.txt"
 check "the text labels both vs none as an extra row" grep -q 'both vs none .*extra row' "$tmp/paper.txt"
