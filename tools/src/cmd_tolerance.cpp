@@ -55,11 +55,11 @@ Verdict classify(long long k, long long n, double criterion, double confidence) 
 
 double midpoint(double a, double b, bool log_scale) {
   const double m = log_scale ? std::sqrt(a * b) : 0.5 * (a + b);
-  // The fewest significant digits (from 2) that keep the level strictly inside the bracket:
-  // readable levels, the same in every run.
-  for (int digits = 2; digits <= 17; ++digits) {
+  // The fewest significant digits (from 1) that keep the level strictly inside the bracket:
+  // readable levels, the same in every run (4e-4 between 2e-4 and 1e-3).
+  for (int digits = 1; digits <= 17; ++digits) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*g", digits - 1, m);
+    std::snprintf(buf, sizeof buf, "%.*g", digits, m);
     const double r = std::strtod(buf, nullptr);
     if (r > std::min(a, b) && r < std::max(a, b)) return r;
   }
