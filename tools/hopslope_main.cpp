@@ -26,6 +26,7 @@
 #include "hopslope/output.hpp"
 #include "hopslope/params.hpp"
 #include "hopslope/sweep_cli.hpp"
+#include "hopslope/tolerance.hpp"
 
 namespace {
 
@@ -445,6 +446,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
                  "has a 3-D scene), description");
   add_plugin_option(engines_cmd, engines_args);
   const auto sweep_cli = hopslope::sweep::add_sweep_command(app);
+  const auto tolerance_cli = hopslope::tolerance::add_tolerance_command(app);
 
   try {
     app.parse(argc, argv);
@@ -492,6 +494,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
     if (*conf_cmd) return cli::cmd_conformance(conf);
     if (*engines_cmd) return cli::cmd_engines(engines_args);
     if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc)) return rc;
+    if (int rc = 0; hopslope::tolerance::run_tolerance_command(*tolerance_cli, stop, engines, plugins, rc)) return rc;
     return 1;
   };
   bool any_plugin = false;
