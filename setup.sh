@@ -11,36 +11,45 @@
 #   ./setup.sh test-cluster  a one-node Slurm cluster (munged, slurmctld, slurmd as root):
 #                         a sharded sweep as a job array + a merge job; stops its daemons
 #   ./setup.sh build      install what is missing and build (Release) only
-#   ./setup.sh deps       install what is missing only
+#   ./setup.sh deps       install what is missing only (the main job's packages)
 #
 # Idempotent: packages already installed are not touched, builds are incremental.
 # Needs root or sudo for apt-get (only when something is missing).
 set -euo pipefail
 cd "$(dirname "$0")"
 
+# The packages per mode: `packages` is what the main job (./setup.sh, build) needs and
+# nothing else; `./setup.sh test` adds `test_packages`; `test-cluster` (and the Slurm step of
+# `test`) adds `cluster_packages`. One package a line, so additions merge cleanly.
 packages=(
   cmake ninja-build g++ pkg-config             # toolchain (CMake >= 3.25: Debian 12 has 3.25.1)
   libbullet-dev libode-dev libmujoco-dev       # the physics engines
-  libdart-dev libdart-external-ikfast-dev      # DART, for the out-of-tree plugin examples/dart-plugin
-                                               # (libdart-dev's headers include ikfast's, which it does not depend on)
-  libgtest-dev libbenchmark-dev                # tests and benchmarks
+  libgtest-dev libbenchmark-dev                # tests and benchmarks (the default build compiles both)
   libcli11-dev nlohmann-json3-dev              # command line, JSON
   libeigen3-dev                                # fixed-size vector types (core)
-  python3 python3-matplotlib                   # plots (tools/plot.py runs on /usr/bin/python3)
+  python3 python3-matplotlib                   # plots and report.html (tools/*.py run on /usr/bin/python3)
+)
+test_packages=(
+  libdart-dev libdart-external-ikfast-dev      # DART, for the out-of-tree plugin examples/dart-plugin
+                                               # (libdart-dev's headers include ikfast's, which it does not depend on)
   clang libclang-rt-14-dev                     # libFuzzer: the scenario-parser fuzz run of ./setup.sh test
   parallel                                     # GNU parallel: the sharded-sweep test
+  chromium                                     # report.html opened headless (tests/report_html_test.sh)
+  python3-pil                                  # the screenshot's pixels (tests/report_html_test.sh)
+)
+cluster_packages=(
   slurm-wlm munge                              # ./setup.sh test-cluster: a one-node Slurm cluster
 )
 
 jobs=$(nproc 2>/dev/null || echo 2)
 
-install_missing() {
+install_missing() {  # install_missing PACKAGE...
   local missing=()
-  for p in "${packages[@]}"; do
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -eq 0 ]; then
-    echo "setup: all ${#packages[@]} packages present"
+    echo "setup: all $# packages present"
     return
   fi
   echo "setup: installing ${missing[*]}"
@@ -106,20 +115,20 @@ build() {  # build PRESET
 mode=${1:-run}
 case "$mode" in
   deps)
-    install_missing
+    install_missing "${packages[@]}"
     ;;
   build)
-    install_missing
+    install_missing "${packages[@]}"
     build release
     ;;
   run)
-    install_missing
+    install_missing "${packages[@]}"
     build release
     echo "setup: build/release/tools/hopslope compare --out out/compare"
     build/release/tools/hopslope compare --out out/compare
     ;;
   test)
-    install_missing
+    install_missing "${packages[@]}" "${test_packages[@]}" "${cluster_packages[@]}"
     build ci                                   # Release, warnings are errors
     ctest --preset ci -j "$jobs"
     build asan                                 # Debug, address + undefined-behaviour sanitizers
@@ -128,7 +137,7 @@ case "$mode" in
     cluster_test_or_skip                       # one-node Slurm: job array + merge (root only)
     ;;
   test-cluster)
-    install_missing
+    install_missing "${packages[@]}" "${cluster_packages[@]}"
     build release
     cluster_test release
     ;;

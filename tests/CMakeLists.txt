@@ -81,6 +81,12 @@ gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)
 
+# report.html of a compare, a run in space and a sweep in headless Chromium with the network
+# off: every run rendered, every plot decoded, the canvases drawn (tests/report_html_test.sh).
+# Skips (exit 77) where chromium is not installed (./setup.sh test installs it).
+add_test(NAME report_html COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_html_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(report_html PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # Engine plugins: the loader's refusals (each one message, exit 2, nothing written) with
 # deliberately broken plugins built here, and the example plugin through every command.
 foreach(_variant broken_abi broken_layout no_entry throwing clash frozen)

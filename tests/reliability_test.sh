@@ -17,6 +17,9 @@ ldd "$bin" 2>/dev/null | grep -q libasan && asan=1
 # Stand-ins for python3: they see the argument vector the plot step gets.
 cat > "$tmp/fakeplot" <<'SH'
 #!/bin/bash
+case "$1" in  # report.html's helper: report_html.py DIR ...
+  */report_html.py) printf '%s\n' "$@" >> "$(dirname "$0")/plot.args"; : > "$2/report.html"; exit 0 ;;
+esac
 out=""; prev=""
 for a in "$@"; do [ "$prev" = "--out" ] && out=$a; prev=$a; done
 printf '%s\n' "$@" > "$(dirname "$0")/plot.args"
@@ -27,6 +30,7 @@ cat > "$tmp/slowplot" <<'SH'
 #!/bin/bash
 echo $$ > "$(dirname "$0")/slow.pid"
 sleep "${SLOW_S:-30}"
+case "$1" in */report_html.py) : > "$2/report.html"; exit 0 ;; esac
 out=""; prev=""
 for a in "$@"; do [ "$prev" = "--out" ] && out=$a; prev=$a; done
 : > "$out/paths.png"; : > "$out/drift.png"
@@ -36,12 +40,12 @@ chmod +x "$tmp/fakeplot" "$tmp/slowplot" "$tmp/killedplot"
 wait_for_file() { for _ in $(seq 200); do [ -e "$1" ] && return 0; sleep 0.05; done; return 1; }
 
 # A complete `run` result with this tilt: run.json, trajectory.csv, the marker, nothing else
-# (plus the two PNGs when plots were made).
+# (plus the two PNGs and report.html when plots were made).
 run_result_is() {  # DIR TILT [pngs]
   $py - "$@" <<'PY'
 import json, os, sys
 d, tilt = sys.argv[1], float(sys.argv[2])
-want = {"run.json", "trajectory.csv", ".hopslope-result"} | ({"paths.png", "drift.png"} if len(sys.argv) > 3 else set())
+want = {"run.json", "trajectory.csv", ".hopslope-result"} | ({"paths.png", "drift.png", "report.html"} if len(sys.argv) > 3 else set())
 names = set(os.listdir(d))
 assert names == want, names
 j = json.load(open(os.path.join(d, "run.json")))
@@ -69,13 +73,22 @@ else
   check "cmake --install works" false
 fi
 HOPSLOPE_PYTHON=/bin/false "$bin" run "${short[@]}" --out "$tmp/plotfail" > /dev/null 2> "$tmp/stderr"
-check "failed plot: exit 1" test $? -eq 1
+# A picture never costs the data: the folder is published with its data and a note, exit 3.
+check "failed plot: exit 3" test $? -eq 3
 check "failed plot: says how it failed" grep -q "exited with status 1" "$tmp/stderr"
-check "failed plot: nothing published" test ! -e "$tmp/plotfail"
+check "failed plot: the data are published" test -s "$tmp/plotfail/run.json" -a -s "$tmp/plotfail/trajectory.csv"
+check "failed plot: PLOTS-FAILED.txt names the plots and report.html" \
+  sh -c "grep -q '^- plots: .*exited with status 1' '$tmp/plotfail/PLOTS-FAILED.txt' && grep -q '^- report.html: ' '$tmp/plotfail/PLOTS-FAILED.txt'"
 HOPSLOPE_PYTHON="$tmp/killedplot" "$bin" run "${short[@]}" --out "$tmp/plotkilled" > /dev/null 2> "$tmp/stderr"
-check "killed plot: exit 1" test $? -eq 1
+check "killed plot: exit 3" test $? -eq 3
 check "killed plot: says it was killed" grep -q "killed by signal 9" "$tmp/stderr"
-check "killed plot: nothing published" test ! -e "$tmp/plotkilled"
+check "killed plot: the data are published, with the note" test -s "$tmp/plotkilled/run.json" -a -s "$tmp/plotkilled/PLOTS-FAILED.txt"
+printf '#!/bin/bash\necho "Traceback: matplotlib is broken" >&2\nexit 1\n' > "$tmp/brokenplot"
+chmod +x "$tmp/brokenplot"
+HOPSLOPE_PYTHON="$tmp/brokenplot" "$bin" run "${short[@]}" --out "$tmp/plotbroken" > /dev/null 2> "$tmp/stderr"
+check "broken plot: exit 3" test $? -eq 3
+check "broken plot: what it printed reaches stderr" grep -q "matplotlib is broken" "$tmp/stderr"
+check "broken plot: and the note" grep -q "    Traceback: matplotlib is broken" "$tmp/plotbroken/PLOTS-FAILED.txt"
 
 # ---- SIGKILL at each step of publishing: the old result or the new one, whole; at most
 # one temporary folder, removed by the next run. ----

@@ -175,7 +175,10 @@ void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario 
   app->add_flag("--json", c.json, "print machine-readable JSON on stdout instead of the table");
   add_plugin_option(app, c);
   app->add_option("--out", c.out, "directory for JSON, CSV, Markdown and PNG output (created if missing)");
-  app->add_flag("!--no-plots", c.plots, "with --out: do not run the plotting script");
+  app->add_flag("!--no-plots", c.plots, "with --out: do not run the plotting script (no plots, no report.html)");
+  app->add_option("--plot-format", c.plot_format, "with --out: the plots' file format (report.html inlines png and svg)")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}))
+      ->capture_default_str();
   if (with_jobs)
     app->add_option("--jobs", c.jobs, "parallel runs (default: all cores); results do not depend on it")
         ->check(CLI::NonNegativeNumber);
@@ -286,6 +289,17 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
                    "Exit status: 0 every check passed, 1 a check failed, 2 bad input (an unknown engine, a plugin "
                    "that cannot be loaded).");
 
+  cli::PlotArgs plot_args;
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot", "draw the plots and report.html of a result folder (run, compare, paper or sweep) again from its data; "
+              "the folder is published again whole, its data unchanged");
+  plot_cmd->add_option("dir", plot_args.dir, "a hopslope result folder")->required();
+  plot_cmd->add_option("--plot-format", plot_args.plot_format, "the plots' file format")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}))
+      ->capture_default_str();
+  plot_cmd->footer("Exit status: 0 drawn, 2 not a hopslope result folder, 3 a plot failed (the folder is published with "
+                   "its data and PLOTS-FAILED.txt).");
+
   CLI::App* params_cmd = app.add_subcommand(
       "params", "list every scenario parameter with its unit and slope30 value, then every engine's settings "
                 "(<engine>.<key>) with default, bounds, unit and meaning");
@@ -334,6 +348,10 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
     if (*compare_cmd) return cli::cmd_compare(compare);
     if (*bench_cmd) return cli::cmd_bench(bench);
     if (*params_cmd) return cli::cmd_params(params_args);
+    if (*plot_cmd) {
+      plot_args.stop = stop;
+      return cli::cmd_plot(plot_args);
+    }
     if (*conf_cmd) return cli::cmd_conformance(conf);
     if (*engines_cmd) return cli::cmd_engines(engines_args);
     if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc)) return rc;

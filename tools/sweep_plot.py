@@ -2,8 +2,10 @@
 """The maps of one hopslope sweep (hopslope sweep plot / merge / sweep --out).
 
 Run by hopslope from an argument vector (never a shell) on Debian's /usr/bin/python3:
-    sweep_plot.py FOLDER [--x KEY] [--y KEY]
-FOLDER holds sweep.json and results.jsonl; the script writes into it:
+    sweep_plot.py FOLDER [--x KEY] [--y KEY] [--label KEY=TEXT]... [--format png|svg|pdf]
+FOLDER holds sweep.json and results.jsonl; the script writes into it (at 150 dpi; --format
+picks svg or pdf instead of png; --label gives an axis its human label, which hopslope
+takes from its parameter table, e.g. "slope angle φ (deg)"):
     drift_maps.png           |drift| per engine (rows) x control mode (columns) over x, y; log colour;
                              'x' marks cells where the robot fell, 'D' cells that diverged or failed
     hold_fall_boundary.png   per mode, every engine's hold/fall boundary on one plot
@@ -32,6 +34,21 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
 
+DPI = 150
+FMT = "png"
+LABELS = {"engine": "engine", "control": "control mode", "seed": "seed"}
+
+
+def label(key):
+    """An axis key's human label: from --label, else the key itself."""
+    return LABELS.get(key, key) if key else ""
+
+
+def save(fig, folder, name):
+    fig.savefig(os.path.join(folder, f"{name}.{FMT}"), dpi=DPI)
+    plt.close(fig)
+
+
 def num(text):
     try:
         return float(text)
@@ -44,7 +61,14 @@ def main():
     ap.add_argument("folder")
     ap.add_argument("--x")
     ap.add_argument("--y")
+    ap.add_argument("--label", action="append", default=[], help="KEY=TEXT: the axis label of KEY")
+    ap.add_argument("--format", choices=["png", "svg", "pdf"], default="png")
     a = ap.parse_args()
+    global FMT
+    FMT = a.format
+    for kv in a.label:
+        k, _, text = kv.partition("=")
+        LABELS[k] = text
     with open(os.path.join(a.folder, "sweep.json")) as f:
         man = json.load(f)
     axes = man["axes"]
@@ -120,8 +144,8 @@ def main():
             ax.set_xscale("log")
         if logy:
             ax.set_yscale("log")
-        ax.set_xlabel(x)
-        ax.set_ylabel(y or "")
+        ax.set_xlabel(label(x))
+        ax.set_ylabel(label(y))
         if not y:
             ax.set_yticks([])  # a map over x alone: the height carries nothing
 
@@ -132,7 +156,7 @@ def main():
         return edges(v)
 
     ex, ey = cell_edges(xs, logx), cell_edges(ys, bool(logy))
-    fig, axs = plt.subplots(len(engines), len(modes), figsize=(2.6 * len(modes) + 1.2, 2.1 * len(engines) + 0.6),
+    fig, axs = plt.subplots(len(engines), len(modes), figsize=(3.2 * len(modes) + 1.4, 2.6 * len(engines) + 0.8),
                             squeeze=False, sharex=True, sharey=True, layout="constrained")
     mesh = None
     for i, e in enumerate(engines):
@@ -147,16 +171,16 @@ def main():
             setup(ax)
             if i == 0:
                 ax.set_title(f"control {m}", fontsize=9)
+            ax.text(0.02, 0.96, e, transform=ax.transAxes, fontsize=7, va="top", color="white")
             if j == 0:
-                ax.set_ylabel(f"{e}\n{y or ''}", fontsize=8)
+                ax.set_ylabel(f"{e}\n{label(y)}", fontsize=8)
             if i != len(engines) - 1:
                 ax.set_xlabel("")
             if j != 0:
                 ax.set_ylabel("")
     fig.colorbar(mesh, ax=axs, label="|drift| (m), held or up to the fall", shrink=0.8)
     fig.suptitle(f"{man['name']}: |drift|  (x fell, D diverged/failed)", fontsize=10)
-    fig.savefig(os.path.join(a.folder, "drift_maps.png"), dpi=80)
-    plt.close(fig)
+    save(fig, a.folder, "drift_maps")
 
     # Hold/fall boundary: per mode, a contour of the held fraction at 1/2 for every engine.
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -187,8 +211,7 @@ def main():
         if j == 0:
             ax.legend(fontsize=7, loc="best")
     fig.suptitle("hold/fall boundary per engine (circles: held cells; lines: held/fell boundary)", fontsize=9)
-    fig.savefig(os.path.join(a.folder, "hold_fall_boundary.png"), dpi=80)
-    plt.close(fig)
+    save(fig, a.folder, "hold_fall_boundary")
 
     # Engine disagreement: log10 of the spread of |drift| across engines per cell.
     fig, axs = plt.subplots(1, len(modes), figsize=(3.2 * len(modes) + 1, 3.2), squeeze=False, sharey=True,
@@ -219,8 +242,7 @@ def main():
         ax.set_title(f"control {m}", fontsize=9)
     fig.colorbar(mesh, ax=axs, label="log10(max |drift| / min |drift|) across engines")
     fig.suptitle("engine disagreement (+: engines differ in hold/fall/diverged)", fontsize=9)
-    fig.savefig(os.path.join(a.folder, "engine_disagreement.png"), dpi=80)
-    plt.close(fig)
+    save(fig, a.folder, "engine_disagreement")
     return 0
 
 
@@ -319,7 +341,7 @@ def monte_carlo(folder, rows, levels):
         axs[1][j].set_title(f"control {m}: |drift| of the runs that held", fontsize=9)
         axs[1][j].set_yscale("log")
         for ax in (axs[0][j], axs[1][j]):
-            ax.set_xlabel(x)
+            ax.set_xlabel(label(x))
             xv = sorted({num(rec[x]) for rec in out})
             if len(xv) > 2 and xv[0] > 0 and xv[-1] / xv[0] > 50:
                 ax.set_xscale("log")
@@ -328,8 +350,7 @@ def monte_carlo(folder, rows, levels):
                 ax.set_xlim(-0.2 * xv[1], xv[-1] * 1.5)
             ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(folder, "monte_carlo.png"), dpi=80)
-    plt.close(fig)
+    save(fig, folder, "monte_carlo")
 
 
 if __name__ == "__main__":

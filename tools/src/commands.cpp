@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -16,6 +19,7 @@
 #include "hopslope/report.hpp"
 #include "hopslope/run_plan.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "hopslope/sweep_run.hpp"
 
 namespace hopslope::cli {
 
@@ -76,13 +80,32 @@ void throw_if_interrupted(const RunPlan& plan, const CommonArgs& c) {
     if (r.status == RunStatus::interrupted) throw Interrupted(c.stop != nullptr ? c.stop->load() : 0);
 }
 
-// tools/plot.py KIND --out STAGING --slope-deg PHI CSV...
+// tools/report_html.py STAGING: report.html from what the folder holds (after the plots,
+// which it inlines). Nothing with --no-plots.
+void draw_report_html(ResultFolder& out, const CommonArgs& c, const Scenario& sc) {
+  if (!c.plots) return;
+  out.draw("report_html.py",
+           {out.staging_path(), "--slope-deg", format_double(sc.ground.slope_deg), "--heading-deg",
+            format_double(sc.ground.slope_heading_deg)},
+           "report.html");
+}
+
+// tools/plot.py KIND --out STAGING --slope-deg PHI CSV..., then report.html.
 void plot_trajectories(ResultFolder& out, const CommonArgs& c, const char* kind, const Scenario& sc,
                        const std::vector<std::string>& csv_files) {
   std::vector<std::string> args{kind,         "--out",          out.staging_path(), "--slope-deg", format_double(sc.ground.slope_deg),
-                                "--heading-deg", format_double(sc.ground.slope_heading_deg)};
+                                "--heading-deg", format_double(sc.ground.slope_heading_deg), "--format", c.plot_format};
   for (const std::string& f : csv_files) args.push_back(out.staging_path() + "/" + f);
-  run_plot_script(c, "plot.py", args);
+  if (!c.plots) return;
+  out.draw("plot.py", args, "plots");
+  draw_report_html(out, c, sc);
+}
+
+// ",paths.png,drift.png[,top.png],report.html" for the "wrote" line, "" with --no-plots.
+std::string plot_files(const CommonArgs& c, const Scenario& sc) {
+  if (!c.plots) return "";
+  const std::string ext = "." + c.plot_format;
+  return ",paths" + ext + ",drift" + ext + (runs_in_3d(sc) ? ",top" + ext : std::string()) + ",report.html";
 }
 
 int jobs_of(const CommonArgs& c) { return c.jobs > 0 ? c.jobs : default_jobs(); }
@@ -137,8 +160,9 @@ int cmd_run(const RunArgs& a) {
     plot_trajectories(*out, a.common, "run", sc, {"trajectory.csv"});
     out->publish();
   }
-  // A run that did not end healthy is reported (with its status) and exits 1.
-  const int rc = ok ? 0 : 1;
+  // A run that did not end healthy is reported (with its status) and exits 1; else a
+  // published result whose plots failed exits 3.
+  const int rc = !ok ? 1 : out && out->plots_failed() ? kExitPlotsFailed : 0;
   if (!ok) {
     std::cerr << "hopslope: the run ended " << to_string(r.status) << " at t = " << format_double(r.status_time_s)
               << " s (sample " << r.status_sample << "): " << r.status_reason << "\n";
@@ -148,7 +172,7 @@ int cmd_run(const RunArgs& a) {
     return rc;
   }
   std::cout << run_text(r, out ? a.common.out + "/{run.json,trajectory.csv" +
-                                     (a.common.plots ? std::string(",paths.png,drift.png") + (runs_in_3d(sc) ? ",top.png" : "") : std::string()) + "}"
+                                     plot_files(a.common, sc) + "}"
                                : std::string());
   return rc;
 }
@@ -197,7 +221,7 @@ int cmd_paper(const PaperArgs& a) {
   }
   if (a.common.json) std::cout << dump(j);
   else std::cout << text;
-  return 0;
+  return out && out->plots_failed() ? kExitPlotsFailed : 0;
 }
 
 int cmd_compare(const CompareArgs& a) {
@@ -287,10 +311,76 @@ int cmd_compare(const CompareArgs& a) {
     std::cout << text;
     if (out)
       std::cout << "\n  wrote " << a.common.out << "/{runs.json,summary.csv,report.md,traj_*.csv"
-                << (a.common.plots ? std::string(",paths.png,drift.png") + (runs_in_3d(sc) ? ",top.png" : "") : std::string())
+                << plot_files(a.common, sc)
                 << "}\n";
   }
-  return 0;
+  return out && out->plots_failed() ? kExitPlotsFailed : 0;
+}
+
+int cmd_plot(const PlotArgs& a) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(a.dir, ec)) throw ParamError("DIR", "'" + a.dir + "' is not a folder");
+  const auto has = [&](const char* f) { return fs::is_regular_file(fs::path(a.dir) / f, ec); };
+  if (has("sweep.json") || (!has("run.json") && !has("runs.json") && !has("paper.json") &&
+                            fs::is_regular_file(fs::path(a.dir) / "results" / "sweep.json", ec))) {
+    sweep::PlotArgs s;
+    s.dir = a.dir;
+    s.stop = a.stop;
+    return sweep::cmd_sweep_plot(s);
+  }
+  const char* kind = has("run.json") ? "run" : has("runs.json") || has("paper.json") ? "compare" : nullptr;
+  if (kind == nullptr)
+    throw ParamError("DIR", "'" + a.dir + "' holds no run.json, runs.json, paper.json or sweep.json (not a hopslope result)");
+  ResultFolder out(a.dir, a.stop);  // the lock, before the folder is read
+  // The data: every regular file but the pictures, report.html and the note of a failed plot.
+  const auto is_picture = [](const std::string& n) {
+    for (const char* ext : {".png", ".svg", ".pdf"})
+      if (n.size() > std::strlen(ext) && n.compare(n.size() - std::strlen(ext), std::strlen(ext), ext) == 0) return true;
+    return n == "report.html" || n == "PLOTS-FAILED.txt";
+  };
+  std::vector<std::pair<std::string, std::string>> files;
+  std::vector<std::string> csvs;
+  for (const fs::directory_entry& e : fs::directory_iterator(a.dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.empty() || n[0] == '.' || !e.is_regular_file(ec) || e.is_symlink(ec) || is_picture(n)) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in.good() && !in.eof()) throw OutputError("plot: cannot read '" + e.path().string() + "'");
+    files.emplace_back(n, text.str());
+  }
+  if (ec) throw ParamError("DIR", "cannot list '" + a.dir + "': " + ec.message());
+  std::sort(files.begin(), files.end());
+  for (const auto& [n, text] : files)
+    if (n == "trajectory.csv" || (n.rfind("traj_", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, ".csv") == 0))
+      csvs.push_back(n);
+  if (csvs.empty()) throw ParamError("DIR", "'" + a.dir + "' holds no trajectory CSV to plot");
+  // The slope and heading the runs had (every run of a folder shares them).
+  Scenario sc = load_scenario("slope30");
+  for (const char* f : {"run.json", "runs.json"}) {
+    for (const auto& [n, text] : files) {
+      if (n != f) continue;
+      try {
+        json j = json::parse(text);
+        if (j.is_array() && !j.empty()) j = j.front();
+        if (j.contains("params")) {
+          sc.ground.slope_deg = j["params"].value("slope_deg", sc.ground.slope_deg);
+          sc.ground.slope_heading_deg = j["params"].value("slope_heading_deg", sc.ground.slope_heading_deg);
+        }
+      } catch (const json::exception& e) {
+        throw ParamError(a.dir + "/" + n, std::string("damaged: ") + e.what());
+      }
+    }
+  }
+  for (const auto& [n, text] : files) out.write(n, text);
+  CommonArgs c;
+  c.stop = a.stop;
+  c.plot_format = a.plot_format;
+  plot_trajectories(out, c, kind, sc, csvs);
+  out.publish();
+  std::cout << "plots: " << a.dir << "/\n";
+  return out.plots_failed() ? kExitPlotsFailed : 0;
 }
 
 int cmd_params(const CommonArgs& c) {

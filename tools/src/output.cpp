@@ -35,7 +35,8 @@ std::string errno_text(int err) { return std::strerror(err); }
 bool is_hopslope_file(const std::string& n) {
   static const char* const names[] = {"run.json",   "trajectory.csv", "paths.png",  "drift.png",      "runs.json",
                                       "summary.csv", "report.md",     "paper.json", "paper.txt",      "throughput.csv",
-                                      "machine.csv", "bench.txt",     "accuracy.csv", "accuracy.png", "top.png", kMarker};
+                                      "machine.csv", "bench.txt",     "accuracy.csv", "accuracy.png", "top.png", "report.html",
+                                      "landing.png", "PLOTS-FAILED.txt", kMarker};
   for (const char* k : names)
     if (n == k) return true;
   const auto ends_with = [&](const char* s) {
@@ -264,6 +265,12 @@ void ResultFolder::write(const std::string& name, std::string_view contents) {
 
 void ResultFolder::publish() {
   throw_if_stopped(stop_);
+  if (!plot_failures_.empty()) {
+    std::string note = "The data of this folder are whole; these pictures failed:\n\n";
+    for (const std::string& f : plot_failures_) note += f + "\n";
+    note += "Draw them again with `hopslope plot DIR` (or `hopslope sweep plot DIR`).\n";
+    write("PLOTS-FAILED.txt", note);
+  }
   write(kMarker, "This folder is one hopslope result, published whole; the next hopslope --out into it replaces it "
                  "whole.\n");
   if (::fsync(staging_fd_) != 0) throw OutputError("--out: cannot sync '" + staging_path_ + "': " + errno_text(errno));
@@ -319,8 +326,32 @@ std::string helper_script(const std::string& script) {
   return path.string();
 }
 
-void run_helper(const std::vector<std::string>& argv, const std::atomic<int>* stop, const std::string& what) {
+void run_helper(const std::vector<std::string>& argv, const std::atomic<int>* stop, const std::string& what,
+                std::string* output) {
   throw_if_stopped(stop);
+  // With `output`: the helper writes into an unnamed file, copied to our stderr after it.
+  int log_fd = -1;
+  if (output != nullptr) log_fd = ::open("/tmp", O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+  struct LogFile {
+    int fd;
+    ~LogFile() {
+      if (fd >= 0) ::close(fd);
+    }
+  } log{log_fd};
+  const auto collect = [&] {
+    if (log.fd < 0) return;
+    std::string text;
+    char buf[4096];
+    off_t at = 0;
+    for (;;) {
+      const ssize_t n = ::pread(log.fd, buf, sizeof buf, at);
+      if (n <= 0) break;
+      text.append(buf, static_cast<std::size_t>(n));
+      at += n;
+    }
+    if (!text.empty()) [[maybe_unused]] const int e = write_all(STDERR_FILENO, text);
+    *output = text.size() > 4096 ? text.substr(text.size() - 4096) : text;
+  };
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -330,7 +361,12 @@ void run_helper(const std::vector<std::string>& argv, const std::atomic<int>* st
   posix_spawn_file_actions_init(&actions);
   posix_spawnattr_init(&attr);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);  // nothing reaches our stdout
+  if (log.fd >= 0) {
+    posix_spawn_file_actions_adddup2(&actions, log.fd, STDOUT_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, log.fd, STDERR_FILENO);
+  } else {
+    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);  // nothing reaches our stdout
+  }
   sigset_t none, defaults;
   sigemptyset(&none);
   sigemptyset(&defaults);
@@ -359,15 +395,40 @@ void run_helper(const std::vector<std::string>& argv, const std::atomic<int>* st
         ::kill(pid, SIGKILL);
         ::waitpid(pid, &status, 0);
       }
+      collect();
       throw Interrupted(sig);
     }
     sleep_ms(10);
   }
+  collect();
   if (WIFSIGNALED(status))
-    throw OutputError(what + ": '" + argv[0] + "' was killed by " + signal_name(WTERMSIG(status)) + "; nothing written");
+    throw OutputError(what + ": '" + argv[0] + "' was killed by " + signal_name(WTERMSIG(status)));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw OutputError(what + ": '" + argv[0] + "' exited with status " + std::to_string(WEXITSTATUS(status)) +
-                      "; nothing written (is python3-matplotlib installed? ./setup.sh installs it; or use --no-plots)");
+                      " (is python3-matplotlib installed? ./setup.sh installs it; or use --no-plots)");
+  }
+}
+
+void ResultFolder::draw(const std::string& script, const std::vector<std::string>& args, const std::string& what) {
+  std::string printed;
+  try {
+    std::vector<std::string> argv{python_interpreter(), helper_script(script)};
+    argv.insert(argv.end(), args.begin(), args.end());
+    run_helper(argv, stop_, what, &printed);
+  } catch (const OutputError& e) {
+    std::string note = "- " + what + ": " + e.what() + "\n";
+    if (!printed.empty()) {
+      note += "  its last output:\n";
+      std::size_t from = 0;
+      while (from < printed.size()) {
+        std::size_t to = printed.find('\n', from);
+        if (to == std::string::npos) to = printed.size();
+        note += "    " + printed.substr(from, to - from) + "\n";
+        from = to + 1;
+      }
+    }
+    std::fprintf(stderr, "hopslope: %s (the data are published; PLOTS-FAILED.txt says so)\n", e.what());
+    plot_failures_.push_back(note);
   }
 }
 

@@ -31,6 +31,7 @@
 #include "hopslope/batch.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/output.hpp"
+#include "hopslope/params.hpp"
 #include "hopslope/report.hpp"
 #include "hopslope/sweep_core_lanes.hpp"
 
@@ -481,8 +482,34 @@ std::string report_md(const Manifest& m, const std::vector<Row>& rows) {
   return o;
 }
 
-// Publishes OUT whole: results, manifest, report and (unless plots is false) the maps.
-void publish_results(const std::string& out_dir, const Manifest& m, const std::vector<Row>& rows, bool plots,
+// An axis key's human label from the parameter table: its doc up to the first ',' or '(',
+// Greek names as letters, and the unit ("slope angle φ (deg)"); "" for a key not in it.
+std::string axis_label(const std::string& key) {
+  for (const ParamInfo& p : param_table()) {
+    if (key != p.key) continue;
+    std::string doc = p.doc;
+    doc = doc.substr(0, std::min(doc.find(','), doc.find('(')));
+    while (!doc.empty() && doc.back() == ' ') doc.pop_back();
+    static const std::pair<const char*, const char*> greek[] = {
+        {"alpha", "α"}, {"gamma", "γ"}, {"phi", "φ"}, {"mu", "μ"}, {"theta", "θ"}, {"omega", "ω"}, {"sigma", "σ"}};
+    for (const auto& [name, letter] : greek) {
+      const std::string n = name;
+      for (std::size_t at = doc.find(n); at != std::string::npos; at = doc.find(n, at + 1)) {
+        const bool word_start = at == 0 || doc[at - 1] == ' ';
+        const std::size_t end = at + n.size();
+        const bool word_end = end == doc.size() || doc[end] == ' ' || (doc[end] >= '0' && doc[end] <= '9') || doc[end] == '_';
+        if (word_start && word_end) doc.replace(at, n.size(), letter);
+      }
+    }
+    const std::string unit = p.unit;
+    return unit.empty() || unit == "1" ? doc : doc + " (" + unit + ")";
+  }
+  return "";
+}
+
+// Publishes OUT whole: results, manifest, report and (unless plots is false) the maps and
+// report.html. True when a picture failed (the data are published all the same).
+bool publish_results(const std::string& out_dir, const Manifest& m, const std::vector<Row>& rows, bool plots,
                      std::string plot_x, std::string plot_y, const std::atomic<int>* stop) {
   ResultFolder out(out_dir, stop);
   out.write("sweep.json", m.text);
@@ -492,12 +519,16 @@ void publish_results(const std::string& out_dir, const Manifest& m, const std::v
   if (plots) {
     if (plot_x.empty()) plot_x = m.plot_x;
     if (plot_y.empty()) plot_y = m.plot_y;
-    std::vector<std::string> argv{python_interpreter(), helper_script("sweep_plot.py"), out.staging_path()};
-    if (!plot_x.empty()) argv.insert(argv.end(), {"--x", plot_x});
-    if (!plot_y.empty()) argv.insert(argv.end(), {"--y", plot_y});
-    run_helper(argv, stop, "sweep maps");
+    std::vector<std::string> args{out.staging_path()};
+    if (!plot_x.empty()) args.insert(args.end(), {"--x", plot_x});
+    if (!plot_y.empty()) args.insert(args.end(), {"--y", plot_y});
+    for (const std::string& k : m.axes)
+      if (const std::string l = axis_label(k); !l.empty()) args.insert(args.end(), {"--label", k + "=" + l});
+    out.draw("sweep_plot.py", args, "sweep maps");
+    out.draw("report_html.py", {out.staging_path()}, "report.html");
   }
   out.publish();
+  return out.plots_failed();
 }
 
 void check_plot_axes(const Manifest& m, const std::string& x, const std::string& y) {
@@ -793,8 +824,9 @@ int cmd_sweep(SweepArgs a) {
   const std::vector<Row> rows = rows_of(man, all);
   long long missing = 0;
   for (const Row& r : rows) missing += r.result.is_null() ? 1 : 0;
+  bool plots_failed = false;
   if (!a.out.empty() && a.shard_n == 1 && missing == 0)
-    publish_results(a.out + "/results", man, rows, a.plots, a.plot_x, a.plot_y, a.stop);
+    plots_failed = publish_results(a.out + "/results", man, rows, a.plots, a.plot_x, a.plot_y, a.stop);
   if (a.json) {
     json j = {{"name", plan.name}, {"plan_id", plan.plan_id}, {"cases", plan.cases.size()},
               {"shard", std::to_string(a.shard_k) + "/" + std::to_string(a.shard_n)},
@@ -823,7 +855,7 @@ int cmd_sweep(SweepArgs a) {
                      "--out OUT\n";
     }
   }
-  return 0;
+  return plots_failed ? kExitPlotsFailed : 0;
 }
 
 int cmd_sweep_merge(const MergeArgs& a) {
@@ -867,9 +899,9 @@ int cmd_sweep_merge(const MergeArgs& a) {
       return 1;
     }
   }
-  publish_results(a.out, man, rows, a.plots, a.plot_x, a.plot_y, a.stop);
+  const bool plots_failed = publish_results(a.out, man, rows, a.plots, a.plot_x, a.plot_y, a.stop);
   std::cout << summary_table(man, rows) << "results: " << a.out << "/\n";
-  return 0;
+  return plots_failed ? kExitPlotsFailed : 0;
 }
 
 int cmd_sweep_plot(const PlotArgs& a) {
@@ -895,9 +927,9 @@ int cmd_sweep_plot(const PlotArgs& a) {
     }
     pos = nl + 1;
   }
-  publish_results(dir, man, rows_of(man, rs), true, a.plot_x, a.plot_y, a.stop);
+  const bool plots_failed = publish_results(dir, man, rows_of(man, rs), true, a.plot_x, a.plot_y, a.stop);
   std::cout << "maps: " << dir << "/\n";
-  return 0;
+  return plots_failed ? kExitPlotsFailed : 0;
 }
 
 }  // namespace hopslope::sweep

@@ -17,6 +17,7 @@ struct CommonArgs {
   bool json = false;
   std::string out;                // output directory, empty = none
   bool plots = true;              // with --out, also write PNG plots
+  std::string plot_format = "png";  // --plot-format png | svg | pdf
   int jobs = 0;                   // 0 = all cores
   bool yes = false;               // --yes: run more than kMaxSamplesUnconfirmed samples
   const std::atomic<int>* stop = nullptr;  // set by SIGINT/SIGTERM (the signal number)
@@ -60,6 +61,17 @@ struct BenchArgs {
   int repeat = 1;                    // best of N timings
 };
 int cmd_bench(const BenchArgs& a);
+
+// hopslope plot DIR: the plots and report.html of a result folder (run, compare, paper or
+// sweep) drawn again from its data; the folder is published again whole (its data files
+// unchanged, byte for byte). Exit 0, 3 when a plot failed (PLOTS-FAILED.txt), 2 for a
+// folder that is not a hopslope result.
+struct PlotArgs {
+  std::string dir;
+  std::string plot_format = "png";
+  const std::atomic<int>* stop = nullptr;
+};
+int cmd_plot(const PlotArgs& a);
 
 // Runs a plot script of share/hopslope with `args` (no shell), unless --no-plots.
 void run_plot_script(const CommonArgs& c, const std::string& script, const std::vector<std::string>& args);

@@ -64,6 +64,16 @@ class ResultFolder {
   // or Interrupted (before the exchange only).
   void publish();
 
+  // The plot step: runs python_interpreter() with helper_script(script) and `args`
+  // (run_helper), a helper that draws into the temporary folder. A
+  // picture never costs the data: a helper that cannot start, exits non-zero or is killed
+  // by a signal (or a script that is missing) is reported on stderr and noted in PLOTS-FAILED.txt (which helper, its
+  // exit, the last lines it printed), the folder is still published with its data, and
+  // plots_failed() is true (the command then exits with status 3). Interrupted (SIGINT,
+  // SIGTERM) still stops the command and publishes nothing.
+  void draw(const std::string& script, const std::vector<std::string>& args, const std::string& what);
+  bool plots_failed() const { return !plot_failures_.empty(); }
+
  private:
   void test_hook(const char* point) const;
   void release();  // what the destructor does; also when the constructor fails
@@ -80,13 +90,20 @@ class ResultFolder {
   int staging_fd_ = -1;
   bool published_ = false;
   std::vector<std::string> created_parents_;  // deepest last
+  std::vector<std::string> plot_failures_;    // one note per failed draw()
 };
+
+// The exit status of a command whose result was published whole but a plot (or
+// report.html) failed: PLOTS-FAILED.txt in the folder says which and why.
+inline constexpr int kExitPlotsFailed = 3;
 
 // Runs a helper (python3 with a plot script) from an argument vector: no shell, stdin from
 // /dev/null, its stdout and stderr to our stderr (never our stdout), SIGINT/SIGTERM back to
 // their defaults. Polls `stop`; on a signal it terminates the helper and throws
 // Interrupted. Throws OutputError if the helper cannot start, exits non-zero or is killed.
-void run_helper(const std::vector<std::string>& argv, const std::atomic<int>* stop, const std::string& what);
+// With `output`, the helper's stdout and stderr are also kept (the last 4 KiB) in *output.
+void run_helper(const std::vector<std::string>& argv, const std::atomic<int>* stop, const std::string& what,
+                std::string* output = nullptr);
 
 // The plot scripts, found relative to this binary: <bindir>/../share/hopslope/<script>
 // (the build tree copies them there; `cmake --install` installs them there). Throws
