@@ -379,8 +379,10 @@ window.addEventListener('load', function () {
     g.fillStyle = r.frames.st[i] ? '#111' : '#888'; g.beginPath(); g.arc(pf[0], pf[1], 4, 0, 7); g.fill();
     // Fall or divergence: marked from its time on.
     var bad = null;
-    if (r.status !== 'ok' && r.status_t !== null && t >= r.status_t) bad = r.status + ' at ' + r.status_t.toFixed(3) + ' s';
-    else if (r.fell && r.fall_t !== null && t >= r.fall_t) bad = 'FELL at ' + r.fall_t.toFixed(3) + ' s';
+    // (at the last frame too: a run stops on the sample it fell, after the last recorded one)
+    var tl = r.frames.t[r.frames.t.length - 1];
+    if (r.status !== 'ok' && r.status_t !== null && t >= Math.min(r.status_t, tl)) bad = r.status + ' at ' + r.status_t.toFixed(3) + ' s';
+    else if (r.fell && r.fall_t !== null && t >= Math.min(r.fall_t, tl)) bad = 'FELL at ' + r.fall_t.toFixed(3) + ' s';
     if (bad) { g.strokeStyle = '#d00'; g.lineWidth = 4; g.strokeRect(2, 2, W - 4, H - 4); g.fillStyle = '#d00'; g.font = 'bold 16px sans-serif'; g.fillText(bad, 10, 44); }
     // Scale bar and readout.
     var bar = niceBar(span / 4);
@@ -441,7 +443,7 @@ h1{font-size:1.4em} h2{font-size:1.15em;margin-top:1.6em;border-bottom:1px solid
 #players{display:grid;grid-template-columns:repeat(auto-fill,minmax(424px,1fr));gap:8px}
 figure{margin:0} figcaption{font-size:12px} canvas.player{border:1px solid #ccc;cursor:grab}
 .sw{display:inline-block;width:10px;height:10px;margin-right:4px}
-.bad{color:#c00} table{border-collapse:collapse;font-size:12px} td,th{border:1px solid #ddd;padding:2px 5px;text-align:right}
+.bad{color:#c00} table{border-collapse:collapse;font-size:12px} td,th{border:1px solid #ddd;padding:2px 5px;text-align:left;vertical-align:top}
 .tablewrap{overflow-x:auto;max-height:36em} img{max-width:100%;border:1px solid #eee;margin:4px 0}
 pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:12px}
 """
@@ -487,6 +489,16 @@ def build(d, slope_deg, heading_deg, frames):
     data = {"slope_deg": slope_deg, "heading_deg": heading_deg, "runs": runs}
     parts.append('<script type="application/json" id="hop-data">%s</script>' % json.dumps(data, separators=(",", ":")).replace("</", "<\\/"))
     # Tables.
+    if kind == "run" and isinstance(meta, dict):
+        scalars = {k: v for k, v in meta.items() if not isinstance(v, (dict, list))}
+        parts.append("<h2>run.json</h2>" + table_html([{"key": k, "value": v} for k, v in scalars.items()]))
+        if isinstance(meta.get("params"), dict):
+            parts.append("<h3>parameters</h3>" + table_html([{"key": k, "value": v} for k, v in meta["params"].items()]))
+        es = meta.get("engine_settings")
+        if isinstance(es, dict) and es:
+            parts.append("<h3>engine settings</h3>" + table_html(
+                [{"key": k, "value": v.get("value", "") if isinstance(v, dict) else v,
+                  "meaning": v.get("note", "") if isinstance(v, dict) else ""} for k, v in es.items()]))
     srows = summary_rows(d)
     if srows:
         parts.append("<h2>summary.csv</h2>" + table_html(srows))
