@@ -36,6 +36,7 @@ test_packages=(
   parallel                                     # GNU parallel: the sharded-sweep test
   chromium                                     # report.html opened headless (tests/report_html_test.sh)
   python3-pil                                  # the screenshot's pixels (tests/report_html_test.sh)
+  python3-jsonschema                           # every output kind against docs/schema/ (tests/schema_test.sh)
 )
 cluster_packages=(
   slurm-wlm munge                              # ./setup.sh test-cluster: a one-node Slurm cluster

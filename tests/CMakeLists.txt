@@ -87,6 +87,11 @@ set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)
 add_test(NAME report_html COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_html_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(report_html PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+# Every output kind against its JSON Schema in docs/schema/; a removed required key fails.
+add_test(NAME output_schemas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.sh $<TARGET_FILE:hopslope>
+  ${PROJECT_SOURCE_DIR}/docs/schema)
+set_tests_properties(output_schemas PROPERTIES TIMEOUT 300)
+
 # Engine plugins: the loader's refusals (each one message, exit 2, nothing written) with
 # deliberately broken plugins built here, and the example plugin through every command.
 foreach(_variant broken_abi broken_layout no_entry throwing clash frozen)

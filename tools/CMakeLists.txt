@@ -19,7 +19,20 @@ find_package(Threads REQUIRED)
 target_link_libraries(hopslope_tools PUBLIC hopslope_engine_api hopslope_bench_cases hopslope_conformance hopslope_scenarios nlohmann_json::nlohmann_json
   Threads::Threads PRIVATE hopslope_warnings)
 target_link_libraries(hopslope_tools PUBLIC hopslope_core)
-target_compile_definitions(hopslope_tools PRIVATE HOPSLOPE_VERSION="${PROJECT_VERSION}")
+# The commit the build comes from, for the provenance of every file written (taken when
+# CMake configures: "unknown" outside a git checkout; "+dirty" with uncommitted changes).
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD OUTPUT_VARIABLE HOPSLOPE_COMMIT
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _git_rc)
+if(NOT _git_rc EQUAL 0 OR HOPSLOPE_COMMIT STREQUAL "")
+  set(HOPSLOPE_COMMIT unknown)
+else()
+  execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} status --porcelain --untracked-files=no
+                  OUTPUT_VARIABLE _git_dirty OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT _git_dirty STREQUAL "")
+    string(APPEND HOPSLOPE_COMMIT "+dirty")
+  endif()
+endif()
+target_compile_definitions(hopslope_tools PRIVATE HOPSLOPE_VERSION="${PROJECT_VERSION}" HOPSLOPE_COMMIT="${HOPSLOPE_COMMIT}")
 
 add_executable(hopslope hopslope_main.cpp src/sweep_cli.cpp)
 target_link_libraries(hopslope PRIVATE hopslope_tools CLI11::CLI11 hopslope_warnings)

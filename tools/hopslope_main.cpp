@@ -318,7 +318,10 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  for (cli::CommonArgs* c : {&run.common, &paper.common, &compare.common, &bench.common, &conf.common}) c->stop = stop;
+  for (cli::CommonArgs* c : {&run.common, &paper.common, &compare.common, &bench.common, &conf.common}) {
+    c->stop = stop;
+    c->argv.assign(argv, argv + argc);  // the command line, for the provenance of what it writes
+  }
   // The engines of this command: the built-in ones and the plugins it names, owned here
   // and passed down (CommonArgs::engines); plugin libraries stay loaded until exit.
   hopslope::EngineSet engines = hopslope::EngineSet::builtin();

@@ -445,7 +445,7 @@ figure{margin:0} figcaption{font-size:12px} canvas.player{border:1px solid #ccc;
 .sw{display:inline-block;width:10px;height:10px;margin-right:4px}
 .bad{color:#c00} table{border-collapse:collapse;font-size:12px} td,th{border:1px solid #ddd;padding:2px 5px;text-align:left;vertical-align:top}
 .tablewrap{overflow-x:auto;max-height:36em} img{max-width:100%;border:1px solid #eee;margin:4px 0}
-pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:12px}
+.prov{font-size:12px;color:#555} pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:12px}
 """
 
 
@@ -469,6 +469,19 @@ def build(d, slope_deg, heading_deg, frames):
              "<title>%s</title><style>%s</style></head><body>" % (esc(title), CSS),
              "<h1>%s</h1>" % esc(title),
              "<p>%s · %s. Every file named here is in the folder beside this page.</p>" % (esc(kind), esc(folder_name(d)))]
+    prov = None
+    if isinstance(meta, dict):
+        prov = meta.get("provenance")
+        if kind == "sweep":
+            prov = {"schema": meta.get("format"), "hopslope_version": meta.get("version"), "plan_id": meta.get("plan_id")}
+    elif isinstance(meta, list) and meta and isinstance(meta[0], dict):
+        prov = meta[0].get("provenance")
+    if isinstance(prov, dict):
+        cmd = prov.get("command")
+        if isinstance(cmd, list):
+            prov = dict(prov, command=" ".join(cmd))
+        parts.append('<p class="prov" id="provenance">' + " · ".join(
+            "%s: <code>%s</code>" % (esc(k), esc(v)) for k, v in prov.items()) + "</p>")
     parts.append('<h2>The hops</h2><p id="render-status">not rendered (is JavaScript on?)</p>')
     if runs:
         parts.append(

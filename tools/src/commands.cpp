@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -131,6 +132,17 @@ void run_plot_script(const CommonArgs& c, const std::string& script, const std::
   run_helper(argv, c.stop, "plots");
 }
 
+nlohmann::json provenance_json(const CommonArgs& c, const std::string& schema) {
+  char date[32] = "unknown";
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  if (gmtime_r(&now, &utc) != nullptr) std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  char host[256] = "";
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  return {{"schema", schema},    {"hopslope_version", HOPSLOPE_VERSION}, {"commit", HOPSLOPE_COMMIT},
+          {"date_utc", date},    {"host", host},                         {"command", c.argv}};
+}
+
 int cmd_run(const RunArgs& a) {
   Scenario sc = load_scenario(a.common.scenario);
   if (!a.control.empty()) set_param(sc, "control", a.control);
@@ -155,7 +167,9 @@ int cmd_run(const RunArgs& a) {
   const bool ok = r.status == RunStatus::ok;
 
   if (out) {
-    out->write("run.json", dump(j));
+    json stamped = j;
+    stamped["provenance"] = provenance_json(a.common, "hopslope-run-1");
+    out->write("run.json", dump(stamped));
     out->write("trajectory.csv", trajectory_csv(r));
     plot_trajectories(*out, a.common, "run", sc, {"trajectory.csv"});
     out->publish();
@@ -202,7 +216,9 @@ int cmd_paper(const PaperArgs& a) {
   const json j = paper_json(p, plan);
   const std::string text = paper_text(p, plan);
   if (out) {
-    out->write("paper.json", dump(j));
+    json stamped = j;
+    stamped["provenance"] = provenance_json(a.common, "hopslope-paper-1");
+    out->write("paper.json", dump(stamped));
     out->write("paper.txt", text);
     std::vector<RunResult> rows;
     std::vector<std::string> labels;
@@ -286,7 +302,10 @@ int cmd_compare(const CompareArgs& a) {
   const std::string text = compare_text(c, plan);
 
   if (out) {
-    out->write("runs.json", dump(arr));
+    json stamped = arr;  // each run object carries the provenance of the file
+    const json prov = provenance_json(a.common, "hopslope-runs-1");
+    for (json& r : stamped) r["provenance"] = prov;
+    out->write("runs.json", dump(stamped));
     out->write("summary.csv", summary_csv(rows, labels));
     std::string command = "hopslope compare";
     if (!a.engines.empty()) {

@@ -3,6 +3,7 @@
 // reported by throwing ParamError (exit 2, nothing written), a failure to publish by
 // OutputError (exit 1, nothing written), a signal by Interrupted (exit 128 + signal).
 #include <atomic>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,14 @@ struct CommonArgs {
   // The built-in engines and those loaded with --plugin (main() owns them); nullptr = built-in.
   const EngineSet* engines = nullptr;
   std::vector<std::string> plugins;         // --plugin, as given (main() loads them)
+  std::vector<std::string> argv;            // the command line (provenance of the files written)
 };
+
+// The provenance block of a file hopslope writes ("provenance" in its JSON): the schema id
+// (`schema`, e.g. "hopslope-run-1", docs/schema/), hopslope's version, the commit it was
+// built from (at configure time; "unknown" outside a git checkout), the UTC date, the host
+// and the command line. Two runs of the same command differ only here.
+nlohmann::json provenance_json(const CommonArgs& c, const std::string& schema);
 
 inline const EngineSet& engines_of(const CommonArgs& c) {
   return c.engines != nullptr ? *c.engines : EngineSet::builtin();

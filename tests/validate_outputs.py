@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""Validates hopslope result files against docs/schema/ (Debian's python3-jsonschema).
+
+  validate_outputs.py SCHEMA_DIR FILE...   exit 0 when every file is valid, 1 otherwise
+
+Which schema a file follows is decided by its name: run.json (hopslope-run-1), runs.json
+(hopslope-runs-1), paper.json (hopslope-paper-1), sweep.json (hopslope-sweep-1, the
+manifest), summary.csv (hopslope-summary-1), trajectory.csv and traj_*.csv
+(hopslope-trajectory-1). A JSON file that carries a provenance block must name that schema
+in it. A CSV row is validated as an object of the header's column names to its text fields.
+Prints one line per file: "ok FILE (SCHEMA)" or "INVALID FILE (SCHEMA): reason".
+"""
+import csv
+import json
+import os
+import sys
+
+import jsonschema
+
+
+def schema_of(name):
+    if name in ("run.json", "runs.json", "paper.json", "sweep.json"):
+        return {"run.json": "hopslope-run-1", "runs.json": "hopslope-runs-1", "paper.json": "hopslope-paper-1",
+                "sweep.json": "hopslope-sweep-1"}[name]
+    if name == "summary.csv":
+        return "hopslope-summary-1"
+    if name == "trajectory.csv" or (name.startswith("traj_") and name.endswith(".csv")):
+        return "hopslope-trajectory-1"
+    return None
+
+
+def main():
+    sdir, files = sys.argv[1], sys.argv[2:]
+    store = {}
+    for n in os.listdir(sdir):
+        if n.endswith(".schema.json"):
+            with open(os.path.join(sdir, n)) as f:
+                s = json.load(f)
+            store[s["$id"]] = s
+    bad = 0
+    for path in files:
+        sid = schema_of(os.path.basename(path))
+        if sid is None or sid not in store:
+            print(f"INVALID {path}: no schema for this file ({sid})")
+            bad += 1
+            continue
+        schema = store[sid]
+        resolver = jsonschema.RefResolver(base_uri="", referrer=schema, store=store)
+        v = jsonschema.Draft202012Validator(schema, resolver=resolver)
+        try:
+            if path.endswith(".csv"):
+                with open(path, newline="") as f:
+                    rows = list(csv.DictReader(f))
+                if not rows:
+                    raise jsonschema.ValidationError("no rows")
+                for i, row in enumerate(rows):
+                    err = jsonschema.exceptions.best_match(v.iter_errors(row))
+                    if err is not None:
+                        raise jsonschema.ValidationError(f"row {i + 2}: {err.message}")
+            else:
+                with open(path) as f:
+                    doc = json.load(f)
+                err = jsonschema.exceptions.best_match(v.iter_errors(doc))
+                if err is not None:
+                    raise jsonschema.ValidationError(f"{'/'.join(map(str, err.absolute_path))}: {err.message}")
+            print(f"ok {path} ({sid})")
+        except (jsonschema.ValidationError, ValueError, OSError) as e:
+            print(f"INVALID {path} ({sid}): {getattr(e, 'message', e)}")
+            bad += 1
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
