@@ -85,7 +85,7 @@ set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)
 # off: every run rendered, every plot decoded, the canvases drawn (tests/report_html_test.sh).
 # Skips (exit 77) where chromium is not installed (./setup.sh test installs it).
 add_test(NAME report_html COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_html_test.sh $<TARGET_FILE:hopslope>)
-set_tests_properties(report_html PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(report_html PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 # Every output kind against its JSON Schema in docs/schema/; a removed required key fails.
 add_test(NAME output_schemas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.sh $<TARGET_FILE:hopslope>

@@ -74,7 +74,7 @@ for y in range(0, h):
             n_bg += 1
         elif p in n_col:
             n_col[p] += 1
-# At least one whole canvas (420 x 320) of painted background, minus what is drawn on it,
+# At least one whole canvas (380 x 300) of painted background, minus what is drawn on it,
 # and each engine's body disc (radius 9 px) in its colour.
 assert n_bg > 60000, ("canvas background pixels", n_bg)
 assert all(v >= 100 for v in n_col.values()), ("engine colour pixels", n_col)

@@ -275,7 +275,7 @@ window.addEventListener('load', function () {
   runs.forEach(function (r, i) {
     var box = document.createElement('figure');
     var c = document.createElement('canvas');
-    c.width = 420; c.height = 320; c.className = 'player';
+    c.width = 380; c.height = 300; c.className = 'player';
     var cap = document.createElement('figcaption');
     cap.innerHTML = '<span class="sw" style="background:' + r.color + '"></span><b>' + r.engine + '</b> · ' + r.mode +
       ' · ' + (r.status !== 'ok' ? '<b class="bad">' + r.status + '</b>' : (r.fell ? '<b class="bad">fell</b>' : 'no fall')) +
@@ -440,7 +440,7 @@ CSS = """
 body{font:14px/1.4 system-ui,sans-serif;margin:1em 2em;color:#222}
 h1{font-size:1.4em} h2{font-size:1.15em;margin-top:1.6em;border-bottom:1px solid #ddd}
 #controls{display:flex;gap:1em;align-items:center;flex-wrap:wrap;margin:.5em 0}
-#players{display:grid;grid-template-columns:repeat(auto-fill,minmax(424px,1fr));gap:8px}
+#players{display:grid;grid-template-columns:repeat(auto-fill,384px);gap:8px}
 figure{margin:0} figcaption{font-size:12px} canvas.player{border:1px solid #ccc;cursor:grab}
 .sw{display:inline-block;width:10px;height:10px;margin-right:4px}
 .bad{color:#c00} table{border-collapse:collapse;font-size:12px} td,th{border:1px solid #ddd;padding:2px 5px;text-align:left;vertical-align:top}
