@@ -10,6 +10,7 @@ add_library(hopslope_tools
   src/sweep_core_lanes.cpp
   src/cmd_conformance.cpp
   src/plugins.cpp
+  src/provenance.cpp
 )
 target_include_directories(hopslope_tools PUBLIC include)
 # The sweep's core lanes (src/sweep_core_lanes.cpp) run their quiet pass on the kernel's
@@ -32,7 +33,8 @@ else()
     string(APPEND HOPSLOPE_COMMIT "+dirty")
   endif()
 endif()
-target_compile_definitions(hopslope_tools PRIVATE HOPSLOPE_VERSION="${PROJECT_VERSION}" HOPSLOPE_COMMIT="${HOPSLOPE_COMMIT}")
+target_compile_definitions(hopslope_tools PRIVATE HOPSLOPE_VERSION="${PROJECT_VERSION}")
+set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS "HOPSLOPE_COMMIT=\"${HOPSLOPE_COMMIT}\"")
 
 add_executable(hopslope hopslope_main.cpp src/sweep_cli.cpp)
 target_link_libraries(hopslope PRIVATE hopslope_tools CLI11::CLI11 hopslope_warnings)

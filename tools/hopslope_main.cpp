@@ -227,7 +227,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   run_cmd->footer(
       "With --out DIR: DIR/run.json (the JSON of --json), DIR/trajectory.csv (every <decimation>-th sample; "
       "--set decimation=N), DIR/paths.png (x-z paths) and DIR/drift.png (drift against time); for a run in space "
-      "also DIR/top.png (x-y paths seen from above).");
+      "also DIR/top.png (x-y paths seen from above); DIR/report.html (the tables, the plots and the hops animated, "
+      "offline).");
 
   cli::PaperArgs paper;
   CLI::App* paper_cmd = app.add_subcommand(
@@ -253,7 +254,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
   compare_cmd->footer(
       "With --out DIR: runs.json, summary.csv, report.md, traj_<engine>_<mode>.csv, paths.png (x-z paths per engine "
       "and mode, like the paper's Figs. 2-4) and drift.png (drift against time, all engines); for a scenario in space "
-      "(slope30_3d, cross_slope, or slope_heading_deg / tilt_azimuth_deg / scene_3d set) also top.png (x-y paths).");
+      "(slope30_3d, cross_slope, or slope_heading_deg / tilt_azimuth_deg / scene_3d set) also top.png (x-y paths); "
+      "report.html (the tables, the plots and every run animated side by side, offline).");
 
   cli::BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand(

@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "hopslope/params.hpp"
 
@@ -142,6 +144,33 @@ ControlMode parse_control_mode(const std::string& text) {
   throw ParamError("control", "unknown mode '" + text + "' (none | step1 | damping | both)");
 }
 
+namespace {
+// The parameter key nearest to `key` (edit distance, at most a third of its length and at
+// least 1 edit away), or "": the "did you mean" of an unknown key.
+std::string nearest_key(const std::string& key) {
+  std::string best;
+  std::size_t best_d = key.size() / 3 + 1;
+  std::vector<std::size_t> prev, cur;
+  for (const ParamInfo& p : param_table()) {
+    const std::string k = p.key;
+    prev.resize(k.size() + 1);
+    cur.resize(k.size() + 1);
+    for (std::size_t j = 0; j <= k.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= key.size(); ++i) {
+      cur[0] = i;
+      for (std::size_t j = 1; j <= k.size(); ++j)
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (key[i - 1] == k[j - 1] ? 0 : 1)});
+      std::swap(prev, cur);
+    }
+    if (prev[k.size()] < best_d) {
+      best_d = prev[k.size()];
+      best = k;
+    }
+  }
+  return best;
+}
+}  // namespace
+
 void set_param(Scenario& s, const std::string& key, const std::string& value) {
   if (key.find('.') != std::string::npos) {
     s.engine_options[key] = parse_number(key, value);
@@ -174,7 +203,9 @@ void set_param(Scenario& s, const std::string& key, const std::string& value) {
   }
   for (const auto& [old_key, new_key] : kRenamedKeys)
     if (key == old_key) throw ParamError(key, std::string("renamed to ") + new_key);
-  throw ParamError(key, "unknown parameter (see 'hopslope params')");
+  const std::string near = nearest_key(key);
+  throw ParamError(key, "unknown parameter" + (near.empty() ? std::string() : "; did you mean '" + near + "'?") +
+                            " (see 'hopslope params')");
 }
 
 std::string format_double(double v) {

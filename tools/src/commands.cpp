@@ -132,17 +132,6 @@ void run_plot_script(const CommonArgs& c, const std::string& script, const std::
   run_helper(argv, c.stop, "plots");
 }
 
-nlohmann::json provenance_json(const CommonArgs& c, const std::string& schema) {
-  char date[32] = "unknown";
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  if (gmtime_r(&now, &utc) != nullptr) std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  char host[256] = "";
-  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
-  return {{"schema", schema},    {"hopslope_version", HOPSLOPE_VERSION}, {"commit", HOPSLOPE_COMMIT},
-          {"date_utc", date},    {"host", host},                         {"command", c.argv}};
-}
-
 int cmd_run(const RunArgs& a) {
   Scenario sc = load_scenario(a.common.scenario);
   if (!a.control.empty()) set_param(sc, "control", a.control);
