@@ -94,6 +94,16 @@ set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)
 # tolerance finder on core.
 add_test(NAME claims_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/claims_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(claims_cli PROPERTIES TIMEOUT 300)
+# report.html of a compare, a run in space and a sweep in headless Chromium with the network
+# off: every run rendered, every plot decoded, the canvases drawn (tests/report_html_test.sh).
+# Skips (exit 77) where chromium is not installed (./setup.sh test installs it).
+add_test(NAME report_html COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_html_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(report_html PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# Every output kind against its JSON Schema in docs/schema/; a removed required key fails.
+add_test(NAME output_schemas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.sh $<TARGET_FILE:hopslope>
+  ${PROJECT_SOURCE_DIR}/docs/schema)
+set_tests_properties(output_schemas PROPERTIES TIMEOUT 300)
 
 # Engine plugins: the loader's refusals (each one message, exit 2, nothing written) with
 # deliberately broken plugins built here, and the example plugin through every command.

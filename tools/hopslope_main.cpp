@@ -232,7 +232,10 @@ void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario 
   app->add_flag("--json", c.json, "print machine-readable JSON on stdout instead of the table");
   add_plugin_option(app, c);
   app->add_option("--out", c.out, "directory for JSON, CSV, Markdown and PNG output (created if missing)");
-  app->add_flag("!--no-plots", c.plots, "with --out: do not run the plotting script");
+  app->add_flag("!--no-plots", c.plots, "with --out: do not run the plotting script (no plots, no report.html)");
+  app->add_option("--plot-format", c.plot_format, "with --out: the plots' file format (report.html inlines png and svg)")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}))
+      ->capture_default_str();
   if (with_jobs)
     app->add_option("--jobs", c.jobs, "parallel runs (default: all cores); results do not depend on it")
         ->check(hopslope::sweep::whole_number(0));
@@ -352,9 +355,9 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
       "hopslope: the slope-hopping spring-mass robot of Roberts et al., on the paper's own discrete-time model "
       "(engine 'core') and rebuilt in rigid-body engines, with the paper's two-step slope compensator.\n"
       "Exit status (every subcommand): 0 done; 1 it ran but something failed, and the message says what was and was "
-      "not published (nothing, for a failure before publishing: a read-only or full destination, a failed plot, an "
+      "not published (nothing, for a failure before publishing: a read-only or full destination, an "
       "isolated engine that crashed, exited or timed out; for 'run' also a run that did not end healthy, published "
-      "with its status; 'conformance': a check failed; 'sweep merge': missing cases or conflicting records); 2 bad "
+      "with its status; a plot or report.html that failed, the data published with PLOTS-FAILED.txt; 'conformance': a check failed; 'sweep merge': missing cases or conflicting records); 2 bad "
       "input, one line, nothing written (--out \"\" and other empty values, a run shorter than one sample, "
       "denormals, malformed scenario files and sweep specs, edited sweep records); 130/143 stopped by SIGINT/SIGTERM "
       "(worker processes too)."};
@@ -371,7 +374,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
   run_cmd->footer(
       "With --out DIR: DIR/run.json (the JSON of --json), DIR/trajectory.csv (every <decimation>-th sample; "
       "--set decimation=N), DIR/paths.png (x-z paths) and DIR/drift.png (drift against time); for a run in space "
-      "also DIR/top.png (x-y paths seen from above).");
+      "also DIR/top.png (x-y paths seen from above); DIR/report.html (the tables, the plots and the hops animated, "
+      "offline).");
 
   cli::PaperArgs paper;
   CLI::App* paper_cmd = app.add_subcommand(
@@ -399,7 +403,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
   compare_cmd->footer(
       "With --out DIR: runs.json, summary.csv, report.md, traj_<engine>_<mode>.csv, paths.png (x-z paths per engine "
       "and mode, like the paper's Figs. 2-4) and drift.png (drift against time, all engines); for a scenario in space "
-      "(slope30_3d, cross_slope, or slope_heading_deg / tilt_azimuth_deg / scene_3d set) also top.png (x-y paths).");
+      "(slope30_3d, cross_slope, or slope_heading_deg / tilt_azimuth_deg / scene_3d set) also top.png (x-y paths); "
+      "report.html (the tables, the plots and every run animated side by side, offline).");
 
   cli::BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand(
@@ -434,6 +439,17 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
                    "check that does not apply to the engine (in space, on an engine without a 3-D scene) prints SKIP and why. "
                    "Exit status: 0 every check passed, 1 a check failed, 2 bad input (an unknown engine, a plugin "
                    "that cannot be loaded).");
+
+  cli::PlotArgs plot_args;
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot", "draw the plots and report.html of a result folder (run, compare, paper or sweep) again from its data; "
+              "the folder is published again whole, its data unchanged");
+  plot_cmd->add_option("dir", plot_args.dir, "a hopslope result folder")->required();
+  plot_cmd->add_option("--plot-format", plot_args.plot_format, "the plots' file format")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}))
+      ->capture_default_str();
+  plot_cmd->footer("Exit status: 0 drawn, 2 not a hopslope result folder, 1 a plot failed (the folder is published with "
+                   "its data and PLOTS-FAILED.txt).");
 
   CLI::App* params_cmd = app.add_subcommand(
       "params", "list every scenario parameter with its unit and slope30 value, then every engine's settings "
@@ -479,7 +495,10 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
     std::cerr << "hopslope: bad input: " << empty << ": empty value\n";
     return 2;
   }
-  for (cli::CommonArgs* c : {&run.common, &paper.common, &compare.common, &bench.common, &conf.common}) c->stop = stop;
+  for (cli::CommonArgs* c : {&run.common, &paper.common, &compare.common, &bench.common, &conf.common}) {
+    c->stop = stop;
+    c->argv.assign(argv, argv + argc);  // the command line, for the provenance of what it writes
+  }
   // The engines of this command: the built-in ones and the plugins it names, owned here
   // and passed down (CommonArgs::engines); plugin libraries stay loaded until exit.
   hopslope::EngineSet engines = hopslope::EngineSet::builtin();
@@ -491,6 +510,10 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
     if (*compare_cmd) return cli::cmd_compare(compare);
     if (*bench_cmd) return cli::cmd_bench(bench);
     if (*params_cmd) return cli::cmd_params(params_args);
+    if (*plot_cmd) {
+      plot_args.stop = stop;
+      return cli::cmd_plot(plot_args);
+    }
     if (*conf_cmd) return cli::cmd_conformance(conf);
     if (*engines_cmd) return cli::cmd_engines(engines_args);
     if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc)) return rc;

@@ -3,6 +3,7 @@
 // reported by throwing ParamError (exit 2, nothing written), a failure to publish by
 // OutputError (exit 1, nothing written), a signal by Interrupted (exit 128 + signal).
 #include <atomic>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -17,13 +18,21 @@ struct CommonArgs {
   bool json = false;
   std::string out;                // output directory, empty = none
   bool plots = true;              // with --out, also write PNG plots
+  std::string plot_format = "png";  // --plot-format png | svg | pdf
   int jobs = 0;                   // 0 = all cores
   bool yes = false;               // --yes: run more than kMaxSamplesUnconfirmed samples
   const std::atomic<int>* stop = nullptr;  // set by SIGINT/SIGTERM (the signal number)
   // The built-in engines and those loaded with --plugin (main() owns them); nullptr = built-in.
   const EngineSet* engines = nullptr;
   std::vector<std::string> plugins;         // --plugin, as given (main() loads them)
+  std::vector<std::string> argv;            // the command line (provenance of the files written)
 };
+
+// The provenance block of a file hopslope writes ("provenance" in its JSON): the schema id
+// (`schema`, e.g. "hopslope-run-1", docs/schema/), hopslope's version, the commit it was
+// built from (at configure time; "unknown" outside a git checkout), the UTC date, the host
+// and the command line. Two runs of the same command differ only here.
+nlohmann::json provenance_json(const CommonArgs& c, const std::string& schema);
 
 inline const EngineSet& engines_of(const CommonArgs& c) {
   return c.engines != nullptr ? *c.engines : EngineSet::builtin();
@@ -60,6 +69,17 @@ struct BenchArgs {
   int repeat = 1;                    // best of N timings
 };
 int cmd_bench(const BenchArgs& a);
+
+// hopslope plot DIR: the plots and report.html of a result folder (run, compare, paper or
+// sweep) drawn again from its data; the folder is published again whole (its data files
+// unchanged, byte for byte). Exit 0, 3 when a plot failed (PLOTS-FAILED.txt), 2 for a
+// folder that is not a hopslope result.
+struct PlotArgs {
+  std::string dir;
+  std::string plot_format = "png";
+  const std::atomic<int>* stop = nullptr;
+};
+int cmd_plot(const PlotArgs& a);
 
 // Runs a plot script of share/hopslope with `args` (no shell), unless --no-plots.
 void run_plot_script(const CommonArgs& c, const std::string& script, const std::vector<std::string>& args);
