@@ -55,7 +55,8 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
   s->footer(
       "Exit status: 0 done (a case that diverged, failed, crashed, exited or timed out is a record, not a failure); "
       "2 bad spec or arguments, or an edited record or sweep.json (one line naming what is wrong; nothing written); 1 "
-      "a failure to write (a read-only or full destination; no empty folder is left); 130/143 interrupted (the "
+      "a failure to write (a read-only or full destination; no empty folder is left), or a map or report.html that "
+      "failed (the results are published with PLOTS-FAILED.txt); 130/143 interrupted (the "
       "finished cases stay recorded: --resume goes on).\n"
       "Cluster: hopslope sweep SPEC --shard K/N --out DIR on each node (one DIR, or one per shard), then hopslope "
       "sweep merge DIR... --out OUT; tools/cluster/sweep.sbatch does it with a Slurm job array.");
