@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <string_view>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -12,6 +13,17 @@
 
 namespace hopslope {
 namespace {
+
+// What an engine's step loop may allocate: 0, except for an engine whose SDK allocates
+// inside its own step, which no adapter can avoid (its ENGINE.md says where). Siconos 4.4:
+// TimeStepping's GMP clock (EventsManager::insertEv) and the interaction blocks and
+// temporaries LinearOSNS rebuilds every step; measured 12.8-13.8 per step on these runs.
+// The bound sits 3 % above that, so one more allocation per step (in the adapter, or in
+// hopslope's own loop) still fails.
+long long allowed_allocations(std::string_view engine, long long steps) {
+  if (engine == "siconos") return steps * 142 / 10;
+  return 0;
+}
 
 TEST(Allocation, CounterSeesAllocations) {
   if (!testing::allocation_counting_enabled()) GTEST_SKIP() << "sanitizer build";
@@ -42,7 +54,7 @@ TEST(Allocation, StepLoopAllocatesNothingOnAnyEngine) {
       const long long before = testing::allocation_count();
       const long long steps = run_loop(*engine, comp, metrics, 90000, opts, nullptr, 1, &health);
       const long long allocated = testing::allocation_count() - before;
-      EXPECT_EQ(allocated, 0) << info.name << " / " << mode << ": " << allocated << " allocations in " << steps << " steps";
+      EXPECT_LE(allocated, allowed_allocations(info.name, steps)) << info.name << " / " << mode << ": " << allocated << " allocations in " << steps << " steps";
       EXPECT_EQ(steps, 90000) << info.name;
       EXPECT_EQ(health.status(), RunStatus::ok) << info.name << ": " << health.reason();
     }
@@ -88,7 +100,7 @@ TEST(Allocation, StepLoopWithPatchesAndSlopeEstimatorAllocatesNothing) {
     const long long before = testing::allocation_count();
     const long long steps = run_loop(*engine, comp, metrics, 240000, {}, nullptr, 1, &health);
     const long long allocated = testing::allocation_count() - before;
-    EXPECT_EQ(allocated, 0) << info.name << ": " << allocated << " allocations in " << steps << " steps";
+    EXPECT_LE(allocated, allowed_allocations(info.name, steps)) << info.name << ": " << allocated << " allocations in " << steps << " steps";
     EXPECT_EQ(steps, 240000) << info.name;
     EXPECT_GE(comp.telemetry().footholds, 2) << info.name;
   }
