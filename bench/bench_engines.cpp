@@ -47,6 +47,8 @@ void register_engine_benchmarks() {
     Scenario lean = planar;
     lean.initial.tilt_azimuth_deg = 45.0;
     for (const auto& [label, sc] : {std::pair{"planar", planar}, std::pair{"scene_3d", space}, std::pair{"slope30_3d", lean}}) {
+      if (sc.sim.scene_3d != 0.0 || sc.initial.tilt_azimuth_deg != 0.0)
+        if (!info.capabilities.three_d) continue;  // no 3-D scene: the registry refuses runs in space
       const std::string name = std::string("scene/") + info.name + "/" + label + "/both";
       benchmark::RegisterBenchmark(name.c_str(), scene_run, sc, std::string(info.name))
           ->Unit(benchmark::kMillisecond)

@@ -62,6 +62,11 @@ struct Scene::Impl {
   SP::NewtonImpactFrictionNSL law[2];
   SP::Interaction contact[2];
   std::shared_ptr<HopperTimeStepping> sim;
+  // The vectors Siconos updates in place, read every sample: taken once after initialize()
+  // (the accessors return shared_ptr copies, an atomic count each).
+  const SiconosVector* q[2] = {nullptr, nullptr};
+  const SiconosVector* v[2] = {nullptr, nullptr};
+  SiconosVector* lambda[2] = {nullptr, nullptr};
   double dt_s = 0.0;
   char message[200] = {};
 
@@ -107,11 +112,15 @@ struct Scene::Impl {
     osnspb->setNumericsVerboseMode(false);
     sim = std::make_shared<HopperTimeStepping>(nsds, td, osi, osnspb);
     sim->initialize();
+    for (int i = 0; i < 2; ++i) {
+      q[i] = sphere[i]->q().get();
+      v[i] = sphere[i]->velocity().get();
+      lambda[i] = contact[i]->lambda(1).get();
+    }
     if (saved != nullptr) {
       for (int i = 0; i < 2; ++i) {
-        SiconosVector& lambda = *contact[i]->lambda(1);
-        lambda(0) = saved[8 + 2 * i];
-        lambda(1) = saved[8 + 2 * i + 1];
+        (*lambda[i])(0) = saved[8 + 2 * i];
+        (*lambda[i])(1) = saved[8 + 2 * i + 1];
       }
     }
   }
@@ -143,8 +152,8 @@ bool Scene::step(const double on_body_N[2], const double on_foot_N[2]) {
 
 void Scene::state(double out[8]) const {
   for (int i = 0; i < 2; ++i) {
-    const SiconosVector& q = *impl_->sphere[i]->q();
-    const SiconosVector& v = *impl_->sphere[i]->velocity();
+    const SiconosVector& q = *impl_->q[i];
+    const SiconosVector& v = *impl_->v[i];
     out[4 * i + 0] = q(0);
     out[4 * i + 1] = q(1);
     out[4 * i + 2] = v(0);
@@ -154,8 +163,8 @@ void Scene::state(double out[8]) const {
 
 // lambda(1) is the contact's impulse over the step (zeroed at each step's start for an
 // inactive contact): its normal row over dt is the mean normal force.
-double Scene::foot_normal_N() const { return (*impl_->contact[1]->lambda(1))(0) / impl_->dt_s; }
-bool Scene::body_touched() const { return (*impl_->contact[0]->lambda(1))(0) > 0.0; }
+double Scene::foot_normal_N() const { return (*impl_->lambda[1])(0) / impl_->dt_s; }
+bool Scene::body_touched() const { return (*impl_->lambda[0])(0) > 0.0; }
 int Scene::solver_info() const { return impl_->sim->info; }
 const char* Scene::message() const { return impl_->message; }
 
@@ -166,7 +175,7 @@ void Scene::set_mu(double mu) {
 void Scene::save(double* out) const {
   state(out);
   for (int i = 0; i < 2; ++i) {
-    const SiconosVector& lambda = *impl_->contact[i]->lambda(1);
+    const SiconosVector& lambda = *impl_->lambda[i];
     out[8 + 2 * i] = lambda(0);
     out[8 + 2 * i + 1] = lambda(1);
   }

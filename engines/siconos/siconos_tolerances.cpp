@@ -9,6 +9,11 @@ namespace hopslope {
 
 ConformanceTolerances siconos_conformance_tolerances() {
   ConformanceTolerances t;
+  // Eq. (1) grows the leg oscillation's energy by ½(ωΔt)² per sample (its map's determinant,
+  // 1 + ½(ωΔt)², with the spring force held over the sample): 5.4 % of the suite's 0.025 J
+  // oscillation in 0.2 s = 0.63 % of the energy scale. Core, on the same scheme, declares
+  // 7e-3 for the same reason (core_tolerances.cpp). Measured 6.25e-3.
+  t.flight_energy_rel = 7e-3;
   // Not bitwise, by Siconos' clock: a step's h is Simulation::timeStep() = t(k+1) - t(k), the
   // difference of two times each rounded to a double from Siconos' GMP clock (t(k) = t0 +
   // k h), so it departs from dt by up to ulp(t)/dt (1.1e-11 relative at t = 0.3 s). The
