@@ -37,6 +37,8 @@ TEST_P(CompensatorOnEngine, BothStandsAndIsNoWorseThanStepOne) {
 // both steps every engine stands for 3 s with a horizontal (x-y) drift of at most 1 mm;
 // without control every engine falls.
 TEST_P(CompensatorOnEngine, BothStandsInSpace) {
+  if (!find_engine(GetParam())->capabilities.three_d)
+    GTEST_SKIP() << GetParam() << " has no 3-D scene (EngineCapabilities::three_d): runs in space are refused";
   for (const char* name : {"slope30_3d", "cross_slope"}) {
     Scenario sc = load_scenario(name);
     set_param(sc, "control", "both");
@@ -58,6 +60,8 @@ TEST_P(CompensatorOnEngine, BothStandsInSpace) {
 // (docs/engines.md), but holds in both. Checked off slope30's defaults too: other slopes,
 // a larger lean, a level floor, another friction and time step, and without control.
 TEST_P(CompensatorOnEngine, PlanarScenarioThroughTheThreeDPath) {
+  if (!find_engine(GetParam())->capabilities.three_d)
+    GTEST_SKIP() << GetParam() << " has no 3-D scene (EngineCapabilities::three_d): runs in space are refused";
   struct Case {
     const char* control;
     std::vector<std::pair<const char*, const char*>> set;

@@ -3,6 +3,8 @@
 // inside the circular friction cone in every direction, sliding at an angle to the fall line.
 #include <gtest/gtest.h>
 
+#include <string_view>
+
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -222,6 +224,12 @@ TEST(Core3d, SlidesAgainstItsVelocityAtAnAngleToTheFallLine) {
 
 TEST(Core3d, EveryBuiltInEngineHasAThreeDScene) {
   for (const EngineInfo& info : engine_registry()) {
+    // The one exception, by name: Siconos is planar only (engines/siconos/ENGINE.md); the
+    // next test checks how an engine without a 3-D scene refuses one.
+    if (std::string_view(info.name) == "siconos") {
+      EXPECT_FALSE(info.capabilities.three_d);
+      continue;
+    }
     EXPECT_TRUE(info.capabilities.three_d) << info.name;
     Scenario sc = load_scenario("slope30");
     set_param(sc, "slope_heading_deg", "45");
