@@ -253,8 +253,11 @@ TEST_P(PerEngine, SnapshotKeepsTheTouchdownCount) {
     b->step(Actuation{});
   }
   const Observation oa = a->observe(), ob = b->observe();
-  EXPECT_EQ(x_of(oa.state.foot_pos_m), x_of(ob.state.foot_pos_m));
-  EXPECT_EQ(z_of(oa.state.body_pos_m), z_of(ob.state.body_pos_m));
+  // Bit for bit, or within the restore repeat the engine declares (0 for all but Siconos,
+  // whose restarted clock rounds its step otherwise: engines/siconos/ENGINE.md).
+  const double tol = find_engine(GetParam())->conformance.restore_repeat_m;
+  EXPECT_NEAR(x_of(oa.state.foot_pos_m), x_of(ob.state.foot_pos_m), tol);
+  EXPECT_NEAR(z_of(oa.state.body_pos_m), z_of(ob.state.body_pos_m), tol);
 }
 
 // Friction patches, per engine. The foot's along-slope coordinate at its first touchdown
@@ -369,8 +372,10 @@ TEST_P(PerEngine, PatchRunsAreSeededAndRestorable) {
   }
   const Observation oa = a->observe(), ob = b->observe(), oc = c->observe();
   EXPECT_EQ(x_of(oa.state.foot_pos_m), x_of(ob.state.foot_pos_m));
-  EXPECT_EQ(x_of(oa.state.foot_pos_m), x_of(oc.state.foot_pos_m));
-  EXPECT_EQ(z_of(oa.state.body_pos_m), z_of(oc.state.body_pos_m));
+  // The restored run: bit for bit, or within the engine's declared restore repeat (above).
+  const double tol = find_engine(GetParam())->conformance.restore_repeat_m;
+  EXPECT_NEAR(x_of(oa.state.foot_pos_m), x_of(oc.state.foot_pos_m), tol);
+  EXPECT_NEAR(z_of(oa.state.body_pos_m), z_of(oc.state.body_pos_m), tol);
   Scenario other = sc;
   other.sensing.seed = 5;
   const ModelPtr mo = make_model(other);

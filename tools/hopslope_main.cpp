@@ -241,7 +241,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop) {
       "compare",
       "every engine x {none, step1, both} on one scenario, plus each engine's no-control drift over alpha0; "
       "table, JSON, CSV, Markdown report and plots");
-  compare_cmd->add_option("--engines", compare.engines, "comma-separated engines (default: every built engine)")
+  compare_cmd->add_option("--engines", compare.engines, "comma-separated engines (default: every built engine; in space, every one with a 3-D scene)")
       ->delimiter(',');
   compare_cmd->add_option("--tilts", compare.tilts_deg, "alpha0 values (deg) for the no-control sweep")
       ->delimiter(',')

@@ -206,8 +206,11 @@ int cmd_compare(const CompareArgs& a) {
   const Scenario& sc = c.scenario;
   c.engines = a.engines;
   c.tilts_deg = a.tilts_deg;
+  // The default: every engine, less those without a 3-D scene when the run is in space
+  // (they would refuse it).
   if (c.engines.empty())
-    for (const EngineInfo& e : engines_of(a.common).engines()) c.engines.emplace_back(e.name);
+    for (const EngineInfo& e : engines_of(a.common).engines())
+      if (e.capabilities.three_d || !runs_in_3d(sc)) c.engines.emplace_back(e.name);
   for (std::size_t i = 0; i < c.engines.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
       if (c.engines[i] == c.engines[k]) throw ParamError("--engines", "'" + c.engines[i] + "' is named twice");
