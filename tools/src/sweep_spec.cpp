@@ -315,7 +315,18 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& engines,
     }
     if (engine_axis.values.empty()) fail("engines: is empty: the axis is empty");
   } else {
-    for (const EngineInfo& e : set.engines()) engine_axis.values.push_back(e.name);
+    // Every built engine; in a spec whose axes or settings can take the hopper out of the x-z
+    // plane, every one with a 3-D scene (the others would refuse those cases).
+    const auto spatial = [](const std::string& k) {
+      return k == "slope_heading_deg" || k == "tilt_azimuth_deg" || k == "scene_3d";
+    };
+    bool in_space = false;
+    for (const std::string& kv : spec.sets) in_space = in_space || spatial(kv.substr(0, kv.find('=')));
+    if (j.contains("axes") && j["axes"].is_array())
+      for (const json& a : j["axes"])
+        if (a.is_object() && a.contains("key") && a["key"].is_string()) in_space = in_space || spatial(a["key"].get<std::string>());
+    for (const EngineInfo& e : set.engines())
+      if (e.capabilities.three_d || !in_space) engine_axis.values.push_back(e.name);
   }
   for (const std::string& e : engine_axis.values)
     if (set.find(e) == nullptr) {
