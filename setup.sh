@@ -24,6 +24,7 @@ cd "$(dirname "$0")"
 packages=(
   cmake ninja-build g++ pkg-config             # toolchain (CMake >= 3.25: Debian 12 has 3.25.1)
   libbullet-dev libode-dev libmujoco-dev       # the physics engines
+  libsiconos-kernel-dev libsiconos-numerics-dev libboost-dev  # Siconos 4.4 (engines/siconos)
   libgtest-dev libbenchmark-dev                # tests and benchmarks (the default build compiles both)
   libcli11-dev nlohmann-json3-dev              # command line, JSON
   libeigen3-dev                                # fixed-size vector types (core)
