@@ -21,6 +21,7 @@ cd "$(dirname "$0")"
 packages=(
   cmake ninja-build g++ pkg-config             # toolchain (CMake >= 3.25: Debian 12 has 3.25.1)
   libbullet-dev libode-dev libmujoco-dev       # the physics engines
+  libsimbody-dev                               # the Simbody engine (engines/simbody/)
   libdart-dev libdart-external-ikfast-dev      # DART, for the out-of-tree plugin examples/dart-plugin
                                                # (libdart-dev's headers include ikfast's, which it does not depend on)
   libgtest-dev libbenchmark-dev                # tests and benchmarks

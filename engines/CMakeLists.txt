@@ -126,6 +126,7 @@ hopslope_engine(core   ON "the paper's discrete-time two-mass model (docs/defini
 hopslope_engine(bullet ON "Bullet Physics 3, double precision (rigid spheres on a static plane)")
 hopslope_engine(ode    ON "Open Dynamics Engine 0.16, double precision")
 hopslope_engine(mujoco ON "MuJoCo 2.2.2 (Debian libmujoco-dev)")
+hopslope_engine(simbody ON "Simbody 3.7 (Debian libsimbody-dev): compliant Hunt-Crossley contact, Stribeck friction")
 
 # Generate the registry table from the list above.
 set(_decls "")
