@@ -76,6 +76,10 @@ void World::step(const double on_body_N[3], const double on_foot_N[3], StepConta
                         SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(on_body_N[0], on_body_N[1], on_body_N[2])));
   w.leg.setOneBodyForce(s, w.mobod[kFoot],
                         SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(on_foot_N[0], on_foot_N[1], on_foot_N[2])));
+  // The integrator keeps the derivatives of the state it ended on (realized with the last
+  // sample's leg forces) and would step with those: a changed discrete variable is seen
+  // only after reinitialize() from the stage it invalidates.
+  w.integ->reinitialize(SimTK::Stage::Dynamics, false);
   if (out != nullptr) {
     // The forces of this step are those of its start state (semi-explicit Euler evaluates
     // them once, there): realized here, which the integrator then reuses.
@@ -96,7 +100,12 @@ void World::step(const double on_body_N[3], const double on_foot_N[3], StepConta
     }
   }
   ++w.samples;
-  w.integ->stepTo(static_cast<double>(w.samples) * w.dt_s);
+  // After reinitialize() the first stepTo() only reports the start of a continuous
+  // interval (Integrator::StartOfContinuousInterval) without moving; the second takes the
+  // one fixed step of dt to the sample's time.
+  const double t = static_cast<double>(w.samples) * w.dt_s;
+  for (int call = 0; call < 3 && w.integ->getTime() < t; ++call) w.integ->stepTo(t);
+  if (w.integ->getTime() != t) throw std::runtime_error("simbody: the integrator did not reach the sample time");
 }
 
 void World::state(double pos_m[2][3], double vel_m_s[2][3]) const {
