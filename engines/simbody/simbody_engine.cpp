@@ -73,7 +73,9 @@ class SimbodyEngine final : public RigidEngine {
     const HopperDef& h = model().hopper();
     const double k = 4.0 / 3.0 * options().number("stiffness_Pa") * std::sqrt(h.foot_radius_m);
     return {
-        {"simbody.integrator", "SemiExplicitEulerIntegrator, fixed step dt_s, one step per sample",
+        {"simbody.integrator",
+         "SemiExplicitEulerIntegrator, fixed step dt_s / " +
+             std::to_string(simbody::substeps_of(model().dt_s(), options().number("max_step_s"))) + ", that many steps per sample",
          "u += udot dt, then q += qdot(u_new) dt: semi-implicit Euler, differs from paper eq. (1)"},
         {"simbody.contact", "CompliantContactSubsystem + ContactTrackerSubsystem, Hunt-Crossley (Hertz) contact",
          "sphere on half-space: f = k x^1.5 (1 + 1.5 c xdot), friction from the same f"},

@@ -3,6 +3,7 @@
 // World (simbody_world.hpp, the Simbody system behind a plain interface) made from a
 // model, shared by the adapter (simbody_engine.cpp) and its raw benchmark loop
 // (simbody_raw_bench.cpp). Private to engines/simbody/. ENGINE.md documents every setting.
+#include <cmath>
 #include <memory>
 
 #include "hopslope/rigid_engine.hpp"
@@ -23,7 +24,15 @@ inline constexpr OptionSpec kOptions[] = {
      "m/s, Stribeck transition velocity vt: friction reaches mu_static N at slip speed vt", true},
     {"viscous_friction_s_per_m", 0, 0, 1e3, OptionType::number, "s/m",
      "s/m, viscous friction coefficient mu_v: adds mu_v |v_slip| N"},
+    {"max_step_s", 5e-6, 0, 1, OptionType::number, "s",
+     "s, largest integrator step: each sample is ceil(dt_s / max_step_s) equal fixed steps, leg forces held", true},
 };
+
+// Integrator steps per sample: the fewest equal steps of at most max_step_s (1 at dt_s <= it).
+inline int substeps_of(double dt_s, double max_step_s) {
+  const double n = std::ceil(dt_s / max_step_s * (1.0 - 1e-12));
+  return n < 1.0 ? 1 : n > 1e6 ? 1000000 : static_cast<int>(n);
+}
 
 inline std::unique_ptr<World> make_world(const Model& m, const EngineOptions& o) {
   WorldParams p;
@@ -47,6 +56,7 @@ inline std::unique_ptr<World> make_world(const Model& m, const EngineOptions& o)
   p.stiffness_Pa = o.number("stiffness_Pa");
   p.dissipation_s_per_m = o.number("dissipation_s_per_m");
   p.transition_velocity_m_s = o.number("transition_velocity_m_s");
+  p.substeps = substeps_of(m.dt_s(), o.number("max_step_s"));
   return std::make_unique<World>(p);
 }
 

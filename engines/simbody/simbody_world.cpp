@@ -5,7 +5,7 @@
 // CompliantContactSubsystem (Hunt-Crossley normal force, Hollars' Stribeck friction with
 // static, dynamic and viscous coefficients); gravity by Force::UniformGravity; the leg's two
 // forces by one Force::DiscreteForces (a discrete state variable set before each step);
-// SemiExplicitEulerIntegrator at a fixed step of dt. ENGINE.md documents every setting.
+// SemiExplicitEulerIntegrator at a fixed step of dt / substeps. ENGINE.md documents every setting.
 #include "simbody_world.hpp"
 
 #include <Simbody.h>
@@ -60,7 +60,8 @@ struct World::Impl {
       mobod[i].setQToFitTranslation(s, SimTK::Vec3(p.pos_m[i][0], p.pos_m[i][1], p.pos_m[i][2]));
       mobod[i].setUToFitLinearVelocity(s, SimTK::Vec3(p.vel_m_s[i][0], p.vel_m_s[i][1], p.vel_m_s[i][2]));
     }
-    integ = std::make_unique<SimTK::SemiExplicitEulerIntegrator>(system, dt_s);
+    if (p.substeps < 1) throw std::logic_error("simbody: substeps < 1");
+    integ = std::make_unique<SimTK::SemiExplicitEulerIntegrator>(system, dt_s / p.substeps);
     integ->setAllowInterpolation(false);
     integ->initialize(s);
   }

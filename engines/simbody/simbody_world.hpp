@@ -21,6 +21,7 @@ struct WorldParams {
   double stiffness_Pa = 0;         // the pair's combined Hertz modulus
   double dissipation_s_per_m = 0;  // Hunt-Crossley c
   double transition_velocity_m_s = 0;
+  int substeps = 1;  // fixed integrator steps of dt_s / substeps per sample
 };
 
 // What the ground did in a step, from the step's start state (the state its forces are
@@ -38,7 +39,8 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  // One sample: the two leg forces held constant, one fixed semi-explicit Euler step of dt.
+  // One sample: the two leg forces held constant, `substeps` fixed semi-explicit Euler steps
+  // of dt / substeps.
   // `contact` (if not null) gets the contact of the start state. Throws what Simbody throws.
   void step(const double on_body_N[3], const double on_foot_N[3], StepContact* contact);
   // Centres and velocities of body (0) and foot (1).
