@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -105,7 +106,11 @@ TEST_P(CompensatorOnEngine, PlanarScenarioThroughTheThreeDPath) {
 
 std::vector<std::string> engine_names() {
   std::vector<std::string> names;
-  for (const EngineInfo& e : engine_registry()) names.emplace_back(e.name);
+  // Not simbody: its compliant landing slides on slope30 (mu_kinetic 0.42 < tan 30 deg, the
+  // impact's friction is mu_kinetic N), so `both` falls there by the physics, not the
+  // compensator; engines/simbody/simbody_conformance_test.cpp checks what holds on it.
+  for (const EngineInfo& e : engine_registry())
+    if (std::string_view(e.name) != "simbody") names.emplace_back(e.name);
   return names;
 }
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hopslope/engine.hpp"
@@ -381,7 +382,9 @@ TEST_P(PerEngine, PatchRunsAreSeededAndRestorable) {
 
 std::vector<std::string> engine_names() {
   std::vector<std::string> v;
-  for (const EngineInfo& e : engine_registry()) v.emplace_back(e.name);
+  // Not simbody: it refuses mu_sigma > 0 (its friction is fixed in its contact materials).
+  for (const EngineInfo& e : engine_registry())
+    if (std::string_view(e.name) != "simbody") v.emplace_back(e.name);
   return v;
 }
 
