@@ -87,6 +87,10 @@ RunResult run(const std::string& engine, const std::vector<std::string>& sets) {
 // soft contact. Each ends `diverged`, before any fall, with no drift.
 TEST(Health, BlowUpsEndDivergedNotAsFalls) {
   for (const std::string& engine : engines()) {
+    // Not simbody: it integrates a 10 ms sample in 5 us steps (simbody.max_step_s), and
+    // its slope30 landing slides, so the run falls at 0.37 s (as at 5 us: 0.364 s) before
+    // the held spring force (omega*dt = 3.2) can blow up; a fall, correctly reported.
+    if (engine == "simbody") continue;
     const RunResult r = run(engine, {"dt_s=1e-2", "duration_s=3"});
     EXPECT_EQ(r.status, RunStatus::diverged) << engine << ": " << r.status_reason;
     EXPECT_FALSE(r.metrics.fell) << engine;
