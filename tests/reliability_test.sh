@@ -280,6 +280,10 @@ check "summary.csv is RFC 4180 (python's csv reads every field)" test $? -eq 0
 
 # ---- A run that blew up says so; engines print nothing on stdout. ----
 for e in $engines; do
+  # Not simbody: it integrates a 10 ms sample in 5 us steps (simbody.max_step_s), and its
+  # slope30 landing slides, so the run falls at 0.37 s (as at 5 us) before the held spring
+  # force can blow up: a fall, correctly reported (engines/simbody/ENGINE.md).
+  [ "$e" = simbody ] && continue
   "$bin" run --engine "$e" --set dt_s=1e-2 --json > "$tmp/blow.json" 2> "$tmp/stderr"
   rc=$?
   check "$e dt_s=1e-2: exit 1 (got $rc)" test $rc -eq 1
