@@ -126,7 +126,10 @@ hopslope_engine(core   ON "the paper's discrete-time two-mass model (docs/defini
 hopslope_engine(bullet ON "Bullet Physics 3, double precision (rigid spheres on a static plane)")
 hopslope_engine(ode    ON "Open Dynamics Engine 0.16, double precision")
 hopslope_engine(mujoco ON "MuJoCo 2.2.2 (Debian libmujoco-dev)")
-hopslope_engine(simbody ON "Simbody 3.7 (Debian libsimbody-dev): compliant Hunt-Crossley contact, Stribeck friction")
+# simbody is OFF by default: linked in, Simbody pulls LAPACK/OpenBLAS into hopslope, whose
+# load then fails under the address-space limits of reliability_cli (exit 127 below ~60 MB).
+# Build it with -DHOPSLOPE_ENGINE_SIMBODY=ON (engines/simbody/ENGINE.md).
+hopslope_engine(simbody OFF "Simbody 3.7 (Debian libsimbody-dev): compliant Hunt-Crossley contact, Stribeck friction")
 
 # Generate the registry table from the list above.
 set(_decls "")
