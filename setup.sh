@@ -25,6 +25,7 @@ packages=(
   cmake ninja-build g++ pkg-config             # toolchain (CMake >= 3.25: Debian 12 has 3.25.1)
   libbullet-dev libode-dev libmujoco-dev       # the physics engines
   libsiconos-kernel-dev libsiconos-numerics-dev libboost-dev  # Siconos 4.4 (engines/siconos)
+  libsimbody-dev                               # Simbody 3.7 for the opt-in engine (-DHOPSLOPE_ENGINE_SIMBODY=ON, engines/simbody/)
   libgtest-dev libbenchmark-dev                # tests and benchmarks (the default build compiles both)
   libcli11-dev nlohmann-json3-dev              # command line, JSON
   libeigen3-dev                                # fixed-size vector types (core)
