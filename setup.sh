@@ -12,6 +12,9 @@
 #                         a sharded sweep as a job array + a merge job; stops its daemons
 #   ./setup.sh build      install what is missing and build (Release) only
 #   ./setup.sh deps       install what is missing only (the main job's packages)
+#   ./setup.sh build-all  also the opt-in engines' SDKs (Siconos, Simbody), and build (Release)
+#                         with them into build/all: build/all/tools/hopslope compare
+#                         --engines core,bullet,ode,mujoco,siconos,simbody
 #
 # Idempotent: packages already installed are not touched, builds are incremental.
 # Needs root or sudo for apt-get (only when something is missing).
@@ -24,8 +27,6 @@ cd "$(dirname "$0")"
 packages=(
   cmake ninja-build g++ pkg-config             # toolchain (CMake >= 3.25: Debian 12 has 3.25.1)
   libbullet-dev libode-dev libmujoco-dev       # the physics engines
-  libsiconos-kernel-dev libsiconos-numerics-dev libboost-dev  # Siconos 4.4 (engines/siconos)
-  libsimbody-dev                               # Simbody 3.7 for the opt-in engine (-DHOPSLOPE_ENGINE_SIMBODY=ON, engines/simbody/)
   libgtest-dev libbenchmark-dev                # tests and benchmarks (the default build compiles both)
   libcli11-dev nlohmann-json3-dev              # command line, JSON
   libeigen3-dev                                # fixed-size vector types (core)
@@ -39,6 +40,10 @@ test_packages=(
   chromium                                     # report.html opened headless (tests/report_html_test.sh)
   python3-pil                                  # the screenshot's pixels (tests/report_html_test.sh)
   python3-jsonschema                           # every output kind against docs/schema/ (tests/schema_test.sh)
+)
+extra_engine_packages=(                        # ./setup.sh build-all: the opt-in engines
+  libsiconos-kernel-dev libsiconos-numerics-dev libboost-dev  # Siconos 4.4 (engines/siconos)
+  libsimbody-dev                               # Simbody 3.7 (engines/simbody)
 )
 cluster_packages=(
   slurm-wlm munge                              # ./setup.sh test-cluster: a one-node Slurm cluster
@@ -124,6 +129,10 @@ case "$mode" in
     install_missing "${packages[@]}"
     build release
     ;;
+  build-all)
+    install_missing "${packages[@]}" "${extra_engine_packages[@]}"
+    build all
+    ;;
   run)
     install_missing "${packages[@]}"
     build release
@@ -145,10 +154,10 @@ case "$mode" in
     cluster_test release
     ;;
   -h|--help|help)
-    sed -n '2,17p' "$0"
+    sed -n '2,20p' "$0"
     ;;
   *)
-    echo "setup: unknown mode '$mode' (run | test | test-cluster | build | deps | help)" >&2
+    echo "setup: unknown mode '$mode' (run | test | test-cluster | build | build-all | deps | help)" >&2
     exit 2
     ;;
 esac

@@ -126,7 +126,13 @@ hopslope_engine(core   ON "the paper's discrete-time two-mass model (docs/defini
 hopslope_engine(bullet ON "Bullet Physics 3, double precision (rigid spheres on a static plane)")
 hopslope_engine(ode    ON "Open Dynamics Engine 0.16, double precision")
 hopslope_engine(mujoco ON "MuJoCo 2.2.2 (Debian libmujoco-dev)")
-hopslope_engine(siconos ON "Siconos 4.4: Moreau-Jean time stepping, Newton impact, exact Coulomb friction contact (Debian libsiconos-kernel-dev)")
+# siconos is OFF by default: Siconos links OpenBLAS, whose
+# constructor starts a thread pool before main() and maps ~60 MB of libraries; under an
+# address-space limit that pool's threads loop on a failed allocation and hopslope hangs at
+# exit (the out-of-memory checks of reliability_cli). Build it with
+# -DHOPSLOPE_ENGINE_SICONOS=ON (engines/siconos/ENGINE.md); loading both SDKs as plugins,
+# only when named, is the way to have them in every build.
+hopslope_engine(siconos OFF "Siconos 4.4: Moreau-Jean time stepping, Newton impact, exact Coulomb friction contact (Debian libsiconos-kernel-dev)")
 # simbody is OFF by default: linked in, Simbody pulls LAPACK/OpenBLAS into hopslope, whose
 # load then fails under the address-space limits of reliability_cli (exit 127 below ~60 MB).
 # Build it with -DHOPSLOPE_ENGINE_SIMBODY=ON (engines/simbody/ENGINE.md).

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -32,11 +33,13 @@ bool finite_metrics(const RunResult& r) {
          std::isfinite(m.energy_final_J) && std::isfinite(m.actuator_work_J) && std::isfinite(m.peak_penetration_m);
 }
 
-// Every numeric parameter at 1e308, -1e308 and denormals, on every engine: refused with
-// a message naming that parameter, or a run that is healthy with finite numbers, or a run
-// that ends with a status. Never an abort, a crash or a non-finite number reported as ok.
+// Every numeric parameter at 1e308, -1e308, denormals and the smallest normal doubles, on
+// every engine: refused with a message naming that parameter, or a run that is healthy with
+// finite numbers, or a run that ends with a status. Never an abort, a crash or a non-finite
+// number reported as ok. (Denormals are refused for every parameter; +-DBL_MIN are normal
+// and legitimate for some, a tilt among them, so some runs do reach every engine.)
 TEST(Health, ExtremeValuesAreRefusedOrRunHealthyOnEveryEngine) {
-  const double values[] = {1e308, -1e308, 5e-324, -5e-324, 1e-310};
+  const double values[] = {1e308, -1e308, 5e-324, -5e-324, 1e-310, DBL_MIN, -DBL_MIN};
   int refused = 0, ran = 0;
   for (const ParamInfo& p : param_table()) {
     const std::string key = p.key;
@@ -72,7 +75,7 @@ TEST(Health, ExtremeValuesAreRefusedOrRunHealthyOnEveryEngine) {
     }
   }
   EXPECT_GT(refused, 20);  // most keys have a range that excludes these values
-  EXPECT_GT(ran, 0);       // and some values are legitimate (a denormal tilt, ...)
+  EXPECT_GT(ran, 0);       // and some values are legitimate (a tilt of DBL_MIN, ...)
 }
 
 RunResult run(const std::string& engine, const std::vector<std::string>& sets) {

@@ -332,9 +332,16 @@ fi
 # ---- Out of memory: a complete result, or one message, exit 1 and nothing published;
 # never a crash. A range of address-space limits meets the allocations at different
 # points (Bullet's collision configuration among them). Not under ASan. ----
+# The limits start at the smallest one (in 5 MB steps) under which the binary loads at all
+# (its shared libraries mapped: with Siconos, OpenBLAS and LAPACK, about 75 MB), so that
+# each one meets the run's own allocations, not the dynamic loader's.
 if [ $asan -eq 0 ]; then
+  floor=15000
+  until (ulimit -v $floor; "$bin" --version > /dev/null 2>&1) || [ $floor -ge 400000 ]; do floor=$((floor + 5000)); done
+  check "the binary loads under some limit up to 400 MB (from $floor kB)" test $floor -lt 400000
   for e in $engines; do
-    for limit in 15000 17500 20000 22500 25000 27500 30000 40000; do
+    for extra in 0 2500 5000 7500 10000 12500 15000 25000; do
+      limit=$((floor + extra))
       o="$tmp/oom_${e}_$limit"
       (ulimit -v $limit; "$bin" run --engine "$e" "${short[@]}" --no-plots --out "$o" > /dev/null 2> "$tmp/stderr")
       rc=$?

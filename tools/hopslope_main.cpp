@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <iostream>
@@ -35,6 +36,24 @@ namespace {
 // samples), the plot helper's wait loop polls, and the publishing step checks. The
 // command then unwinds: the temporary result folder is removed and the exit status is
 // 128 + signal. (A second signal changes nothing: cleanup is short.)
+//
+// Threads that a shared library starts before main() (OpenBLAS starts its thread pool in
+// its constructor; the opt-in Siconos and Simbody engines link it) do not have the signals blocked, and the kernel may
+// deliver a process-directed SIGINT to one of them: with the default action that ends the
+// process at once, without cleanup. So SIGINT and SIGTERM also get a handler, which does
+// what the sigwait thread does (stores the signal number in the same flag); it runs only
+// in such foreign threads, since every thread of hopslope's own has the signals blocked.
+// A handler can reach no state but a static one: `signal_target` is that one pointer.
+std::atomic<std::atomic<int>*> signal_target{nullptr};
+static_assert(std::atomic<std::atomic<int>*>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
+              "the signal handler needs lock-free atomics");
+
+extern "C" void store_stop_signal(int sig) {
+  if (std::atomic<int>* flag = signal_target.load()) {
+    int expected = 0;
+    flag->compare_exchange_strong(expected, sig);
+  }
+}
 class SignalStop {
  public:
   SignalStop() {
@@ -42,6 +61,13 @@ class SignalStop {
     sigaddset(&set_, SIGINT);
     sigaddset(&set_, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &set_, nullptr);
+    signal_target.store(&stop_);
+    struct sigaction sa {};
+    sa.sa_handler = store_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
     try {
       thread_ = std::thread([this] {
         for (;;) {
@@ -53,12 +79,18 @@ class SignalStop {
         }
       });
     } catch (const std::system_error&) {
-      // No thread to spare (a memory limit): the signals keep their default action, which
-      // ends the process like SIGKILL would; the next run removes what it left.
+      // No thread to spare (a memory limit): the signals are unblocked and the handler
+      // stores them in the flag in whichever thread they reach.
       pthread_sigmask(SIG_UNBLOCK, &set_, nullptr);
     }
   }
   ~SignalStop() {
+    signal_target.store(nullptr);
+    struct sigaction sa {};
+    sa.sa_handler = SIG_DFL;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
     if (!thread_.joinable()) return;
     done_.store(true);
     pthread_kill(thread_.native_handle(), SIGTERM);
