@@ -24,6 +24,15 @@
 
 namespace {
 
+#if defined(SEGV_STEP)
+// A real SIGSEGV also in the sanitizer build: UBSan would report the null store and exit 1
+// before it faults, so this one function is not instrumented.
+__attribute__((noinline, no_sanitize("address", "undefined"))) void store_through_null() {
+  volatile int* volatile null = nullptr;
+  *null = 1;
+}
+#endif
+
 // An engine that stays where it starts (FROZEN): a loadable plugin that is not conforming.
 class FrozenEngine final : public hopslope::Engine {
  public:
@@ -38,8 +47,7 @@ class FrozenEngine final : public hopslope::Engine {
 #if defined(SEGV_STEP) || defined(ABORT_STEP) || defined(EXIT0_STEP) || defined(HANG_STEP)
     if (misbehave_ && obs_.time_s > 1e-3) {
 #if defined(SEGV_STEP)
-      volatile int* volatile null = nullptr;
-      *null = 1;
+      store_through_null();
 #elif defined(ABORT_STEP)
       std::abort();
 #elif defined(EXIT0_STEP)
