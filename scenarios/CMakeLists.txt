@@ -11,6 +11,7 @@ configure_file(src/embedded_scenarios.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedde
 
 add_library(hopslope_scenarios
   src/scenario_io.cpp
+  src/read_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cpp
 )
 target_include_directories(hopslope_scenarios PUBLIC include)

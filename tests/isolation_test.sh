@@ -53,19 +53,19 @@ check "... and runs the 7 others" grep -q "7 to run" "$tmp/s2.err"
 check "... results.csv byte-identical to the uninterrupted sweep" cmp -s "$tmp/s1/results/results.csv" "$tmp/s2/results/results.csv"
 check "... results.jsonl byte-identical" cmp -s "$tmp/s1/results/results.jsonl" "$tmp/s2/results/results.jsonl"
 
-# abort() and exit(0) in step().
-spec abort "$tmp/abort.json"
-"$bin" sweep "$tmp/abort.json" --plugin "$dir/libhopslope_abort_step.so" --out "$tmp/a" --no-plots > /dev/null 2>&1
-check "aborting plugin: exit 0" test $? -eq 0
-got=$(statuses "$tmp/a/results/results.csv")
-check "aborting plugin: 9 ok, 1 crashed (got $got)" test "$got" = "crashed=1 ok=9"
-check "... signal 6" grep -q '"signal":6' "$tmp/a/records-1-of-1.jsonl"
-spec exit0 "$tmp/exit0.json"
-"$bin" sweep "$tmp/exit0.json" --plugin "$dir/libhopslope_exit0_step.so" --out "$tmp/e" --no-plots > /dev/null 2>&1
-check "exit(0) plugin: exit 0" test $? -eq 0
-got=$(statuses "$tmp/e/results/results.csv")
-check "exit(0) plugin: 9 ok, 1 exited (got $got)" test "$got" = "exited=1 ok=9"
-check "... exit status 0 recorded" grep -q '"exit_status":0' "$tmp/e/records-1-of-1.jsonl"
+# abort() and exit(0) in step(): the sweep exits 0 with 9 ok records and the one case
+# recorded with its status and the signal or exit status.
+misbehaving_sweep() {  # misbehaving_sweep ENGINE WHAT EXPECTED_STATUSES RECORD_FIELD
+  local out="$tmp/sweep_$1"
+  spec "$1" "$tmp/$1.json"
+  "$bin" sweep "$tmp/$1.json" --plugin "$dir/libhopslope_$1_step.so" --out "$out" --no-plots > /dev/null 2>&1
+  check "$2 plugin: exit 0" test $? -eq 0
+  got=$(statuses "$out/results/results.csv")
+  check "$2 plugin: $3 (got $got)" test "$got" = "$3"
+  check "... $4 recorded" grep -q "$4" "$out/records-1-of-1.jsonl"
+}
+misbehaving_sweep abort aborting "crashed=1 ok=9" '"signal":6'
+misbehaving_sweep exit0 "exit(0)" "exited=1 ok=9" '"exit_status":0'
 
 # A hang: timed_out after --case-timeout 1, the sweep goes on.
 spec hang "$tmp/hang.json"

@@ -43,7 +43,7 @@ target_link_libraries(hopslope PRIVATE hopslope_tools CLI11::CLI11 hopslope_warn
 # The plot scripts live at <bindir>/../share/hopslope/ both in the build tree (copied
 # here) and after `cmake --install`: the binary finds them relative to itself and runs
 # them with an argument vector, never through a shell.
-set(HOPSLOPE_HELPER_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/plot.py ${CMAKE_CURRENT_SOURCE_DIR}/sweep_plot.py ${CMAKE_CURRENT_SOURCE_DIR}/tolerance_plot.py ${CMAKE_CURRENT_SOURCE_DIR}/report_html.py ${PROJECT_SOURCE_DIR}/bench/plot_accuracy.py)
+set(HOPSLOPE_HELPER_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/plot.py ${CMAKE_CURRENT_SOURCE_DIR}/sweep_plot.py ${CMAKE_CURRENT_SOURCE_DIR}/tolerance_plot.py ${CMAKE_CURRENT_SOURCE_DIR}/report_html.py ${CMAKE_CURRENT_SOURCE_DIR}/engine_colors.py ${PROJECT_SOURCE_DIR}/bench/plot_accuracy.py)
 foreach(_script ${HOPSLOPE_HELPER_SCRIPTS})
   get_filename_component(_name ${_script} NAME)
   configure_file(${_script} ${PROJECT_BINARY_DIR}/share/hopslope/${_name} COPYONLY)

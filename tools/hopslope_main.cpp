@@ -253,6 +253,11 @@ void add_plugin_option(CLI::App* app, hopslope::cli::CommonArgs& c) {
                   "(repeatable). An engine named with --engine(s) that is not built in is looked up there too.");
 }
 
+// --plot-format of every command that draws: png, svg or pdf.
+void add_plot_format(CLI::App* app, std::string& format, const std::string& help) {
+  app->add_option("--plot-format", format, help)->check(CLI::IsMember({"png", "svg", "pdf"}))->capture_default_str();
+}
+
 void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario = true, bool with_jobs = true) {
   app->add_flag("--yes", c.yes, "run even when a run has more than 1e8 samples (duration_s / dt_s)");
   if (with_scenario)
@@ -265,9 +270,7 @@ void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario 
   add_plugin_option(app, c);
   app->add_option("--out", c.out, "directory for JSON, CSV, Markdown and PNG output (created if missing)");
   app->add_flag("!--no-plots", c.plots, "with --out: do not run the plotting script (no plots, no report.html)");
-  app->add_option("--plot-format", c.plot_format, "with --out: the plots' file format (report.html inlines png and svg)")
-      ->check(CLI::IsMember({"png", "svg", "pdf"}))
-      ->capture_default_str();
+  add_plot_format(app, c.plot_format, "with --out: the plots' file format (report.html inlines png and svg)");
   if (with_jobs)
     app->add_option("--jobs", c.jobs, "parallel runs (default: all cores); results do not depend on it")
         ->check(hopslope::sweep::whole_number(0));
@@ -477,9 +480,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
       "plot", "draw the plots and report.html of a result folder (run, compare, paper or sweep) again from its data; "
               "the folder is published again whole, its data unchanged");
   plot_cmd->add_option("dir", plot_args.dir, "a hopslope result folder")->required();
-  plot_cmd->add_option("--plot-format", plot_args.plot_format, "the plots' file format")
-      ->check(CLI::IsMember({"png", "svg", "pdf"}))
-      ->capture_default_str();
+  add_plot_format(plot_cmd, plot_args.plot_format, "the plots' file format");
   plot_cmd->footer("Exit status: 0 drawn, 2 not a hopslope result folder, 1 a plot failed (the folder is published with "
                    "its data and PLOTS-FAILED.txt).");
 

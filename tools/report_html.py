@@ -30,18 +30,7 @@ import math
 import os
 import sys
 
-# One colour per engine, the same in every plot and in report.html: the built-in engines
-# fixed, any other engine the next free one of the rest.
-KNOWN_COLORS = {"core": "#1f77b4", "bullet": "#d62728", "ode": "#2ca02c", "mujoco": "#9467bd", "dart": "#ff7f0e"}
-OTHER_COLORS = ["#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"]
-
-
-def engine_color(engine, taken):
-    """The colour of `engine`; `taken` maps the engines seen so far to theirs."""
-    if engine not in taken:
-        others = [c for c in OTHER_COLORS if c not in taken.values()] or OTHER_COLORS
-        taken[engine] = KNOWN_COLORS.get(engine, others[0])
-    return taken[engine]
+from engine_colors import engine_color  # noqa: E402  (beside this script)
 
 
 def esc(s):

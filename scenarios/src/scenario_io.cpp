@@ -1,7 +1,3 @@
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +9,7 @@
 
 #include "hopslope/scenario_io.hpp"
 #include "hopslope/json_input.hpp"
+#include "hopslope/read_file.hpp"
 
 namespace hopslope {
 namespace detail {
@@ -40,36 +37,17 @@ bool has_control_char(std::string_view s) {
 // blocking (a FIFO or a device is refused after fstat, never read).
 std::string read_file(const std::string& path) {
   const std::string shown = printable(path);
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) throw ParamError("scenario", "cannot open file '" + shown + "': " + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    throw ParamError("scenario", "'" + shown + "' is not a regular file");
-  }
-  if (st.st_size > static_cast<off_t>(kMaxScenarioBytes)) {
-    ::close(fd);
-    throw ParamError("scenario", "'" + shown + "' is larger than " + std::to_string(kMaxScenarioBytes) + " bytes");
-  }
   std::string text;
-  char buf[65536];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      throw ParamError("scenario", "cannot read '" + shown + "': " + std::strerror(err));
-    }
-    if (n == 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-    if (text.size() > kMaxScenarioBytes) {
-      ::close(fd);
+  const ReadFailure f = read_regular_file(path, text, {true, kMaxScenarioBytes});
+  switch (f.kind) {
+    case ReadFailure::none: return text;
+    case ReadFailure::open: throw ParamError("scenario", "cannot open file '" + shown + "': " + std::strerror(f.err));
+    case ReadFailure::not_regular: throw ParamError("scenario", "'" + shown + "' is not a regular file");
+    case ReadFailure::too_large:
       throw ParamError("scenario", "'" + shown + "' is larger than " + std::to_string(kMaxScenarioBytes) + " bytes");
-    }
+    case ReadFailure::read: break;
   }
-  ::close(fd);
-  return text;
+  throw ParamError("scenario", "cannot read '" + shown + "': " + std::strerror(f.err));
 }
 
 // Builds the document like nlohmann's own parser, and keeps the position and cause of a

@@ -36,6 +36,7 @@
 #include "hopslope/isolation.hpp"
 #include "hopslope/output.hpp"
 #include "hopslope/params.hpp"
+#include "hopslope/read_file.hpp"
 #include "hopslope/report.hpp"
 #include "hopslope/sweep_core_lanes.hpp"
 
@@ -97,30 +98,10 @@ Manifest manifest_of(const Plan& p) {
 // without blocking (a FIFO planted in the folder must not hang the command), and refused
 // unless it is a regular file. False with errno set (EINVAL: not a regular file).
 bool read_whole(const std::string& path, std::string& out) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY);
-  if (fd < 0) return false;
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    errno = EINVAL;
-    return false;
-  }
-  out.clear();
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      errno = err;
-      return false;
-    }
-    if (n == 0) break;
-    out.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return true;
+  const ReadFailure f = read_regular_file(path, out, {.follow_links = false});
+  if (!f) return true;
+  errno = f.kind == ReadFailure::not_regular ? EINVAL : f.err;
+  return false;
 }
 
 std::string read_error(int err) { return err == EINVAL ? "not a regular file" : std::strerror(err); }

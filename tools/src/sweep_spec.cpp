@@ -1,7 +1,4 @@
 // Sweep specs: the file format (docs/sweeps.md), its checks, and the expansion into a plan.
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -16,6 +13,7 @@
 
 #include "hopslope/engine.hpp"
 #include "hopslope/json_input.hpp"
+#include "hopslope/read_file.hpp"
 #include "hopslope/report.hpp"
 #include "hopslope/scenario_io.hpp"
 #include "hopslope/sweep.hpp"
@@ -52,28 +50,16 @@ struct SpecError {
 };
 
 std::string read_spec_file(const std::string& path, const SpecError& fail) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) fail(std::string("cannot open: ") + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    fail("not a regular file");
+  std::string text;
+  const ReadFailure f = read_regular_file(path, text, {.max_bytes = kMaxSpecBytes});
+  switch (f.kind) {
+    case ReadFailure::none: return text;
+    case ReadFailure::open: fail(std::string("cannot open: ") + std::strerror(f.err));
+    case ReadFailure::not_regular: fail("not a regular file");
+    case ReadFailure::too_large: fail("larger than 1 MiB");
+    case ReadFailure::read: break;
   }
-  if (st.st_size > static_cast<off_t>(kMaxSpecBytes)) {
-    ::close(fd);
-    fail("larger than 1 MiB");
-  }
-  std::string text(static_cast<std::size_t>(st.st_size), '\0');
-  std::size_t got = 0;
-  while (got < text.size()) {
-    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    got += static_cast<std::size_t>(n);
-  }
-  ::close(fd);
-  text.resize(got);
-  return text;
+  fail(std::string("cannot read: ") + std::strerror(f.err));
 }
 
 std::string value_text(const json& v, const SpecError& fail, const std::string& what) {
@@ -235,23 +221,11 @@ std::string hex16(std::uint64_t h) {
 
 // The FNV-1a hash of a file's bytes (a plugin's identity), 16 hex digits.
 std::string file_hash(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
-  if (fd < 0) throw ParamError(path, std::string("cannot read the plugin to hash it: ") + std::strerror(errno));
-  std::uint64_t h = fnv1a("");
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      throw ParamError(path, std::string("cannot read the plugin to hash it: ") + std::strerror(err));
-    }
-    if (n == 0) break;
-    h = fnv1a(std::string_view(buf, static_cast<std::size_t>(n)), h);
-  }
-  ::close(fd);
-  return hex16(h);
+  std::string bytes;
+  const ReadFailure f = read_regular_file(path, bytes);
+  if (f.kind == ReadFailure::not_regular) throw ParamError(path, "cannot hash the plugin: not a regular file");
+  if (f) throw ParamError(path, std::string("cannot read the plugin to hash it: ") + std::strerror(f.err));
+  return hex16(fnv1a(bytes));
 }
 
 // splitmix64: a fixed, portable generator (the standard distributions are not portable).
