@@ -10,6 +10,7 @@ add_library(hopslope_core
   src/slope_estimator.cpp
   src/hop_cycle.cpp
   src/leg_atan2.cpp
+  src/random.cpp
 )
 target_include_directories(hopslope_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

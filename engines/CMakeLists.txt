@@ -16,20 +16,18 @@
 #     parent scope (SDK not found), the engine is skipped with a message.
 
 # The interface every adapter links: engine.hpp and its option helpers.
-add_library(hopslope_engine_iface src/engine_options.cpp src/snapshot.cpp src/rigid_engine.cpp src/sensing.cpp
+add_library(hopslope_engine_iface src/engine_options.cpp src/snapshot.cpp src/rigid_engine.cpp
   src/touchdown_friction.cpp)
 configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/include/hopslope/version.hpp @ONLY)
 target_include_directories(hopslope_engine_iface PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hopslope_engine_iface PUBLIC hopslope_core PRIVATE hopslope_warnings)
 
-# The registry, the runner and the metrics: links every enabled adapter.
+# The registry and the plugin loader: links every enabled adapter. (The runner, the
+# metrics and the health checks are the run library's, run/.)
 add_library(hopslope_engine_api
   src/engine_registry.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp
-  src/runner.cpp
-  src/health.cpp
-  src/metrics.cpp
   src/plugin_loader.cpp
 )
 target_link_libraries(hopslope_engine_api PUBLIC hopslope_engine_iface PRIVATE ${CMAKE_DL_LIBS} hopslope_warnings)
@@ -87,7 +85,7 @@ function(hopslope_conformance_test name source)
   if(HOPSLOPE_BUILD_TESTS)
     add_executable(conformance_${name} ${HOPSLOPE_CONFORMANCE_SUITE} ${source})
     target_include_directories(conformance_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/conformance)
-    target_link_libraries(conformance_${name} PRIVATE hopslope_conformance hopslope_engine_api hopslope_scenarios
+    target_link_libraries(conformance_${name} PRIVATE hopslope_conformance hopslope_run hopslope_scenarios
       GTest::gtest GTest::gtest_main hopslope_warnings)
     gtest_discover_tests(conformance_${name} DISCOVERY_TIMEOUT 60)
   endif()

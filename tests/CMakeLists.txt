@@ -15,7 +15,7 @@ add_executable(core_tests
   allocation_test.cpp
   alloc_counter.cpp
 )
-target_link_libraries(core_tests PRIVATE hopslope_engine_api hopslope_scenarios GTest::gtest GTest::gtest_main
+target_link_libraries(core_tests PRIVATE hopslope_run hopslope_scenarios GTest::gtest GTest::gtest_main
   hopslope_warnings)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
@@ -42,7 +42,7 @@ add_test(NAME layout_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh ${
 
 # Reliability: numerical health on every engine, extreme values, the scenario parser.
 add_executable(reliability_tests health_test.cpp scenario_file_test.cpp)
-target_link_libraries(reliability_tests PRIVATE hopslope_engine_api hopslope_scenarios GTest::gtest GTest::gtest_main
+target_link_libraries(reliability_tests PRIVATE hopslope_run hopslope_scenarios GTest::gtest GTest::gtest_main
   hopslope_warnings)
 gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
   TEST_FILTER "-Health.OdeInternalErrorIsAnExceptionNotAnAbort")

@@ -1,4 +1,4 @@
-// Numerical health (engines/include/hopslope/health.hpp): extreme parameter values never
+// Numerical health (run/include/hopslope/health.hpp): extreme parameter values never
 // reach an engine (every one is refused with its key, or runs healthy, or ends with a
 // status), blow-ups end as `diverged` instead of a fall, healthy runs are not flagged, a
 // non-finite command never crashes an engine, and SIGINT's stop flag ends a run.

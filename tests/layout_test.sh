@@ -20,7 +20,7 @@ for dir in engines/*/; do
                      | sed -E 's/#include <(.*)>/\1/' | grep -vE "$std_or_project" | sort -u)
   check "$name: adapter includes its SDK" test ${#sdk[@]} -gt 0
   for h in "${sdk[@]}"; do
-    outside=$(grep -rlF "#include <$h>" core engines scenarios tools tests bench --include='*.cpp' --include='*.hpp' \
+    outside=$(grep -rlF "#include <$h>" core engines run scenarios tools tests bench --include='*.cpp' --include='*.hpp' \
               --include='*.h' 2>/dev/null | grep -v "^engines/$name/")
     check "$name: <$h> included only in engines/$name/ (also in: $outside)" test -z "$outside"
   done
@@ -29,7 +29,7 @@ for dir in engines/*/; do
   named=""
   while IFS= read -r f; do
     sed 's://.*$::' "$f" | grep -qiw -- "$name" && named="$named $f"
-  done < <(find core scenarios tools bench engines/include engines/src -name '*.cpp' -o -name '*.hpp' -o -name '*.in')
+  done < <(find core scenarios run tools bench engines/include engines/src -name '*.cpp' -o -name '*.hpp' -o -name '*.in')
   check "$name: not named in engine-agnostic code (named in: $named)" test -z "$named"
   # Exactly one registry line.
   lines=$(grep -cE "^hopslope_engine\($name " engines/CMakeLists.txt)

@@ -1,4 +1,4 @@
-// The sensing and actuation layer (engines/include/hopslope/sensing.hpp): its noise has
+// The sensing and actuation layer (run/include/hopslope/sensing.hpp): its noise has
 // the mean and sigma asked for, its delays and lag are the ones asked for, a seed gives
 // one run and another seed another, and every knob is range-checked.
 #include <gtest/gtest.h>

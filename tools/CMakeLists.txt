@@ -1,7 +1,6 @@
 add_library(hopslope_tools
   src/report.cpp
   src/output.cpp
-  src/batch.cpp
   src/run_plan.cpp
   src/commands.cpp
   src/cmd_bench.cpp
@@ -18,7 +17,7 @@ target_include_directories(hopslope_tools PUBLIC include)
 # vector lane types, private to hopslope_core (core/src/simd_lanes.hpp, core_kernel.hpp).
 target_include_directories(hopslope_tools PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 find_package(Threads REQUIRED)
-target_link_libraries(hopslope_tools PUBLIC hopslope_engine_api hopslope_bench_cases hopslope_conformance hopslope_scenarios nlohmann_json::nlohmann_json
+target_link_libraries(hopslope_tools PUBLIC hopslope_run hopslope_bench_cases hopslope_conformance hopslope_scenarios nlohmann_json::nlohmann_json
   Threads::Threads PRIVATE hopslope_warnings)
 target_link_libraries(hopslope_tools PUBLIC hopslope_core)
 # The commit the build comes from, for the provenance of every file written (taken when

@@ -3,4 +3,4 @@
 # tool needs them even where the Google Benchmark suite is not built.
 add_library(hopslope_bench_cases bench_cases.cpp)
 target_include_directories(hopslope_bench_cases PUBLIC include)
-target_link_libraries(hopslope_bench_cases PUBLIC hopslope_engine_api PRIVATE hopslope_warnings)
+target_link_libraries(hopslope_bench_cases PUBLIC hopslope_run PRIVATE hopslope_warnings)

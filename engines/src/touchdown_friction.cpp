@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hopslope/sensing.hpp"
+#include "hopslope/random.hpp"
 
 namespace hopslope {
 

@@ -136,7 +136,7 @@ json run_json(const RunResult& r) {
   json settings = json::object();
   for (const EngineSetting& s : r.settings) settings[s.key] = {{"value", s.value}, {"note", s.note}};
   j["engine_settings"] = settings;
-  // Run status (engines/include/hopslope/health.hpp): a run that did not end healthy
+  // Run status (run/include/hopslope/health.hpp): a run that did not end healthy
   // says where and why, and reports no drift as a number.
   j["status"] = to_string(r.status);
   j["status_sample"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_sample);
