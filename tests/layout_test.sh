@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Design rules that a compiler does not check:
 #  1. an engine SDK's headers are included only inside that engine's folder;
-#  2. no engine is named in the engine-agnostic code (core/, scenarios/, tools/, the
-#     engine interface), so adding an engine touches only its folder and one registry line.
+#  2. no engine is named in the engine-agnostic code (core/, scenarios/, run/, tools/, the
+#     engine interface), so adding an engine touches only its folder and one registry line;
+#  3. the arrows point down: core <- engines <- run <- tools; no engine includes a bench/
+#     header, bench/ includes no tools/ header, and neither run/ nor tools/ reaches into a
+#     src/ folder for its includes.
 # Usage: layout_test.sh SOURCE_DIR
 set -u
 root=$1
@@ -34,6 +37,26 @@ for dir in engines/*/; do
   # Exactly one registry line.
   lines=$(grep -cE "^hopslope_engine\($name " engines/CMakeLists.txt)
   check "$name: one hopslope_engine() line" test "$lines" -eq 1
+done
+# 3. The arrows.
+mapfile -t bench_headers < <(cd bench && ls *.hpp 2>/dev/null)
+for h in "${bench_headers[@]}"; do
+  up=$(grep -rlE "#include [\"<](bench/)?$h[\">]" engines --include='*.cpp' --include='*.hpp' 2>/dev/null)
+  check "engines/ includes no bench/ header ($h in: $up)" test -z "$up"
+done
+mapfile -t tools_headers < <(cd tools/include && ls hopslope/*.hpp 2>/dev/null)
+for h in "${tools_headers[@]}"; do
+  up=$(grep -rlF "#include \"$h\"" bench core engines run --include='*.cpp' --include='*.hpp' 2>/dev/null)
+  check "no tools/ header below tools ($h in: $up)" test -z "$up"
+done
+mapfile -t run_headers < <(cd run/include && ls hopslope/*.hpp 2>/dev/null)
+for h in "${run_headers[@]}"; do
+  up=$(grep -rlF "#include \"$h\"" core engines/include engines/src --include='*.cpp' --include='*.hpp' 2>/dev/null)
+  check "no run/ header in core/ or the engine interface ($h in: $up)" test -z "$up"
+done
+for cm in run/CMakeLists.txt tools/CMakeLists.txt; do
+  into_src=$(grep -nE 'include_directories\(.*/src' "$cm")
+  check "$cm: no include path into a src/ folder ($into_src)" test -z "$into_src"
 done
 echo "layout: $pass passed, $fail failed"
 test "$fail" -eq 0
