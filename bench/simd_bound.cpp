@@ -41,7 +41,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 #include "core_kernel.hpp"
 #include "hopslope/core_batch.hpp"
-#include "simd_lanes.hpp"
+#include "hopslope/detail/simd_lanes.hpp"
 
 namespace hopslope::bench {
 namespace {

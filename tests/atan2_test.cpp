@@ -14,8 +14,8 @@
 #include "core_kernel.hpp"
 #include "hopslope/atan2.hpp"
 #include "hopslope/core_batch.hpp"
-#include "leg_atan2.hpp"
-#include "simd_lanes.hpp"
+#include "hopslope/detail/leg_atan2.hpp"
+#include "hopslope/detail/simd_lanes.hpp"
 
 namespace hopslope {
 namespace {

@@ -14,9 +14,6 @@ add_library(hopslope_tools
   src/provenance.cpp
 )
 target_include_directories(hopslope_tools PUBLIC include)
-# The sweep's core lanes (src/sweep_core_lanes.cpp) run their quiet pass on the kernel's
-# vector lane types, private to hopslope_core (core/src/simd_lanes.hpp, core_kernel.hpp).
-target_include_directories(hopslope_tools PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 find_package(Threads REQUIRED)
 target_link_libraries(hopslope_tools PUBLIC hopslope_engine_api hopslope_bench_cases hopslope_conformance hopslope_scenarios nlohmann_json::nlohmann_json
   Threads::Threads PRIVATE hopslope_warnings)

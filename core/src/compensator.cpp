@@ -33,28 +33,42 @@ double touchdown_angle_eq11(double alpha_d, double alpha0, double flight_time_s,
 }
 
 namespace {
-// predict_flight_time_s()'s body, inlined into the compensator's per-sample path.
-[[gnu::always_inline]] inline double flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2,
-                                                   const Slope& slope) {
-  // Clearance of the foot on a ballistic arc at the centre-of-mass velocity:
-  // c(τ) = c0 + (n·v)τ − ½·g·cos φ·τ²; the positive root.
-  const HopperState& s = obs.state;
-  const double c0 = slope.clearance(s.foot_pos_m, hopper.foot_radius_m);
-  // The centre of mass's velocity, not the foot's: at liftoff the foot is still at
-  // rest, and in flight it oscillates about the centre of mass on the spring.
-  const Vec3 v = com_vel(hopper, s);
-  const double vn = slope.normal.dot(v);
-  const double gn = gravity_m_s2 * z_of(slope.normal);
-  // At liftoff the foot is still on (or a few µm into) the surface, c0 ≤ 0, and the
-  // centre of mass moves away from it: the positive root is the whole flight.
-  const double disc = vn * vn + 2.0 * gn * c0;
-  if (disc <= 0.0) return 0.0;
-  return std::max(0.0, (vn + std::sqrt(disc)) / gn);
+// The compensator's constants as its per-sample functions read them (lanes::CompensatorFrame).
+lanes::CompensatorFrame<lanes::ScalarOps> compensator_frame(const HopperDef& h, double gravity_m_s2, const Slope& sl,
+                                                            const ControlDef& d, const HopCycle& cy) {
+  lanes::CompensatorFrame<lanes::ScalarOps> c{};
+  c.reduced_mass_kg = reduced_mass_kg(h);
+  c.foot_radius_m = h.foot_radius_m;
+  c.mass_kg = h.body_mass_kg + h.foot_mass_kg;
+  c.body_mass_kg = h.body_mass_kg;
+  c.foot_mass_kg = h.foot_mass_kg;
+  c.spring_k_N_per_m = h.spring_k_N_per_m;
+  c.rest_length_m = h.rest_length_m;
+  c.gravity_m_s2 = gravity_m_s2;
+  c.gravity_normal_m_s2 = gravity_m_s2 * z_of(sl.normal);
+  c.arrive_early_s = d.arrive_early_s;
+  c.min_horizon_s = d.min_horizon_s;
+  c.servo_time_s = d.servo_time_s;
+  c.max_force_N = h.max_force_N;
+  c.gamma_kg_per_s = d.gamma_kg_per_s;
+  c.stance_window_s = d.stance_window_s;
+  c.friction_c = d.friction_use * d.assumed_mu;
+  const lanes::SlopeFrame<double> f = lanes::slope_frame(sl);
+  c.nx = f.nx, c.ny = f.ny, c.nz = f.nz, c.tx = f.tx, c.ty = f.ty, c.tz = f.tz, c.ax = f.ax, c.ay = f.ay, c.az = f.az;
+  c.bounce_max_s = cy.def().bounce_max_s;
+  c.body_radius_m = cy.def().body_radius_m;
+  c.tan_fall_tilt = cy.tan_fall_tilt();
+  c.flight = d.mode == ControlMode::step1 || d.mode == ControlMode::both;
+  c.stance = d.mode == ControlMode::damping || d.mode == ControlMode::both;
+  c.both = d.mode == ControlMode::both;
+  return c;
 }
 }  // namespace
 
 double predict_flight_time_s(const Observation& obs, const HopperDef& hopper, double gravity_m_s2, const Slope& slope) {
-  return flight_time_s(obs, hopper, gravity_m_s2, slope);
+  const lanes::CompensatorFrame<lanes::ScalarOps> c =
+      compensator_frame(hopper, gravity_m_s2, slope, ControlDef{}, HopCycle(HopCycleDef{}));
+  return lanes::flight_time_lanes<lanes::ScalarOps, false>(c, lanes::hopper_lane(obs.state));
 }
 
 namespace {
@@ -82,7 +96,6 @@ struct Section {
 Vec3 in_space(const Slope& sl, Vec2 along, Vec2 across) {
   return sl.from_h(x_of(along), x_of(across), z_of(along) + z_of(across));
 }
-Vec3 in_space(const Slope& sl, Vec2 along) { return sl.from_h(x_of(along), 0.0, z_of(along)); }
 
 // The compensator's hop cycle reads phases with what it believes: hop_cycle_def() of the
 // world, with the believed slope and the bounce time of the believed body and spring
@@ -106,10 +119,11 @@ Compensator::Compensator(ModelPtr model)
       restitution_(model_->ground().restitution),
       control_period_s_(def_.rate_hz > 0.0 ? 1.0 / def_.rate_hz : 0.0),
       three_d_(model_->three_d()),
-      cycle_(believed_cycle_def(*model_)) {
+      cycle_(believed_cycle_def(*model_)),
+      frame_(compensator_frame(hopper_, gravity_m_s2_, slope_, def_, cycle_)) {
   // Half a period of the body on the pinned spring: the stance time of an ideal hop,
   // used until the first stance has been measured.
-  predicted_stance_s_ = std::numbers::pi * std::sqrt(hopper_.body_mass_kg / std::max(hopper_.spring_k_N_per_m, 1e-12));
+  lane_.predicted_stance_s = std::numbers::pi * std::sqrt(hopper_.body_mass_kg / std::max(hopper_.spring_k_N_per_m, 1e-12));
   tele_.slope_rad = slope_.phi_rad;
   if (estimate_slope_) {
     estimator_ = SlopeEstimator({slope_.phi_rad, deg_to_rad(def_.slope_prior_sigma_deg), def_.foothold_sigma_m, slope_.heading_rad});
@@ -130,34 +144,16 @@ Actuation Compensator::update(const Observation& obs) {
   return held_;
 }
 
-Compensator::QuietLane Compensator::quiet_lane() const {
-  QuietLane q;
-  q.capable = !three_d_ && !estimate_slope_ && control_period_s_ == 0.0;
-  q.started = started_;
-  q.in_contact = cycle_.in_contact();
-  q.in_stance = cycle_.in_stance();
-  q.hop_pending = cycle_.hop_pending();
-  q.window_started = window_started_;
-  q.contact_start_s = cycle_.contact_start_s();
-  q.liftoff_s = cycle_.liftoff_s();
-  q.touchdown_time_s = touchdown_time_s_;
-  q.predicted_stance_s = predicted_stance_s_;
-  q.alpha_target_rad = tele_.alpha_target_rad;
-  q.pre_couple_N_m = tele_.pre_couple_N_m;
-  q.stance_ticks = tele_.stance_ticks;
-  q.cone_scaled_ticks = tele_.cone_scaled_ticks;
-  q.cone_zeroed_ticks = tele_.cone_zeroed_ticks;
-  q.force_limited_ticks = tele_.force_limited_ticks;
-  q.friction_scale = tele_.friction_scale;
-  return q;
-}
-
-void Compensator::set_quiet_lane(const QuietLane& q) {
-  tele_.stance_ticks = q.stance_ticks;
-  tele_.cone_scaled_ticks = q.cone_scaled_ticks;
-  tele_.cone_zeroed_ticks = q.cone_zeroed_ticks;
-  tele_.force_limited_ticks = q.force_limited_ticks;
-  tele_.friction_scale = q.friction_scale;
+const CompensatorTelemetry& Compensator::telemetry() const {
+  // The numbers a tick writes live in lane_ (shared with the sweep's lanes).
+  tele_.alpha_target_rad = lane_.alpha_target_rad;
+  tele_.pre_couple_N_m = lane_.pre_couple_N_m;
+  tele_.stance_ticks = static_cast<long long>(lane_.stance_ticks);
+  tele_.cone_scaled_ticks = static_cast<long long>(lane_.cone_scaled_ticks);
+  tele_.cone_zeroed_ticks = static_cast<long long>(lane_.cone_zeroed_ticks);
+  tele_.force_limited_ticks = static_cast<long long>(lane_.force_limited_ticks);
+  tele_.friction_scale = lane_.friction_scale;
+  return tele_;
 }
 
 Actuation Compensator::control_tick(const Observation& obs) {
@@ -172,6 +168,7 @@ Actuation Compensator::control_tick(const Observation& obs) {
   if (estimate_slope_) {
     if (estimator_.update(obs, event, cycle_.in_contact())) {
       slope_ = Slope::from_degrees(rad_to_deg(estimator_.phi_rad()), rad_to_deg(slope_.heading_rad));
+      frame_ = compensator_frame(hopper_, gravity_m_s2_, slope_, def_, cycle_);
       tele_.slope_rad = slope_.phi_rad;
       tele_.slope_sigma_rad = estimator_.sigma_rad();
     }
@@ -179,25 +176,25 @@ Actuation Compensator::control_tick(const Observation& obs) {
   }
   switch (event) {
     case HopEvent::touchdown:
-      touchdown_time_s_ = obs.time_s;
-      window_started_ = false;
-      tele_.pre_couple_N_m = 0.0;
+      lane_.touchdown_time_s = obs.time_s;
+      lane_.window_started = false;
+      lane_.pre_couple_N_m = 0.0;
       break;
     case HopEvent::liftoff:
       // The stance that ended predicts the next one.
-      predicted_stance_s_ = cycle_.last_contact_s();
+      lane_.predicted_stance_s = cycle_.last_contact_s();
       begin_flight(obs);
       break;
     case HopEvent::bounce:
       ++tele_.bounces;
-      window_started_ = false;
-      tele_.pre_couple_N_m = 0.0;
+      lane_.window_started = false;
+      lane_.pre_couple_N_m = 0.0;
       break;
     default:
       break;
   }
   if (first) {
-    if (cycle_.in_contact()) touchdown_time_s_ = obs.time_s;
+    if (cycle_.in_contact()) lane_.touchdown_time_s = obs.time_s;
     else begin_flight(obs);
   }
   if (!cycle_.in_contact()) return flight_command(obs);
@@ -208,8 +205,9 @@ void Compensator::begin_flight(const Observation& obs) {
   ++tele_.flights;
   const Section along = fall_line_section(slope_, obs.state);
   const double alpha0 = along.angle();
-  const double t_flight = std::max(flight_time_s(obs, hopper_, gravity_m_s2_, slope_),
-                                   def_.min_horizon_s);
+  const double t_flight =
+      std::max(lanes::flight_time_lanes<lanes::ScalarOps, false>(frame_, lanes::hopper_lane(obs.state)),
+               def_.min_horizon_s);
   // The foot's velocity at the predicted touchdown: ballistic at the centre of mass's velocity.
   const Vec3 v_com = com_vel(hopper_, obs.state);
   const Vec2 v_td{slope_.along_h(v_com), z_of(v_com) + -gravity_m_s2_ * t_flight};
@@ -220,7 +218,7 @@ void Compensator::begin_flight(const Observation& obs) {
                                  hopper_.rest_length_m);
   // The weight scales 1/T, i.e. divides the flight time seen by eq. (11).
   const double t_eff = def_.eq11_flight_weight > 0.0 ? t_flight / def_.eq11_flight_weight : 1e300;
-  tele_.alpha_target_rad = touchdown_angle_eq11(alpha_d, alpha0, t_eff, tele_.ab);
+  lane_.alpha_target_rad = touchdown_angle_eq11(alpha_d, alpha0, t_eff, tele_.ab);
   if (three_d_) {
     // The cross section: the slope is level in it, and the leg should land upright (0).
     const Section across = cross_section(slope_, obs.state);
@@ -243,9 +241,6 @@ namespace {
 }
 }  // namespace
 
-// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
-// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
-// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Actuation Compensator::flight_command(const Observation& obs) {
   if (def_.mode == ControlMode::damping) return {};
   // Step 1, eqs. (7)–(8): the spin rate that reaches alpha_d*, ω0 = (α* − α)/T,
@@ -254,91 +249,85 @@ Actuation Compensator::flight_command(const Observation& obs) {
   // predicted touchdown: eq. (8) taken literally lands the leg still spinning at ω0,
   // and that spin becomes a tipping rate in stance.
   const HopperState& s = obs.state;
-  const double t_rem = std::max(flight_time_s(obs, hopper_, gravity_m_s2_, slope_) - def_.arrive_early_s,
-                                def_.min_horizon_s);
+  const lanes::HopperLane<lanes::ScalarOps> hs = lanes::hopper_lane(s);
+  const double t_rem = lanes::flight_horizon_lanes<lanes::ScalarOps, false>(frame_, hs);
+  if (!three_d_) {
+    const lanes::ForceLane<lanes::ScalarOps> f = lanes::flight_servo_lanes<lanes::ScalarOps>(
+        frame_, hs, lane_.alpha_target_rad, t_rem, fall_line_section(slope_, s).angle());
+    return limit(Vec3{f.x, f.y, f.z});
+  }
   const double mu = reduced_mass_kg(hopper_);
-  const Vec2 f_along = section_servo(fall_line_section(slope_, s), tele_.alpha_target_rad, t_rem, mu, def_.servo_time_s);
-  if (!three_d_) return limit(in_space(slope_, f_along));
+  const Vec2 f_along = section_servo(fall_line_section(slope_, s), lane_.alpha_target_rad, t_rem, mu, def_.servo_time_s);
   const Vec2 f_across =
       section_servo(cross_section(slope_, s), tele_.alpha_target_across_rad, t_rem, mu, def_.servo_time_s);
   return limit(in_space(slope_, f_along, f_across));
 }
 
-// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
-// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
-// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Actuation Compensator::stance_command(const Observation& obs) {
   if (def_.mode == ControlMode::step1) return {};
   const HopperState& s = obs.state;
-  // Eq. (14): F = −γ·v_horiz on the body, through the actuator pair (the reaction goes
-  // through the foot into the ground); in space the horizontal velocity as a vector.
-  Vec3 force{-def_.gamma_kg_per_s * x_of(s.body_vel_m_s), three_d_ ? -def_.gamma_kg_per_s * y_of(s.body_vel_m_s) : 0.0,
-             0.0};
   if (def_.mode == ControlMode::both) {
     // Step 2, eqs. (12)–(13): over the last t_s of the predicted stance, a constant
     // couple τ = ΔL_pre/t_s with ΔL_pre = −L⁻ − ΔL_impact(next landing): cancel the
     // present spin and pre-load the opposite of the next impact's angular impulse — in
     // each section.
-    const double since_td = obs.time_s - touchdown_time_s_;
+    const double since_td = obs.time_s - lane_.touchdown_time_s;
     const double mu = reduced_mass_kg(hopper_);
     const Section along = fall_line_section(slope_, s);
-    if (!window_started_ && since_td >= predicted_stance_s_ - def_.stance_window_s) {
-      window_started_ = true;
+    if (!lane_.window_started && since_td >= lane_.predicted_stance_s - def_.stance_window_s) {
+      lane_.window_started = true;
       const double l_now = mu * cross(along.d, along.dd);
       const double inertia0 = mu * hopper_.rest_length_m * hopper_.rest_length_m;
       // The next landing's impact is estimated as this flight's: A at alpha_d for the
       // touchdown velocity predicted at liftoff (the estimate eq. (11) used), so it
       // depends on the compensator's model alone, not on how the foot bounced.
       const double dl_impact = inertia0 * tele_.ab.a_rad_s;
-      tele_.pre_couple_N_m = (-l_now - dl_impact) / def_.stance_window_s;
+      lane_.pre_couple_N_m = (-l_now - dl_impact) / def_.stance_window_s;
       if (three_d_) {
         const Section across = cross_section(slope_, s);
         tele_.pre_couple_across_N_m =
             (-(mu * cross(across.d, across.dd)) - inertia0 * tele_.ab_across.a_rad_s) / def_.stance_window_s;
       }
     }
-    if (window_started_) {
-      const Vec2 f_along = (tele_.pre_couple_N_m / along.d.norm()) * leg_normal(along.d);
-      if (!three_d_) {
-        force += in_space(slope_, f_along);
-      } else {
-        const Section across = cross_section(slope_, s);
-        const Vec2 f_across = (tele_.pre_couple_across_N_m / across.d.norm()) * leg_normal(across.d);
-        force += in_space(slope_, f_along, f_across);
-      }
-    }
   }
-  ++tele_.stance_ticks;
+  lane_.stance_ticks = lane_.stance_ticks + 1.0;
+  // Eq. (14): F = −γ·v_horiz on the body, through the actuator pair (the reaction goes
+  // through the foot into the ground); in space the horizontal velocity as a vector. With
+  // step 2's window open, plus its couple across the leg in each section.
+  const bool pre = def_.mode == ControlMode::both && lane_.window_started;
+  if (!three_d_) {
+    const lanes::ForceLane<lanes::ScalarOps> f =
+        lanes::stance_push_lanes<lanes::ScalarOps>(frame_, lanes::hopper_lane(s), lane_.pre_couple_N_m, pre);
+    return limit(within_friction_cone(s, Vec3{f.x, f.y, f.z}));
+  }
+  Vec3 force{-def_.gamma_kg_per_s * x_of(s.body_vel_m_s), -def_.gamma_kg_per_s * y_of(s.body_vel_m_s), 0.0};
+  if (pre) {
+    const Section along = fall_line_section(slope_, s);
+    const Section across = cross_section(slope_, s);
+    const Vec2 f_along = (lane_.pre_couple_N_m / along.d.norm()) * leg_normal(along.d);
+    const Vec2 f_across = (tele_.pre_couple_across_N_m / across.d.norm()) * leg_normal(across.d);
+    force += in_space(slope_, f_along, f_across);
+  }
   return limit(within_friction_cone(s, force));
 }
 
-// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
-// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
-// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Vec3 Compensator::within_friction_cone(const HopperState& s, Vec3 force) {
   // The foot's non-contact force with the command scaled by k in [0, 1]:
   // F(k) = F0 − k·P, F0 = m_f·g + spring. Keep |F_t(k)| ≤ c·N(k), c = use·mu, with
   // N(k) = −n·F(k) and F_t its part in the slope's plane (components along the fall line
   // and across it); take the largest k in [0, 1] that meets it.
-  const Vec3 gravity{0.0, 0.0, -gravity_m_s2_};
-  const Vec3 f0 = hopper_.foot_mass_kg * gravity + internal_forces(hopper_, s, {}).on_foot_N;
-  const double c = def_.friction_use * def_.assumed_mu;
-  const double n0 = -slope_.normal.dot(f0);
-  const double t0 = slope_.tangent.dot(f0);
-  const double a = slope_.normal.dot(force);   // N(k) = n0 + k·a
-  const double b = slope_.tangent.dot(force);  // T(k) = t0 − k·b (along the fall line)
-  const double t0c = three_d_ ? slope_.across.dot(f0) : 0.0;     // ... and across it
+  const lanes::ConeTerms<lanes::ScalarOps> terms = lanes::cone_terms_lanes<lanes::ScalarOps, false>(
+      frame_, lanes::hopper_lane(s), lanes::ForceLane<lanes::ScalarOps>{x_of(force), y_of(force), z_of(force)});
+  const double c = frame_.friction_c;
+  const double n0 = terms.n0, t0 = terms.t0;
+  const double a = terms.a;  // N(k) = n0 + k·a
+  const double b = terms.b;  // T(k) = t0 − k·b (along the fall line)
+  const double t0c = three_d_ ? slope_.across.dot(Vec3{terms.f0x, terms.f0y, terms.f0z}) : 0.0;  // ... and across it
   const double bc = three_d_ ? slope_.across.dot(force) : 0.0;
   double k = 1.0;
   if (t0c == 0.0 && bc == 0.0) {
-    // No force across the fall line: the cone's section is |T| ≤ c·N, two linear
-    // inequalities p + k·q ≤ 0.
-    const double ps[2] = {t0 - c * n0, -t0 - c * n0};
-    const double qs[2] = {-b - c * a, b - c * a};
-    for (int i = 0; i < 2; ++i) {
-      if (ps[i] > 0.0) { k = 0.0; break; }  // the passive force alone is outside the cone
-      if (qs[i] > 0.0) k = std::min(k, -ps[i] / qs[i]);
-    }
+    // No force across the fall line: the cone's section is |T| ≤ c·N.
+    k = lanes::cone_scale_lanes<lanes::ScalarOps>(terms, c);
   } else {
     // The circular cone: h(k) = c·N(k) − |T(k)| is concave in k, so the k that keep F(k)
     // inside form an interval from 0; its end is a root of
@@ -378,22 +367,17 @@ Vec3 Compensator::within_friction_cone(const HopperState& s, Vec3 force) {
       }
     }
   }
-  tele_.friction_scale = k;
-  if (k == 0.0) ++tele_.cone_zeroed_ticks;
-  else if (k < 1.0) ++tele_.cone_scaled_ticks;
+  lane_.friction_scale = k;
+  const lanes::ConeCounts<lanes::ScalarOps> counts = lanes::cone_counts<lanes::ScalarOps>(k);
+  if (counts.zeroed) lane_.cone_zeroed_ticks = lane_.cone_zeroed_ticks + 1.0;
+  if (counts.scaled) lane_.cone_scaled_ticks = lane_.cone_scaled_ticks + 1.0;
   return k * force;
 }
 
-// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
-// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
-// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Actuation Compensator::limit(Vec3 force) {
-  const double mag = force.norm();
-  if (mag > hopper_.max_force_N && mag > 0.0) {
-    force *= hopper_.max_force_N / mag;
-    ++tele_.force_limited_ticks;
-  }
-  return {force};
+  lanes::ForceLane<lanes::ScalarOps> f{x_of(force), y_of(force), z_of(force)};
+  if (lanes::limit_lanes<lanes::ScalarOps>(frame_, f, true)) lane_.force_limited_ticks = lane_.force_limited_ticks + 1.0;
+  return {Vec3{f.x, f.y, f.z}};
 }
 
 std::string compensator_blocked_reason(const CompensatorTelemetry& t, const ControlDef& def, double slope_deg) {

@@ -20,7 +20,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 // After the pragma: the kernel templates are instantiated with the vector lanes below.
 #include "core_kernel.hpp"
-#include "simd_lanes.hpp"
+#include "hopslope/detail/simd_lanes.hpp"
 
 namespace hopslope {
 namespace {

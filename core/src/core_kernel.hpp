@@ -24,30 +24,13 @@
 #include <cmath>
 
 #include "hopslope/core_model.hpp"
+#include "hopslope/detail/lane_ops.hpp"
 
 namespace hopslope::core_kernel {
 
-// ---- The `double` lane. (The vector lanes are in core_batch.cpp.) ----
-struct ScalarOps {
-  using V = double;
-  using M = bool;
-  static constexpr int width = 1;
-  static V splat(double x) { return x; }
-  static V sqrt(V x) { return std::sqrt(x); }
-  static V abs(V x) { return std::abs(x); }
-  static V fma(V a, V b, V c) { return std::fma(a, b, c); }
-  // num/den rounded to float, divided in float (leg_atan2.hpp's estimate).
-  static void quotient_estimate(V& out, const V& num, const V& den) {
-    out = static_cast<double>(static_cast<float>(num) / static_cast<float>(den));
-  }
-  static V sel(M m, V a, V b) { return m ? a : b; }
-  static bool any(M m) { return m; }
-  static M mand(M a, M b) { return a && b; }
-  static M mor(M a, M b) { return a || b; }
-  static M mnot(M a) { return !a; }
-  static M load_mask(const long long* p) { return *p != 0; }
-  static void store_mask(long long* p, M m) { *p = m ? ~0LL : 0LL; }
-};
+// ---- The `double` lane (hopslope/detail/lane_ops.hpp; the vector lanes are in
+// hopslope/detail/simd_lanes.hpp). ----
+using lanes::ScalarOps;
 
 // ---- The model's constants. ----
 // Each is defined once, in ModelConsts, which reads it off the CoreModel on use:

@@ -16,49 +16,52 @@ HopCycleDef hop_cycle_def(const Scenario& sc) {
   return d;
 }
 
-// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
-// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
-// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 HopEvent HopCycle::update(const Observation& obs, bool body_contact) {
   const bool contact = obs.phase == ContactPhase::stance;
   const double t = obs.time_s;
+  const HopperState& s = obs.state;
+  const lanes::HopperLane<lanes::ScalarOps> hs = lanes::hopper_lane(s);
+  tilt_ = LegTilt(lanes::leg_tilt<lanes::ScalarOps>(hs, frame_.slope), def_.slope);
+  // Most observations change nothing but the tilt (the test the sweep's lanes make too).
+  if (started_ && !fell_ && !body_contact &&
+      lanes::hop_cycle_quiet<lanes::ScalarOps>(lane_, frame_, tan_fall_tilt_, hs, tilt_.lane(), contact, t)) {
+    return HopEvent::none;
+  }
   HopEvent ev = HopEvent::none;
   if (!started_) {
     started_ = true;
-    in_contact_ = contact;
+    lane_.in_contact = contact;
     if (contact) {
-      contact_start_s_ = t;
+      lane_.contact_start_s = t;
       ++contacts_;
     }
-  } else if (contact && !in_contact_) {
-    in_contact_ = true;
-    contact_start_s_ = t;
+  } else if (contact && !lane_.in_contact) {
+    lane_.in_contact = true;
+    lane_.contact_start_s = t;
     ++contacts_;
     ev = HopEvent::touchdown;
-  } else if (!contact && in_contact_) {
-    in_contact_ = false;
-    last_contact_s_ = t - contact_start_s_;
-    if (in_stance_ || last_contact_s_ >= def_.bounce_max_s) {
+  } else if (!contact && lane_.in_contact) {
+    lane_.in_contact = false;
+    last_contact_s_ = t - lane_.contact_start_s;
+    if (lane_.in_stance || last_contact_s_ >= def_.bounce_max_s) {
       // Observed coarsely (a slow control rate), a stance can end before it was seen
       // loaded: its length decides.
-      if (!in_stance_) ++stances_;
-      in_stance_ = false;
-      liftoff_s_ = t;
-      hop_pending_ = true;
+      if (!lane_.in_stance) ++stances_;
+      lane_.in_stance = false;
+      lane_.liftoff_s = t;
+      lane_.hop_pending = true;
       ev = HopEvent::liftoff;
     } else {
       ++bounces_;
       longest_bounce_s_ = std::max(longest_bounce_s_, last_contact_s_);
       ev = HopEvent::bounce;
     }
-  } else if (contact && !in_stance_ && t - contact_start_s_ >= def_.bounce_max_s) {
-    in_stance_ = true;
+  } else if (contact && !lane_.in_stance && t - lane_.contact_start_s >= def_.bounce_max_s) {
+    lane_.in_stance = true;
     ++stances_;
     ev = HopEvent::loaded;
   }
 
-  const HopperState& s = obs.state;
-  tilt_ = LegTilt(s, def_.slope);
   if (!fell_) {
     if (body_contact || def_.slope.clearance(s.body_pos_m, def_.body_radius_m) <= 0.0) {
       fell_ = true;
@@ -71,8 +74,8 @@ HopEvent HopCycle::update(const Observation& obs, bool body_contact) {
   }
   // A liftoff is a hop once its flight has lasted bounce_max_s without a fall: the foot
   // leaving the slope while the robot tips over is not a hop.
-  if (hop_pending_ && !fell_ && t - liftoff_s_ >= def_.bounce_max_s) {
-    hop_pending_ = false;
+  if (lane_.hop_pending && !fell_ && t - lane_.liftoff_s >= def_.bounce_max_s) {
+    lane_.hop_pending = false;
     ++hops_;
   }
   return ev;

@@ -1,5 +1,5 @@
 // hopslope's atan2 on the `double` lane, and the table of leg_atan2.hpp.
-#include "leg_atan2.hpp"
+#include "hopslope/detail/leg_atan2.hpp"
 
 #include <cmath>
 

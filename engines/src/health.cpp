@@ -35,17 +35,21 @@ HealthMonitor::HealthMonitor(const ModelPtr& model, const Observation& first)
     : hopper_(model->hopper()),
       gravity_(model->gravity_m_s2()),
       dt_s_(model->dt_s()),
-      energy0_j_(mechanical_energy_J(hopper_, gravity_, first.state)),
       energy_scale_j_(0.0),
       penetration_limit_m_(hopper_.foot_radius_m),
+      frame_{hopper_.body_mass_kg,  hopper_.foot_mass_kg, hopper_.spring_k_N_per_m, hopper_.rest_length_m,
+             gravity_, dt_s_, penetration_limit_m_},
       last_ok_(first) {
+  lane_.energy0_J = mechanical_energy_J(hopper_, gravity_, first.state);
+  const double e0 = lane_.energy0_J;
   // The energy the robot has above the slope point under its starting foot: E0 less the
   // potential energy of the whole robot at that surface height.
   const double total_mass = hopper_.body_mass_kg + hopper_.foot_mass_kg;
   const double surface_z = model->slope().along_h(first.state.foot_pos_m) * std::tan(model->slope().phi_rad);
-  energy_scale_j_ = std::max(energy0_j_ - total_mass * gravity_ * surface_z,
+  energy_scale_j_ = std::max(e0 - total_mass * gravity_ * surface_z,
                              total_mass * gravity_ * hopper_.foot_radius_m);
-  if (!finite(first.state) || !std::isfinite(energy0_j_)) {
+  lane_.energy_allowance_J = kEnergyAllowance * energy_scale_j_;
+  if (!finite(first.state) || !std::isfinite(e0)) {
     fail(RunStatus::diverged, "initial state is not finite", 0, first.time_s);
   }
 }
@@ -72,9 +76,6 @@ void HealthMonitor::interrupt(long long sample, double time_s) {
   fail(RunStatus::interrupted, "stopped by a signal", sample, time_s);
 }
 
-// The sweep's SIMD lanes repeat this function's arithmetic for quiet samples
-// (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
-// (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 bool HealthMonitor::check(long long sample, const Observation& obs, const ContactReport& contact,
                           const Actuation& applied, const Engine& engine) {
   if (status_ != RunStatus::ok) return false;
@@ -85,33 +86,33 @@ bool HealthMonitor::check(long long sample, const Observation& obs, const Contac
     engine_message_[n] = '\0';
     return fail(RunStatus::engine_error, "engine reported", sample, obs.time_s);
   }
+  // The previous sample's state is last_ok_'s: a check that fails ends the checking.
   const HopperState& s = obs.state;
+  const Vec3& p = applied.force_on_body_N;
+  const lanes::HealthSample<lanes::ScalarOps> x =
+      lanes::health_sample<lanes::ScalarOps>(frame_, lane_, lanes::hopper_lane(s), lanes::hopper_lane(last_ok_.state),
+                                             x_of(p), y_of(p), z_of(p), obs.time_s, contact.penetration_m);
+  if (lanes::health_passes<lanes::ScalarOps>(frame_, lane_, x)) {
+    lanes::health_record<lanes::ScalarOps>(lane_, x);
+    last_ok_ = obs;
+    last_ok_sample_ = sample;
+    return true;
+  }
+  // Which check failed, with what check() records up to it.
   if (!std::isfinite(obs.time_s) || !finite(s)) return fail(RunStatus::diverged, "state is not finite", sample, obs.time_s);
   if (!finite(applied.force_on_body_N)) {
     return fail(RunStatus::diverged, "actuator command is not finite", sample, obs.time_s);
   }
-
-  // Actuator work over the sample, as the metrics count it: P · (mean relative velocity) dt.
-  // The previous sample's state is last_ok_'s: a check that fails ends the checking.
-  const HopperState& prev = last_ok_.state;
-  const Vec3 rel_vel = 0.5 * ((s.body_vel_m_s - s.foot_vel_m_s) + (prev.body_vel_m_s - prev.foot_vel_m_s));
-  work_j_ += applied.force_on_body_N.dot(rel_vel) * dt_s_;
-  const double excess = mechanical_energy_J(hopper_, gravity_, s) - energy0_j_ - work_j_;
-  if (!std::isfinite(excess)) return fail(RunStatus::diverged, "energy is not finite", sample, obs.time_s);
-  max_excess_j_ = std::max(max_excess_j_, excess);
-  if (excess > energy_allowance_J()) {
+  lane_.work_J = x.work_J;
+  if (!std::isfinite(x.excess_J)) return fail(RunStatus::diverged, "energy is not finite", sample, obs.time_s);
+  lane_.max_excess_J = std::max(lane_.max_excess_J, x.excess_J);
+  if (x.excess_J > energy_allowance_J()) {
     return fail(RunStatus::diverged, "energy rose beyond what the actuator's work explains (E - E0 - W > allowance, J)",
-                sample, obs.time_s, excess, energy_allowance_J());
+                sample, obs.time_s, x.excess_J, energy_allowance_J());
   }
-
-  max_penetration_m_ = std::max(max_penetration_m_, contact.penetration_m);
-  if (!(contact.penetration_m <= penetration_limit_m_)) {
-    return fail(RunStatus::diverged, "foot sank deeper than foot_radius_m into the slope (m)", sample, obs.time_s,
-                contact.penetration_m, penetration_limit_m_);
-  }
-  last_ok_ = obs;
-  last_ok_sample_ = sample;
-  return true;
+  lane_.max_penetration_m = std::max(lane_.max_penetration_m, contact.penetration_m);
+  return fail(RunStatus::diverged, "foot sank deeper than foot_radius_m into the slope (m)", sample, obs.time_s,
+              contact.penetration_m, penetration_limit_m_);
 }
 
 std::string HealthMonitor::reason() const {

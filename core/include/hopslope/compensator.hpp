@@ -13,6 +13,7 @@
 // and the fall-line section is the x–z plane: the planar law's operations on the same numbers.
 #include <string>
 
+#include "hopslope/detail/compensator_lane.hpp"
 #include "hopslope/hop_cycle.hpp"
 #include "hopslope/hopper.hpp"
 #include "hopslope/model.hpp"
@@ -93,24 +94,20 @@ class Compensator {
   // control.rate_hz (every sample when 0) and holds the command in between.
   Actuation update(const Observation& obs);
 
-  const CompensatorTelemetry& telemetry() const { return tele_; }
+  const CompensatorTelemetry& telemetry() const;
 
   // A quiet tick is one at which control_tick() finds no hop-cycle event, no fall, no
   // first tick and no stance window opening: it computes a command and advances only the
-  // counters below. The sweep's SIMD lanes (sweep_core_lanes.cpp) compute such ticks
-  // outside this object, bit for bit as update() does, for a compensator that is
-  // `capable` (a planar model, no slope estimator, a tick every sample), and hand every
-  // other tick to update(). QuietLane is what they read (up to pre_couple_N_m) and write.
-  struct QuietLane {
-    bool capable = false;
-    bool started = false, in_contact = false, in_stance = false, hop_pending = false, window_started = false;
-    double contact_start_s = 0.0, liftoff_s = 0.0, touchdown_time_s = 0.0, predicted_stance_s = 0.0,
-           alpha_target_rad = 0.0, pre_couple_N_m = 0.0;
-    long long stance_ticks = 0, cone_scaled_ticks = 0, cone_zeroed_ticks = 0, force_limited_ticks = 0;
-    double friction_scale = 1.0;
-  };
-  QuietLane quiet_lane() const;
-  void set_quiet_lane(const QuietLane& q);  // the counters and friction_scale only
+  // counters of lane(). Its arithmetic is lanes::flight_horizon_lanes(), flight_servo_lanes(),
+  // stance_push_lanes(), cone_terms_lanes(), cone_scale_lanes() and limit_lanes()
+  // (hopslope/detail/compensator_lane.hpp), which the sweep's SIMD lanes call too, for a
+  // compensator that is `lane_capable()` (a planar model, no slope estimator, a tick every
+  // sample), handing every other tick to update().
+  bool lane_capable() const { return !three_d_ && !estimate_slope_ && control_period_s_ == 0.0; }
+  bool started() const { return started_; }
+  const lanes::CompensatorLane<lanes::ScalarOps>& lane() const { return lane_; }
+  lanes::CompensatorLane<lanes::ScalarOps>& lane() { return lane_; }
+  const lanes::CompensatorFrame<lanes::ScalarOps>& frame() const { return frame_; }
   // What a quiet tick computes from (the believed hopper and slope, the control's settings).
   const ControlDef& def() const { return def_; }
   const HopperDef& believed_hopper() const { return hopper_; }
@@ -142,13 +139,14 @@ class Compensator {
 
   // State.
   HopCycle cycle_;
+  lanes::CompensatorFrame<lanes::ScalarOps> frame_;  // the constants above (the slope's: its latest estimate)
   bool started_ = false;
   double next_tick_s_ = 0.0;
   Actuation held_{};
-  double touchdown_time_s_ = 0.0;
-  double predicted_stance_s_ = 0.0;
-  bool window_started_ = false;
-  CompensatorTelemetry tele_;
+  // window_started, touchdown_time_s, predicted_stance_s, alpha_target_rad, pre_couple_N_m,
+  // the counters, friction_scale (telemetry() copies them into tele_).
+  lanes::CompensatorLane<lanes::ScalarOps> lane_{false, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};
+  mutable CompensatorTelemetry tele_;
 };
 
 }  // namespace hopslope

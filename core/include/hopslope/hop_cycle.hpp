@@ -22,6 +22,7 @@
 #include <cmath>
 #include <limits>
 
+#include "hopslope/detail/hop_cycle_lane.hpp"
 #include "hopslope/hopper.hpp"
 #include "hopslope/params.hpp"
 
@@ -42,50 +43,34 @@ class LegTilt {
   LegTilt() = default;
   // The leg d = r_b − r_f against the slope: u = n·d, v = t·d (along the fall line),
   // w = t2·d (across it), each summed x, then y, then z, so that with d_y = 0 and a planar
-  // slope (y components ±0) they are the sagittal-plane sums bit for bit.
+  // slope (y components ±0) they are the sagittal-plane sums bit for bit
+  // (lanes::leg_tilt(), detail/hop_cycle_lane.hpp, which the sweep's lanes share).
   LegTilt(const HopperState& s, const Slope& slope)
-      : dx_(x_of(s.body_pos_m) - x_of(s.foot_pos_m)),
-        dy_(y_of(s.body_pos_m) - y_of(s.foot_pos_m)),
-        dz_(z_of(s.body_pos_m) - z_of(s.foot_pos_m)),
-        phi_(slope.phi_rad),
-        u_(x_of(slope.normal) * dx_ + y_of(slope.normal) * dy_ + z_of(slope.normal) * dz_),
-        v_(x_of(slope.tangent) * dx_ + y_of(slope.tangent) * dy_ + z_of(slope.tangent) * dz_),
-        w_(x_of(slope.across) * dx_ + y_of(slope.across) * dy_ + z_of(slope.across) * dz_),
-        in_plane_(w_ == 0.0 && slope.planar() && dy_ == 0.0),
-        r_(std::abs(dx_) + std::abs(dy_) + std::abs(dz_)) {}
+      : LegTilt(lanes::leg_tilt<lanes::ScalarOps>(lanes::hopper_lane(s), lanes::slope_frame(slope)), slope) {}
+  LegTilt(const lanes::TiltLane<lanes::ScalarOps>& t, const Slope& slope)
+      : t_(t), phi_(slope.phi_rad), in_plane_(t.w == 0.0 && slope.planar() && t.dy == 0.0) {}
 
   // True only if exact() < the threshold whose tangent is q (false says nothing).
-  bool certainly_below(double q) const {
-    return q < kMaxTan && u_ > 0.0 && tangential() + kMargin * r_ <= u_ * q * (1.0 - kMargin);
-  }
+  bool certainly_below(double q) const { return lanes::tilt_certainly_below<lanes::ScalarOps>(t_, q); }
   // tan(exact()) as certainly_below() reads it, to be used as a later threshold q
   // (+inf when the leg points away from the slope: never certain).
-  double tan_tilt() const { return u_ > 0.0 ? tangential() / u_ : std::numeric_limits<double>::infinity(); }
+  double tan_tilt() const { return lanes::tilt_tan<lanes::ScalarOps>(t_); }
   // The angle between the leg and the slope normal: in the sagittal plane
   // std::abs(leg_angle_rad(s) + phi), in space atan2(|d_t|, n·d); computed once.
   double exact() const {
     if (!have_exact_) {
-      exact_ = in_plane_ ? std::abs(atan2_dd(dx_, dz_) + phi_)  // d = r_b - r_f as leg_angle_rad() forms it
-                         : atan2_dd(tangential(), u_);
+      exact_ = in_plane_ ? std::abs(atan2_dd(t_.dx, t_.dz) + phi_)  // d = r_b - r_f as leg_angle_rad() forms it
+                         : atan2_dd(lanes::tilt_tangential<lanes::ScalarOps>(t_), t_.u);
       have_exact_ = true;
     }
     return exact_;
   }
+  const lanes::TiltLane<lanes::ScalarOps>& lane() const { return t_; }
 
  private:
-  static constexpr double kMargin = 1e-9;
-  static constexpr double kMaxTan = 10.0;
-  // |d_t|, the leg's part in the slope's plane: |v| with nothing across.
-  double tangential() const { return w_ == 0.0 ? std::abs(v_) : std::sqrt(v_ * v_ + w_ * w_); }
-  double dx_ = 0.0;  // d = r_b - r_f
-  double dy_ = 0.0;
-  double dz_ = 0.0;
+  lanes::TiltLane<lanes::ScalarOps> t_{};
   double phi_ = 0.0;
-  double u_ = 0.0;  // d along the slope normal
-  double v_ = 0.0;  // d along the fall line
-  double w_ = 0.0;  // d across it
   bool in_plane_ = true;
-  double r_ = 0.0;  // |d_x| + |d_y| + |d_z|, the scale of the rounding errors of u, v and w
   mutable double exact_ = 0.0;
   mutable bool have_exact_ = false;
 };
@@ -110,7 +95,10 @@ enum class HopEvent {
 
 class HopCycle {
  public:
-  explicit HopCycle(const HopCycleDef& def) : def_(def), tan_fall_tilt_(std::tan(def.fall_tilt_rad)) {}
+  explicit HopCycle(const HopCycleDef& def)
+      : def_(def),
+        tan_fall_tilt_(std::tan(def.fall_tilt_rad)),
+        frame_{lanes::slope_frame(def.slope), def.bounce_max_s, def.body_radius_m} {}
 
   // Feed every observation in time order (every sample, or every control tick; the
   // first call only records the initial phase). `body_contact` lets a caller that
@@ -118,14 +106,14 @@ class HopCycle {
   // add that evidence of a fall. Allocation-free.
   HopEvent update(const Observation& obs, bool body_contact = false);
 
-  bool in_contact() const { return in_contact_; }
-  bool in_stance() const { return in_stance_; }   // a contact that is (already) a stance
+  bool in_contact() const { return lane_.in_contact; }
+  bool in_stance() const { return lane_.in_stance; }   // a contact that is (already) a stance
   bool fell() const { return fell_; }
   const char* fall_reason() const { return fall_reason_; }
 
-  double contact_start_s() const { return contact_start_s_; }  // of the current or last contact
+  double contact_start_s() const { return lane_.contact_start_s; }  // of the current or last contact
   double last_contact_s() const { return last_contact_s_; }    // duration of the contact that ended last
-  double liftoff_s() const { return liftoff_s_; }              // time of the last liftoff (-1: none)
+  double liftoff_s() const { return lane_.liftoff_s; }              // time of the last liftoff (-1: none)
 
   int contacts() const { return contacts_; }   // every contact (stances and bounces)
   int stances() const { return stances_; }
@@ -135,9 +123,12 @@ class HopCycle {
   // The leg's tilt at the last update()'s observation (its exact value is computed at
   // most once, by whoever asks first).
   const LegTilt& tilt() const { return tilt_; }
-  // What the next update() decides from without an event (the sweep's SIMD lanes,
-  // sweep_core_lanes.cpp, decide it so for samples they keep from update()).
-  bool hop_pending() const { return hop_pending_; }
+  // What the next update() decides an event from (lanes::hop_cycle_quiet(), which
+  // update() and the sweep's lanes share), and the constants it reads.
+  const lanes::HopCycleLane<lanes::ScalarOps>& lane() const { return lane_; }
+  const lanes::HopCycleFrame<double>& frame() const { return frame_; }
+  bool started() const { return started_; }
+  bool hop_pending() const { return lane_.hop_pending; }
   double tan_fall_tilt() const { return tan_fall_tilt_; }
 
   const HopCycleDef& def() const { return def_; }
@@ -145,16 +136,15 @@ class HopCycle {
  private:
   HopCycleDef def_;
   double tan_fall_tilt_;  // tan(fall_tilt_rad): a tilt certainly below it is no fall
+  lanes::HopCycleFrame<double> frame_;
   LegTilt tilt_;
   bool started_ = false;
-  bool in_contact_ = false;
-  bool in_stance_ = false;
-  bool hop_pending_ = false;  // a liftoff whose flight has not yet lasted bounce_max_s
+  // in_contact, in_stance, hop_pending (a liftoff whose flight has not yet lasted
+  // bounce_max_s), contact_start_s, liftoff_s (-1: none).
+  lanes::HopCycleLane<lanes::ScalarOps> lane_{false, false, false, 0.0, -1.0};
   bool fell_ = false;
   const char* fall_reason_ = "";
-  double contact_start_s_ = 0.0;
   double last_contact_s_ = 0.0;
-  double liftoff_s_ = -1.0;
   int contacts_ = 0;
   int stances_ = 0;
   int bounces_ = 0;

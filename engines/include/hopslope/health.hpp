@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "hopslope/detail/health_lane.hpp"
 #include "hopslope/engine.hpp"
 
 namespace hopslope {
@@ -54,30 +55,22 @@ class HealthMonitor {
   std::string reason() const;
 
   double energy_scale_J() const { return energy_scale_j_; }
-  double energy_allowance_J() const { return kEnergyAllowance * energy_scale_j_; }
+  double energy_allowance_J() const { return lane_.energy_allowance_J; }
   // Largest E(t) − E0 − W(t) seen so far, and its ratio to E_scale.
-  double max_energy_excess_J() const { return max_excess_j_; }
-  double max_penetration_m() const { return max_penetration_m_; }
+  double max_energy_excess_J() const { return lane_.max_excess_J; }
+  double max_penetration_m() const { return lane_.max_penetration_m; }
   double penetration_limit_m() const { return penetration_limit_m_; }
 
-  // What a check() that passes reads and writes besides the sample (the sweep's SIMD
-  // lanes, sweep_core_lanes.cpp, compute checks that pass outside this object, bit for
-  // bit as check() does, and hand every other sample to check()).
-  struct QuietLane {
-    double energy0_J = 0.0, energy_allowance_J = 0.0;                  // read
-    double work_J = 0.0, max_excess_J = 0.0, max_penetration_m = 0.0;  // written
-    Observation last_ok;
-    long long last_ok_sample = 0;
-  };
-  QuietLane quiet_lane() const {
-    return {energy0_j_, energy_allowance_J(), work_j_, max_excess_j_, max_penetration_m_, last_ok_, last_ok_sample_};
-  }
-  void set_quiet_lane(const QuietLane& q) {
-    work_j_ = q.work_J;
-    max_excess_j_ = q.max_excess_J;
-    max_penetration_m_ = q.max_penetration_m;
-    last_ok_ = q.last_ok;
-    last_ok_sample_ = q.last_ok_sample;
+  // What check() reads and writes at a sample that passes (lanes::health_sample(), which
+  // check() and the sweep's lanes share), and the constants it reads. A caller that
+  // computed such samples itself sets the state back with set_lane() and the last
+  // observation that passed.
+  const lanes::HealthLane<lanes::ScalarOps>& lane() const { return lane_; }
+  lanes::HealthLane<lanes::ScalarOps>& lane() { return lane_; }
+  const lanes::HealthFrame& frame() const { return frame_; }
+  void set_last_healthy(const Observation& obs, long long sample) {
+    last_ok_ = obs;
+    last_ok_sample_ = sample;
   }
 
  private:
@@ -89,14 +82,12 @@ class HealthMonitor {
   HopperDef hopper_;
   double gravity_;
   double dt_s_;
-  double energy0_j_;
   double energy_scale_j_;
   double penetration_limit_m_;
+  lanes::HealthFrame frame_;
+  lanes::HealthLane<lanes::ScalarOps> lane_{};  // E0, the allowance, W, the largest excess and penetration
   Observation last_ok_;
   long long last_ok_sample_ = 0;
-  double work_j_ = 0.0;
-  double max_excess_j_ = 0.0;
-  double max_penetration_m_ = 0.0;
   double bad_value_ = kNoValue;  // the value that failed a bound, for reason()
   double bad_limit_ = kNoValue;
 

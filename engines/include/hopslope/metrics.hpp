@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hopslope/detail/metrics_lane.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/hop_cycle.hpp"
 
@@ -71,23 +72,13 @@ class MetricsAccumulator {
   // The last observation given to add() (the first one before any).
   const Observation& last_observation() const { return prev_; }
 
-  // A quiet sample is one at which add() finds no hop-cycle event, no fall, no skip in
-  // progress and no first contact foot: it only advances the accumulators below. The
-  // sweep's SIMD lanes (sweep_core_lanes.cpp) compute such samples outside this object,
-  // bit for bit as add() does, and hand every other sample to add(); QuietLane is what
-  // they read (its first two lines) and write (the rest).
-  struct QuietLane {
-    bool in_contact = false, in_stance = false, hop_pending = false, in_real_flight = false, have_contact_foot = false;
-    double contact_start_s = 0.0, liftoff_s = 0.0, gap_start_s = 0.0;
-    long long steps = 0;
-    double tan_max_tilt = 0.0, max_tilt_deg = 0.0;
-    double apex_candidate_m = 0.0, slip_path_m = 0.0, slip_net_m = 0.0, peak_penetration_m = 0.0, peak_force_N = 0.0,
-           peak_couple_N_m = 0.0, work_J = 0.0, impulse_N_s = 0.0, max_abs_drift_m = 0.0;
-    Vec3 last_contact_foot = Vec3::Zero();
-    Observation prev;
-  };
-  QuietLane quiet_lane() const;
-  void set_quiet_lane(const QuietLane& q);  // writes all but the first two lines
+  // What add() advances at every sample (lanes::metrics_sample(), which add() and the
+  // sweep's lanes share) and the constants it reads. A caller that computed such samples
+  // itself sets the state back with lane() and set_last_observation().
+  const lanes::MetricsLane<lanes::ScalarOps>& lane() const { return acc_; }
+  lanes::MetricsLane<lanes::ScalarOps>& lane() { return acc_; }
+  const lanes::MetricsFrame& frame() const { return frame_; }
+  void set_last_observation(const Observation& obs) { prev_ = obs; }
   const HopCycle& cycle() const { return cycle_; }
   const Vec3& body_start() const { return body_start_; }
   const Slope& slope() const { return slope_; }
@@ -102,18 +93,17 @@ class MetricsAccumulator {
   double dt_s_;
   double gravity_;
   HopCycle cycle_;
+  lanes::MetricsFrame frame_;
   Observation prev_;
   Vec3 body_start_ = Vec3::Zero();
   Vec3 com_start_ = Vec3::Zero();
-  RunMetrics m_;
-  double tan_max_tilt_ = 0.0;        // see add(): tilts certainly below this one do not raise the max
-  double apex_candidate_m_ = -1e300;
-  bool in_real_flight_ = false;      // between a liftoff and the next stance
-  double gap_start_s_ = -1.0;        // end of the last bounce (-1: not skipping)
-  double gap_net_m_ = 0.0;          // the footprint's along-slope move since then, kept if it lands in time
+  RunMetrics m_;  // the per-hop lists, the events' numbers; the accumulators are acc_'s until finish()
+  // in_real_flight, have_contact_foot, gap_start_s, steps, tan_max_tilt (see add()), the
+  // accumulators, the last contact foot, the body's start.
+  lanes::MetricsLane<lanes::ScalarOps> acc_{false, false, -1.0, 0.0, 0.0, 0.0, -1e300, 0.0, 0.0, 0.0, 0.0,
+                                            0.0,   0.0,   0.0,  0.0, 0.0, 0.0, 0.0,    0.0, 0.0};
+  double gap_net_m_ = 0.0;          // the footprint's along-slope move since gap_start_s, kept if it lands in time
   Vec3 first_contact_foot_ = Vec3::Zero();
-  Vec3 last_contact_foot_ = Vec3::Zero();
-  bool have_contact_foot_ = false;
 };
 
 }  // namespace hopslope

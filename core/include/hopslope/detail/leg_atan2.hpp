@@ -1,8 +1,8 @@
 #pragma once
 // hopslope's atan2, written once for every lane type of the kernel (core_kernel.hpp's
-// `double` lane, the GCC vector lanes of simd_lanes.hpp). Private to hopslope_core and
-// to the sweep's quiet passes; the public scalar entry is hopslope::atan2_dd()
-// (hopslope/atan2.hpp).
+// `double` lane, the GCC vector lanes of simd_lanes.hpp). A detail header, for the
+// per-sample templates and the sweep's lanes; the public scalar entry is
+// hopslope::atan2_dd() (hopslope/atan2.hpp).
 //
 // Why hopslope has its own: the leg angle and the leg's tilt are atan2 of the leg vector,
 // every sample, on every engine. glibc's atan2 is a function call per value that cannot
@@ -129,5 +129,22 @@ template <class O>
   }
 }
 #undef HOPSLOPE_TWO_SUM
+
+// atan2(y, x) at every lane where `need` is set, as hopslope::atan2_dd() gives it: the
+// lanes outside atan2_lanes()'s range go to std::atan2.
+template <class O>
+[[gnu::always_inline]] inline typename O::V atan2_full(const typename O::V& y, const typename O::V& x,
+                                                       const typename O::M& need) {
+  typename O::V out;
+  typename O::M in_range;
+  atan2_lanes<O>(out, in_range, y, x);
+  if constexpr (O::width == 1) {
+    if (need && !in_range) out = std::atan2(y, x);
+  } else if (O::any(O::mand(need, O::mnot(in_range)))) {
+    for (int l = 0; l < O::width; ++l)
+      if (need[l] != 0 && in_range[l] == 0) out[l] = std::atan2(y[l], x[l]);
+  }
+  return out;
+}
 
 }  // namespace hopslope::leg_atan2

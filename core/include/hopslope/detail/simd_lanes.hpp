@@ -1,9 +1,8 @@
 #pragma once
 // The kernel's vector lanes: GCC vectors of 2, 4 or 8 doubles (SSE2, AVX2, AVX-512) with
-// the operations core_kernel.hpp's templates ask of a lane type (its `double` lane,
-// ScalarOps, is there). Private to hopslope_core, the sweep's core lanes
-// (tools/src/sweep_core_lanes.cpp), tests/atan2_test.cpp and the benchmark study that runs
-// the kernel in registers beside a sketch of the per-sample pipeline (bench/simd_bound.cpp).
+// the operations the per-sample templates ask of a lane type (the `double` lane,
+// ScalarOps, is in lane_ops.hpp). A detail header: for hopslope_core's batch, the sweep's
+// core lanes, tests/atan2_test.cpp and bench/simd_bound.cpp, not for applications.
 //
 // The AVX types carry target attributes on their intrinsic wrappers; every caller that
 // instantiates the kernel with them must be compiled inside a function with that target
