@@ -1,4 +1,4 @@
-// hopslope::atan2_dd() (core/src/leg_atan2.hpp) against libquadmath's atan2q (113-bit),
+// hopslope::atan2_dd() (core/include/hopslope/detail/leg_atan2.hpp) against libquadmath's atan2q (113-bit),
 // on every lane type, and at the inputs it leaves to std::atan2.
 #pragma GCC diagnostic ignored "-Wpsabi"
 #include <gtest/gtest.h>

@@ -291,8 +291,7 @@ Actuation Compensator::stance_command(const Observation& obs) {
     }
   }
   lane_.stance_ticks = lane_.stance_ticks + 1.0;
-  // Eq. (14): F = −γ·v_horiz on the body, through the actuator pair (the reaction goes
-  // through the foot into the ground); in space the horizontal velocity as a vector. With
+  // Eq. (14) (lanes::eq14_lanes()); in space the horizontal velocity as a vector. With
   // step 2's window open, plus its couple across the leg in each section.
   const bool pre = def_.mode == ControlMode::both && lane_.window_started;
   if (!three_d_) {
@@ -300,7 +299,8 @@ Actuation Compensator::stance_command(const Observation& obs) {
         lanes::stance_push_lanes<lanes::ScalarOps>(frame_, lanes::hopper_lane(s), lane_.pre_couple_N_m, pre);
     return limit(within_friction_cone(s, Vec3{f.x, f.y, f.z}));
   }
-  Vec3 force{-def_.gamma_kg_per_s * x_of(s.body_vel_m_s), -def_.gamma_kg_per_s * y_of(s.body_vel_m_s), 0.0};
+  const lanes::ForceLane<lanes::ScalarOps> push = lanes::eq14_lanes<lanes::ScalarOps>(frame_, lanes::hopper_lane(s));
+  Vec3 force{push.x, push.y, 0.0};
   if (pre) {
     const Section along = fall_line_section(slope_, s);
     const Section across = cross_section(slope_, s);

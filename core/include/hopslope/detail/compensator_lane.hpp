@@ -108,7 +108,14 @@ template <class O>
   return {(couple / len) * (dz / len), O::splat(0.0), (couple / len) * (-dx / len)};
 }
 
-// Eq. (14) in a planar slope's plane: F = −γ·v_x on the body; with step 2's window open
+// Eq. (14): F = −γ·v_horiz on the body, through the actuator pair (the reaction goes
+// through the foot into the ground): its x and y (a planar command takes the x alone).
+template <class O>
+[[gnu::always_inline]] inline ForceLane<O> eq14_lanes(const CompensatorFrame<O>& c, const HopperLane<O>& s) {
+  return {-c.gamma_kg_per_s * s.bvx, -c.gamma_kg_per_s * s.bvy, O::splat(0.0)};
+}
+
+// The stance command in a planar slope's plane: eq. (14)'s x; with step 2's window open
 // (`pre`), plus the couple `pre_couple` across the leg.
 template <class O>
 [[gnu::always_inline]] inline ForceLane<O> stance_push_lanes(const CompensatorFrame<O>& c, const HopperLane<O>& s,
@@ -116,7 +123,7 @@ template <class O>
                                                              const typename O::M& pre) {
   using V = typename O::V;
   const V zero = O::splat(0.0);
-  const V gx = -c.gamma_kg_per_s * s.bvx;
+  const V gx = eq14_lanes<O>(c, s).x;
   if constexpr (O::width == 1) {
     if (!pre) return {gx, 0.0, 0.0};
   } else {
