@@ -1,4 +1,4 @@
-// hopslope::atan2_dd() (core/src/leg_atan2.hpp) against libquadmath's atan2q (113-bit),
+// hopslope::atan2_dd() (core/include/hopslope/detail/leg_atan2.hpp) against libquadmath's atan2q (113-bit),
 // on every lane type, and at the inputs it leaves to std::atan2.
 #pragma GCC diagnostic ignored "-Wpsabi"
 #include <gtest/gtest.h>
@@ -14,8 +14,8 @@
 #include "core_kernel.hpp"
 #include "hopslope/atan2.hpp"
 #include "hopslope/core_batch.hpp"
-#include "leg_atan2.hpp"
-#include "simd_lanes.hpp"
+#include "hopslope/detail/leg_atan2.hpp"
+#include "hopslope/detail/simd_lanes.hpp"
 
 namespace hopslope {
 namespace {
