@@ -6,7 +6,10 @@
 #include <string_view>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <utility>
 #include <numbers>
 #include <string>
 
@@ -14,6 +17,7 @@
 #include "hopslope/core3d.hpp"
 #include "hopslope/core_model.hpp"
 #include "hopslope/engine.hpp"
+#include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
 
 namespace hopslope {
@@ -219,6 +223,99 @@ TEST(Core3d, SlidesAgainstItsVelocityAtAnAngleToTheFallLine) {
     EXPECT_NEAR(friction.norm(), m.mu_kinetic * g * std::cos(phi), 1e-6) << angle_deg;
     // It stays on the plane.
     EXPECT_NEAR(sl.normal.dot(accel), 0.0, 1e-9) << angle_deg;
+  }
+}
+
+// Runs that leave the x–z plane, hashed sample by sample (every component of the state,
+// the phase, the normal force and the flags): the bits of the 3-D sample as it was first
+// written (a Vec3 step of its own), before it became the shared kernel's three-dimensional
+// instantiation (core/src/core_kernel.hpp). If a hash changes, the 3-D core's arithmetic
+// changed: say so in the commit, and update the value.
+struct OutOfPlaneRun {
+  std::uint64_t hash = 1469598103934665603ULL;
+  long long touchdowns = 0, sticks = 0, slides_across = 0, liftoffs = 0;
+};
+
+OutOfPlaneRun out_of_plane_run(Integrator integ, long long samples) {
+  Scenario sc = load_scenario("slope30");
+  set_param(sc, "slope_deg", "20");
+  set_param(sc, "slope_heading_deg", "30");
+  set_param(sc, "tilt_deg", "3");
+  set_param(sc, "tilt_azimuth_deg", "70");
+  set_param(sc, "mu_static", "0.45");
+  set_param(sc, "mu_kinetic", "0.3");
+  set_param(sc, "integrator", to_string(integ));
+  const ModelPtr model = make_model(sc);
+  const CoreModel m = make_core_model(*model);
+  CoreState st = make_core_state(*model);
+  OutOfPlaneRun r;
+  for (long long n = 0; n < samples; ++n) {
+    // A piecewise-constant actuator pair in every direction (exact arithmetic only).
+    const Vec3 act{0.8 * static_cast<double>((n / 997) % 5 - 2), 0.6 * static_cast<double>((n / 1301) % 3 - 1),
+                   0.25 * static_cast<double>((n / 701) % 4)};
+    const ContactPhase before = st.phase;
+    core3_step(m, st, act);
+    const HopperState& s = st.s;
+    const double v[] = {s.body_pos_m.x(),   s.body_pos_m.y(),   s.body_pos_m.z(),   s.body_vel_m_s.x(),
+                        s.body_vel_m_s.y(), s.body_vel_m_s.z(), s.foot_pos_m.x(),   s.foot_pos_m.y(),
+                        s.foot_pos_m.z(),   s.foot_vel_m_s.x(), s.foot_vel_m_s.y(), s.foot_vel_m_s.z(),
+                        st.normal_force_N,  st.time_s,
+                        static_cast<double>(st.phase == ContactPhase::stance) + 2.0 * st.touchdown + 4.0 * st.sliding};
+    for (double x : v) {
+      std::uint64_t b;
+      std::memcpy(&b, &x, sizeof b);
+      for (int k = 0; k < 8; ++k) r.hash = (r.hash ^ ((b >> (8 * k)) & 0xFFU)) * 1099511628211ULL;
+    }
+    r.touchdowns += st.touchdown;
+    r.liftoffs += before == ContactPhase::stance && st.phase == ContactPhase::flight;
+    r.sticks += st.phase == ContactPhase::stance && !st.touchdown && !st.sliding;
+    r.slides_across += st.sliding && m.slope.across.dot(s.foot_vel_m_s) != 0.0;
+  }
+  return r;
+}
+
+TEST(Core3d, OutOfPlaneRunsAreBitwiseTheFirstThreeDSample) {
+  // 0.8 s at 5 us: the drop, touchdown, stance with sticking and sliding across the fall
+  // line, liftoff and the next touchdowns.
+  const std::pair<Integrator, std::uint64_t> golden[] = {{Integrator::paper_eq1, 0xfcb0bfb32ac1984fULL},
+                                                         {Integrator::semi_implicit_euler, 0xbd0eccc7a6247fa6ULL}};
+  for (const auto& [integ, want] : golden) {
+    const OutOfPlaneRun r = out_of_plane_run(integ, 160000);
+    EXPECT_EQ(r.hash, want) << to_string(integ) << ": hash 0x" << std::hex << r.hash;
+    EXPECT_GT(r.touchdowns, 1) << to_string(integ);
+    EXPECT_GT(r.liftoffs, 0) << to_string(integ);
+    EXPECT_GT(r.sticks, 0) << to_string(integ);
+    EXPECT_GT(r.slides_across, 0) << to_string(integ);
+    std::printf("[   NOTE   ] %s: %lld touchdowns, %lld liftoffs, %lld stick and %lld cross-slope slide samples\n",
+                to_string(integ), r.touchdowns, r.liftoffs, r.sticks, r.slides_across);
+  }
+}
+
+TEST(Core3d, SpatialScenariosThroughTheEngineAreBitwiseTheFirstThreeDSample) {
+  // The two spatial scenarios on the core engine (its 3-D sample), with the compensator's
+  // command (control both), 3 s: the final state's twelve components.
+  const std::pair<const char*, std::uint64_t> golden[] = {{"slope30_3d", 0x208bcabb78749361ULL},
+                                                          {"cross_slope", 0x43b5fb8b19f574bcULL}};
+  for (const auto& [name, want] : golden) {
+    Scenario sc = load_scenario(name);
+    set_param(sc, "control", "both");
+    const ModelPtr model = make_model(sc);
+    auto engine = create_engine("core", model);
+    Compensator comp(model);
+    MetricsAccumulator metrics(model, engine->observe());
+    const long long taken = run_loop(*engine, comp, metrics, model->samples(), {}, nullptr, 1);
+    EXPECT_EQ(taken, model->samples()) << name;
+    const HopperState s = engine->observe().state;
+    std::uint64_t h = 1469598103934665603ULL;
+    for (const Vec3* p : {&s.body_pos_m, &s.body_vel_m_s, &s.foot_pos_m, &s.foot_vel_m_s})
+      for (int i = 0; i < 3; ++i) {
+        std::uint64_t b;
+        const double x = (*p)[i];
+        std::memcpy(&b, &x, sizeof b);
+        for (int k = 0; k < 8; ++k) h = (h ^ ((b >> (8 * k)) & 0xFFU)) * 1099511628211ULL;
+      }
+    EXPECT_EQ(h, want) << name << ": hash 0x" << std::hex << h;
+    EXPECT_NE(y_of(s.body_pos_m), 0.0) << name;  // the run did leave the x–z plane
   }
 }
 

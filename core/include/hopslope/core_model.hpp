@@ -2,7 +2,8 @@
 // The paper's own discrete-time two-mass model, as a const model and a mutable state:
 // core_step(model, state, actuation). It allocates nothing. The physics of a sample is
 // written once, in core/src/core_kernel.hpp, and shared by core_step(),
-// core_accelerations(), core_run() and CoreBatch (core_batch.hpp).
+// core_accelerations(), core_run(), CoreBatch (core_batch.hpp) and, in space, core3_step()
+// and core3_run() (core3d.hpp).
 #include "hopslope/hopper.hpp"
 #include "hopslope/model.hpp"
 #include "hopslope/params.hpp"
