@@ -16,6 +16,7 @@
 #include "hopslope/core_batch.hpp"
 #include "leg_atan2.hpp"
 #include "simd_lanes.hpp"
+#include "every_isa.hpp"
 
 namespace hopslope {
 namespace {
@@ -134,48 +135,71 @@ void lanes(const std::vector<std::pair<double, double>>& in, std::vector<double>
   lanes<simd_lanes::Avx512Ops>(in, out, ok);
 }
 
-TEST(Atan2Dd, EveryLaneTypeGivesTheSameBits) {
-  auto in = inputs(80000);
-  // Out-of-range lanes among them: x = 0, an infinity, a NaN, a tiny and a huge value.
-  const double inf = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < in.size(); i += 97) in[i].second = (i / 97) % 2 ? 0.0 : inf;
-  for (std::size_t i = 5; i < in.size(); i += 89) in[i].first = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t i = 7; i < in.size(); i += 83) in[i].first = 0x1p-950;
-  for (std::size_t i = 9; i < in.size(); i += 79) in[i].second = 0x1p120;
-  std::vector<double> want(in.size());
-  std::vector<int> want_ok(in.size());
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    double z;
-    bool m;
-    leg_atan2::atan2_lanes<core_kernel::ScalarOps>(z, m, in[i].first, in[i].second);
-    want_ok[i] = m;
-    want[i] = m ? z : 0.0;
-    if (m) {
-      EXPECT_EQ(bits(z), bits(atan2_dd(in[i].first, in[i].second)));
+// The atan2 inputs of the lane test and the `double` lane's results (computed once per
+// process): out-of-range lanes among them: x = 0, an infinity, a NaN, a tiny and a huge value.
+struct LaneInputs {
+  std::vector<std::pair<double, double>> in;
+  std::vector<double> want;
+  std::vector<int> want_ok;
+};
+
+const LaneInputs& lane_inputs() {
+  static const LaneInputs li = [] {
+    LaneInputs r;
+    r.in = inputs(80000);
+    const double inf = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < r.in.size(); i += 97) r.in[i].second = (i / 97) % 2 ? 0.0 : inf;
+    for (std::size_t i = 5; i < r.in.size(); i += 89) r.in[i].first = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 7; i < r.in.size(); i += 83) r.in[i].first = 0x1p-950;
+    for (std::size_t i = 9; i < r.in.size(); i += 79) r.in[i].second = 0x1p120;
+    r.want.resize(r.in.size());
+    r.want_ok.resize(r.in.size());
+    for (std::size_t i = 0; i < r.in.size(); ++i) {
+      double z;
+      bool m;
+      leg_atan2::atan2_lanes<core_kernel::ScalarOps>(z, m, r.in[i].first, r.in[i].second);
+      r.want_ok[i] = m;
+      r.want[i] = m ? z : 0.0;
     }
-  }
-  struct Kind {
-    const char* name;
-    SimdIsa isa;
-    void (*f)(const std::vector<std::pair<double, double>>&, std::vector<double>&, std::vector<int>&);
-  };
-  int ran = 0;
-  for (const Kind& k : {Kind{"sse2", SimdIsa::sse2, &lanes_sse2}, Kind{"avx2", SimdIsa::avx2, &lanes_avx2},
-                        Kind{"avx512", SimdIsa::avx512, &lanes_avx512}}) {
-    if (!simd_isa_supported(k.isa)) continue;
-    ++ran;
-    std::vector<double> got(in.size());
-    std::vector<int> got_ok(in.size());
-    k.f(in, got, got_ok);
-    std::size_t diff = 0;
-    for (std::size_t i = 0; i < in.size(); ++i) {
-      EXPECT_EQ(got_ok[i], want_ok[i]) << k.name << " lane " << i;
-      if (want_ok[i] && bits(got[i]) != bits(want[i])) ++diff;
-    }
-    EXPECT_EQ(diff, 0U) << k.name;
-  }
-  EXPECT_GE(ran, 1);
+    return r;
+  }();
+  return li;
 }
+
+TEST(Atan2Dd, DoubleLaneIsAtan2Dd) {
+  const LaneInputs& li = lane_inputs();
+  for (std::size_t i = 0; i < li.in.size(); ++i)
+    if (li.want_ok[i]) {
+      EXPECT_EQ(bits(li.want[i]), bits(atan2_dd(li.in[i].first, li.in[i].second))) << i;
+    }
+}
+
+// Every vector lane type (SSE2, AVX2, AVX-512), each forced in turn (every_isa.hpp: one test
+// per ISA, skipped with the reason where this run cannot use it), against the `double` lane.
+class Atan2OnEveryIsa : public EveryIsa {};
+
+TEST_P(Atan2OnEveryIsa, LanesGiveTheDoubleLanesBits) {
+  using Lanes = void (*)(const std::vector<std::pair<double, double>>&, std::vector<double>&, std::vector<int>&);
+  Lanes f = nullptr;
+  switch (GetParam()) {
+    case SimdIsa::sse2: f = &lanes_sse2; break;
+    case SimdIsa::avx2: f = &lanes_avx2; break;
+    case SimdIsa::avx512: f = &lanes_avx512; break;
+    default: FAIL() << "not a vector lane type: " << to_string(GetParam());
+  }
+  const LaneInputs& li = lane_inputs();
+  std::vector<double> got(li.in.size());
+  std::vector<int> got_ok(li.in.size());
+  f(li.in, got, got_ok);
+  std::size_t diff = 0;
+  for (std::size_t i = 0; i < li.in.size(); ++i) {
+    EXPECT_EQ(got_ok[i], li.want_ok[i]) << to_string(GetParam()) << " lane " << i;
+    if (li.want_ok[i] && bits(got[i]) != bits(li.want[i])) ++diff;
+  }
+  EXPECT_EQ(diff, 0U) << to_string(GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryIsa, Atan2OnEveryIsa, vector_isas(), isa_name);
 
 }  // namespace
 }  // namespace hopslope

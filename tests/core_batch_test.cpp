@@ -1,9 +1,9 @@
-// Every core path (core_step, core_run, CoreBatch on every ISA this CPU has, 1 and 2
-// threads) gives bitwise the same trajectories on slope30 as an independent reference:
-// the model's rules written out branch by branch below (reference_step). core_step,
-// core_run and CoreBatch share one kernel (core/src/core_kernel.hpp), so comparing them
-// only with each other would prove little. A correctness test, not a timing test:
-// nothing here depends on the machine's speed.
+// Every core path (core_step, core_run, CoreBatch on every ISA this CPU has, each forced
+// in turn as a test of its own, 1 and 2 threads) gives bitwise the same trajectories on
+// slope30 as an independent reference: the model's rules written out branch by branch
+// below (reference_step). core_step, core_run and CoreBatch share one kernel
+// (core/src/core_kernel.hpp), so comparing them only with each other would prove little.
+// A correctness test, not a timing test: nothing here depends on the machine's speed.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -17,6 +17,7 @@
 #include "hopslope/core_batch.hpp"
 #include "hopslope/core_model.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "every_isa.hpp"
 
 namespace hopslope {
 namespace {
@@ -231,63 +232,98 @@ TEST(CoreBatch, CoreRunIsBitwiseReference) {
   }
 }
 
-TEST(CoreBatch, BatchIsBitwiseSingleRuns) {
-  constexpr std::size_t kLanes = 37;  // not a multiple of any vector width: padding is exercised
-  constexpr long long kChunk = 20000;
-  constexpr long long kSteps = 300000;  // 1.5 s: touchdowns, stance, slides and liftoffs in every lane set
+// The batch case: kLanes hoppers of slope30 at different tilts and drops.
+constexpr std::size_t kLanes = 37;  // not a multiple of any vector width: padding is exercised
+constexpr long long kChunk = 20000;
+constexpr long long kSteps = 300000;  // 1.5 s: touchdowns, stance, slides and liftoffs in every lane set
+
+struct BatchCase {
+  CoreModel m;
+  std::vector<CoreState> start;
+};
+
+BatchCase batch_case(Integrator integ) {
+  BatchCase c{make_core_model(slope30_with(0.0, 0.60, integ)), {}};
+  for (std::size_t i = 0; i < kLanes; ++i) {
+    const Scenario sc = slope30_with(0.25 * static_cast<double>(i) - 2.0, 0.3 + 0.01 * static_cast<double>(i), integ);
+    c.start.push_back(make_core_state(c.m, sc));
+  }
+  return c;
+}
+
+// Lane i's state after every kChunk samples, by core_run().
+std::vector<CoreState> core_run_chunks(const CoreModel& m, CoreState st) {
+  std::vector<CoreState> out;
+  for (long long n = kChunk; n <= kSteps; n += kChunk) {
+    core_run(m, st, Actuation{}, kChunk);
+    out.push_back(st);
+  }
+  return out;
+}
+
+// The batch's lanes one at a time: core_run() against the reference. With the next test
+// (every ISA's batch against core_run() on the same lanes) every batch lane equals the
+// reference; the reference is computed once, not once per instruction set.
+TEST(CoreBatch, CoreRunOfTheBatchLanesIsBitwiseReference) {
   for (Integrator integ : {Integrator::paper_eq1, Integrator::semi_implicit_euler}) {
-    const Scenario base = slope30_with(0.0, 0.60, integ);
-    const CoreModel m = make_core_model(base);
-    const long long steps = kSteps;
-    std::vector<CoreState> start;
-    std::vector<std::vector<CoreState>> ref;
+    const BatchCase bc = batch_case(integ);
     Coverage cov;
     for (std::size_t i = 0; i < kLanes; ++i) {
-      const Scenario sc = slope30_with(0.25 * static_cast<double>(i) - 2.0, 0.3 + 0.01 * static_cast<double>(i), integ);
-      start.push_back(make_core_state(m, sc));
-      ref.push_back(reference(m, start.back(), steps, kChunk, &cov));
+      const std::vector<CoreState> ref = reference(bc.m, bc.start[i], kSteps, kChunk, &cov);
+      const std::vector<CoreState> run = core_run_chunks(bc.m, bc.start[i]);
+      ASSERT_EQ(ref.size(), run.size());
+      for (std::size_t c = 0; c < ref.size(); ++c)
+        ASSERT_EQ(diff(run[c], ref[c]), "") << to_string(integ) << ", lane " << i << ", sample " << ref[c].sample;
     }
     EXPECT_GT(cov.touchdowns, 0);
     EXPECT_GT(cov.sticks, 0);
     EXPECT_GT(cov.slides, 0);
     EXPECT_GT(cov.liftoffs, 0);
-    for (SimdIsa isa : {SimdIsa::scalar, SimdIsa::sse2, SimdIsa::avx2, SimdIsa::avx512}) {
-      if (!simd_isa_supported(isa)) {
-        std::printf("[   NOTE   ] %s not supported by this CPU: not tested\n", to_string(isa));
-        continue;
-      }
-      for (int threads : {1, 2}) {
-        CoreBatch batch(m, kLanes);
-        for (std::size_t i = 0; i < kLanes; ++i) batch.set_state(i, start[i]);
-        for (std::size_t c = 0; c < ref[0].size(); ++c) {
-          batch.run(kChunk, threads, isa);
-          for (std::size_t i = 0; i < kLanes; ++i) {
-            const std::string d = diff(batch.state(i), ref[i][c]);
-            ASSERT_EQ(d, "") << to_string(isa) << ", " << threads << " threads, " << to_string(integ) << ", lane "
-                             << i << ", sample " << batch.state(i).sample;
-          }
+  }
+}
+
+// Every instruction set, each forced in turn (every_isa.hpp: one test per ISA, skipped
+// with the reason where this run cannot use it).
+class CoreBatchOnEveryIsa : public EveryIsa {};
+
+TEST_P(CoreBatchOnEveryIsa, BatchIsBitwiseSingleRuns) {
+  const SimdIsa isa = GetParam();
+  for (Integrator integ : {Integrator::paper_eq1, Integrator::semi_implicit_euler}) {
+    const BatchCase bc = batch_case(integ);
+    std::vector<std::vector<CoreState>> single;
+    for (std::size_t i = 0; i < kLanes; ++i) single.push_back(core_run_chunks(bc.m, bc.start[i]));
+    for (int threads : {1, 2}) {
+      CoreBatch batch(bc.m, kLanes);
+      for (std::size_t i = 0; i < kLanes; ++i) batch.set_state(i, bc.start[i]);
+      for (std::size_t c = 0; c < single[0].size(); ++c) {
+        batch.run(kChunk, threads, isa);
+        for (std::size_t i = 0; i < kLanes; ++i) {
+          const std::string d = diff(batch.state(i), single[i][c]);
+          ASSERT_EQ(d, "") << to_string(isa) << ", " << threads << " threads, " << to_string(integ) << ", lane " << i
+                           << ", sample " << batch.state(i).sample;
         }
       }
     }
   }
 }
 
-TEST(CoreBatch, BatchWithCompensatorIsBitwiseSingleRuns) {
+TEST_P(CoreBatchOnEveryIsa, BatchWithCompensatorIsBitwiseSingleRuns) {
   // Per-lane actuation from the compensator (control both), changed every sample.
-  constexpr std::size_t kLanes = 11;
-  constexpr long long kSteps = 120000;  // 0.6 s: the first touchdown, stance and takeoff
+  constexpr std::size_t kCompLanes = 11;
+  constexpr long long kCompSteps = 120000;  // 0.6 s: the first touchdown, stance and takeoff
   Scenario base = slope30_with(0.006, 0.60, Integrator::paper_eq1);
   base.control.mode = ControlMode::both;
   const CoreModel m = make_core_model(base);
   std::vector<Scenario> scs;
-  for (std::size_t i = 0; i < kLanes; ++i) {
+  for (std::size_t i = 0; i < kCompLanes; ++i) {
     Scenario sc = base;
     sc.initial.tilt_deg = 0.5 * static_cast<double>(i);
     sc.initial.drop_height_m = 0.2 + 0.02 * static_cast<double>(i);
     scs.push_back(sc);
   }
-  for (SimdIsa isa : {SimdIsa::scalar, SimdIsa::best}) {
-    CoreBatch batch(m, kLanes);
+  {
+    const SimdIsa isa = GetParam();
+    CoreBatch batch(m, kCompLanes);
     std::vector<CoreState> single;
     std::vector<Compensator> comp_single, comp_batch;
     for (const Scenario& sc : scs) {
@@ -297,8 +333,8 @@ TEST(CoreBatch, BatchWithCompensatorIsBitwiseSingleRuns) {
       comp_batch.emplace_back(sc);
     }
     long long stance_samples = 0;
-    for (long long n = 0; n < kSteps; ++n) {
-      for (std::size_t i = 0; i < kLanes; ++i) {
+    for (long long n = 0; n < kCompSteps; ++n) {
+      for (std::size_t i = 0; i < kCompLanes; ++i) {
         const CoreState& s = single[i];
         reference_step(m, single[i], comp_single[i].update({s.time_s, s.s, s.phase}));
         const CoreState b = batch.state(i);
@@ -307,7 +343,7 @@ TEST(CoreBatch, BatchWithCompensatorIsBitwiseSingleRuns) {
       }
       batch.run(1, 1, isa);
       if (n % 1000 == 999) {
-        for (std::size_t i = 0; i < kLanes; ++i) {
+        for (std::size_t i = 0; i < kCompLanes; ++i) {
           ASSERT_EQ(diff(batch.state(i), single[i]), "") << to_string(isa) << ", lane " << i << ", sample " << n + 1;
         }
       }
@@ -315,6 +351,8 @@ TEST(CoreBatch, BatchWithCompensatorIsBitwiseSingleRuns) {
     EXPECT_GT(stance_samples, 0);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryIsa, CoreBatchOnEveryIsa, every_isa(), isa_name);
 
 }  // namespace
 }  // namespace hopslope

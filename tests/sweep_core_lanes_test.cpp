@@ -11,6 +11,7 @@
 #include "hopslope/report.hpp"
 #include "hopslope/scenario_io.hpp"
 #include "hopslope/sweep_core_lanes.hpp"
+#include "every_isa.hpp"
 
 namespace hopslope {
 namespace {
@@ -188,6 +189,51 @@ TEST(SweepCoreLanes, SensingLayerLanesEqualSingleRuns) {
   cases.push_back(with({"control=both", "tilt_deg=0.5"}));  // the layer off, in the same batch
   expect_lanes_equal_single_runs(cases, SimdIsa::best);
 }
+
+}  // namespace
+}  // namespace hopslope
+
+namespace hopslope {
+namespace {
+
+// Every instruction set, each forced in turn (every_isa.hpp: one test per ISA, skipped with
+// the reason where this run cannot use it): the kernel and the quiet passes compiled for
+// that ISA give the single runs' results, on lanes that hop, fall and (second model) slide,
+// and the quiet pass computed nearly every sample.
+class SweepCoreLanesOnEveryIsa : public EveryIsa {};
+
+TEST_P(SweepCoreLanesOnEveryIsa, HoppingFallingAndSlidingLanesEqualSingleRuns) {
+  const std::vector<std::vector<std::string>> models = {{}, {"mu_static=0.4", "mu_kinetic=0.3"}};
+  int fell = 0, slipping = 0, lanes_run = 0;
+  for (const std::vector<std::string>& model : models) {
+    std::vector<Scenario> cases;
+    for (const char* mode : {"none", "step1", "damping", "both"})
+      for (const char* tilt : {"0.006", "2"}) {
+        std::vector<std::string> sets{"duration_s=0.55", "dt_s=1e-5", std::string("control=") + mode,
+                                      std::string("tilt_deg=") + tilt};
+        sets.insert(sets.end(), model.begin(), model.end());
+        cases.push_back(make(sets));
+      }
+    std::vector<const Scenario*> lanes;
+    for (const Scenario& sc : cases) lanes.push_back(&sc);
+    CoreLaneStats stats;
+    const std::vector<RunResult> batch = run_core_lanes(lanes, nullptr, GetParam(), &stats);
+    ASSERT_EQ(batch.size(), cases.size());
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const RunResult single = run_scenario(cases[i], "core");
+      EXPECT_EQ(result_text(batch[i]), result_text(single)) << to_string(GetParam()) << ", lane " << i;
+      fell += single.metrics.fell ? 1 : 0;
+      slipping += single.metrics.foot_slip_path_m > 1e-4 ? 1 : 0;
+      ++lanes_run;
+    }
+    EXPECT_GT(static_cast<double>(stats.quiet_samples), 0.99 * static_cast<double>(stats.lane_samples));
+  }
+  EXPECT_GT(fell, 0);  // some lanes end early while others go on
+  EXPECT_LT(fell, lanes_run);
+  EXPECT_GT(slipping, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryIsa, SweepCoreLanesOnEveryIsa, every_isa(), isa_name);
 
 }  // namespace
 }  // namespace hopslope
