@@ -32,6 +32,8 @@
 // operation order as it is; regrouping, reciprocals or FMA change the last bits of every
 // trajectory, which tests/core_batch_test.cpp, tests/core3d_test.cpp and the golden hash
 // in tests/determinism_test.cpp catch.
+#include <emmintrin.h>
+
 #include <cmath>
 
 #include "hopslope/core_model.hpp"
@@ -407,12 +409,24 @@ inline Lane<ScalarOps, kDim> lane_of(const CoreState& st, const Actuation& act) 
   return s;
 }
 
+// One Vec3 of the state: x and y in one 16-byte store, z in one 8-byte store, the widths
+// in which the Observation's copies read a Vec3 (Eigen's packet, then the last element), so
+// that the next sample's reads of the state take the stored values without waiting for
+// them to reach the cache (a load spanning two stores cannot be forwarded from them).
+inline void store_vec3(Vec3& v, double x, double y, double z) {
+  _mm_storeu_pd(v.data(), _mm_set_pd(y, x));
+  v[2] = z;
+}
+
 // Everything but the sample count and the time, which the caller advances.
 template <int kDim>
 inline void store_lane(const Lane<ScalarOps, kDim>& s, CoreState& st) {
   double bpy = 0.0, bvy = 0.0, fpy = 0.0, fvy = 0.0;
   if constexpr (kDim == 3) bpy = s.bpy, bvy = s.bvy, fpy = s.fpy, fvy = s.fvy;
-  st.s = {Vec3{s.bpx, bpy, s.bpz}, Vec3{s.bvx, bvy, s.bvz}, Vec3{s.fpx, fpy, s.fpz}, Vec3{s.fvx, fvy, s.fvz}};
+  store_vec3(st.s.body_pos_m, s.bpx, bpy, s.bpz);
+  store_vec3(st.s.body_vel_m_s, s.bvx, bvy, s.bvz);
+  store_vec3(st.s.foot_pos_m, s.fpx, fpy, s.fpz);
+  store_vec3(st.s.foot_vel_m_s, s.fvx, fvy, s.fvz);
   st.phase = s.stance ? ContactPhase::stance : ContactPhase::flight;
   st.normal_force_N = s.normal;
   st.touchdown = s.touchdown;

@@ -26,7 +26,9 @@ long long run_loop(Engine& engine, Compensator& comp, MetricsAccumulator& metric
     if (health != nullptr && !health->check_command(n + 1, obs.time_s, act)) break;
     engine.step(act);
     ++n;
-    obs = engine.observe();
+    // Constructed in place from the engine's return value (an Observation is trivially
+    // destructible): `obs = engine.observe()` would copy it once more, through a temporary.
+    ::new (static_cast<void*>(&obs)) Observation(engine.observe());
     if (sensing != nullptr) seen = sensing->sense(n, obs);
     const ContactReport contact = engine.contact();
     if (health != nullptr && !health->check(n, obs, contact, act, engine)) break;
