@@ -22,7 +22,9 @@ Actuation actuation_of(const Vec3& force_on_body_N) {
 
 }  // namespace
 
-void core3_step(const CoreModel& m, CoreState& st, const Vec3& force_on_body_N) {
+// flatten: the kernel inlined whole into the step, as core_step() has it (GCC would keep the
+// spatial instantiation of forces_and_contact() out of line, its result passed in memory).
+[[gnu::flatten]] void core3_step(const CoreModel& m, CoreState& st, const Vec3& force_on_body_N) {
   // The constants read off the model as they are used, as core_step() does.
   const core_kernel::ModelConsts c{m};
   Lane<ScalarOps, 3> s = core_kernel::lane_of<3>(st, actuation_of(force_on_body_N));
@@ -33,7 +35,7 @@ void core3_step(const CoreModel& m, CoreState& st, const Vec3& force_on_body_N) 
   st.time_s = static_cast<double>(st.sample) * m.dt_s;
 }
 
-void core3_run(const CoreModel& m, CoreState& st, const Vec3& force_on_body_N, long long samples) {
+[[gnu::flatten]] void core3_run(const CoreModel& m, CoreState& st, const Vec3& force_on_body_N, long long samples) {
   if (samples <= 0) return;
   // As core_run(): the state in registers, the diagnostics written by the last sample.
   const core_kernel::Consts c = core_kernel::consts_of(m);
