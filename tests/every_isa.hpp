@@ -8,6 +8,7 @@
 //   INSTANTIATE_TEST_SUITE_P(EveryIsa, MyLanes, every_isa(), isa_name);
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 
 #include "hopslope/core_batch.hpp"
@@ -19,6 +20,8 @@ inline auto every_isa() { return ::testing::Values(SimdIsa::scalar, SimdIsa::sse
 inline auto vector_isas() { return ::testing::Values(SimdIsa::sse2, SimdIsa::avx2, SimdIsa::avx512); }
 
 inline std::string isa_name(const ::testing::TestParamInfo<SimdIsa>& info) { return to_string(info.param); }
+// How GoogleTest prints the parameter (found by argument-dependent lookup).
+inline void PrintTo(SimdIsa isa, std::ostream* os) { *os << to_string(isa); }
 
 class EveryIsa : public ::testing::TestWithParam<SimdIsa> {
  protected:
