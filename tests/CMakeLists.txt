@@ -76,9 +76,10 @@ add_test(NAME reliability_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reliability_te
 set_tests_properties(reliability_cli PROPERTIES TIMEOUT 600)
 
 # The tools' own pieces: the run plan, the benchmark cases' accuracy study.
-add_executable(tools_tests run_plan_test.cpp bench_cases_test.cpp)
+add_executable(tools_tests run_plan_test.cpp bench_cases_test.cpp result_fields_test.cpp)
 target_link_libraries(tools_tests PRIVATE hopslope_tools hopslope_bench_cases GTest::gtest GTest::gtest_main
   hopslope_warnings)
+target_compile_definitions(tools_tests PRIVATE HOPSLOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
 
 # hopslope sweep: the core batch path (CoreBatch + a compensator per lane) equals single

@@ -1,6 +1,7 @@
 // Bad input is caught once, at creation, with the parameter's name and the reason.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <string>
@@ -24,12 +25,12 @@ void expect_rejected(const std::string& key, const std::string& value, const std
 }
 
 TEST(Params, BadValuesNameTheParameterAndTheReason) {
-  expect_rejected("body_mass_kg", "-0.1", "> 0");
-  expect_rejected("foot_mass_kg", "0", "> 0");
-  expect_rejected("dt_s", "0", "> 0");
-  expect_rejected("dt_s", "-1e-6", "> 0");
-  expect_rejected("mu_static", "-0.1", ">= 0");
-  expect_rejected("mu_kinetic", "-1", ">= 0");
+  expect_rejected("body_mass_kg", "-0.1", "must be in [1e-04, 1000] kg (got -0.1)");
+  expect_rejected("foot_mass_kg", "0", "must be in [1e-04, 1000] kg (got 0)");
+  expect_rejected("dt_s", "0", "must be in [1e-08, 0.01] s");
+  expect_rejected("dt_s", "-1e-6", "must be in [1e-08, 0.01] s");
+  expect_rejected("mu_static", "-0.1", "must be in [0, 10]");
+  expect_rejected("mu_kinetic", "-1", "must be in [0, 10]");
   expect_rejected("mu_kinetic", "0.7", "must not exceed mu_static");
   expect_rejected("slope_deg", "90", "[0, 90)");
   expect_rejected("slope_deg", "95", "[0, 90)");
@@ -37,12 +38,59 @@ TEST(Params, BadValuesNameTheParameterAndTheReason) {
   expect_rejected("tilt_deg", "inf", "finite");
   expect_rejected("gravity_m_s2", "NaN", "finite");
   expect_rejected("restitution", "1.5", "[0, 1]");
-  expect_rejected("decimation", "0", "integer >= 1");
-  expect_rejected("decimation", "2.5", "integer >= 1");
+  expect_rejected("decimation", "0", "must be an integer in [1, 1e+09] samples");
+  expect_rejected("decimation", "2.5", "must be an integer in [1, 1e+09] samples");
   expect_rejected("control", "all", "unknown mode");
   expect_rejected("integrator", "rk4", "unknown integrator");
   expect_rejected("slope_deg", "thirty", "not a number");
   expect_rejected("rest_length_m", "0.01", "overlap");
+}
+
+TEST(Params, MessagesSayTheTablesRange) {
+  expect_rejected("slope_prior_sigma_deg", "0", "must be in (0, 90] deg (got 0)");
+  expect_rejected("control_rate_hz", "1e-4", "must be 0 (every sample) or in [0.001, 1e+09] Hz (got 1e-04)");
+  expect_rejected("scene_3d", "0.5", "must be 0 or 1 (got 0.5)");
+  expect_rejected("seed", "1.5", "must be an integer in [0, 9007199254740991] (got 1.5)");
+  expect_rejected("leg_stretch_m", "0.2", "must be in [-rest_length_m, rest_length_m] = [-0.1, 0.1] m (got 0.2)");
+  expect_rejected("control", "all", "(none | step1 | damping | both)");
+}
+
+// Every bounded row of the table, just outside each end of its range (and, for a whole
+// number, half-way between two), is refused naming that row and its range; each end
+// itself, where closed, is accepted by the row's own check. Nothing here restates a range:
+// the values come from the table, so the test follows it and checks that validate() reads it.
+TEST(Params, ValidateChecksEveryRowOfTheTable) {
+  int rows = 0;
+  for (const ParamInfo& p : param_table()) {
+    const ParamBounds& b = p.bounds;
+    if (!b.bounded) continue;
+    ++rows;
+    const auto refuses = [&](double v) {
+      Scenario sc;
+      try {
+        set_param(sc, p.key, format_double(v));  // "decimation" is checked here, the rest in validate()
+        validate(sc);
+        ADD_FAILURE() << p.key << "=" << format_double(v) << " was accepted";
+      } catch (const ParamError& e) {
+        EXPECT_EQ(e.key(), p.key) << e.what();
+        EXPECT_NE(std::string(e.what()).find("must be " + param_bounds_text(p)), std::string::npos) << e.what();
+      }
+    };
+    const double step_lo = 1e-9 * std::max(1.0, std::abs(b.lo)), step_hi = 1e-9 * std::max(1.0, std::abs(b.hi));
+    refuses(b.lo_open ? b.lo : b.lo - step_lo);
+    refuses(b.hi_open ? b.hi : b.hi + step_hi);
+    if (b.integer) refuses(b.lo + 0.5);
+    if (b.zero_means != nullptr) refuses(0.5 * b.lo);
+    EXPECT_NO_THROW(check_param_bounds(p, b.lo_open ? b.lo + step_lo : b.lo)) << p.key;
+    EXPECT_NO_THROW(check_param_bounds(p, b.hi_open ? b.hi - step_hi : b.hi)) << p.key;
+    if (b.zero_means != nullptr) {
+      EXPECT_NO_THROW(check_param_bounds(p, 0.0)) << p.key;
+    }
+    EXPECT_THROW(check_param_bounds(p, std::nan("")), ParamError) << p.key;
+  }
+  EXPECT_GE(rows, 50);  // every number has a range; only the enumerated keys have none
+  Scenario sc;
+  EXPECT_NO_THROW(validate(sc));  // the defaults lie inside every range
 }
 
 TEST(Params, UnknownKeyIsRejected) {

@@ -402,7 +402,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
   cli::RunArgs run;
   CLI::App* run_cmd = app.add_subcommand("run", "simulate one scenario on one engine and print its metrics");
   run_cmd->add_option("--engine", run.engine, "engine to run ('hopslope engines' lists them)")->capture_default_str();
-  run_cmd->add_option("--control", run.control, "compensator mode: none | step1 | damping | both (default: the scenario's)");
+  run_cmd->add_option("--control", run.control, "compensator mode: " + hopslope::control_mode_names() + " (default: the scenario's)");
   add_common(run_cmd, run.common, true, false);
   IsolationArgs run_iso, paper_iso, compare_iso;
   add_isolation(run_cmd, run_iso);

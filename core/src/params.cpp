@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -19,66 +20,79 @@ struct Row {
 
 #define HOPSLOPE_FIELD(expr) [](Scenario& s) -> double* { return &s.expr; }
 
+// The ranges of the rows below: [lo, hi], (lo, hi], [lo, hi), (lo, hi), a whole number in
+// [lo, hi], and 0 (meaning `zero`) or [lo, hi]. Every number has one: physically motivated
+// for a hopper of grams to tonnes and centimetres to metres, and narrow enough that no value
+// reaches a limit inside an engine (ODE's and Bullet's mass and inertia checks, MuJoCo's
+// compiler, overflow of an energy).
+constexpr ParamBounds in(double lo, double hi) { return {true, lo, hi, false, false, false, nullptr}; }
+constexpr ParamBounds above(double lo, double hi) { return {true, lo, hi, true, false, false, nullptr}; }
+constexpr ParamBounds below(double lo, double hi) { return {true, lo, hi, false, true, false, nullptr}; }
+constexpr ParamBounds open(double lo, double hi) { return {true, lo, hi, true, true, false, nullptr}; }
+constexpr ParamBounds integer(double lo, double hi) { return {true, lo, hi, false, false, true, nullptr}; }
+constexpr ParamBounds off_or(double lo, double hi, const char* zero) { return {true, lo, hi, false, false, false, zero}; }
+
 const std::vector<Row>& rows() {
+  static const std::string control_doc = "compensator mode: " + control_mode_names();
   static const std::vector<Row> table{
-      {{"body_mass_kg", "kg", "body point mass m_b"}, HOPSLOPE_FIELD(hopper.body_mass_kg)},
-      {{"foot_mass_kg", "kg", "foot mass m_f"}, HOPSLOPE_FIELD(hopper.foot_mass_kg)},
-      {{"body_radius_m", "m", "body collision sphere radius (rigid engines; fall test)"}, HOPSLOPE_FIELD(hopper.body_radius_m)},
-      {{"foot_radius_m", "m", "foot sphere radius rho"}, HOPSLOPE_FIELD(hopper.foot_radius_m)},
-      {{"spring_k_N_per_m", "N/m", "leg spring stiffness k"}, HOPSLOPE_FIELD(hopper.spring_k_N_per_m)},
-      {{"rest_length_m", "m", "leg spring rest length d0"}, HOPSLOPE_FIELD(hopper.rest_length_m)},
-      {{"max_force_N", "N", "actuator limit |P| <= max_force_N"}, HOPSLOPE_FIELD(hopper.max_force_N)},
-      {{"slope_deg", "deg", "slope angle phi, uphill is +x, in [0, 90)"}, HOPSLOPE_FIELD(ground.slope_deg)},
-      {{"slope_heading_deg", "deg", "heading of the fall line (uphill), from +x toward +y; 0 = planar, else 3-D"}, HOPSLOPE_FIELD(ground.slope_heading_deg)},
-      {{"mu_static", "1", "static friction coefficient (rigid engines' default Coulomb mu)"}, HOPSLOPE_FIELD(ground.mu_static)},
-      {{"mu_kinetic", "1", "kinetic friction coefficient, <= mu_static"}, HOPSLOPE_FIELD(ground.mu_kinetic)},
-      {{"restitution", "1", "coefficient of restitution e in [0, 1] (core: 0 only)"}, HOPSLOPE_FIELD(ground.restitution)},
-      {{"mu_sigma", "1", "friction spread: sigma of each touchdown's mu_static draw (mu_kinetic scaled alike), from seed and the touchdown count (0 = uniform)"}, HOPSLOPE_FIELD(ground.mu_sigma)},
-      {{"mu_patch_m", "m", "friction patches: > 0 draws mu_sigma per patch of this length along the slope (patch floor(s / mu_patch_m), s the foot's along-slope coordinate) instead of per touchdown (0 = per touchdown)"}, HOPSLOPE_FIELD(ground.mu_patch_m)},
-      {{"drop_height_m", "m", "initial foot centre height above the surface point beneath it"}, HOPSLOPE_FIELD(initial.drop_height_m)},
-      {{"tilt_deg", "deg", "initial leg tilt alpha0 from vertical, + = body uphill"}, HOPSLOPE_FIELD(initial.tilt_deg)},
-      {{"tilt_azimuth_deg", "deg", "heading of the initial lean (body from foot), from +x toward +y; 0 = sagittal"}, HOPSLOPE_FIELD(initial.tilt_azimuth_deg)},
-      {{"foot_x_m", "m", "initial foot x"}, HOPSLOPE_FIELD(initial.foot_x_m)},
-      {{"leg_stretch_m", "m", "initial spring stretch: body starts at rest_length + this (0 = docs/definition.md §4)"}, HOPSLOPE_FIELD(initial.leg_stretch_m)},
-      {{"dt_s", "s", "sample time (5e-6 = 200 kHz)"}, HOPSLOPE_FIELD(sim.dt_s)},
-      {{"duration_s", "s", "simulated time"}, HOPSLOPE_FIELD(sim.duration_s)},
-      {{"gravity_m_s2", "m/s^2", "gravitational acceleration g"}, HOPSLOPE_FIELD(sim.gravity_m_s2)},
-      {{"fall_tilt_deg", "deg", "|alpha + phi| (leg from slope normal) beyond this is a fall"}, HOPSLOPE_FIELD(sim.fall_tilt_deg)},
+      {{"body_mass_kg", "kg", "body point mass m_b", in(1e-4, 1e3)}, HOPSLOPE_FIELD(hopper.body_mass_kg)},
+      {{"foot_mass_kg", "kg", "foot mass m_f", in(1e-4, 1e3)}, HOPSLOPE_FIELD(hopper.foot_mass_kg)},
+      {{"body_radius_m", "m", "body collision sphere radius (rigid engines; fall test)", in(1e-4, 1.0)}, HOPSLOPE_FIELD(hopper.body_radius_m)},
+      {{"foot_radius_m", "m", "foot sphere radius rho", in(1e-4, 1.0)}, HOPSLOPE_FIELD(hopper.foot_radius_m)},
+      {{"spring_k_N_per_m", "N/m", "leg spring stiffness k", in(0.0, 1e7)}, HOPSLOPE_FIELD(hopper.spring_k_N_per_m)},
+      {{"rest_length_m", "m", "leg spring rest length d0", in(1e-3, 10.0)}, HOPSLOPE_FIELD(hopper.rest_length_m)},
+      {{"max_force_N", "N", "actuator limit |P| <= max_force_N", in(0.0, 1e5)}, HOPSLOPE_FIELD(hopper.max_force_N)},
+      {{"slope_deg", "deg", "slope angle phi, uphill is +x, in [0, 90)", below(0.0, 90.0)}, HOPSLOPE_FIELD(ground.slope_deg)},
+      {{"slope_heading_deg", "deg", "heading of the fall line (uphill), from +x toward +y; 0 = planar, else 3-D", in(-360.0, 360.0)}, HOPSLOPE_FIELD(ground.slope_heading_deg)},
+      {{"mu_static", "1", "static friction coefficient (rigid engines' default Coulomb mu)", in(0.0, 10.0)}, HOPSLOPE_FIELD(ground.mu_static)},
+      {{"mu_kinetic", "1", "kinetic friction coefficient, <= mu_static", in(0.0, 10.0)}, HOPSLOPE_FIELD(ground.mu_kinetic)},
+      {{"restitution", "1", "coefficient of restitution e in [0, 1] (core: 0 only)", in(0.0, 1.0)}, HOPSLOPE_FIELD(ground.restitution)},
+      {{"mu_sigma", "1", "friction spread: sigma of each touchdown's mu_static draw (mu_kinetic scaled alike), from seed and the touchdown count (0 = uniform)", in(0.0, 10.0)}, HOPSLOPE_FIELD(ground.mu_sigma)},
+      {{"mu_patch_m", "m", "friction patches: > 0 draws mu_sigma per patch of this length along the slope (patch floor(s / mu_patch_m), s the foot's along-slope coordinate) instead of per touchdown (0 = per touchdown)", off_or(1e-6, 1e6, "per touchdown")}, HOPSLOPE_FIELD(ground.mu_patch_m)},
+      {{"drop_height_m", "m", "initial foot centre height above the surface point beneath it", in(0.0, 100.0)}, HOPSLOPE_FIELD(initial.drop_height_m)},
+      {{"tilt_deg", "deg", "initial leg tilt alpha0 from vertical, + = body uphill", open(-90.0, 90.0)}, HOPSLOPE_FIELD(initial.tilt_deg)},
+      {{"tilt_azimuth_deg", "deg", "heading of the initial lean (body from foot), from +x toward +y; 0 = sagittal", in(-360.0, 360.0)}, HOPSLOPE_FIELD(initial.tilt_azimuth_deg)},
+      {{"foot_x_m", "m", "initial foot x", in(-1e3, 1e3)}, HOPSLOPE_FIELD(initial.foot_x_m)},
+      {{"leg_stretch_m", "m", "initial spring stretch: body starts at rest_length + this (0 = docs/definition.md §4)", in(-10.0, 10.0)}, HOPSLOPE_FIELD(initial.leg_stretch_m)},
+      {{"dt_s", "s", "sample time (5e-6 = 200 kHz)", in(1e-8, 1e-2)}, HOPSLOPE_FIELD(sim.dt_s)},
+      {{"duration_s", "s", "simulated time", above(0.0, 1e5)}, HOPSLOPE_FIELD(sim.duration_s)},
+      {{"gravity_m_s2", "m/s^2", "gravitational acceleration g", in(1e-12, 1e3)}, HOPSLOPE_FIELD(sim.gravity_m_s2)},
+      {{"fall_tilt_deg", "deg", "|alpha + phi| (leg from slope normal) beyond this is a fall", above(0.0, 90.0)}, HOPSLOPE_FIELD(sim.fall_tilt_deg)},
       {{"integrator", "-", "core integrator: paper_eq1 | semi_implicit_euler"}, nullptr},
-      {{"decimation", "samples", "trajectory CSV keeps every Nth sample (integer >= 1)"}, nullptr},
-      {{"scene_3d", "0|1", "1: run in space (3-D core, rigid scenes without plane locks, cross-section control) even for a planar scenario"}, HOPSLOPE_FIELD(sim.scene_3d)},
-      {{"control", "-", "compensator mode: none | step1 | damping | both"}, nullptr},
-      {{"gamma_kg_per_s", "kg/s", "eq. (14) reactivity gamma"}, HOPSLOPE_FIELD(control.gamma_kg_per_s)},
-      {{"stance_window_s", "s", "eq. (13) pre-takeoff window t_s"}, HOPSLOPE_FIELD(control.stance_window_s)},
-      {{"touchdown_angle_deg", "deg", "eq. (6) desired touchdown leg angle alpha_d (world; 0 = vertical)"}, HOPSLOPE_FIELD(control.touchdown_angle_deg)},
-      {{"control_rate_hz", "Hz", "compensator rate, zero-order hold (0 = every sample)"}, HOPSLOPE_FIELD(control.rate_hz)},
-      {{"servo_time_s", "s", "time constant of the flight spin-rate servo realising eq. (8)"}, HOPSLOPE_FIELD(control.servo_time_s)},
-      {{"min_horizon_s", "s", "eq. (8) flight-time horizon is never taken below this"}, HOPSLOPE_FIELD(control.min_horizon_s)},
-      {{"eq11_flight_weight", "1", "weight of eq. (11)'s 1/T term (1 = paper; 0 = land at the impact-cancelling angle)"}, HOPSLOPE_FIELD(control.eq11_flight_weight)},
-      {{"arrive_early_s", "s", "step 1 reaches alpha_d* this long before the predicted touchdown, then holds it"}, HOPSLOPE_FIELD(control.arrive_early_s)},
-      {{"assumed_mu", "1", "friction coefficient the compensator assumes when limiting its stance force"}, HOPSLOPE_FIELD(control.assumed_mu)},
-      {{"friction_use", "1", "fraction of the assumed friction cone the stance command may use, (0, 1]"}, HOPSLOPE_FIELD(control.friction_use)},
-      {{"assumed_slope_error_deg", "deg", "compensator's belief: slope phi it assumes = slope_deg + this (0 = told the slope)"}, HOPSLOPE_FIELD(control.assumed_slope_error_deg)},
-      {{"assumed_body_mass_kg", "kg", "compensator's belief: body mass it assumes (0 = body_mass_kg)"}, HOPSLOPE_FIELD(control.assumed_body_mass_kg)},
-      {{"assumed_foot_mass_kg", "kg", "compensator's belief: foot mass it assumes (0 = foot_mass_kg)"}, HOPSLOPE_FIELD(control.assumed_foot_mass_kg)},
-      {{"assumed_spring_k_N_per_m", "N/m", "compensator's belief: leg stiffness it assumes (0 = spring_k_N_per_m)"}, HOPSLOPE_FIELD(control.assumed_spring_k_N_per_m)},
-      {{"slope_estimator", "-", "1: the compensator estimates the slope from its footholds (a line through the stances' foot centres), starting from its believed slope; 0 = off"}, HOPSLOPE_FIELD(control.slope_estimator)},
-      {{"slope_prior_sigma_deg", "deg", "slope estimator: sd of its starting belief (the believed slope), in (0, 90]"}, HOPSLOPE_FIELD(control.slope_prior_sigma_deg)},
-      {{"foothold_sigma_m", "m", "slope estimator: sd it assumes of one foothold's height about the slope line, in [1e-9, 1]"}, HOPSLOPE_FIELD(control.foothold_sigma_m)},
+      {{"decimation", "samples", "trajectory CSV keeps every Nth sample (integer >= 1)", integer(1.0, 1e9)}, nullptr},
+      {{"scene_3d", "0|1", "1: run in space (3-D core, rigid scenes without plane locks, cross-section control) even for a planar scenario", integer(0.0, 1.0)}, HOPSLOPE_FIELD(sim.scene_3d)},
+      {{"control", "-", control_doc.c_str()}, nullptr},
+      {{"gamma_kg_per_s", "kg/s", "eq. (14) reactivity gamma", in(0.0, 1e4)}, HOPSLOPE_FIELD(control.gamma_kg_per_s)},
+      {{"stance_window_s", "s", "eq. (13) pre-takeoff window t_s", in(1e-6, 10.0)}, HOPSLOPE_FIELD(control.stance_window_s)},
+      {{"touchdown_angle_deg", "deg", "eq. (6) desired touchdown leg angle alpha_d (world; 0 = vertical)", open(-90.0, 90.0)}, HOPSLOPE_FIELD(control.touchdown_angle_deg)},
+      {{"control_rate_hz", "Hz", "compensator rate, zero-order hold (0 = every sample)", off_or(1e-3, 1e9, "every sample")}, HOPSLOPE_FIELD(control.rate_hz)},
+      {{"servo_time_s", "s", "time constant of the flight spin-rate servo realising eq. (8)", in(1e-6, 10.0)}, HOPSLOPE_FIELD(control.servo_time_s)},
+      {{"min_horizon_s", "s", "eq. (8) flight-time horizon is never taken below this", in(1e-6, 10.0)}, HOPSLOPE_FIELD(control.min_horizon_s)},
+      {{"eq11_flight_weight", "1", "weight of eq. (11)'s 1/T term (1 = paper; 0 = land at the impact-cancelling angle)", in(0.0, 1e3)}, HOPSLOPE_FIELD(control.eq11_flight_weight)},
+      {{"arrive_early_s", "s", "step 1 reaches alpha_d* this long before the predicted touchdown, then holds it", in(0.0, 10.0)}, HOPSLOPE_FIELD(control.arrive_early_s)},
+      {{"assumed_mu", "1", "friction coefficient the compensator assumes when limiting its stance force", in(0.0, 10.0)}, HOPSLOPE_FIELD(control.assumed_mu)},
+      {{"friction_use", "1", "fraction of the assumed friction cone the stance command may use, (0, 1]", in(1e-6, 1.0)}, HOPSLOPE_FIELD(control.friction_use)},
+      {{"assumed_slope_error_deg", "deg", "compensator's belief: slope phi it assumes = slope_deg + this (0 = told the slope)", in(-89.0, 89.0)}, HOPSLOPE_FIELD(control.assumed_slope_error_deg)},
+      {{"assumed_body_mass_kg", "kg", "compensator's belief: body mass it assumes (0 = body_mass_kg)", off_or(1e-4, 1e3, "the world's")}, HOPSLOPE_FIELD(control.assumed_body_mass_kg)},
+      {{"assumed_foot_mass_kg", "kg", "compensator's belief: foot mass it assumes (0 = foot_mass_kg)", off_or(1e-4, 1e3, "the world's")}, HOPSLOPE_FIELD(control.assumed_foot_mass_kg)},
+      {{"assumed_spring_k_N_per_m", "N/m", "compensator's belief: leg stiffness it assumes (0 = spring_k_N_per_m)", off_or(1e-6, 1e7, "the world's")}, HOPSLOPE_FIELD(control.assumed_spring_k_N_per_m)},
+      {{"slope_estimator", "-", "1: the compensator estimates the slope from its footholds (a line through the stances' foot centres), starting from its believed slope; 0 = off", integer(0.0, 1.0)}, HOPSLOPE_FIELD(control.slope_estimator)},
+      {{"slope_prior_sigma_deg", "deg", "slope estimator: sd of its starting belief (the believed slope), in (0, 90]", above(0.0, 90.0)}, HOPSLOPE_FIELD(control.slope_prior_sigma_deg)},
+      {{"foothold_sigma_m", "m", "slope estimator: sd it assumes of one foothold's height about the slope line, in [1e-9, 1]", in(1e-9, 1.0)}, HOPSLOPE_FIELD(control.foothold_sigma_m)},
       {{"impact_model", "-", "A(phi), B(phi) from: sticking (eq. 4, default) | normal (eq. 10)"}, nullptr},
-      {{"sense_pos_noise_m", "m", "sensing: noise sigma on each axis of the observed body and foot positions"}, HOPSLOPE_FIELD(sensing.pos_noise_m)},
-      {{"sense_vel_noise_m_s", "m/s", "sensing: noise sigma on each axis of the observed body and foot velocities"}, HOPSLOPE_FIELD(sensing.vel_noise_m_s)},
-      {{"sense_leg_angle_noise_deg", "deg", "sensing: noise sigma of the observed leg angle (body turned about the foot)"}, HOPSLOPE_FIELD(sensing.leg_angle_noise_deg)},
-      {{"sense_leg_rate_noise_deg_per_s", "deg/s", "sensing: noise sigma of the observed leg angular rate"}, HOPSLOPE_FIELD(sensing.leg_rate_noise_deg_per_s)},
-      {{"contact_miss_prob", "1", "sensing: per-sample probability that a true stance reads as flight"}, HOPSLOPE_FIELD(sensing.contact_miss_prob)},
-      {{"contact_false_prob", "1", "sensing: per-sample probability that a true flight reads as stance"}, HOPSLOPE_FIELD(sensing.contact_false_prob)},
-      {{"sense_delay_s", "s", "sensing: measurement delay, rounded to whole samples"}, HOPSLOPE_FIELD(sensing.delay_s)},
-      {{"sense_pos_quantum_m", "m", "sensing: observed positions rounded to multiples of this (0 = off)"}, HOPSLOPE_FIELD(sensing.pos_quantum_m)},
-      {{"sense_vel_quantum_m_s", "m/s", "sensing: observed velocities rounded to multiples of this (0 = off)"}, HOPSLOPE_FIELD(sensing.vel_quantum_m_s)},
-      {{"actuator_delay_s", "s", "actuation: command latency, rounded to whole samples"}, HOPSLOPE_FIELD(sensing.actuator_delay_s)},
-      {{"actuator_bandwidth_Hz", "Hz", "actuation: first-order lag cut-off frequency (0 = no lag)"}, HOPSLOPE_FIELD(sensing.actuator_bandwidth_Hz)},
-      {{"actuator_quantum_N", "N", "actuation: command components rounded to multiples of this (0 = off)"}, HOPSLOPE_FIELD(sensing.actuator_quantum_N)},
-      {{"seed", "1", "noise stream of the sensing layer: an integer in [0, 2^53)"}, HOPSLOPE_FIELD(sensing.seed)},
+      {{"sense_pos_noise_m", "m", "sensing: noise sigma on each axis of the observed body and foot positions", in(0.0, 1.0)}, HOPSLOPE_FIELD(sensing.pos_noise_m)},
+      {{"sense_vel_noise_m_s", "m/s", "sensing: noise sigma on each axis of the observed body and foot velocities", in(0.0, 100.0)}, HOPSLOPE_FIELD(sensing.vel_noise_m_s)},
+      {{"sense_leg_angle_noise_deg", "deg", "sensing: noise sigma of the observed leg angle (body turned about the foot)", in(0.0, 90.0)}, HOPSLOPE_FIELD(sensing.leg_angle_noise_deg)},
+      {{"sense_leg_rate_noise_deg_per_s", "deg/s", "sensing: noise sigma of the observed leg angular rate", in(0.0, 1e5)}, HOPSLOPE_FIELD(sensing.leg_rate_noise_deg_per_s)},
+      {{"contact_miss_prob", "1", "sensing: per-sample probability that a true stance reads as flight", in(0.0, 1.0)}, HOPSLOPE_FIELD(sensing.contact_miss_prob)},
+      {{"contact_false_prob", "1", "sensing: per-sample probability that a true flight reads as stance", in(0.0, 1.0)}, HOPSLOPE_FIELD(sensing.contact_false_prob)},
+      {{"sense_delay_s", "s", "sensing: measurement delay, rounded to whole samples", in(0.0, 10.0)}, HOPSLOPE_FIELD(sensing.delay_s)},
+      {{"sense_pos_quantum_m", "m", "sensing: observed positions rounded to multiples of this (0 = off)", in(0.0, 1.0)}, HOPSLOPE_FIELD(sensing.pos_quantum_m)},
+      {{"sense_vel_quantum_m_s", "m/s", "sensing: observed velocities rounded to multiples of this (0 = off)", in(0.0, 100.0)}, HOPSLOPE_FIELD(sensing.vel_quantum_m_s)},
+      {{"actuator_delay_s", "s", "actuation: command latency, rounded to whole samples", in(0.0, 10.0)}, HOPSLOPE_FIELD(sensing.actuator_delay_s)},
+      {{"actuator_bandwidth_Hz", "Hz", "actuation: first-order lag cut-off frequency (0 = no lag)", in(0.0, 1e9)}, HOPSLOPE_FIELD(sensing.actuator_bandwidth_Hz)},
+      {{"actuator_quantum_N", "N", "actuation: command components rounded to multiples of this (0 = off)", in(0.0, 1e5)}, HOPSLOPE_FIELD(sensing.actuator_quantum_N)},
+      {{"seed", "1", "noise stream of the sensing layer: an integer in [0, 2^53)", integer(0.0, 9007199254740991.0)}, HOPSLOPE_FIELD(sensing.seed)},
   };
   return table;
 }
@@ -113,13 +127,11 @@ constexpr std::pair<const char*, const char*> kRenamedKeys[] = {
 void require_finite(const char* key, double v) {
   if (!std::isfinite(v)) throw ParamError(key, "must be a finite number (got " + format_double(v) + ")");
 }
-void require_positive(const char* key, double v) {
-  require_finite(key, v);
-  if (!(v > 0.0)) throw ParamError(key, "must be > 0 (got " + format_double(v) + ")");
-}
-void require_non_negative(const char* key, double v) {
-  require_finite(key, v);
-  if (!(v >= 0.0)) throw ParamError(key, "must be >= 0 (got " + format_double(v) + ")");
+
+// The unit as a range says it: none for a pure number or a flag.
+std::string bounds_unit(const ParamInfo& p) {
+  const std::string u = p.unit;
+  return (u == "1" || u == "-" || u == "0|1") ? std::string() : " " + u;
 }
 
 }  // namespace
@@ -133,24 +145,56 @@ const std::vector<ParamInfo>& param_table() {
   return infos;
 }
 
-const char* to_string(ControlMode m) {
-  switch (m) {
-    case ControlMode::none: return "none";
-    case ControlMode::step1: return "step1";
-    case ControlMode::damping: return "damping";
-    case ControlMode::both: return "both";
+const ParamInfo* find_param(const std::string& key) {
+  for (const ParamInfo& p : param_table())
+    if (key == p.key) return &p;
+  return nullptr;
+}
+
+std::string param_bounds_text(const ParamInfo& p) {
+  const ParamBounds& b = p.bounds;
+  if (!b.bounded) {
+    const std::string k = p.key;
+    if (k == "control") return control_mode_names();
+    if (k == "integrator") return std::string(to_string(Integrator::paper_eq1)) + " | " + to_string(Integrator::semi_implicit_euler);
+    if (k == "impact_model") return std::string(to_string(ImpactModel::sticking)) + " | " + to_string(ImpactModel::normal);
+    return "-";
   }
+  if (b.integer && b.lo == 0.0 && b.hi == 1.0) return "0 or 1";
+  std::string t = b.zero_means != nullptr ? "0 (" + std::string(b.zero_means) + ") or " : std::string();
+  if (b.integer) t += "an integer ";
+  return t + "in " + (b.lo_open ? "(" : "[") + format_double(b.lo) + ", " + format_double(b.hi) + (b.hi_open ? ")" : "]") +
+         bounds_unit(p);
+}
+
+void check_param_bounds(const ParamInfo& p, double v) {
+  const ParamBounds& b = p.bounds;
+  if (!b.bounded) return;
+  require_finite(p.key, v);
+  if (b.zero_means != nullptr && v == 0.0) return;
+  const bool inside = (b.lo_open ? v > b.lo : v >= b.lo) && (b.hi_open ? v < b.hi : v <= b.hi) &&
+                      (!b.integer || v == std::floor(v));
+  if (!inside) throw ParamError(p.key, "must be " + param_bounds_text(p) + " (got " + format_double(v) + ")");
+}
+
+std::string control_mode_names() {
+  std::string t;
+  for (const ControlModeName& m : kControlModes) t += (t.empty() ? "" : " | ") + std::string(m.name);
+  return t;
+}
+
+const char* to_string(ControlMode m) {
+  for (const ControlModeName& n : kControlModes)
+    if (n.mode == m) return n.name;
   return "?";
 }
 const char* to_string(ImpactModel m) { return m == ImpactModel::sticking ? "sticking" : "normal"; }
 const char* to_string(Integrator i) { return i == Integrator::paper_eq1 ? "paper_eq1" : "semi_implicit_euler"; }
 
 ControlMode parse_control_mode(const std::string& text) {
-  if (text == "none") return ControlMode::none;
-  if (text == "step1") return ControlMode::step1;
-  if (text == "damping") return ControlMode::damping;
-  if (text == "both") return ControlMode::both;
-  throw ParamError("control", "unknown mode '" + text + "' (none | step1 | damping | both)");
+  for (const ControlModeName& n : kControlModes)
+    if (text == n.name) return n.mode;
+  throw ParamError("control", "unknown mode '" + text + "' (" + control_mode_names() + ")");
 }
 
 namespace {
@@ -200,7 +244,7 @@ void set_param(Scenario& s, const std::string& key, const std::string& value) {
   }
   if (key == "decimation") {
     const double v = parse_number(key, value);
-    if (!(v >= 1.0) || v != std::floor(v) || v > 1e9) throw ParamError(key, "must be an integer >= 1 (got " + value + ")");
+    check_param_bounds(*find_param(key), v);  // before the conversion to int
     s.sim.trajectory_decimation = static_cast<int>(v);
     return;
   }
@@ -252,138 +296,55 @@ std::string get_param(const Scenario& s, const std::string& key) {
 
 namespace {
 
-// Every number has a range: physically motivated for a hopper of grams to tonnes and
-// centimetres to metres, and narrow enough that no value reaches a limit inside an engine
-// (ODE's and Bullet's mass and inertia checks, MuJoCo's compiler, overflow of an energy).
-// A ParamError names the key and the range.
-void require_range(const char* key, double v, double lo, double hi, const char* unit) {
-  require_finite(key, v);
-  if (!(v >= lo && v <= hi)) {
-    throw ParamError(key, "must be in [" + format_double(lo) + ", " + format_double(hi) + "] " + unit + " (got " + format_double(v) + ")");
+// A row's number in `s` (false for an enumerated row, which has none).
+bool row_value(const Row& r, const Scenario& s, double& v) {
+  if (r.field != nullptr) {
+    v = *r.field(const_cast<Scenario&>(s));
+    return true;
   }
+  if (std::string_view(r.info.key) == "decimation") {
+    v = static_cast<double>(s.sim.trajectory_decimation);
+    return true;
+  }
+  return false;
 }
 
 }  // namespace
 
 void validate(const Scenario& s) {
+  // Each parameter against its own range (the table's bounds), in the table's order.
+  for (const Row& r : rows()) {
+    double v = 0.0;
+    if (row_value(r, s, v)) check_param_bounds(r.info, v);
+  }
+  // The rules between parameters, each written once.
   const HopperDef& h = s.hopper;
-  require_positive("body_mass_kg", h.body_mass_kg);
-  require_range("body_mass_kg", h.body_mass_kg, 1e-4, 1e3, "kg");
-  require_positive("foot_mass_kg", h.foot_mass_kg);
-  require_range("foot_mass_kg", h.foot_mass_kg, 1e-4, 1e3, "kg");
-  require_positive("body_radius_m", h.body_radius_m);
-  require_range("body_radius_m", h.body_radius_m, 1e-4, 1.0, "m");
-  require_positive("foot_radius_m", h.foot_radius_m);
-  require_range("foot_radius_m", h.foot_radius_m, 1e-4, 1.0, "m");
-  require_non_negative("spring_k_N_per_m", h.spring_k_N_per_m);
-  require_range("spring_k_N_per_m", h.spring_k_N_per_m, 0.0, 1e7, "N/m");
-  require_positive("rest_length_m", h.rest_length_m);
-  require_range("rest_length_m", h.rest_length_m, 1e-3, 10.0, "m");
+  const GroundDef& g = s.ground;
+  const ControlDef& c = s.control;
+  const SensingDef& q = s.sensing;
   if (h.rest_length_m <= h.body_radius_m + h.foot_radius_m)
     throw ParamError("rest_length_m", "must exceed body_radius_m + foot_radius_m so the spheres do not overlap");
-  require_non_negative("max_force_N", h.max_force_N);
-  require_range("max_force_N", h.max_force_N, 0.0, 1e5, "N");
-  const GroundDef& g = s.ground;
-  require_finite("slope_deg", g.slope_deg);
-  if (!(g.slope_deg >= 0.0 && g.slope_deg < 90.0))
-    throw ParamError("slope_deg", "must be in [0, 90) degrees (got " + format_double(g.slope_deg) + ")");
-  require_range("slope_heading_deg", g.slope_heading_deg, -360.0, 360.0, "deg");
-  require_non_negative("mu_static", g.mu_static);
-  require_range("mu_static", g.mu_static, 0.0, 10.0, "");
-  require_non_negative("mu_kinetic", g.mu_kinetic);
   if (g.mu_kinetic > g.mu_static)
     throw ParamError("mu_kinetic", "must not exceed mu_static (" + format_double(g.mu_kinetic) + " > " + format_double(g.mu_static) + ")");
-  require_non_negative("mu_sigma", g.mu_sigma);
-  require_range("mu_sigma", g.mu_sigma, 0.0, 10.0, "");
-  require_non_negative("mu_patch_m", g.mu_patch_m);
-  require_range("mu_patch_m", g.mu_patch_m, 0.0, 1e6, "m");
-  if (g.mu_patch_m > 0.0 && g.mu_patch_m < 1e-6)
-    throw ParamError("mu_patch_m", "must be 0 (off) or at least 1e-6 m (got " + format_double(g.mu_patch_m) + ")");
-  require_non_negative("restitution", g.restitution);
-  if (g.restitution > 1.0) throw ParamError("restitution", "must be in [0, 1] (got " + format_double(g.restitution) + ")");
-  require_finite("drop_height_m", s.initial.drop_height_m);
   if (s.initial.drop_height_m < h.foot_radius_m)
     throw ParamError("drop_height_m", "must be >= foot_radius_m so the foot starts on or above the slope");
-  require_range("drop_height_m", s.initial.drop_height_m, 0.0, 100.0, "m");
-  require_finite("tilt_deg", s.initial.tilt_deg);
-  if (std::abs(s.initial.tilt_deg) >= 90.0) throw ParamError("tilt_deg", "must be in (-90, 90) degrees");
-  require_range("tilt_azimuth_deg", s.initial.tilt_azimuth_deg, -360.0, 360.0, "deg");
-  if (!(s.sim.scene_3d == 0.0 || s.sim.scene_3d == 1.0))
-    throw ParamError("scene_3d", "must be 0 or 1 (got " + format_double(s.sim.scene_3d) + ")");
-  require_range("foot_x_m", s.initial.foot_x_m, -1e3, 1e3, "m");
-  require_range("leg_stretch_m", s.initial.leg_stretch_m, -h.rest_length_m, h.rest_length_m, "m (|stretch| <= rest_length_m)");
+  if (std::abs(s.initial.leg_stretch_m) > h.rest_length_m)
+    throw ParamError("leg_stretch_m", "must be in [-rest_length_m, rest_length_m] = [" + format_double(-h.rest_length_m) + ", " +
+                                          format_double(h.rest_length_m) + "] m (got " + format_double(s.initial.leg_stretch_m) + ")");
   if (h.rest_length_m + s.initial.leg_stretch_m <= h.body_radius_m + h.foot_radius_m)
     throw ParamError("leg_stretch_m", "the initial leg would make the body and foot spheres overlap");
-  require_positive("dt_s", s.sim.dt_s);
-  require_range("dt_s", s.sim.dt_s, 1e-8, 1e-2, "s");
-  require_positive("duration_s", s.sim.duration_s);
-  require_range("duration_s", s.sim.duration_s, 0.0, 1e5, "s");
   if (std::llround(s.sim.duration_s / s.sim.dt_s) < 1)
     throw ParamError("duration_s", "is shorter than one sample (dt_s = " + format_double(s.sim.dt_s) + " s): nothing would run");
   if (s.sim.duration_s / s.sim.dt_s > kMaxSamples)
     throw ParamError("duration_s", "more than " + format_double(kMaxSamples) + " samples (duration_s / dt_s)");
-  require_positive("gravity_m_s2", s.sim.gravity_m_s2);
-  require_range("gravity_m_s2", s.sim.gravity_m_s2, 1e-12, 1e3, "m/s^2");
-  require_positive("fall_tilt_deg", s.sim.fall_tilt_deg);
-  if (s.sim.fall_tilt_deg > 90.0) throw ParamError("fall_tilt_deg", "must be in (0, 90] degrees");
-  const ControlDef& c = s.control;
-  require_non_negative("gamma_kg_per_s", c.gamma_kg_per_s);
-  require_range("gamma_kg_per_s", c.gamma_kg_per_s, 0.0, 1e4, "kg/s");
-  require_positive("stance_window_s", c.stance_window_s);
-  require_range("stance_window_s", c.stance_window_s, 1e-6, 10.0, "s");
-  require_finite("touchdown_angle_deg", c.touchdown_angle_deg);
-  if (std::abs(c.touchdown_angle_deg) >= 90.0) throw ParamError("touchdown_angle_deg", "must be in (-90, 90) degrees");
-  require_non_negative("control_rate_hz", c.rate_hz);
-  if (c.rate_hz != 0.0) require_range("control_rate_hz", c.rate_hz, 1e-3, 1e9, "Hz (or 0: every sample)");
-  require_positive("servo_time_s", c.servo_time_s);
-  require_range("servo_time_s", c.servo_time_s, 1e-6, 10.0, "s");
-  require_positive("min_horizon_s", c.min_horizon_s);
-  require_range("min_horizon_s", c.min_horizon_s, 1e-6, 10.0, "s");
-  require_non_negative("arrive_early_s", c.arrive_early_s);
-  require_range("arrive_early_s", c.arrive_early_s, 0.0, 10.0, "s");
-  require_non_negative("eq11_flight_weight", c.eq11_flight_weight);
-  require_range("eq11_flight_weight", c.eq11_flight_weight, 0.0, 1e3, "");
-  require_non_negative("assumed_mu", c.assumed_mu);
-  require_range("assumed_mu", c.assumed_mu, 0.0, 10.0, "");
-  require_positive("friction_use", c.friction_use);
-  if (c.friction_use > 1.0) throw ParamError("friction_use", "must be in (0, 1] (got " + format_double(c.friction_use) + ")");
-  require_range("friction_use", c.friction_use, 1e-6, 1.0, "");
-  require_range("assumed_slope_error_deg", c.assumed_slope_error_deg, -89.0, 89.0, "deg");
   if (std::abs(g.slope_deg + c.assumed_slope_error_deg) >= 90.0)
     throw ParamError("assumed_slope_error_deg", "the believed slope slope_deg + this must be in (-90, 90) degrees");
-  require_finite("slope_estimator", c.slope_estimator);
-  if (c.slope_estimator != 0.0 && c.slope_estimator != 1.0)
-    throw ParamError("slope_estimator", "must be 0 (off) or 1 (on) (got " + format_double(c.slope_estimator) + ")");
-  require_positive("slope_prior_sigma_deg", c.slope_prior_sigma_deg);
-  require_range("slope_prior_sigma_deg", c.slope_prior_sigma_deg, 0.0, 90.0, "deg");
-  require_positive("foothold_sigma_m", c.foothold_sigma_m);
-  require_range("foothold_sigma_m", c.foothold_sigma_m, 1e-9, 1.0, "m");
-  for (const auto& [key, v] : {std::pair<const char*, double>{"assumed_body_mass_kg", c.assumed_body_mass_kg},
-                               std::pair<const char*, double>{"assumed_foot_mass_kg", c.assumed_foot_mass_kg}}) {
-    if (v != 0.0) require_range(key, v, 1e-4, 1e3, "kg (or 0: the world's)");
-  }
-  if (c.assumed_spring_k_N_per_m != 0.0)
-    require_range("assumed_spring_k_N_per_m", c.assumed_spring_k_N_per_m, 1e-6, 1e7, "N/m (or 0: the world's)");
-  const SensingDef& q = s.sensing;
-  require_range("sense_pos_noise_m", q.pos_noise_m, 0.0, 1.0, "m");
-  require_range("sense_vel_noise_m_s", q.vel_noise_m_s, 0.0, 100.0, "m/s");
-  require_range("sense_leg_angle_noise_deg", q.leg_angle_noise_deg, 0.0, 90.0, "deg");
-  require_range("sense_leg_rate_noise_deg_per_s", q.leg_rate_noise_deg_per_s, 0.0, 1e5, "deg/s");
-  require_range("contact_miss_prob", q.contact_miss_prob, 0.0, 1.0, "");
-  require_range("contact_false_prob", q.contact_false_prob, 0.0, 1.0, "");
-  require_range("sense_pos_quantum_m", q.pos_quantum_m, 0.0, 1.0, "m");
-  require_range("sense_vel_quantum_m_s", q.vel_quantum_m_s, 0.0, 100.0, "m/s");
-  require_range("actuator_bandwidth_Hz", q.actuator_bandwidth_Hz, 0.0, 1e9, "Hz");
-  require_range("actuator_quantum_N", q.actuator_quantum_N, 0.0, 1e5, "N");
   // A delay is a ring buffer of whole samples, allocated once: at most kMaxDelaySamples.
   for (const auto& [key, v] : {std::pair<const char*, double>{"sense_delay_s", q.delay_s},
                                std::pair<const char*, double>{"actuator_delay_s", q.actuator_delay_s}}) {
-    require_range(key, v, 0.0, 10.0, "s");
     if (v / s.sim.dt_s > kMaxDelaySamples)
       throw ParamError(key, "is more than " + format_double(kMaxDelaySamples) + " samples of dt_s");
   }
-  require_range("seed", q.seed, 0.0, 9007199254740991.0, "");
-  if (q.seed != std::floor(q.seed)) throw ParamError("seed", "must be an integer (got " + format_double(q.seed) + ")");
   for (const auto& [key, value] : s.engine_options) {
     if (!std::isfinite(value)) throw ParamError(key, "must be a finite number");
   }

@@ -401,10 +401,11 @@ int cmd_plot(const PlotArgs& a) {
 int cmd_params(const CommonArgs& c) {
   const Scenario sc = load_scenario("slope30");
   char line[1024];
-  std::snprintf(line, sizeof line, "%-22s %-8s %-14s %s\n", "key", "unit", "slope30", "meaning");
+  std::snprintf(line, sizeof line, "%-22s %-8s %-14s %-40s %s\n", "key", "unit", "slope30", "range", "meaning");
   std::cout << line;
   for (const ParamInfo& p : param_table()) {
-    std::snprintf(line, sizeof line, "%-22s %-8s %-14s %s\n", p.key, p.unit, get_param(sc, p.key).c_str(), p.doc);
+    std::snprintf(line, sizeof line, "%-22s %-8s %-14s %-40s %s\n", p.key, p.unit, get_param(sc, p.key).c_str(),
+                  param_bounds_text(p).c_str(), p.doc);
     std::cout << line;
   }
   std::cout << "\nEngine settings, set as <engine>.<key>=value (--set, scenario files, sweep axes); every run "

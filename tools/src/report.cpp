@@ -2,11 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 namespace hopslope {
 
@@ -65,51 +67,89 @@ json params_json(const Scenario& sc) {
   return p;
 }
 
+namespace {
+
+template <typename T>
+json metric_json(const RunResult& r, const T& v, MetricJson rule) {
+  switch (rule) {
+    case MetricJson::value: break;
+    case MetricJson::null_unless_ok:
+      if (r.status != RunStatus::ok) return nullptr;
+      break;
+    case MetricJson::null_if_negative:
+      if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+        if (!(v >= 0)) return nullptr;
+      }
+      break;
+    case MetricJson::null_unless_fell:
+      if (!r.metrics.fell) return nullptr;
+      break;
+  }
+  return json(v);
+}
+
+json get_key(const json& run, const char* key) { return run.is_object() && run.contains(key) ? run[key] : json(nullptr); }
+
+std::vector<const ResultField*> columns_by(int ResultField::*col) {
+  std::vector<const ResultField*> v;
+  for (const ResultField& f : result_fields())
+    if (f.*col > 0) v.push_back(&f);
+  std::sort(v.begin(), v.end(), [col](const ResultField* a, const ResultField* b) { return a->*col < b->*col; });
+  return v;
+}
+
+}  // namespace
+
+const std::vector<ResultField>& result_fields() {
+  using R = const RunResult&;
+  static const std::vector<ResultField> table = [] {
+    std::vector<ResultField> t{
+        // The run's own fields.
+        {"engine", "-", "engine that ran it", [](R r) { return json(r.engine); }, 2, 0},
+        {"scenario", "-", "scenario name", [](R r) { return json(r.scenario.name); }, 3, 0},
+        {"control", "-", "compensator mode", [](R r) { return json(to_string(r.scenario.control.mode)); }, 4, 0},
+        {"tilt_deg", "deg", "initial leg tilt alpha0", [](R r) { return json(r.scenario.initial.tilt_deg); }, 5, 0},
+        {"three_d", "-", "whether the run was in space", [](R r) { return json(runs_in_3d(r.scenario)); }, 0, 0},
+        {"wall_s", "s", "wall-clock time of the run", [](R r) { return json(r.wall_s); }, 19, 0},
+        {"steps_per_s", "1/s", "samples per wall-clock second", [](R r) { return json(r.steps_per_s); }, 20, 0},
+        // Run status (engines/include/hopslope/health.hpp): a run that did not end healthy
+        // says where and why, and reports no drift as a number.
+        {"status", "-", "ok | diverged | engine_error | interrupted", [](R r) { return json(to_string(r.status)); }, 21, 1},
+        {"status_sample", "1", "sample at which the run stopped being healthy (null: ok)",
+         [](R r) { return r.status == RunStatus::ok ? json(nullptr) : json(r.status_sample); }, 0, 0},
+        {"status_time_s", "s", "time at which the run stopped being healthy (null: ok)",
+         [](R r) { return r.status == RunStatus::ok ? json(nullptr) : json(r.status_time_s); }, 0, 9},
+        {"status_reason", "-", "why the run stopped being healthy (null: ok)",
+         [](R r) { return r.status == RunStatus::ok ? json(nullptr) : json(r.status_reason); }, 0, 10},
+        // Columns of a sweep's results.csv derived from run.json.
+        {"abs_drift_m", "m", "|drift|: the horizontal (x-y) distance; for a planar case |drift_m|, bit for bit", nullptr,
+         0, 11,
+         [](const json& run) {
+           const json d = get_key(run, "drift_m"), dxy = get_key(run, "drift_xy_m");
+           return dxy.is_number() ? dxy : (d.is_number() ? json(std::abs(d.get<double>())) : json(nullptr));
+         }},
+        {"compensator_could_act", "-", "whether the compensator could act (run.json's compensator.could_act)", nullptr,
+         0, 12, [](const json& run) { return get_key(get_key(run, "compensator"), "could_act"); }},
+    };
+    // The metrics (metrics.hpp's table).
+#define HOPSLOPE_METRIC_ROW(type, key, init, unit, rule, summary_col, sweep_col, doc) \
+  t.push_back({#key, unit, doc, [](R r) { return metric_json(r, r.metrics.key, MetricJson::rule); }, summary_col, sweep_col});
+    HOPSLOPE_RUN_METRICS(HOPSLOPE_METRIC_ROW)
+#undef HOPSLOPE_METRIC_ROW
+    return t;
+  }();
+  return table;
+}
+
+std::vector<const ResultField*> summary_columns() { return columns_by(&ResultField::summary_col); }
+std::vector<const ResultField*> sweep_columns() { return columns_by(&ResultField::sweep_col); }
+
+json field_of(const ResultField& f, const json& run) { return f.from_json != nullptr ? f.from_json(run) : get_key(run, f.key); }
+
 json run_json(const RunResult& r) {
-  const RunMetrics& m = r.metrics;
   json j;
-  j["engine"] = r.engine;
-  j["scenario"] = r.scenario.name;
-  j["control"] = to_string(r.scenario.control.mode);
-  j["drift_m"] = m.drift_m;
-  // In space: the drift across the fall line and the horizontal (x–y) distance; a planar
-  // run has 0 and |drift_m|.
-  j["three_d"] = runs_in_3d(r.scenario);
-  j["drift_across_m"] = m.drift_across_m;
-  j["drift_xy_m"] = m.drift_xy_m;
-  j["com_drift_across_m"] = m.com_drift_across_m;
-  j["hops"] = m.hops;
-  j["fell"] = m.fell;
-  j["steps"] = m.steps;
-  j["sim_time_s"] = m.sim_time_s;
-  j["wall_s"] = r.wall_s;
-  j["steps_per_s"] = r.steps_per_s;
-  j["com_drift_m"] = m.com_drift_m;
-  j["foot_travel_m"] = m.foot_travel_m;
-  j["max_abs_drift_m"] = m.max_abs_drift_m;
-  j["stances"] = m.stances;
-  j["bounces"] = m.bounces;
-  j["contacts"] = m.contacts;
-  j["longest_bounce_s"] = m.longest_bounce_s;
-  j["bounce_limit_s"] = m.bounce_limit_s;
-  j["shortest_flight_s"] = m.shortest_flight_s >= 0.0 ? json(m.shortest_flight_s) : json(nullptr);
-  j["fall_time_s"] = m.fell ? json(m.fall_time_s) : json(nullptr);
-  j["fall_reason"] = m.fall_reason;
-  j["first_touchdown_s"] = m.first_touchdown_s >= 0.0 ? json(m.first_touchdown_s) : json(nullptr);
-  j["apex_heights_m"] = m.apex_heights_m;
-  j["stance_durations_s"] = m.stance_durations_s;
-  j["foot_slip_path_m"] = m.foot_slip_path_m;
-  j["foot_slip_net_m"] = m.foot_slip_net_m;
-  j["foot_skip_path_m"] = m.foot_skip_path_m;
-  j["peak_penetration_m"] = m.peak_penetration_m;
-  j["peak_force_N"] = m.peak_force_N;
-  j["peak_couple_N_m"] = m.peak_couple_N_m;
-  j["actuator_work_J"] = m.actuator_work_J;
-  j["actuator_impulse_N_s"] = m.actuator_impulse_N_s;
-  j["energy_initial_J"] = m.energy_initial_J;
-  j["energy_final_J"] = m.energy_final_J;
-  j["max_tilt_from_normal_deg"] = m.max_tilt_from_normal_deg;
-  j["tilt_deg"] = r.scenario.initial.tilt_deg;
+  for (const ResultField& f : result_fields())
+    if (f.value != nullptr) j[f.key] = f.value(r);
   const CompensatorTelemetry& c = r.control;
   const std::string blocked = compensator_blocked_reason(c, r.scenario.control, r.scenario.ground.slope_deg);
   j["compensator"] = {{"flights", c.flights},
@@ -136,20 +176,10 @@ json run_json(const RunResult& r) {
   json settings = json::object();
   for (const EngineSetting& s : r.settings) settings[s.key] = {{"value", s.value}, {"note", s.note}};
   j["engine_settings"] = settings;
-  // Run status (engines/include/hopslope/health.hpp): a run that did not end healthy
-  // says where and why, and reports no drift as a number.
-  j["status"] = to_string(r.status);
-  j["status_sample"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_sample);
-  j["status_time_s"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_time_s);
-  j["status_reason"] = r.status == RunStatus::ok ? json(nullptr) : json(r.status_reason);
   j["health"] = {{"energy_allowance_J", r.energy_allowance_J},
                  {"max_energy_excess_J", r.max_energy_excess_J},
                  {"max_penetration_m", r.max_penetration_m},
                  {"penetration_limit_m", r.penetration_limit_m}};
-  if (r.status != RunStatus::ok)
-    for (const char* k : {"drift_m", "drift_across_m", "drift_xy_m", "com_drift_m", "com_drift_across_m", "max_abs_drift_m",
-                          "foot_travel_m"})
-      if (j.contains(k)) j[k] = nullptr;
   return j;
 }
 
@@ -174,23 +204,26 @@ std::string trajectory_csv(const RunResult& r) {
 }
 
 std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<std::string>& labels) {
-  std::ostringstream o;
-  o << "label,engine,scenario,control,tilt_deg,drift_m,com_drift_m,max_abs_drift_m,hops,fell,fall_time_s,foot_slip_path_m,"
-       "peak_penetration_m,peak_force_N,peak_couple_N_m,actuator_work_J,steps,sim_time_s,wall_s,steps_per_s,status,"
-       "drift_across_m,drift_xy_m\n";
+  const std::vector<const ResultField*> cols = summary_columns();
+  std::string o = "label";
+  for (const ResultField* f : cols) o.append(",").append(f->key);
+  o.push_back('\n');
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const RunResult& r = runs[i];
-    const RunMetrics& m = r.metrics;
-    const bool ok = r.status == RunStatus::ok;  // no drift for a run that did not end healthy
-    o << csv_field(i < labels.size() ? labels[i] : "") << ',' << csv_field(r.engine) << ',' << csv_field(r.scenario.name) << ','
-      << to_string(r.scenario.control.mode) << ',' << format_double(r.scenario.initial.tilt_deg) << ',' << (ok ? format_double(m.drift_m) : "") << ',' << (ok ? format_double(m.com_drift_m) : "") << ','
-      << (ok ? format_double(m.max_abs_drift_m) : "") << ',' << m.hops << ',' << (m.fell ? 1 : 0) << ','
-      << (m.fell ? format_double(m.fall_time_s) : std::string()) << ',' << format_double(m.foot_slip_path_m) << ',' << format_double(m.peak_penetration_m)
-      << ',' << format_double(m.peak_force_N) << ',' << format_double(m.peak_couple_N_m) << ',' << format_double(m.actuator_work_J) << ','
-      << m.steps << ',' << format_double(m.sim_time_s) << ',' << format_double(r.wall_s) << ',' << format_double(r.steps_per_s) << ',' << to_string(r.status) << ','
-      << (ok ? format_double(m.drift_across_m) : "") << ',' << (ok ? format_double(m.drift_xy_m) : "") << '\n';
+    o.append(csv_field(i < labels.size() ? labels[i] : ""));
+    for (const ResultField* f : cols) {
+      const json v = f->value(runs[i]);
+      o.push_back(',');
+      // As run.json has it: empty for null, 0/1 for a boolean, the shortest round-trip text of a number.
+      if (v.is_null()) continue;
+      if (v.is_boolean()) o.push_back(v.get<bool>() ? '1' : '0');
+      else if (v.is_number_integer()) o.append(std::to_string(v.get<long long>()));
+      else if (v.is_number()) o.append(format_double(v.get<double>()));
+      else if (v.is_string()) o.append(csv_field(v.get<std::string>()));
+      else o.append(csv_field(v.dump()));
+    }
+    o.push_back('\n');
   }
-  return o.str();
+  return o;
 }
 
 std::string csv_field(std::string_view text) {

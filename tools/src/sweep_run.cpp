@@ -380,39 +380,26 @@ std::string field(const json& j) {
 
 json get(const json& r, const char* key) { return r.is_object() && r.contains(key) ? r[key] : json(nullptr); }
 
-const char* kCsvColumns[] = {"status",       "drift_m",     "fell",          "fall_time_s",   "hops",
-                             "max_abs_drift_m", "com_drift_m", "foot_slip_path_m", "status_time_s", "status_reason"};
-
 std::string csv_text(const Manifest& m, const std::vector<Row>& rows) {
-  // Appended piece by piece (GCC 12 warns falsely about `"," + std::string`).
+  // The columns after the axes are the result fields' (report.hpp, result_fields()) in
+  // their results.csv order. Appended piece by piece (GCC 12 warns falsely about `"," + std::string`).
+  const std::vector<const ResultField*> cols = sweep_columns();
   std::string out = "case,id";
   const auto put = [&out](const std::string& f) {
     out.push_back(',');
     out.append(f);
   };
   for (const std::string& a : m.axes) put(csv_field(a));
-  for (const char* c : kCsvColumns) put(c);
-  put("abs_drift_m");
-  put("compensator_could_act");
-  put("drift_across_m");
-  put("drift_xy_m");
+  for (const ResultField* c : cols) put(c->key);
   out.push_back('\n');
   for (const Row& r : rows) {
     out.append(std::to_string(r.c->index));
     put(r.c->id);
     for (const std::string& v : r.c->coords) put(csv_field(v));
-    for (const char* c : kCsvColumns) {
-      if (std::strcmp(c, "status") == 0 && r.result.is_null()) put("missing");
-      else put(field(get(r.result, c)));
+    for (const ResultField* c : cols) {
+      if (r.result.is_null() && std::strcmp(c->key, "status") == 0) put("missing");
+      else put(field(field_of(*c, r.result)));
     }
-    // |drift|: the horizontal (x-y) distance; for a planar case that is |drift_m|, bit for bit.
-    const json d = get(r.result, "drift_m");
-    const json dxy = get(r.result, "drift_xy_m");
-    put(dxy.is_number() ? format_double(dxy.get<double>())
-                        : (d.is_number() ? format_double(std::abs(d.get<double>())) : std::string()));
-    put(field(get(get(r.result, "compensator"), "could_act")));
-    put(field(get(r.result, "drift_across_m")));
-    put(field(get(r.result, "drift_xy_m")));
     out.push_back('\n');
   }
   return out;

@@ -372,7 +372,7 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& engines,
   if (j.contains("controls")) {
     if (!j["controls"].is_array()) fail("controls: must be a list of modes");
     for (const json& c : j["controls"]) {
-      if (!c.is_string()) fail("controls: must be a list of modes (none | step1 | damping | both)");
+      if (!c.is_string()) fail("controls: must be a list of modes (" + control_mode_names() + ")");
       control_axis.values.push_back(c.get<std::string>());
       try {
         (void)parse_control_mode(control_axis.values.back());

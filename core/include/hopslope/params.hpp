@@ -180,12 +180,36 @@ inline constexpr double kMaxDelaySamples = 1e6;
 
 // ---- The flat parameter table: one row per key, shared by the file loader,
 // --set overrides, --help and the JSON echo of every run. ----
+// A numeric parameter's range, the one statement of it: validate() checks every bounded
+// row against it (a loop over the table), `hopslope params` prints it, and a refusal says
+// it ("must be in [1e-04, 1000] kg (got 2000)"). Rules between parameters (a leg longer
+// than its two spheres, mu_kinetic <= mu_static, ...) are the only checks written by hand.
+struct ParamBounds {
+  bool bounded = false;        // false: an enumerated key (its names are its range)
+  double lo = 0.0, hi = 0.0;
+  bool lo_open = false;        // the value must be > lo (else >= lo)
+  bool hi_open = false;        // the value must be < hi (else <= hi)
+  bool integer = false;        // a whole number
+  // Non-null: 0 is allowed too, outside [lo, hi], and means this ("the world's").
+  const char* zero_means = nullptr;
+};
+
 struct ParamInfo {
   const char* key;
   const char* unit;
   const char* doc;
+  ParamBounds bounds = {};
 };
 const std::vector<ParamInfo>& param_table();
+// The row of `key`, or nullptr.
+const ParamInfo* find_param(const std::string& key);
+// A row's range as messages and listings say it: "in [1e-04, 1000] kg", "in [0, 90) deg",
+// "0 or 1", "an integer in [1, 1e+09] samples", "0 (the world's) or in [1e-04, 1000] kg";
+// for an enumerated key, its names ("none | step1 | damping | both").
+std::string param_bounds_text(const ParamInfo& p);
+// Throws ParamError(p.key, "must be <range> (got v)") for a value outside the row's range
+// (and "must be a finite number" for NaN or infinity); nothing for an enumerated row.
+void check_param_bounds(const ParamInfo& p, double v);
 
 // Sets one parameter from text. Throws ParamError for an unknown key or a value
 // that does not parse. Engine keys ("bullet.x") are stored in engine_options.
@@ -200,6 +224,19 @@ std::string get_param(const Scenario& s, const std::string& key);
 // Shortest text that reads back as the same double (std::to_chars). The one number
 // formatter of every file hopslope writes.
 std::string format_double(double v);
+
+// The control modes' names, written once: to_string(), parse_control_mode() and every
+// listing of the choices (--help, 'hopslope params', the sweep spec's messages:
+// control_mode_names()) read this table. A new mode is a row here and its law in the
+// compensator.
+struct ControlModeName {
+  ControlMode mode;
+  const char* name;
+};
+inline constexpr ControlModeName kControlModes[] = {
+    {ControlMode::none, "none"}, {ControlMode::step1, "step1"}, {ControlMode::damping, "damping"}, {ControlMode::both, "both"}};
+// "none | step1 | damping | both".
+std::string control_mode_names();
 
 const char* to_string(ControlMode m);
 const char* to_string(ImpactModel m);

@@ -11,52 +11,74 @@
 
 namespace hopslope {
 
+// How run.json writes a metric: its value, or null where the value is not one.
+enum class MetricJson {
+  value,             // always the value
+  null_unless_ok,    // null for a run that did not end healthy (the drift family: no number is reported)
+  null_if_negative,  // null while the value is its -1 "none yet" (no flight completed, no contact)
+  null_unless_fell,  // null unless the robot fell
+};
+
+// The metric table: every metric of a run, written once. Each row declares the field of
+// RunMetrics below and says how the outputs show it (tools/src/report.cpp reads this table
+// for run.json, summary.csv and a sweep's results.csv):
+//   X(type, key, initial value, unit, MetricJson rule, summary.csv column, results.csv column, meaning)
+// A column number orders that file's columns among the run's other fields (report.cpp's
+// result_fields()); 0: not in that file. A new metric is a row here (the next free column
+// numbers, or 0), its computation in MetricsAccumulator (metrics.cpp) and its definition in
+// docs/model.md.
+#define HOPSLOPE_RUN_METRICS(X)                                                                                      \
+  /* The body's horizontal displacement r_b(end) - r_b(0): along the fall line's heading (+ uphill; x for a      \
+     planar slope), across it (+ to the left of uphill; y), and its length in the x-y plane. A planar run has    \
+     drift_across_m = 0 and drift_xy_m = |drift_m|. */                                                              \
+  X(double, drift_m, 0.0, "m", null_unless_ok, 6, 2, "body's horizontal displacement along the fall line (+ uphill)") \
+  X(double, drift_across_m, 0.0, "m", null_unless_ok, 22, 13, "body's horizontal displacement across the fall line (+ left of uphill)") \
+  X(double, drift_xy_m, 0.0, "m", null_unless_ok, 23, 14, "length of the body's horizontal (x-y) displacement")        \
+  /* The centre of mass's (flight rotation of the leg cannot move it). */                                           \
+  X(double, com_drift_m, 0.0, "m", null_unless_ok, 7, 7, "centre of mass's displacement along the fall line")          \
+  X(double, com_drift_across_m, 0.0, "m", null_unless_ok, 0, 0, "centre of mass's displacement across the fall line")  \
+  X(double, max_abs_drift_m, 0.0, "m", null_unless_ok, 8, 6, "max over the run of the body's horizontal distance from its start (x-y)") \
+  /* The foot's along-slope displacement between its first and its last sample in contact: both points lie on   \
+     the slope, so no height can enter it. */                                                                       \
+  X(double, foot_travel_m, 0.0, "m", null_unless_ok, 0, 0, "foot's along-slope displacement, first to last contact") \
+  /* The foot's motion along the slope while on the ground: over samples that start and end in contact, plus    \
+     each skip (a flight from a bounce's end to the next contact, shorter than the bounce limit) as the          \
+     along-slope distance from where the foot left to where it came down. The touchdown sample itself (the       \
+     impact) and real flights are not slip. */                                                                      \
+  X(double, foot_slip_path_m, 0.0, "m", value, 12, 8, "foot slip path length, sum of |ds|")                          \
+  X(double, foot_slip_net_m, 0.0, "m", value, 0, 0, "foot slip net displacement, sum of ds (+ uphill)")              \
+  X(double, foot_skip_path_m, 0.0, "m", value, 0, 0, "the part of foot_slip_path_m made by skips")                   \
+  X(int, hops, 0, "1", value, 9, 5, "completed stance -> flight cycles (hop_cycle.hpp)")                              \
+  X(int, stances, 0, "1", value, 0, 0, "contacts that carried the body")                                              \
+  X(int, bounces, 0, "1", value, 0, 0, "contacts shorter than the bounce limit")                                      \
+  X(int, contacts, 0, "1", value, 0, 0, "every contact: stances + bounces (+ one still open)")                         \
+  X(double, longest_bounce_s, 0.0, "s", value, 0, 0, "longest bounce")                                                \
+  X(double, bounce_limit_s, 0.0, "s", value, 0, 0, "the hop cycle's bounce_max_s for this hopper")                     \
+  X(bool, fell, false, "-", value, 10, 3, "whether the robot fell")                                                   \
+  X(double, fall_time_s, -1.0, "s", null_unless_fell, 11, 4, "time of the fall")                                      \
+  X(std::string, fall_reason, {}, "-", value, 0, 0, "\"\" | \"body touched the slope\" | \"leg tilt beyond fall_tilt_deg\"") \
+  X(long long, steps, 0, "1", value, 17, 0, "samples run")                                                            \
+  X(double, sim_time_s, 0.0, "s", value, 18, 0, "simulated time")                                                     \
+  X(double, first_touchdown_s, -1.0, "s", null_if_negative, 0, 0, "the first contact of any kind (-1: none)")          \
+  /* Body height above the slope (vertical) at the apex of each real flight: from a liftoff to the next stance, \
+     bounces inside it. */                                                                                          \
+  X(std::vector<double>, apex_heights_m, {}, "m", value, 0, 0, "body height above the slope at each real flight's apex") \
+  X(std::vector<double>, stance_durations_s, {}, "s", value, 0, 0, "each stance that ended in a liftoff")              \
+  X(double, shortest_flight_s, -1.0, "s", null_if_negative, 0, 0, "shortest real flight, liftoff -> next stance (-1: none completed)") \
+  X(double, peak_penetration_m, 0.0, "m", value, 13, 0, "deepest foot penetration")                                   \
+  X(double, peak_force_N, 0.0, "N", value, 14, 0, "max |P|")                                                          \
+  X(double, peak_couple_N_m, 0.0, "N m", value, 15, 0, "max |d x P| (hip couple)")                                    \
+  X(double, actuator_work_J, 0.0, "J", value, 16, 0, "integral of P.(v_b - v_f) dt")                                  \
+  X(double, actuator_impulse_N_s, 0.0, "N s", value, 0, 0, "integral of |P| dt")                                      \
+  X(double, energy_initial_J, 0.0, "J", value, 0, 0, "total energy at the start")                                     \
+  X(double, energy_final_J, 0.0, "J", value, 0, 0, "total energy at the end")                                         \
+  X(double, max_tilt_from_normal_deg, 0.0, "deg", value, 0, 0, "max angle of the leg from the slope normal (|alpha + phi| in the plane)")
+
+// A run's metrics (the table above), accumulated sample by sample by MetricsAccumulator.
 struct RunMetrics {
-  // The body's horizontal displacement r_b(end) − r_b(0): its component along the fall
-  // line's heading (+ uphill; x for a planar slope), across it (+ to the left of uphill; y),
-  // and its length in the x–y plane. A planar run has drift_across_m = 0 and
-  // drift_xy_m = |drift_m|.
-  double drift_m = 0.0;
-  double drift_across_m = 0.0;
-  double drift_xy_m = 0.0;
-  double com_drift_m = 0.0;          // the centre of mass's, along the fall line (flight rotation of the leg cannot move it)
-  double com_drift_across_m = 0.0;   // ... across it
-  double max_abs_drift_m = 0.0;      // max over the run of the body's horizontal distance from its start (x–y)
-  // The foot's along-slope displacement between its first and its last sample in
-  // contact: both points lie on the slope, so no height can enter it.
-  double foot_travel_m = 0.0;
-  // The foot's motion along the slope while on the ground: over samples that start and
-  // end in contact, plus each skip — a flight from a bounce's end to the next contact,
-  // shorter than the bounce limit — as the along-slope distance from where the foot
-  // left to where it came down. The touchdown sample itself (the impact) and real
-  // flights are not slip.
-  double foot_slip_path_m = 0.0;     // path length, sum of |Δs|
-  double foot_slip_net_m = 0.0;      // net displacement, sum of Δs (+ uphill)
-  double foot_skip_path_m = 0.0;     // the part of foot_slip_path_m made by skips
-  int hops = 0;                      // completed stance → flight cycles (hop_cycle.hpp)
-  int stances = 0;                   // contacts that carried the body
-  int bounces = 0;                   // contacts shorter than the bounce limit
-  int contacts = 0;                  // every contact: stances + bounces (+ one still open)
-  double longest_bounce_s = 0.0;
-  double bounce_limit_s = 0.0;       // the hop cycle's bounce_max_s for this hopper
-  bool fell = false;
-  double fall_time_s = -1.0;
-  std::string fall_reason;           // "" | "body touched the slope" | "leg tilt beyond fall_tilt_deg"
-  long long steps = 0;
-  double sim_time_s = 0.0;
-  double first_touchdown_s = -1.0;   // the first contact of any kind
-  std::vector<double> apex_heights_m;     // body height above the slope (vertical) at the apex of each real
-                                          // flight: from a liftoff to the next stance, bounces inside it
-  std::vector<double> stance_durations_s; // each stance that ended in a liftoff
-  double shortest_flight_s = -1.0;   // shortest real flight (liftoff → next stance); -1: none completed
-  double peak_penetration_m = 0.0;
-  double peak_force_N = 0.0;         // max |P|
-  double peak_couple_N_m = 0.0;      // max |d × P| (hip couple)
-  double actuator_work_J = 0.0;      // ∫ P·(v_b − v_f) dt
-  double actuator_impulse_N_s = 0.0; // ∫ |P| dt
-  double energy_initial_J = 0.0;
-  double energy_final_J = 0.0;
-  double max_tilt_from_normal_deg = 0.0;  // max angle of the leg from the slope normal (|alpha + phi| in the plane)
+#define HOPSLOPE_METRIC_FIELD(type, key, init, ...) type key = init;
+  HOPSLOPE_RUN_METRICS(HOPSLOPE_METRIC_FIELD)
+#undef HOPSLOPE_METRIC_FIELD
 };
 
 class MetricsAccumulator {

@@ -10,6 +10,29 @@
 
 namespace hopslope {
 
+// One field of a run's outputs: a metric (the metric table, HOPSLOPE_RUN_METRICS in
+// metrics.hpp) or a field of the run itself (engine, status, ...). This table drives the
+// top-level keys of run.json, the columns of summary.csv and of a sweep's results.csv.
+struct ResultField {
+  const char* key;
+  const char* unit;
+  const char* doc;
+  // The value as run.json writes it (null where the run has none); nullptr: a column
+  // derived from run.json's other keys, in no run.json (from_json says how).
+  nlohmann::json (*value)(const RunResult&);
+  int summary_col;  // position among summary.csv's columns (after "label"); 0: not there
+  int sweep_col;    // position among results.csv's columns (after case, id, the axes); 0: not there
+  // The column's value read back from a run.json (a sweep reads its cases' results so);
+  // nullptr: the top-level key `key`.
+  nlohmann::json (*from_json)(const nlohmann::json& run) = nullptr;
+};
+const std::vector<ResultField>& result_fields();
+// The fields of summary.csv (by summary_col) or of a sweep's results.csv (by sweep_col), in order.
+std::vector<const ResultField*> summary_columns();
+std::vector<const ResultField*> sweep_columns();
+// A field's value from a run.json: from_json, or the top-level key (null if absent).
+nlohmann::json field_of(const ResultField& f, const nlohmann::json& run);
+
 nlohmann::json params_json(const Scenario& sc);
 nlohmann::json run_json(const RunResult& r);
 // Trajectory CSV: one row per recorded sample, with a header line.

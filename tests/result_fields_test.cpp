@@ -1,0 +1,102 @@
+// The names written once: the result-field table (report.hpp, metrics.hpp's metric table)
+// is every top-level key of run.json and every column of summary.csv and of a sweep's
+// results.csv; docs/model.md defines every metric of it; the schemas under docs/schema
+// name the control modes of params.hpp's table, no more and no fewer.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hopslope/params.hpp"
+#include "hopslope/report.hpp"
+
+namespace hopslope {
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(ResultFields, KeysAreUniqueAndColumnsContiguous) {
+  std::set<std::string> keys;
+  for (const ResultField& f : result_fields()) EXPECT_TRUE(keys.insert(f.key).second) << f.key << " twice";
+  const auto contiguous = [](const std::vector<const ResultField*>& cols, int ResultField::*col, int first) {
+    for (std::size_t i = 0; i < cols.size(); ++i) EXPECT_EQ(cols[i]->*col, first + static_cast<int>(i)) << cols[i]->key;
+  };
+  contiguous(summary_columns(), &ResultField::summary_col, 2);  // after "label"
+  contiguous(sweep_columns(), &ResultField::sweep_col, 1);
+  EXPECT_EQ(summary_columns().size(), 22u);
+  EXPECT_EQ(sweep_columns().size(), 14u);
+}
+
+// run.json's top-level keys are the table's (with a value) and the four nested blocks:
+// no key is written outside the table.
+TEST(ResultFields, RunJsonIsTheTable) {
+  RunResult r;
+  r.engine = "core";
+  const nlohmann::json j = run_json(r);
+  std::set<std::string> from_table{"compensator", "params", "engine_settings", "health"};
+  for (const ResultField& f : result_fields())
+    if (f.value != nullptr) from_table.insert(f.key);
+  std::set<std::string> written;
+  for (const auto& [k, v] : j.items()) written.insert(k);
+  EXPECT_EQ(written, from_table);
+  // A column read back from run.json gives what the run gave.
+  for (const ResultField& f : result_fields())
+    if (f.value != nullptr) {
+      EXPECT_EQ(field_of(f, j), f.value(r)) << f.key;
+    }
+}
+
+TEST(ResultFields, SummaryCsvHeaderIsTheTablesColumns) {
+  const std::string csv = summary_csv({RunResult{}}, {"x"});
+  const std::string header = csv.substr(0, csv.find('\n'));
+  std::string want = "label";
+  for (const ResultField* f : summary_columns()) want += std::string(",") + f->key;
+  EXPECT_EQ(header, want);
+}
+
+TEST(ResultFields, DocsModelDefinesEveryMetric) {
+  const std::string doc = read_text(std::string(HOPSLOPE_SOURCE_DIR) + "/docs/model.md");
+  ASSERT_FALSE(doc.empty());
+#define HOPSLOPE_CHECK_DOC(type, key, ...) EXPECT_NE(doc.find("`" #key "`"), std::string::npos) << #key " is not in docs/model.md";
+  HOPSLOPE_RUN_METRICS(HOPSLOPE_CHECK_DOC)
+#undef HOPSLOPE_CHECK_DOC
+}
+
+// Every "enum" of control modes in the schemas is params.hpp's table, in its order.
+TEST(ControlModes, SchemasNameTheTablesModes) {
+  std::string want = "[";
+  for (const ControlModeName& m : kControlModes) want += std::string(want.size() > 1 ? ", " : "") + "\"" + m.name + "\"";
+  want += "]";
+  int found = 0;
+  for (const char* schema : {"hopslope-run-1", "hopslope-runs-1", "hopslope-paper-1", "hopslope-summary-1"}) {
+    const std::string text = read_text(std::string(HOPSLOPE_SOURCE_DIR) + "/docs/schema/" + schema + ".schema.json");
+    ASSERT_FALSE(text.empty()) << schema;
+    const nlohmann::json s = nlohmann::json::parse(text);
+    // Walk the schema for every object with a "control" property.
+    std::vector<const nlohmann::json*> todo{&s};
+    while (!todo.empty()) {
+      const nlohmann::json* n = todo.back();
+      todo.pop_back();
+      if (n->is_object() && n->contains("control") && (*n)["control"].is_object() && (*n)["control"].contains("enum")) {
+        EXPECT_EQ((*n)["control"]["enum"], nlohmann::json::parse(want)) << schema;
+        ++found;
+      }
+      if (n->is_structured())
+        for (const auto& c : *n) todo.push_back(&c);
+    }
+  }
+  EXPECT_GE(found, 4);
+  for (const ControlModeName& m : kControlModes) EXPECT_EQ(parse_control_mode(m.name), m.mode);
+  EXPECT_EQ(control_mode_names(), "none | step1 | damping | both");
+}
+
+}  // namespace
+}  // namespace hopslope
