@@ -20,6 +20,7 @@ for opt in --engines --tilts --scenario --set --json --out; do
 done
 "$bin" params > "$tmp/params.txt"
 check "params lists slope_deg" grep -q '^slope_deg ' "$tmp/params.txt"
+check "params lists a parameter with its range" grep -q '^body_mass_kg .* in \[1e-04, 1000\] kg ' "$tmp/params.txt"
 check "params lists an engine setting with its bounds" grep -q '^ode\.erp .* must be in \[0, 1\]' "$tmp/params.txt"
 # Every built-in engine's settings are listed, and each listed key with a numeric default is
 # one that engine accepts (set to that default, a short run succeeds).
@@ -46,9 +47,9 @@ bad() {  # bad KEY VALUE EXPECTED_WORD
   check "$1=$2 writes nothing" test ! -e "$out"
   check "$1=$2 prints nothing on stdout" test ! -s "$tmp/stdout"
 }
-bad body_mass_kg -0.1 "> 0"
-bad dt_s 0 "> 0"
-bad mu_static -0.5 ">= 0"
+bad body_mass_kg -0.1 "must be in \[1e-04, 1000\] kg (got -0.1)"
+bad dt_s 0 "must be in \[1e-08, 0.01\] s (got 0)"
+bad mu_static -0.5 "must be in \[0, 10\] (got -0.5)"
 bad slope_deg 90 "90"
 bad slope_deg nan "finite"
 bad tilt_deg NaN "finite"
