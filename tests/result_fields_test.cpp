@@ -1,7 +1,7 @@
 // The names written once: the result-field table (report.hpp, metrics.hpp's metric table)
 // is every top-level key of run.json and every column of summary.csv and of a sweep's
 // results.csv; docs/model.md defines every metric of it; the schemas under docs/schema
-// name the control modes of params.hpp's table, no more and no fewer.
+// name the control modes once, as params.hpp's table does.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -70,30 +70,41 @@ TEST(ResultFields, DocsModelDefinesEveryMetric) {
 #undef HOPSLOPE_CHECK_DOC
 }
 
-// Every "enum" of control modes in the schemas is params.hpp's table, in its order.
+nlohmann::json schema(const char* id) {
+  const std::string text = read_text(std::string(HOPSLOPE_SOURCE_DIR) + "/docs/schema/" + id + ".schema.json");
+  return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
+}
+
+// The schemas name the control modes once (hopslope-run-1's $defs), as params.hpp's table
+// does, in its order; every other schema's "control" refers there; no other "enum" lists a mode.
 TEST(ControlModes, SchemasNameTheTablesModes) {
-  std::string want = "[";
-  for (const ControlModeName& m : kControlModes) want += std::string(want.size() > 1 ? ", " : "") + "\"" + m.name + "\"";
-  want += "]";
-  int found = 0;
-  for (const char* schema : {"hopslope-run-1", "hopslope-runs-1", "hopslope-paper-1", "hopslope-summary-1"}) {
-    const std::string text = read_text(std::string(HOPSLOPE_SOURCE_DIR) + "/docs/schema/" + schema + ".schema.json");
-    ASSERT_FALSE(text.empty()) << schema;
-    const nlohmann::json s = nlohmann::json::parse(text);
-    // Walk the schema for every object with a "control" property.
+  nlohmann::json want = nlohmann::json::array();
+  for (const ControlModeName& m : kControlModes) want.push_back(m.name);
+  const nlohmann::json run = schema("hopslope-run-1");
+  ASSERT_TRUE(run.is_object());
+  EXPECT_EQ(run["$defs"]["control"]["enum"], want);
+  int refs = 0;
+  for (const char* id : {"hopslope-run-1", "hopslope-runs-1", "hopslope-paper-1", "hopslope-summary-1", "hopslope-sweep-1"}) {
+    const nlohmann::json s = schema(id);
+    ASSERT_TRUE(s.is_object()) << id;
     std::vector<const nlohmann::json*> todo{&s};
     while (!todo.empty()) {
       const nlohmann::json* n = todo.back();
       todo.pop_back();
-      if (n->is_object() && n->contains("control") && (*n)["control"].is_object() && (*n)["control"].contains("enum")) {
-        EXPECT_EQ((*n)["control"]["enum"], nlohmann::json::parse(want)) << schema;
-        ++found;
+      if (n->is_object() && n->contains("control") && (*n)["control"].is_object() && (*n)["control"].contains("$ref")) {
+        EXPECT_EQ((*n)["control"]["$ref"], std::string(id) == "hopslope-run-1" ? "#/$defs/control" : "hopslope-run-1#/$defs/control") << id;
+        ++refs;
+      }
+      const bool the_definition = std::string(id) == "hopslope-run-1" && *n == run["$defs"]["control"];
+      if (n->is_object() && n->contains("enum") && !the_definition) {
+        for (const ControlModeName& m : kControlModes)
+          EXPECT_EQ((*n)["enum"].dump().find(std::string("\"") + m.name + "\""), std::string::npos) << id << ": " << (*n)["enum"].dump();
       }
       if (n->is_structured())
         for (const auto& c : *n) todo.push_back(&c);
     }
   }
-  EXPECT_GE(found, 4);
+  EXPECT_EQ(refs, 4);
   for (const ControlModeName& m : kControlModes) EXPECT_EQ(parse_control_mode(m.name), m.mode);
   EXPECT_EQ(control_mode_names(), "none | step1 | damping | both");
 }
