@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <utility>
 #include <string>
 
@@ -91,6 +92,24 @@ TEST(Params, ValidateChecksEveryRowOfTheTable) {
   EXPECT_GE(rows, 50);  // every number has a range; only the enumerated keys have none
   Scenario sc;
   EXPECT_NO_THROW(validate(sc));  // the defaults lie inside every range
+}
+
+// The control-mode table has one row per enumerator, in the enumeration's order, each name
+// once; step 2's window needs the stance step it runs in.
+TEST(Params, ControlModeTableHasEveryMode) {
+  std::set<std::string> names;
+  int i = 0;
+  for (const ControlModeName& m : kControlModes) {
+    EXPECT_EQ(static_cast<int>(m.mode), i++) << m.name;
+    EXPECT_EQ(&control_mode(m.mode), &m) << m.name;
+    EXPECT_TRUE(names.insert(m.name).second) << m.name;
+    EXPECT_STREQ(to_string(m.mode), m.name);
+    EXPECT_EQ(parse_control_mode(m.name), m.mode);
+    EXPECT_TRUE(!m.window || m.stance) << m.name;
+  }
+  EXPECT_EQ(i, static_cast<int>(ControlMode::both) + 1);  // the last enumerator
+  const ControlModeName& none = control_mode(ControlMode::none);
+  EXPECT_FALSE(none.flight || none.stance || none.window);
 }
 
 TEST(Params, UnknownKeyIsRejected) {

@@ -247,7 +247,7 @@ namespace {
 // (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
 // (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Actuation Compensator::flight_command(const Observation& obs) {
-  if (def_.mode == ControlMode::damping) return {};
+  if (!control_mode(def_.mode).flight) return {};
   // Step 1, eqs. (7)–(8): the spin rate that reaches alpha_d*, ω0 = (α* − α)/T,
   // recomputed every tick over the remaining time (a shrinking horizon), and a rate
   // servo that realises it with the hip couple. T ends arrive_early_s before the
@@ -268,13 +268,13 @@ Actuation Compensator::flight_command(const Observation& obs) {
 // (tools/src/sweep_core_lanes.cpp): a change here needs the same change there
 // (tests/sweep_core_lanes_test.cpp fails on any bit that differs).
 Actuation Compensator::stance_command(const Observation& obs) {
-  if (def_.mode == ControlMode::step1) return {};
+  if (!control_mode(def_.mode).stance) return {};
   const HopperState& s = obs.state;
   // Eq. (14): F = −γ·v_horiz on the body, through the actuator pair (the reaction goes
   // through the foot into the ground); in space the horizontal velocity as a vector.
   Vec3 force{-def_.gamma_kg_per_s * x_of(s.body_vel_m_s), three_d_ ? -def_.gamma_kg_per_s * y_of(s.body_vel_m_s) : 0.0,
              0.0};
-  if (def_.mode == ControlMode::both) {
+  if (control_mode(def_.mode).window) {
     // Step 2, eqs. (12)–(13): over the last t_s of the predicted stance, a constant
     // couple τ = ΔL_pre/t_s with ΔL_pre = −L⁻ − ΔL_impact(next landing): cancel the
     // present spin and pre-load the opposite of the next impact's angular impulse — in
@@ -397,7 +397,7 @@ Actuation Compensator::limit(Vec3 force) {
 }
 
 std::string compensator_blocked_reason(const CompensatorTelemetry& t, const ControlDef& def, double slope_deg) {
-  if (def.mode != ControlMode::damping && def.mode != ControlMode::both) return "";
+  if (!control_mode(def.mode).stance) return "";
   if (t.stance_ticks == 0 || t.cone_zeroed_ticks < t.stance_ticks) return "";
   char buf[256];
   std::snprintf(buf, sizeof buf,

@@ -634,9 +634,9 @@ void comp_constants(const Compensator& c, QuietArrays& q, std::size_t i) {
   const Slope& sl = c.believed_slope();
   const HopCycle& cy = c.cycle();
   q.c_none[i] = mask_of(d.mode == ControlMode::none);
-  q.c_flight[i] = mask_of(d.mode == ControlMode::step1 || d.mode == ControlMode::both);
-  q.c_stance[i] = mask_of(d.mode == ControlMode::damping || d.mode == ControlMode::both);
-  q.c_both[i] = mask_of(d.mode == ControlMode::both);
+  q.c_flight[i] = mask_of(control_mode(d.mode).flight);
+  q.c_stance[i] = mask_of(control_mode(d.mode).stance);
+  q.c_both[i] = mask_of(control_mode(d.mode).window);
   q.c_mu[i] = reduced_mass_kg(h);
   q.c_rf[i] = h.foot_radius_m;
   q.c_m[i] = h.body_mass_kg + h.foot_mass_kg;

@@ -225,16 +225,30 @@ std::string get_param(const Scenario& s, const std::string& key);
 // formatter of every file hopslope writes.
 std::string format_double(double v);
 
-// The control modes' names, written once: to_string(), parse_control_mode() and every
-// listing of the choices (--help, 'hopslope params', the sweep spec's messages:
-// control_mode_names()) read this table. A new mode is a row here and its law in the
-// compensator.
+// The control modes, written once: each mode's name and the parts of the compensator it
+// switches on. to_string(), parse_control_mode(), every listing of the choices (--help,
+// 'hopslope params', the sweep spec's messages: control_mode_names()) and the compensator's
+// dispatch (control_mode()) read this table. A mode made of these parts is one row here
+// (and its line in docs/model.md); a mode with a new law adds that law to the compensator.
 struct ControlModeName {
   ControlMode mode;
   const char* name;
+  bool flight;  // step 1, eqs. (6)-(11): the flight servo to the touchdown angle alpha_d*
+  bool stance;  // eq. (14): the stance damping F = -gamma v
+  bool window;  // step 2, eqs. (12)-(13): the pre-takeoff couple over the stance window (with stance)
 };
 inline constexpr ControlModeName kControlModes[] = {
-    {ControlMode::none, "none"}, {ControlMode::step1, "step1"}, {ControlMode::damping, "damping"}, {ControlMode::both, "both"}};
+    {ControlMode::none, "none", false, false, false},
+    {ControlMode::step1, "step1", true, false, false},
+    {ControlMode::damping, "damping", false, true, false},
+    {ControlMode::both, "both", true, true, true},
+};
+// The row of `m` (every enumerator has one: params_test checks it).
+constexpr const ControlModeName& control_mode(ControlMode m) {
+  for (const ControlModeName& r : kControlModes)
+    if (r.mode == m) return r;
+  return kControlModes[0];
+}
 // "none | step1 | damping | both".
 std::string control_mode_names();
 
