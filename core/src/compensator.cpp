@@ -58,9 +58,9 @@ lanes::CompensatorFrame<lanes::ScalarOps> compensator_frame(const HopperDef& h, 
   c.bounce_max_s = cy.def().bounce_max_s;
   c.body_radius_m = cy.def().body_radius_m;
   c.tan_fall_tilt = cy.tan_fall_tilt();
-  c.flight = d.mode == ControlMode::step1 || d.mode == ControlMode::both;
-  c.stance = d.mode == ControlMode::damping || d.mode == ControlMode::both;
-  c.both = d.mode == ControlMode::both;
+  c.flight = control_mode(d.mode).flight;
+  c.stance = control_mode(d.mode).stance;
+  c.both = control_mode(d.mode).window;
   return c;
 }
 }  // namespace
@@ -242,7 +242,7 @@ namespace {
 }  // namespace
 
 Actuation Compensator::flight_command(const Observation& obs) {
-  if (def_.mode == ControlMode::damping) return {};
+  if (!control_mode(def_.mode).flight) return {};
   // Step 1, eqs. (7)–(8): the spin rate that reaches alpha_d*, ω0 = (α* − α)/T,
   // recomputed every tick over the remaining time (a shrinking horizon), and a rate
   // servo that realises it with the hip couple. T ends arrive_early_s before the
@@ -264,9 +264,9 @@ Actuation Compensator::flight_command(const Observation& obs) {
 }
 
 Actuation Compensator::stance_command(const Observation& obs) {
-  if (def_.mode == ControlMode::step1) return {};
+  if (!control_mode(def_.mode).stance) return {};
   const HopperState& s = obs.state;
-  if (def_.mode == ControlMode::both) {
+  if (control_mode(def_.mode).window) {
     // Step 2, eqs. (12)–(13): over the last t_s of the predicted stance, a constant
     // couple τ = ΔL_pre/t_s with ΔL_pre = −L⁻ − ΔL_impact(next landing): cancel the
     // present spin and pre-load the opposite of the next impact's angular impulse — in
@@ -293,7 +293,7 @@ Actuation Compensator::stance_command(const Observation& obs) {
   lane_.stance_ticks = lane_.stance_ticks + 1.0;
   // Eq. (14) (lanes::eq14_lanes()); in space the horizontal velocity as a vector. With
   // step 2's window open, plus its couple across the leg in each section.
-  const bool pre = def_.mode == ControlMode::both && lane_.window_started;
+  const bool pre = control_mode(def_.mode).window && lane_.window_started;
   if (!three_d_) {
     const lanes::ForceLane<lanes::ScalarOps> f =
         lanes::stance_push_lanes<lanes::ScalarOps>(frame_, lanes::hopper_lane(s), lane_.pre_couple_N_m, pre);
@@ -381,7 +381,7 @@ Actuation Compensator::limit(Vec3 force) {
 }
 
 std::string compensator_blocked_reason(const CompensatorTelemetry& t, const ControlDef& def, double slope_deg) {
-  if (def.mode != ControlMode::damping && def.mode != ControlMode::both) return "";
+  if (!control_mode(def.mode).stance) return "";
   if (t.stance_ticks == 0 || t.cone_zeroed_ticks < t.stance_ticks) return "";
   char buf[256];
   std::snprintf(buf, sizeof buf,

@@ -180,12 +180,36 @@ inline constexpr double kMaxDelaySamples = 1e6;
 
 // ---- The flat parameter table: one row per key, shared by the file loader,
 // --set overrides, --help and the JSON echo of every run. ----
+// A numeric parameter's range, the one statement of it: validate() checks every bounded
+// row against it (a loop over the table), `hopslope params` prints it, and a refusal says
+// it ("must be in [1e-04, 1000] kg (got 2000)"). Rules between parameters (a leg longer
+// than its two spheres, mu_kinetic <= mu_static, ...) are the only checks written by hand.
+struct ParamBounds {
+  bool bounded = false;        // false: an enumerated key (its names are its range)
+  double lo = 0.0, hi = 0.0;
+  bool lo_open = false;        // the value must be > lo (else >= lo)
+  bool hi_open = false;        // the value must be < hi (else <= hi)
+  bool integer = false;        // a whole number
+  // Non-null: 0 is allowed too, outside [lo, hi], and means this ("the world's").
+  const char* zero_means = nullptr;
+};
+
 struct ParamInfo {
   const char* key;
   const char* unit;
   const char* doc;
+  ParamBounds bounds = {};
 };
 const std::vector<ParamInfo>& param_table();
+// The row of `key`, or nullptr.
+const ParamInfo* find_param(const std::string& key);
+// A row's range as messages and listings say it: "in [1e-04, 1000] kg", "in [0, 90) deg",
+// "0 or 1", "an integer in [1, 1e+09] samples", "0 (the world's) or in [1e-04, 1000] kg";
+// for an enumerated key, its names ("none | step1 | damping | both").
+std::string param_bounds_text(const ParamInfo& p);
+// Throws ParamError(p.key, "must be <range> (got v)") for a value outside the row's range
+// (and "must be a finite number" for NaN or infinity); nothing for an enumerated row.
+void check_param_bounds(const ParamInfo& p, double v);
 
 // Sets one parameter from text. Throws ParamError for an unknown key or a value
 // that does not parse. Engine keys ("bullet.x") are stored in engine_options.
@@ -200,6 +224,33 @@ std::string get_param(const Scenario& s, const std::string& key);
 // Shortest text that reads back as the same double (std::to_chars). The one number
 // formatter of every file hopslope writes.
 std::string format_double(double v);
+
+// The control modes, written once: each mode's name and the parts of the compensator it
+// switches on. to_string(), parse_control_mode(), every listing of the choices (--help,
+// 'hopslope params', the sweep spec's messages: control_mode_names()) and the compensator's
+// dispatch (control_mode()) read this table. A mode made of these parts is one row here
+// (and its line in docs/model.md); a mode with a new law adds that law to the compensator.
+struct ControlModeName {
+  ControlMode mode;
+  const char* name;
+  bool flight;  // step 1, eqs. (6)-(11): the flight servo to the touchdown angle alpha_d*
+  bool stance;  // eq. (14): the stance damping F = -gamma v
+  bool window;  // step 2, eqs. (12)-(13): the pre-takeoff couple over the stance window (with stance)
+};
+inline constexpr ControlModeName kControlModes[] = {
+    {ControlMode::none, "none", false, false, false},
+    {ControlMode::step1, "step1", true, false, false},
+    {ControlMode::damping, "damping", false, true, false},
+    {ControlMode::both, "both", true, true, true},
+};
+// The row of `m` (every enumerator has one: params_test checks it).
+constexpr const ControlModeName& control_mode(ControlMode m) {
+  for (const ControlModeName& r : kControlModes)
+    if (r.mode == m) return r;
+  return kControlModes[0];
+}
+// "none | step1 | damping | both".
+std::string control_mode_names();
 
 const char* to_string(ControlMode m);
 const char* to_string(ImpactModel m);
