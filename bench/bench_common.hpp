@@ -8,6 +8,7 @@
 #include "hopslope/bench_cases.hpp"
 #include "hopslope/hopper.hpp"
 #include "hopslope/params.hpp"
+#include "hopslope/raw_loop.hpp"
 #include "hopslope/scenario_io.hpp"
 
 namespace hopslope::bench {
@@ -52,13 +53,13 @@ Scenario overhead_scenario(bool scene_3d);
 HopperState interface_run(const std::string& engine, long long steps, bool full, bool scene_3d);
 // Registers overhead/<engine>/iface_step{,_3d}/<scene> and overhead/<engine>/iface_full{,_3d}/<scene>.
 void register_interface_overhead(const std::string& engine, bool scene_3d);
-// An engine folder's raw loop: the adapter's scene for `sc` stepped straight against the
-// SDK for `steps` samples, final state out.
-using RawRun = HopperState (*)(const Scenario& sc, long long steps);
-// Registers overhead/<engine>/raw/{flight,mixed} (planar scene) and, when `three_d`,
-// overhead/<engine>/raw_3d/{flight,mixed} (the 3-D scene) with the counter
+// An engine folder's raw loop (hopslope/raw_loop.hpp): the adapter's scene for `sc`
+// stepped straight against the SDK for `steps` samples, final state out.
+using RawRun = decltype(RawLoop::run);
+// Registers overhead/<engine>/raw/{flight,mixed} (planar scene) and, when the loop has a
+// 3-D scene, overhead/<engine>/raw_3d/{flight,mixed} with the counter
 // same_state_as_adapter, and the engine's interface overhead for the same scenes.
-void register_raw_loop(const std::string& engine, RawRun raw_run, bool three_d);
+void register_raw_loop(const RawLoop& loop);
 // Counter `same_state_as_adapter`: 1 if `raw` equals the adapter's final state bit for bit.
 void check_same_state(benchmark::State& state, const std::string& engine, long long steps, const HopperState& raw,
                       bool scene_3d);

@@ -16,9 +16,9 @@ namespace {
 
 // One hopper, core_step() in a loop; `steps` samples from the slope30 start.
 void core_step_loop(benchmark::State& state, long long steps) {
-  const Scenario sc = slope30();
-  const CoreModel m = make_core_model(sc);
-  const CoreState start = make_core_state(m, sc);
+  const ModelPtr model = make_model(slope30());
+  const CoreModel m = make_core_model(*model);
+  const CoreState start = make_core_state(*model);
   for (auto _ : state) {
     CoreState st = start;
     for (long long n = 0; n < steps; ++n) core_step(m, st, Actuation{});
@@ -28,9 +28,9 @@ void core_step_loop(benchmark::State& state, long long steps) {
 }
 
 void core_run_loop(benchmark::State& state, long long steps) {
-  const Scenario sc = slope30();
-  const CoreModel m = make_core_model(sc);
-  const CoreState start = make_core_state(m, sc);
+  const ModelPtr model = make_model(slope30());
+  const CoreModel m = make_core_model(*model);
+  const CoreState start = make_core_state(*model);
   for (auto _ : state) {
     CoreState st = start;
     core_run(m, st, Actuation{}, steps);
@@ -64,9 +64,9 @@ void core_batch(benchmark::State& state, SimdIsa isa, std::size_t lanes, int thr
     return;
   }
   const Scenario sc = slope30();
-  const CoreModel m = make_core_model(sc);
+  const CoreModel m = make_core_model(*make_model(sc));
   CoreBatch batch(m, lanes);
-  const std::vector<CoreState> start = alpha0_sweep_states(m, sc, lanes);
+  const std::vector<CoreState> start = alpha0_sweep_states(sc, lanes);
   for (auto _ : state) {
     state.PauseTiming();
     load_states(batch, start);

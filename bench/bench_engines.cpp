@@ -75,7 +75,7 @@ Scenario overhead_scenario(bool scene_3d) {
 
 HopperState interface_run(const std::string& engine, long long steps, bool full, bool scene_3d) {
   const Scenario sc = overhead_scenario(scene_3d);
-  std::unique_ptr<Engine> e = create_engine(engine, sc);
+  std::unique_ptr<Engine> e = create_engine(engine, make_model(sc));
   const Actuation zero{};
   double sink = 0.0;
   for (long long n = 0; n < steps; ++n) {
@@ -122,9 +122,11 @@ void raw_bench(benchmark::State& state, const std::string& engine, RawRun raw_ru
 
 }  // namespace
 
-void register_raw_loop(const std::string& engine, RawRun raw_run, bool three_d) {
+void register_raw_loop(const RawLoop& loop) {
+  const std::string engine = loop.engine;
+  const RawRun raw_run = loop.run;
   for (bool scene_3d : {false, true}) {
-    if (scene_3d && !three_d) continue;
+    if (scene_3d && !loop.three_d) continue;
     for (long long steps : {kFlightSteps, kMixedSteps}) {
       const std::string name = "overhead/" + engine + (scene_3d ? "/raw_3d/" : "/raw/") + (steps == kFlightSteps ? "flight" : "mixed");
       benchmark::RegisterBenchmark(name.c_str(), raw_bench, engine, raw_run, steps, scene_3d)

@@ -33,12 +33,12 @@ void lanes_bench(benchmark::State& state, std::string control, std::size_t lanes
     return;
   }
   const std::vector<Scenario> cases = lane_scenarios(control, lanes);
-  std::vector<const Scenario*> ptrs;
-  for (const Scenario& sc : cases) ptrs.push_back(&sc);
+  std::vector<ModelPtr> models;
+  for (const Scenario& sc : cases) models.push_back(make_model(sc));
   double steps = 0;
   CoreLaneStats stats;
   for (auto _ : state) {
-    const std::vector<RunResult> r = run_core_lanes(ptrs, nullptr, isa, &stats);
+    const std::vector<RunResult> r = run_core_lanes(models, nullptr, isa, &stats);
     for (const RunResult& x : r) steps += static_cast<double>(x.metrics.steps);
     benchmark::DoNotOptimize(r.data());
   }
@@ -64,11 +64,13 @@ void single_bench(benchmark::State& state, std::string control) {
 // The kernel as the lanes use it: run(1) per sample, the state read back per lane.
 void kernel_per_sample_bench(benchmark::State& state, std::size_t lanes) {
   const std::vector<Scenario> cases = lane_scenarios("none", lanes);
-  const CoreModel m = make_core_model(cases.front());
+  std::vector<CoreState> start;
+  for (const Scenario& sc : cases) start.push_back(make_core_state(*make_model(sc)));
+  const CoreModel m = make_core_model(*make_model(cases.front()));
   CoreBatch batch(m, lanes);
   double steps = 0;
   for (auto _ : state) {
-    for (std::size_t i = 0; i < lanes; ++i) batch.set_state(i, make_core_state(m, cases[i]));
+    for (std::size_t i = 0; i < lanes; ++i) batch.set_state(i, start[i]);
     double sink = 0;
     for (long long n = 0; n < kSteps; ++n) {
       batch.run(1, 1);

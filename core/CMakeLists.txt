@@ -5,6 +5,7 @@ add_library(hopslope_core
   src/model.cpp
   src/core_model.cpp
   src/core_batch.cpp
+  src/thread_pool.cpp
   src/core3d.cpp
   src/compensator.cpp
   src/slope_estimator.cpp
@@ -13,4 +14,5 @@ add_library(hopslope_core
 )
 target_include_directories(hopslope_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(hopslope_core PUBLIC Eigen3::Eigen PRIVATE hopslope_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(hopslope_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE hopslope_warnings)

@@ -99,8 +99,9 @@ endif()
 # hopslope_raw_bench(<name> <source> [LIBS ...] [INCLUDES ...] [DEFINES ...])
 #   An engine's optional raw loop for bench/ (the same scene written straight against the
 #   SDK, timed beside the adapter). It stays in the engine's folder with the SDK usage the
-#   folder already knows; bench/ links every one registered here and calls
-#   hopslope::bench::register_raw_<name>() from a generated list.
+#   folder already knows and defines hopslope::raw_loop_<name>() (hopslope/raw_loop.hpp);
+#   bench/ links every one registered here and registers them from a generated list. The
+#   raw loop includes nothing of bench/.
 function(hopslope_raw_bench name source)
   if(NOT HOPSLOPE_BUILD_BENCH)
     return()
@@ -108,13 +109,11 @@ function(hopslope_raw_bench name source)
   cmake_parse_arguments(RAW "" "" "LIBS;INCLUDES;DEFINES" ${ARGN})
   set(target hopslope_raw_bench_${name})
   add_library(${target} OBJECT ${source})
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/bench)
   if(RAW_INCLUDES)
     target_include_directories(${target} SYSTEM PRIVATE ${RAW_INCLUDES})
   endif()
   target_compile_definitions(${target} PRIVATE ${RAW_DEFINES})
-  target_link_libraries(${target} PRIVATE ${RAW_LIBS} hopslope_engine_iface hopslope_bench_cases hopslope_scenarios benchmark::benchmark
-    hopslope_warnings)
+  target_link_libraries(${target} PRIVATE ${RAW_LIBS} hopslope_engine_iface hopslope_warnings)
   foreach(lib ${RAW_LIBS})
     target_link_libraries(${target} INTERFACE $<LINK_ONLY:${lib}>)
   endforeach()

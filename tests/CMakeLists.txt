@@ -84,7 +84,7 @@ gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
 # hopslope sweep: the core batch path (CoreBatch + a compensator per lane) equals single
 # runs bit for bit; bad specs; sharded (GNU parallel), killed and resumed sweeps merge to
 # the bytes of one uninterrupted run.
-add_executable(sweep_tests sweep_core_lanes_test.cpp)
+add_executable(sweep_tests sweep_core_lanes_test.cpp sweep_plumbing_test.cpp)
 target_link_libraries(sweep_tests PRIVATE hopslope_tools GTest::gtest GTest::gtest_main hopslope_warnings)
 gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:hopslope>)

@@ -10,6 +10,7 @@
 #include "alloc_counter.hpp"
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "scenario_helpers.hpp"
 
 namespace hopslope {
 namespace {
@@ -47,9 +48,9 @@ TEST(Allocation, StepLoopAllocatesNothingOnAnyEngine) {
       Scenario sc = load_scenario("slope30");
       set_param(sc, "control", mode);
       auto engine = create_engine(info.name, sc);
-      Compensator comp(sc);
-      MetricsAccumulator metrics(sc, engine->observe());
-      HealthMonitor health(sc, engine->observe());  // the checks run_scenario makes every sample
+      Compensator comp(make_model(sc));
+      MetricsAccumulator metrics(make_model(sc), engine->observe());
+      HealthMonitor health(make_model(sc), engine->observe());  // the checks run_scenario makes every sample
       std::atomic<int> stop{0};
       RunOptions opts;
       opts.stop = &stop;
@@ -75,9 +76,9 @@ TEST(Allocation, StepLoopWithSensingLayerAllocatesNothing) {
                        "sense_vel_quantum_m_s=1e-5", "actuator_delay_s=1e-4", "actuator_bandwidth_Hz=500",
                        "actuator_quantum_N=1e-4", "seed=7"});
   auto engine = create_engine("core", sc);
-  Compensator comp(sc);
-  MetricsAccumulator metrics(sc, engine->observe());
-  HealthMonitor health(sc, engine->observe());
+  Compensator comp(make_model(sc));
+  MetricsAccumulator metrics(make_model(sc), engine->observe());
+  HealthMonitor health(make_model(sc), engine->observe());
   SensingLayer sensing(sc.sensing, sc.sim.dt_s);
   ASSERT_EQ(sensing.sense_delay_samples(), 40);
   const long long before = testing::allocation_count();
@@ -100,9 +101,9 @@ TEST(Allocation, StepLoopWithPatchesAndSlopeEstimatorAllocatesNothing) {
     apply_overrides(sc, {"control=both", "tilt_deg=3", "mu_sigma=0.01", "mu_patch_m=0.002", "seed=3",
                          "assumed_slope_error_deg=-30", "slope_estimator=1"});
     auto engine = create_engine(info.name, sc);
-    Compensator comp(sc);
-    MetricsAccumulator metrics(sc, engine->observe());
-    HealthMonitor health(sc, engine->observe());
+    Compensator comp(make_model(sc));
+    MetricsAccumulator metrics(make_model(sc), engine->observe());
+    HealthMonitor health(make_model(sc), engine->observe());
     const long long before = testing::allocation_count();
     const long long steps = run_loop(*engine, comp, metrics, 240000, {}, nullptr, 1, &health);
     const long long allocated = testing::allocation_count() - before;

@@ -7,6 +7,7 @@
 #include "hopslope/compensator.hpp"
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "scenario_helpers.hpp"
 
 namespace hopslope {
 namespace {
@@ -62,7 +63,7 @@ TEST(Compensator, PredictedFlightTimeMatchesTheCoreFirstTouchdown) {
 
 TEST(Compensator, NoneCommandsNothing) {
   Scenario sc = load_scenario("slope30");
-  Compensator c(sc);
+  Compensator c(make_model(sc));
   auto engine = create_engine("core", sc);
   for (int i = 0; i < 100000; ++i) {
     const Actuation a = c.update(engine->observe());
@@ -77,7 +78,7 @@ TEST(Compensator, RespectsTheForceLimitAndTheFrictionCone) {
   set_param(sc, "tilt_deg", "1");
   set_param(sc, "max_force_N", "0.05");
   auto engine = create_engine("core", sc);
-  Compensator c(sc);
+  Compensator c(make_model(sc));
   const Slope sl = Slope::from_degrees(30.0);
   int at_limit = 0, cone_checks = 0;
   for (int i = 0; i < 300000; ++i) {
@@ -107,7 +108,7 @@ TEST(Compensator, ControlRateHoldsTheCommandBetweenTicks) {
   set_param(sc, "tilt_deg", "1");
   set_param(sc, "control_rate_hz", "1000");
   auto engine = create_engine("core", sc);
-  Compensator c(sc);
+  Compensator c(make_model(sc));
   int changes = 0;
   Actuation last{};
   const int n = 40000;  // 0.2 s of flight

@@ -15,6 +15,7 @@
 #include "hopslope/core_model.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "scenario_helpers.hpp"
 
 namespace hopslope {
 namespace {
@@ -247,7 +248,7 @@ TEST(Core3d, AnEngineWithoutAThreeDSceneRefusesAThreeDScenario) {
   Scenario sc = load_scenario("slope30");
   set_param(sc, "slope_heading_deg", "45");
   try {
-    (void)set.create("planar_only", sc);
+    (void)set.create("planar_only", make_model(sc));
     ADD_FAILURE() << "accepted slope_heading_deg = 45";
   } catch (const ParamError& e) {
     EXPECT_EQ(e.key(), "slope_heading_deg");
@@ -256,19 +257,19 @@ TEST(Core3d, AnEngineWithoutAThreeDSceneRefusesAThreeDScenario) {
   Scenario lean = load_scenario("slope30");
   set_param(lean, "tilt_azimuth_deg", "45");
   try {
-    (void)set.create("planar_only", lean);
+    (void)set.create("planar_only", make_model(lean));
     ADD_FAILURE() << "accepted tilt_azimuth_deg = 45";
   } catch (const ParamError& e) {
     EXPECT_EQ(e.key(), "tilt_azimuth_deg");
   }
   Scenario forced = load_scenario("slope30");
   set_param(forced, "scene_3d", "1");
-  EXPECT_THROW((void)set.create("planar_only", forced), ParamError);
+  EXPECT_THROW((void)set.create("planar_only", make_model(forced)), ParamError);
   // An azimuth of a vertical leg changes nothing: planar, accepted.
   Scenario upright = load_scenario("slope30");
   set_param(upright, "tilt_deg", "0");
   set_param(upright, "tilt_azimuth_deg", "45");
-  EXPECT_NO_THROW((void)set.create("planar_only", upright));
+  EXPECT_NO_THROW((void)set.create("planar_only", make_model(upright)));
 }
 
 }  // namespace

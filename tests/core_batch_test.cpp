@@ -17,6 +17,7 @@
 #include "hopslope/core_batch.hpp"
 #include "hopslope/core_model.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "scenario_helpers.hpp"
 
 namespace hopslope {
 namespace {

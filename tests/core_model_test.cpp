@@ -6,6 +6,7 @@
 #include "hopslope/core_model.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "scenario_helpers.hpp"
 
 namespace hopslope {
 namespace {

@@ -7,6 +7,7 @@
 
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "scenario_helpers.hpp"
 
 namespace hopslope {
 namespace {
@@ -62,8 +63,8 @@ void expect_golden_core_state(const char* scene_3d) {
   set_param(sc, "control", "both");
   set_param(sc, "scene_3d", scene_3d);
   auto engine = create_engine("core", sc);
-  Compensator comp(sc);
-  MetricsAccumulator metrics(sc, engine->observe());
+  Compensator comp(make_model(sc));
+  MetricsAccumulator metrics(make_model(sc), engine->observe());
   run_loop(*engine, comp, metrics, sample_count(sc), {}, nullptr, 1);
   const HopperState s = engine->observe().state;
   const double xz[] = {x_of(s.body_pos_m), z_of(s.body_pos_m), x_of(s.body_vel_m_s), z_of(s.body_vel_m_s),

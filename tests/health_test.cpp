@@ -17,6 +17,7 @@
 #include "hopslope/health.hpp"
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "scenario_helpers.hpp"
 
 namespace hopslope {
 namespace {
@@ -137,7 +138,7 @@ TEST(Health, HealthyRunsAreNotFlagged) {
 // run at that sample.
 TEST(Health, NonFiniteCommandNeverReachesAnEngine) {
   Scenario sc = load_scenario("slope30");
-  HealthMonitor health(sc, Observation{});
+  HealthMonitor health(make_model(sc), Observation{});
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(health.check_command(1, 0.0, Actuation{Vec3{1.0, 0.0, 0.0}}));
   EXPECT_FALSE(health.check_command(2, 5e-6, Actuation{Vec3{nan, 0.0, 0.0}}));
@@ -168,7 +169,7 @@ TEST(Health, EveryNonFiniteComponentIsCaughtAndNoFiniteOne) {
                            std::numeric_limits<double>::quiet_NaN()}) {
     for (int c = 0; c < 15; ++c) {
       const Input in = with(c, bad);
-      HealthMonitor health(sc, start);
+      HealthMonitor health(make_model(sc), start);
       if (c < 12) {
         EXPECT_FALSE(health.check(1, in.obs, engine->contact(), in.act, *engine)) << "component " << c << " = " << bad;
         EXPECT_EQ(health.reason(), "state is not finite") << "component " << c;
@@ -183,7 +184,7 @@ TEST(Health, EveryNonFiniteComponentIsCaughtAndNoFiniteOne) {
   const double big = std::numeric_limits<double>::max();
   for (int c = 0; c < 15; ++c) {
     const Input in = with(c, c % 2 == 0 ? big : -big);
-    HealthMonitor health(sc, start);
+    HealthMonitor health(make_model(sc), start);
     EXPECT_TRUE(health.check_command(1, in.obs.time_s, in.act)) << "component " << c;
     health.check(1, in.obs, engine->contact(), in.act, *engine);
     EXPECT_NE(health.reason(), "state is not finite") << "component " << c;
@@ -201,7 +202,7 @@ TEST(Health, NonFiniteStateIsCaughtOnEveryEngine) {
     if (name == "ode") continue;
     Scenario sc = load_scenario("slope30");
     auto engine = create_engine(name, sc);
-    HealthMonitor health(sc, engine->observe());
+    HealthMonitor health(make_model(sc), engine->observe());
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const Actuation bad{Vec3{nan, 0.0, nan}};
     bool healthy = true;

@@ -14,6 +14,7 @@
 #include "hopslope/metrics.hpp"
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "scenario_helpers.hpp"
 
 namespace hopslope {
 namespace {
@@ -140,7 +141,7 @@ TEST(HopCycle, AContactSeenOnceAtATickIsABounceNotAStance) {
 TEST(Metrics, OnTheScriptedTrajectory) {
   const Script sc = reference_script();
   const Scenario s30 = slope30();
-  MetricsAccumulator m(s30, sc.obs.front());
+  MetricsAccumulator m(make_model(s30), sc.obs.front());
   bool alive = true;
   std::size_t i = 1;
   for (; i < sc.obs.size() && alive; ++i) alive = m.add(sc.obs[i], {}, {});
@@ -189,7 +190,7 @@ TEST(Metrics, AFlightAfterABounceThatLastsPastTheLimitIsNotSlip) {
   sc.run(2, true);                 // bounce
   sc.run(4000, false, 1e-6);       // 20 ms in the air: a real flight, 4 mm along the slope
   sc.run(3000, true);
-  MetricsAccumulator m(slope30(), sc.obs.front());
+  MetricsAccumulator m(make_model(slope30()), sc.obs.front());
   for (std::size_t i = 1; i < sc.obs.size(); ++i) m.add(sc.obs[i], {}, {});
   const RunMetrics r = m.finish(sc.obs.back());
   EXPECT_EQ(r.bounces, 1);
@@ -209,7 +210,7 @@ Recorded record_core(const char* mode, double duration_s) {
   set_param(sc, "control", mode);
   set_param(sc, "duration_s", std::to_string(duration_s));
   auto engine = create_engine("core", sc);
-  Compensator comp(sc);
+  Compensator comp(make_model(sc));
   HopCycle hc(hop_cycle_def(sc));
   Recorded rec;
   const long long n = sample_count(sc);
@@ -230,7 +231,7 @@ Recorded record_core(const char* mode, double duration_s) {
 }
 
 std::vector<Actuation> commands(const Scenario& sc, const std::vector<Observation>& obs) {
-  Compensator comp(sc);
+  Compensator comp(make_model(sc));
   std::vector<Actuation> out;
   out.reserve(obs.size());
   for (const Observation& o : obs) out.push_back(comp.update(o));
@@ -285,7 +286,7 @@ TEST(CompensatorBounces, ABounceIsNotAFlight) {
   set_param(sc, "control", "both");
   std::vector<Observation> bouncy = rec.obs;
   bouncy[rec.touchdowns[1] - 400].phase = ContactPhase::stance;
-  Compensator a(sc), b(sc);
+  Compensator a(make_model(sc)), b(sc);
   for (const Observation& o : rec.obs) a.update(o);
   for (const Observation& o : bouncy) b.update(o);
   EXPECT_EQ(b.telemetry().flights, a.telemetry().flights);

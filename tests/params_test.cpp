@@ -8,6 +8,7 @@
 #include "hopslope/engine.hpp"
 #include "hopslope/model.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "scenario_helpers.hpp"
 
 namespace hopslope {
 namespace {

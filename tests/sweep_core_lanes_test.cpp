@@ -11,6 +11,7 @@
 #include "hopslope/report.hpp"
 #include "hopslope/scenario_io.hpp"
 #include "hopslope/sweep_core_lanes.hpp"
+#include "sweep_helpers.hpp"
 
 namespace hopslope {
 namespace {
@@ -158,7 +159,7 @@ TEST(SweepCoreLanes, InterruptedLanesEqualInterruptedSingleRuns) {
 TEST(SweepCoreLanes, LanesOfDifferentModelsAreRefused) {
   const Scenario a = make({"duration_s=0.1"});
   const Scenario b = make({"duration_s=0.1", "slope_deg=20"});
-  EXPECT_THROW(run_core_lanes({&a, &b}), ParamError);
+  EXPECT_THROW(run_core_lanes(std::vector<const Scenario*>{&a, &b}), ParamError);
   EXPECT_EQ(core_model_key(a), core_model_key(make({"duration_s=0.2", "tilt_deg=1", "control=both", "gamma_kg_per_s=3"})));
 }
 

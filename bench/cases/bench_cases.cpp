@@ -22,20 +22,19 @@ std::vector<EngineCase> engine_cases(const std::vector<std::string>& engines) {
 }
 
 namespace {
-Scenario with_control(Scenario sc, ControlMode mode) {
+ModelPtr with_control(Scenario sc, ControlMode mode) {
   sc.control.mode = mode;
-  validate(sc);
-  return sc;
+  return make_model(sc);
 }
 }  // namespace
 
 EngineCaseRun::EngineCaseRun(const Scenario& base, const EngineCase& c, const EngineSet* engines)
-    : sc_(with_control(base, c.control)),
-      steps_(c.flight_only ? std::min(kFlightSteps, sample_count(sc_)) : sample_count(sc_)),
-      engine_((engines != nullptr ? *engines : EngineSet::builtin()).create(c.engine, sc_)),
-      comp_(sc_),
-      metrics_(sc_, engine_->observe()),
-      health_(sc_, engine_->observe()) {}
+    : model_(with_control(base, c.control)),
+      steps_(c.flight_only ? std::min(kFlightSteps, sample_count(model_->scenario())) : sample_count(model_->scenario())),
+      engine_((engines != nullptr ? *engines : EngineSet::builtin()).create(c.engine, model_)),
+      comp_(model_),
+      metrics_(model_, engine_->observe()),
+      health_(model_, engine_->observe()) {}
 
 long long EngineCaseRun::run(const std::atomic<int>* stop) {
   RunOptions opts;
@@ -43,18 +42,18 @@ long long EngineCaseRun::run(const std::atomic<int>* stop) {
   return run_loop(*engine_, comp_, metrics_, steps_, opts, nullptr, 1, &health_);
 }
 
-CoreState core_run_case(const CoreModel& m, const Scenario& sc, long long steps) {
-  CoreState st = make_core_state(m, sc);
+CoreState core_run_case(const CoreModel& m, const CoreState& start, long long steps) {
+  CoreState st = start;
   core_run(m, st, Actuation{}, steps);
   return st;
 }
 
-std::vector<CoreState> alpha0_sweep_states(const CoreModel& m, Scenario sc, std::size_t lanes) {
+std::vector<CoreState> alpha0_sweep_states(Scenario sc, std::size_t lanes) {
   std::vector<CoreState> v;
   v.reserve(lanes);
   for (std::size_t i = 0; i < lanes; ++i) {
     sc.initial.tilt_deg = 0.001 * static_cast<double>(i);
-    v.push_back(make_core_state(m, sc));
+    v.push_back(make_core_state(*make_model(sc)));
   }
   return v;
 }

@@ -51,7 +51,7 @@ class Recorder {
 // The engine under test for `sc`, with the target's settings (Target::settings) put in.
 std::unique_ptr<Engine> create(const Target& t, Scenario sc) {
   for (const auto& [key, value] : t.settings) set_param(sc, key, value);
-  return t.engines->create(t.engine, sc);
+  return t.engines->create(t.engine, make_model(sc));
 }
 
 struct Series {
@@ -260,7 +260,7 @@ double worst_gap_before_touchdown(const Target& t, const char* core_integrator, 
   auto engine = create(t, sc);
   Scenario core_sc = sc;
   set_param(core_sc, "integrator", core_integrator);
-  auto core = t.engines->create("core", core_sc);
+  auto core = t.engines->create("core", make_model(core_sc));
   double worst = 0.0;
   long long steps = 0;
   for (; steps < 200000; ++steps) {
@@ -344,7 +344,7 @@ CheckResult restore_refuses(const Target& t) {
   refused(EngineSnapshot{}, "an empty snapshot");
   // Another engine's snapshot (core's for any other engine, bullet's for core).
   const char* other = t.engine == "core" ? "bullet" : "core";
-  if (t.engines->find(other) != nullptr) refused(t.engines->create(other, sc)->save(), std::string("engine ") + other + "'s snapshot");
+  if (t.engines->find(other) != nullptr) refused(t.engines->create(other, make_model(sc))->save(), std::string("engine ") + other + "'s snapshot");
   // The engine is unchanged by the refused restores and takes its own snapshot.
   engine->restore(good);
   rec.require(engine->observe().time_s == good.time_s, "after the refusals, restore() of its own snapshot did not restore its time");
@@ -591,7 +591,7 @@ SlideMeasure measure_slide(const EngineSet& engines, const std::string& engine_n
   const double mu = kSlideMu, speed = 0.5;
   Scenario sc = foot_alone_in_space(mu);
   for (const auto& [key, value] : overrides) set_param(sc, key, value);
-  auto engine = engines.create(engine_name, sc);
+  auto engine = engines.create(engine_name, make_model(sc));
   const Slope sl = slope_of(sc);
   const HopperDef& h = sc.hopper;
   const double g = sc.sim.gravity_m_s2, dt = sc.sim.dt_s;
@@ -681,7 +681,7 @@ FootLanding land_foot_on_slope(const EngineSet& engines, const std::string& engi
                                const std::vector<std::pair<std::string, std::string>>& overrides) {
   Scenario sc = foot_alone(mu, 0.05);
   for (const auto& [key, value] : overrides) set_param(sc, key, value);
-  auto engine = engines.create(engine_name, sc);
+  auto engine = engines.create(engine_name, make_model(sc));
   const Slope sl = Slope::from_degrees(sc.ground.slope_deg);
   const auto n_fall = std::llround(0.2 / sc.sim.dt_s);
   FootLanding out;

@@ -7,12 +7,12 @@
 // is compiled inside each with that ISA's registers; the CPU is asked at run time which
 // one to use.
 #include "hopslope/core_batch.hpp"
+#include "hopslope/thread_pool.hpp"
 
 #include <immintrin.h>
 
 #include <algorithm>
 #include <cstring>
-#include <thread>
 
 // The kernel passes GCC vectors between inline functions that are compiled for a wider
 // ISA than the translation unit's default; the psABI note about that is moot (everything
@@ -259,22 +259,15 @@ void CoreBatch::run(long long steps, int threads, SimdIsa isa) {
   if (isa == SimdIsa::best) isa = best_simd_isa();
   if (!simd_isa_supported(isa)) throw ParamError("isa", std::string(to_string(isa)) + " is not supported by this CPU");
   if (steps <= 0) return;
-  if (threads <= 0) threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  if (threads <= 0) threads = hardware_jobs();
+  // Contiguous ranges of whole groups, one per thread (thread_pool.hpp: one thread runs
+  // them all, without a pool, when threads or groups are 1; a lane's result never depends
+  // on which range or thread ran it).
   const std::size_t groups = padded_ / kMaxGroup;
-  const std::size_t n_threads = std::min<std::size_t>(static_cast<std::size_t>(threads), groups);
-  if (n_threads <= 1) {  // on the caller's thread, without a pool (nothing allocated: a sample at a time is cheap)
-    run_range(0, padded_, steps, isa);
-    for (long long& s : sample_) s += steps;
-    return;
-  }
-  std::vector<std::thread> pool;
-  pool.reserve(n_threads);
-  for (std::size_t t = 1; t < n_threads; ++t) {
-    const std::size_t first = groups * t / n_threads * kMaxGroup, last = groups * (t + 1) / n_threads * kMaxGroup;
-    pool.emplace_back([this, first, last, steps, isa] { run_range(first, last, steps, isa); });
-  }
-  run_range(0, groups / n_threads * kMaxGroup, steps, isa);
-  for (std::thread& th : pool) th.join();
+  const std::size_t n_ranges = std::min<std::size_t>(static_cast<std::size_t>(threads), groups);
+  parallel_for(n_ranges, static_cast<int>(n_ranges), [&](std::size_t t) {
+    run_range(groups * t / n_ranges * kMaxGroup, groups * (t + 1) / n_ranges * kMaxGroup, steps, isa);
+  });
   for (long long& s : sample_) s += steps;
 }
 

@@ -1,11 +1,26 @@
 #include "hopslope/model.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace hopslope {
 
+namespace {
+// The installed counter (ModelCompileCounter): null but in the tests that install one.
+std::atomic<ModelCompileCounter*> installed_counter{nullptr};
+}  // namespace
+
+ModelCompileCounter::ModelCompileCounter() {
+  ModelCompileCounter* none = nullptr;
+  if (!installed_counter.compare_exchange_strong(none, this))
+    throw std::logic_error("ModelCompileCounter: another one is counting");
+}
+
+ModelCompileCounter::~ModelCompileCounter() { installed_counter.store(nullptr); }
+
 ModelPtr make_model(const Scenario& sc) {
+  if (ModelCompileCounter* c = installed_counter.load(std::memory_order_relaxed)) c->count_.fetch_add(1);
   validate(sc);
   return std::make_shared<const Model>(Model::Key{}, sc);
 }

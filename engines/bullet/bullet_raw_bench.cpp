@@ -5,10 +5,12 @@
 // state, compute the leg spring (hopslope::internal_forces), apply the two forces and step.
 // What the adapter adds: the virtual call, the manifold scan for the stance impulse (foot
 // and body) and the time bookkeeping.
-#include "bench_common.hpp"
+#include "hopslope/engine_options.hpp"
+#include "hopslope/model.hpp"
+#include "hopslope/raw_loop.hpp"
 #include "bullet_scene.hpp"
 
-namespace hopslope::bench {
+namespace hopslope {
 namespace {
 
 HopperState raw_run(const Scenario& sc, long long steps) {
@@ -21,6 +23,6 @@ HopperState raw_run(const Scenario& sc, long long steps) {
 
 }  // namespace
 
-void register_raw_bullet() { register_raw_loop("bullet", &raw_run, true); }
+RawLoop raw_loop_bullet() { return {"bullet", &raw_run, true}; }
 
-}  // namespace hopslope::bench
+}  // namespace hopslope

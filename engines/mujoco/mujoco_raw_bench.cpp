@@ -12,10 +12,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "bench_common.hpp"
+#include "hopslope/engine_options.hpp"
+#include "hopslope/model.hpp"
+#include "hopslope/raw_loop.hpp"
 #include "mujoco_scene.hpp"
 
-namespace hopslope::bench {
+namespace hopslope {
 namespace {
 
 HopperState raw_run(const Scenario& sc, long long steps) {
@@ -42,6 +44,6 @@ HopperState raw_run(const Scenario& sc, long long steps) {
 
 }  // namespace
 
-void register_raw_mujoco() { register_raw_loop("mujoco", &raw_run, true); }
+RawLoop raw_loop_mujoco() { return {"mujoco", &raw_run, true}; }
 
-}  // namespace hopslope::bench
+}  // namespace hopslope

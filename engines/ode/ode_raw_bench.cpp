@@ -10,10 +10,12 @@
 // error guard, the contact report and the time bookkeeping.
 #include <stdexcept>
 
-#include "bench_common.hpp"
+#include "hopslope/engine_options.hpp"
+#include "hopslope/model.hpp"
+#include "hopslope/raw_loop.hpp"
 #include "ode_scene.hpp"
 
-namespace hopslope::bench {
+namespace hopslope {
 namespace {
 
 HopperState raw_run(const Scenario& sc, long long steps) {
@@ -34,6 +36,6 @@ HopperState raw_run(const Scenario& sc, long long steps) {
 
 }  // namespace
 
-void register_raw_ode() { register_raw_loop("ode", &raw_run, true); }
+RawLoop raw_loop_ode() { return {"ode", &raw_run, true}; }
 
-}  // namespace hopslope::bench
+}  // namespace hopslope

@@ -8,10 +8,12 @@
 // virtual call, the solver-status check, the contact report and the time bookkeeping.
 #include <stdexcept>
 
-#include "bench_common.hpp"
+#include "hopslope/engine_options.hpp"
+#include "hopslope/model.hpp"
+#include "hopslope/raw_loop.hpp"
 #include "siconos_options.hpp"
 
-namespace hopslope::bench {
+namespace hopslope {
 namespace {
 
 HopperState raw_run(const Scenario& sc, long long steps) {
@@ -26,6 +28,6 @@ HopperState raw_run(const Scenario& sc, long long steps) {
 
 }  // namespace
 
-void register_raw_siconos() { register_raw_loop("siconos", &raw_run, false); }
+RawLoop raw_loop_siconos() { return {"siconos", &raw_run, false}; }
 
-}  // namespace hopslope::bench
+}  // namespace hopslope

@@ -7,10 +7,12 @@
 // step the integrator one dt. What the adapter adds: the virtual call, the contact report
 // (a Dynamics realization of the start state and a walk over its contact forces), the
 // exception guard and the time bookkeeping.
-#include "bench_common.hpp"
+#include "hopslope/engine_options.hpp"
+#include "hopslope/model.hpp"
+#include "hopslope/raw_loop.hpp"
 #include "simbody_scene.hpp"
 
-namespace hopslope::bench {
+namespace hopslope {
 namespace {
 
 HopperState raw_run(const Scenario& sc, long long steps) {
@@ -24,6 +26,6 @@ HopperState raw_run(const Scenario& sc, long long steps) {
 
 }  // namespace
 
-void register_raw_simbody() { register_raw_loop("simbody", &raw_run, true); }
+RawLoop raw_loop_simbody() { return {"simbody", &raw_run, true}; }
 
-}  // namespace hopslope::bench
+}  // namespace hopslope

@@ -60,12 +60,6 @@ const std::string& EngineSet::origin(std::string_view name) const {
   return none;
 }
 
-std::unique_ptr<Engine> EngineSet::create(std::string_view name, const Scenario& sc) const {
-  // An unknown engine is named before the scenario is checked, as it always was.
-  if (find(name) == nullptr) return create(name, ModelPtr());
-  return create(name, make_model(sc));
-}
-
 std::unique_ptr<Engine> EngineSet::create(std::string_view name, ModelPtr model) const {
   const EngineInfo* info = find(name);
   if (info == nullptr) throw ParamError("engine", "unknown or not built: '" + std::string(name) + "' (built: " + name_list(engines_) + ")");
@@ -124,9 +118,6 @@ void EngineSet::check_settings_in_run(const Scenario& sc, const std::vector<std:
 const EngineInfo* find_engine(std::string_view name) { return EngineSet::builtin().find(name); }
 std::unique_ptr<Engine> create_engine(std::string_view name, ModelPtr model) {
   return EngineSet::builtin().create(name, std::move(model));
-}
-std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc) {
-  return EngineSet::builtin().create(name, sc);
 }
 void check_engine_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines) {
   EngineSet::builtin().check_settings_in_run(sc, engines);

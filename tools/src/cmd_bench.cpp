@@ -67,19 +67,21 @@ std::vector<Row> time_core_fast(const Scenario& base, int repeat) {
   std::vector<Row> rows;
   Scenario sc = base;
   sc.control.mode = ControlMode::none;
-  const CoreModel m = make_core_model(sc);
+  const ModelPtr model = make_model(sc);
+  const CoreModel m = make_core_model(*model);
+  const CoreState start_state = make_core_state(*model);
   const long long steps = sample_count(sc);
   Row single{"core", "core_run/whole/none (one hopper, no compensator, no metrics)", {}, sc.sim.dt_s};
   for (int k = 0; k < repeat; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
-    const CoreState st = bench::core_run_case(m, sc, steps);
+    const CoreState st = bench::core_run_case(m, start_state, steps);
     keep_best(single.timing, steps, seconds_since(t0), k == 0);
     if (k == 0 && !std::isfinite(x_of(st.s.body_pos_m))) single.kase += " (non-finite!)";
   }
   rows.push_back(single);
   constexpr std::size_t kLanes = 1024;
   constexpr long long kBatchSteps = 20000;
-  const std::vector<CoreState> start = bench::alpha0_sweep_states(m, sc, kLanes);
+  const std::vector<CoreState> start = bench::alpha0_sweep_states(sc, kLanes);
   const int hw = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   for (int threads : {1, hw}) {
     CoreBatch batch(m, kLanes);
@@ -120,7 +122,7 @@ int cmd_bench(const BenchArgs& a) {
   std::vector<std::string> engines = a.engines;
   if (engines.empty())
     for (const EngineInfo& e : es.engines()) engines.emplace_back(e.name);
-  for (const std::string& e : engines) es.create(e, sc);  // unknown engine or bad option: exit 2 now
+  for (const std::string& e : engines) es.create(e, make_model(sc));  // unknown engine or bad option: exit 2 now
   es.check_settings_in_run(sc, engines);
   // Bench runs one case at a time (timings); the result folder is opened before the first.
   std::optional<ResultFolder> out;

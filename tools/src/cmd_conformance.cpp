@@ -46,7 +46,7 @@ int cmd_conformance(const ConformanceArgs& a) {
   if (es.find("core") == nullptr) throw ParamError("engine", "the conformance suite needs the built-in engine 'core' as its reference");
 
   // The engine must start at all (a plugin's factory that throws is bad input, exit 2).
-  es.create(a.engine, probe);
+  es.create(a.engine, make_model(probe));
   const std::string& origin = es.origin(a.engine);
   std::vector<conformance::CheckResult> results;
   std::size_t passed = 0, skipped = 0;  // a skipped check counts as passed

@@ -69,7 +69,7 @@ std::unique_ptr<ResultFolder> prepare_output(const CommonArgs& c, const RunPlan&
   for (const RunRequest& r : plan.requests()) {
     if (std::find(engines.begin(), engines.end(), r.engine) != engines.end()) continue;
     engines.push_back(r.engine);
-    es.create(r.engine, r.scenario);  // throws for an unknown engine (listing them) or a bad setting
+    es.create(r.engine, make_model(r.scenario));  // throws for an unknown engine (listing them) or a bad setting
   }
   for (const RunRequest& r : plan.requests()) es.check_settings_in_run(r.scenario, engines);
   for (const RunRequest& r : plan.requests()) check_run_size(r.scenario, c, r.record_trajectory);

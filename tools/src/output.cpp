@@ -262,12 +262,7 @@ void ResultFolder::write(const std::string& name, std::string_view contents) {
   throw_if_stopped(stop_);
   if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos)
     throw OutputError("--out: bad file name '" + name + "'");
-  const int fd = ::openat(staging_fd_, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd < 0) throw OutputError("--out: cannot create '" + staging_path_ + "/" + name + "': " + errno_text(errno));
-  int err = write_all(fd, contents);
-  if (err == 0 && ::fsync(fd) != 0) err = errno;
-  if (::close(fd) != 0 && err == 0) err = errno;
-  if (err != 0) throw OutputError("--out: cannot write '" + staging_path_ + "/" + name + "': " + errno_text(err));
+  write_file_atomic(staging_fd_, staging_path_, name, contents, false, "--out: ");
   test_hook("file");
 }
 
@@ -315,6 +310,32 @@ void ResultFolder::publish() {
   test_hook("exchanged");
   if (swapped_old) remove_tree_at(parent_fd_, staging_name_);
   ::fsync(parent_fd_);
+}
+
+// ---- One file, whole or not at all. ----
+
+void write_file_atomic(int dir_fd, const std::string& shown_dir, const std::string& name, std::string_view contents,
+                       bool replace, const std::string& prefix) {
+  const std::string tmp = "." + name + "." + std::to_string(::getpid()) + ".tmp";
+  const int fd = ::openat(dir_fd, tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw OutputError(prefix + "cannot create '" + shown_dir + "/" + tmp + "': " + errno_text(errno));
+  int err = write_all(fd, contents);
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err == 0) {
+    int rc = ::renameat2(dir_fd, tmp.c_str(), dir_fd, name.c_str(), replace ? 0U : RENAME_NOREPLACE);
+    if (rc != 0 && !replace && (errno == EINVAL || errno == ENOSYS)) {
+      // A file system without RENAME_NOREPLACE: a hard link refuses an existing name too.
+      rc = ::linkat(dir_fd, tmp.c_str(), dir_fd, name.c_str(), 0);
+      if (rc == 0) ::unlinkat(dir_fd, tmp.c_str(), 0);
+    }
+    if (rc != 0) err = errno;
+  }
+  if (err != 0) {
+    ::unlinkat(dir_fd, tmp.c_str(), 0);
+    throw OutputError(prefix + "cannot write '" + shown_dir + "/" + name + "': " + errno_text(err));
+  }
+  ::fsync(dir_fd);
 }
 
 // ---- Helpers (plots). ----

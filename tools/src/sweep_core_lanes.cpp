@@ -17,7 +17,6 @@
 #include <stdexcept>
 
 #include "hopslope/core_contact.hpp"
-#include "hopslope/report.hpp"
 
 // The quiet pass below runs on the kernel's vector lanes (GCC vectors compiled inside
 // target-specific wrappers with `flatten`, as core_batch.cpp does).
@@ -28,27 +27,38 @@
 
 namespace hopslope {
 
-std::string core_model_key(const Scenario& sc) {
-  // The parameters a CoreModel is not built from (make_core_model reads the hopper, the
-  // ground, dt, gravity and the integrator); each must be a key of the parameter table, so
-  // that a renamed key fails here instead of silently splitting batches.
-  static const char* const kNotInModel[] = {
-      "drop_height_m",   "tilt_deg",         "foot_x_m",           "leg_stretch_m",   "duration_s",
-      "fall_tilt_deg",   "decimation",       "control",            "gamma_kg_per_s",  "stance_window_s",
-      "touchdown_angle_deg", "control_rate_hz", "servo_time_s",    "min_horizon_s",   "eq11_flight_weight",
-      "arrive_early_s",  "assumed_mu",       "friction_use",       "impact_model",
-      "assumed_slope_error_deg", "assumed_body_mass_kg", "assumed_foot_mass_kg", "assumed_spring_k_N_per_m",
-      // The sensing layer (each lane has its own, as run_scenario() does).
-      "sense_pos_noise_m", "sense_vel_noise_m_s", "sense_leg_angle_noise_deg", "sense_leg_rate_noise_deg_per_s",
-      "contact_miss_prob", "contact_false_prob", "sense_delay_s", "sense_pos_quantum_m", "sense_vel_quantum_m_s",
-      "actuator_delay_s", "actuator_bandwidth_Hz", "actuator_quantum_N", "seed"};
-  nlohmann::json p = params_json(sc);
-  for (const char* k : kNotInModel) {
-    if (!p.contains(k)) throw std::logic_error(std::string("core_model_key: '") + k + "' is not a parameter key");
-    p.erase(k);
-  }
-  return p.dump();
+namespace {
+// Appends the bytes of each value: equal keys are equal values bit for bit (+0 and -0
+// differ, as they may in the kernel).
+template <class... T>
+void put_bytes(std::string& key, const T&... v) {
+  (key.append(reinterpret_cast<const char*>(&v), sizeof v), ...);
 }
+void put_vec(std::string& key, const Vec3& v) { put_bytes(key, x_of(v), y_of(v), z_of(v)); }
+}  // namespace
+
+std::string core_model_key(const CoreModel& m) {
+  // Every field of CoreModel, in order; the asserts fail when a field is added, so that
+  // a new field cannot be left out of the key (two lanes that differ in it would share a
+  // batch, and one of them would run on the other's model).
+  static_assert(sizeof(HopperDef) == 7 * sizeof(double), "a HopperDef field was added: add it below");
+  static_assert(sizeof(Slope) == 2 * sizeof(double) + 3 * sizeof(Vec3), "a Slope field was added: add it below");
+  static_assert(sizeof(CoreModel) == sizeof(HopperDef) + sizeof(Slope) + 5 * sizeof(double),
+                "a CoreModel field was added: add it below");
+  std::string key;
+  key.reserve(sizeof(CoreModel));
+  const HopperDef& h = m.hopper;
+  put_bytes(key, h.body_mass_kg, h.foot_mass_kg, h.body_radius_m, h.foot_radius_m, h.spring_k_N_per_m,
+            h.rest_length_m, h.max_force_N);
+  put_bytes(key, m.slope.phi_rad, m.slope.heading_rad);
+  put_vec(key, m.slope.normal);
+  put_vec(key, m.slope.tangent);
+  put_vec(key, m.slope.across);
+  put_bytes(key, m.dt_s, m.gravity_m_s2, m.mu_static, m.mu_kinetic, static_cast<int>(m.integrator));
+  return key;
+}
+
+std::string core_model_key(const Model& m) { return core_model_key(make_core_model(m)); }
 
 namespace {
 
@@ -661,21 +671,20 @@ void comp_constants(const Compensator& c, QuietArrays& q, std::size_t i) {
 }
 
 }  // namespace
-std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes, const std::atomic<int>* stop,
-                                      SimdIsa isa, CoreLaneStats* stats) {
+std::vector<RunResult> run_core_lanes(const std::vector<ModelPtr>& lanes, const std::atomic<int>* stop, SimdIsa isa,
+                                      CoreLaneStats* stats) {
   std::vector<RunResult> results(lanes.size());
   if (lanes.empty()) return results;
-  for (const Scenario* sc : lanes)
-    if (!core_lane_capable(*sc)) throw ParamError("mu_sigma", "run_core_lanes: friction that varies per touchdown cannot run as a lane");
-  const std::string key = core_model_key(*lanes.front());
-  for (const Scenario* sc : lanes) {
-    validate(*sc);
-    if (core_model_key(*sc) != key) throw ParamError("lanes", "the scenarios of one core batch must share one model");
-  }
+  for (const ModelPtr& m : lanes)
+    if (!core_lane_capable(m->scenario())) throw ParamError("mu_sigma", "run_core_lanes: friction that varies per touchdown cannot run as a lane");
+  // One batch runs one CoreModel: every lane's must equal the first's, bit for bit.
+  const CoreModel model = make_core_model(*lanes.front());
+  const std::string key = core_model_key(model);
+  for (const ModelPtr& m : lanes)
+    if (core_model_key(*m) != key) throw ParamError("lanes", "the scenarios of one core batch must share one model");
   const SimdIsa pass_isa = isa == SimdIsa::best ? best_simd_isa() : isa;
   if (!simd_isa_supported(pass_isa)) throw ParamError("isa", std::string(to_string(pass_isa)) + " is not supported here");
   const QuietPasses passes = quiet_passes(pass_isa);
-  const CoreModel model = make_core_model(*lanes.front());
   CoreBatch batch(model, lanes.size());
   const CoreBatch::View view = batch.view();
   QuietArrays q(view.padded);
@@ -684,18 +693,21 @@ std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes,
   long long longest = 0;
   for (std::size_t i = 0; i < lanes.size(); ++i) {
     LaneRun& L = run[i];
-    L.sc = lanes[i];
-    L.engine = create_engine("core", *L.sc);
-    L.comp.emplace(*L.sc);
-    L.start = make_core_state(model, *L.sc);
+    // Everything of a lane is built from its one compiled model (validated once, by
+    // whoever compiled it).
+    const ModelPtr& lm = lanes[i];
+    L.sc = &lm->scenario();
+    L.engine = create_engine("core", lm);
+    L.comp.emplace(lm);
+    L.start = make_core_state(*lm);
     L.obs = {L.start.time_s, L.start.s, L.start.phase};
     if (L.sc->sensing.active()) {
       L.sensing.emplace(L.sc->sensing, L.sc->sim.dt_s);
       L.seen = L.sensing->sense(0, L.obs);
     }
-    L.metrics.emplace(*L.sc, L.obs);
-    L.health.emplace(*L.sc, L.obs);
-    L.steps = sample_count(*L.sc);
+    L.metrics.emplace(lm, L.obs);
+    L.health.emplace(lm, L.obs);
+    L.steps = lm->samples();
     batch.set_state(i, L.start);
     L.live = true;
     if (L.health->status() != RunStatus::ok || L.steps <= 0) {

@@ -29,7 +29,6 @@
 #include <set>
 #include <stdexcept>
 #include <system_error>
-#include <thread>
 
 #include "hopslope/batch.hpp"
 #include "hopslope/engine.hpp"
@@ -39,6 +38,7 @@
 #include "hopslope/read_file.hpp"
 #include "hopslope/report.hpp"
 #include "hopslope/sweep_core_lanes.hpp"
+#include "hopslope/thread_pool.hpp"
 
 namespace hopslope::sweep {
 
@@ -310,35 +310,18 @@ class RecordLog {
   int fd_ = -1;
 };
 
-void fsync_dir(const std::string& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
-// Writes `text` as DIR/NAME through a temporary file and a rename (never half a file).
+// Writes `text` as DIR/NAME whole or not at all (write_file_atomic: a temporary
+// .NAME.PID.tmp, fsynced, renamed over NAME, the folder fsynced).
 void write_atomic(const std::string& dir, const std::string& name, const std::string& text) {
-  const std::string tmp = dir + "/." + name + "." + std::to_string(::getpid()) + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd < 0) throw OutputError("cannot create '" + tmp + "': " + errno_text(errno));
-  std::string_view data = text;
-  bool ok = true;
-  while (ok && !data.empty()) {
-    const ssize_t n = ::write(fd, data.data(), data.size());
-    if (n < 0 && errno == EINTR) continue;
-    ok = n > 0;
-    if (ok) data.remove_prefix(static_cast<std::size_t>(n));
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw OutputError("cannot write '" + dir + "/" + name + "': " + errno_text(errno));
+  try {
+    write_file_atomic(fd, dir, name, text, true);
+  } catch (...) {
+    ::close(fd);
+    throw;
   }
-  ok = ok && ::fsync(fd) == 0;
-  const int err = errno;
   ::close(fd);
-  if (!ok || ::rename(tmp.c_str(), (dir + "/" + name).c_str()) != 0) {
-    ::unlink(tmp.c_str());
-    throw OutputError("cannot write '" + dir + "/" + name + "': " + errno_text(ok ? errno : err));
-  }
-  fsync_dir(dir);
 }
 
 // ---- Results: rows in plan order, CSV, JSONL, report. ----
@@ -654,7 +637,7 @@ std::vector<Unit> make_units(const std::vector<const Case*>& todo, int jobs) {
   std::vector<Unit> units;
   std::map<std::string, std::vector<const Case*>> core_groups;
   for (const Case* c : todo) {
-    if (c->engine == "core" && core_lane_capable(c->scenario)) core_groups[core_model_key(c->scenario)].push_back(c);
+    if (c->engine == "core" && core_lane_capable(c->scenario)) core_groups[core_model_key(*c->model)].push_back(c);
     else units.push_back({{c}, 4.0 * static_cast<double>(sample_count(c->scenario))});
   }
   for (auto& [key, cases] : core_groups) {
@@ -697,14 +680,14 @@ void run_unit(const Unit& unit, const std::atomic<int>* stop, const EngineSet& e
               std::vector<std::pair<const Case*, std::string>>& lines, double& steps) {
   std::vector<RunResult> res;
   if (unit.cases.front()->engine == "core" && core_lane_capable(unit.cases.front()->scenario)) {
-    std::vector<const Scenario*> lanes;
-    for (const Case* c : unit.cases) lanes.push_back(&c->scenario);
+    std::vector<ModelPtr> lanes;
+    for (const Case* c : unit.cases) lanes.push_back(c->model);
     res = run_core_lanes(lanes, stop);
   } else {
     RunOptions opts;
     opts.stop = stop;
     opts.engines = &engines;
-    res.push_back(run_scenario(unit.cases.front()->scenario, unit.cases.front()->engine, opts));
+    res.push_back(run_model(unit.cases.front()->model, unit.cases.front()->engine, opts));
   }
   for (std::size_t i = 0; i < res.size(); ++i) {
     if (res[i].status == RunStatus::interrupted) continue;  // not a result: resume runs it again
@@ -761,54 +744,30 @@ template <class Sink>
 void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic<int>* stop, const EngineSet& engines,
                IsolateMode isolate, double case_timeout_s, Sink&& sink) {
   const std::vector<Unit> units = make_units(todo, jobs);
-  std::atomic<std::size_t> next{0};
-  std::mutex mu;
-  std::exception_ptr error;
-  auto worker = [&] {
+  std::mutex mu;  // the sink
+  // A unit at a time to whichever job is free (thread_pool.hpp). Out of memory, no worker
+  // process (fork or pipe failed: not the case's fault) or a sink that fails is rethrown
+  // and stops the pool; the stop flag makes the remaining units return at once.
+  parallel_for(units.size(), jobs, [&](std::size_t u) {
+    if (stop != nullptr && stop->load() != 0) return;
+    const Unit& unit = units[u];
     std::vector<std::pair<const Case*, std::string>> lines;
-    for (;;) {
-      const std::size_t u = next.fetch_add(1);
-      if (u >= units.size()) return;
-      if (stop != nullptr && stop->load() != 0) return;
-      const Unit& unit = units[u];
+    double steps = 0;
+    try {
+      if (!unit_isolated(unit, isolate, engines)) run_unit(unit, stop, engines, lines, steps);
+      else if (!run_unit_isolated(unit, case_timeout_s, stop, engines, lines, steps)) return;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::system_error&) {
+      throw;
+    } catch (const std::exception& e) {
+      // A case that throws is a result too: recorded as failed, with the reason.
       lines.clear();
-      double steps = 0;
-      try {
-        if (!unit_isolated(unit, isolate, engines)) run_unit(unit, stop, engines, lines, steps);
-        else if (!run_unit_isolated(unit, case_timeout_s, stop, engines, lines, steps)) return;
-      } catch (const std::bad_alloc&) {
-        const std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-        next.store(units.size());
-        return;
-      } catch (const std::system_error&) {
-        // No worker process could be started (fork or pipe failed): not the case's fault.
-        const std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-        next.store(units.size());
-        return;
-      } catch (const std::exception& e) {
-        // A case that throws is a result too: recorded as failed, with the reason.
-        lines.clear();
-        for (const Case* c : unit.cases) lines.emplace_back(c, failed_line(c->id, c->engine, e.what()));
-      }
-      try {
-        const std::lock_guard<std::mutex> lock(mu);
-        sink(lines, steps);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-        next.store(units.size());
-        return;
-      }
+      for (const Case* c : unit.cases) lines.emplace_back(c, failed_line(c->id, c->engine, e.what()));
     }
-  };
-  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(units.size())));
-  std::vector<std::thread> threads;
-  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+    const std::lock_guard<std::mutex> lock(mu);
+    sink(lines, steps);
+  });
   throw_if_stopped(stop);
 }
 

@@ -499,7 +499,7 @@ Plan make_plan(const Spec& spec, bool yes) {
         if (it->first.compare(0, c.engine.size() + 1, c.engine + ".") != 0) it = c.scenario.engine_options.erase(it);
         else ++it;
       }
-      validate(c.scenario);
+      c.model = make_model(c.scenario);  // the case's one validation
       if (c.scenario.sim.duration_s < c.scenario.sim.dt_s)
         throw ParamError("duration_s", "is shorter than one sample (dt_s = " + format_double(c.scenario.sim.dt_s) +
                                            " s): no run to make");
@@ -507,7 +507,7 @@ Plan make_plan(const Spec& spec, bool yes) {
         throw ParamError("duration_s", format_double(std::round(c.scenario.sim.duration_s / c.scenario.sim.dt_s)) +
                                            " samples per run is more than " + format_double(kMaxSamplesUnconfirmed) +
                                            "; add --yes to run it");
-      const std::unique_ptr<Engine> engine = spec.engine_set->create(c.engine, c.scenario);
+      const std::unique_ptr<Engine> engine = spec.engine_set->create(c.engine, c.model);
       std::string key = std::string("hopslope sweep case\nversion=") + program_version() + "\nengine=" + c.engine +
                         "\nparams=" + params_json(c.scenario).dump() + "\nsettings=";
       // A plugin's engine: the case is also that build of the plugin (its file's content

@@ -86,8 +86,6 @@ class Compensator {
  public:
   // Holds the model (shared, read-only) for its whole life.
   explicit Compensator(ModelPtr model);
-  // Compiles `sc` first (make_model: validates it).
-  explicit Compensator(const Scenario& sc) : Compensator(make_model(sc)) {}
 
   // Call once per sample, before the engine steps. Runs the control law at
   // control.rate_hz (every sample when 0) and holds the command in between.

@@ -28,8 +28,6 @@ inline constexpr const char* kCoreNoRestitution =
 // From the compiled model. Throws ParamError for settings the core cannot represent
 // (restitution other than 0: eq. (4) is a perfectly plastic impact).
 CoreModel make_core_model(const Model& m);
-// The same from a scenario, compiled first (make_model validates it).
-inline CoreModel make_core_model(const Scenario& sc) { return make_core_model(*make_model(sc)); }
 
 struct CoreState {
   HopperState s;
@@ -44,7 +42,6 @@ struct CoreState {
 
 // The start of a run: the model's initial state, in flight.
 CoreState make_core_state(const Model& m);
-inline CoreState make_core_state(const CoreModel& /*core*/, const Scenario& sc) { return make_core_state(*make_model(sc)); }
 
 // Accelerations of both masses at one sample, with what the contact stage decided.
 struct CoreAccel {

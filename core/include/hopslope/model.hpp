@@ -9,6 +9,7 @@
 // The defaults of every parameter are the member initialisers of the definition structs in
 // params.hpp, and nowhere else (a default-constructed Scenario is the default definition,
 // like Box2D's b2DefaultWorldDef()); a scenario file lists only what differs from them.
+#include <atomic>
 #include <memory>
 #include <string_view>
 
@@ -27,6 +28,22 @@ ModelPtr make_model(const Scenario& sc);
 // Compiles `sc` WITHOUT validating it: only for tests that feed an engine what validate()
 // refuses, to see the engine's own error handling. Never used by a run.
 ModelPtr make_model_unvalidated_for_tests(const Scenario& sc);
+
+// While one lives, counts every make_model() call (each one validation) on every thread:
+// for tests that show a path compiles each case once (the sweep: one per case). Off, it
+// costs make_model() one atomic load. One at a time (a second throws std::logic_error).
+class ModelCompileCounter {
+ public:
+  ModelCompileCounter();
+  ~ModelCompileCounter();
+  ModelCompileCounter(const ModelCompileCounter&) = delete;
+  ModelCompileCounter& operator=(const ModelCompileCounter&) = delete;
+  long long count() const { return count_.load(); }
+
+ private:
+  friend ModelPtr make_model(const Scenario& sc);
+  std::atomic<long long> count_{0};
+};
 
 class Model {
   struct Key {

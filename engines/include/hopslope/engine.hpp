@@ -146,8 +146,6 @@ class EngineSet {
   // ParamError(key, ...) for an engine setting of an engine not in the set. A plugin's
   // factory that throws anything else is reported as ParamError("--plugin", ...).
   std::unique_ptr<Engine> create(std::string_view name, ModelPtr model) const;
-  // The same from a scenario, compiled first (make_model validates it).
-  std::unique_ptr<Engine> create(std::string_view name, const Scenario& sc) const;
   // Throws ParamError(key, ...) for an engine setting ("<engine>.<key>") of an engine that
   // is not among `engines`, the engines of this run: it would be silently ignored.
   void check_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines) const;
@@ -161,7 +159,6 @@ class EngineSet {
 // nullptr if not built.
 const EngineInfo* find_engine(std::string_view name);
 std::unique_ptr<Engine> create_engine(std::string_view name, ModelPtr model);
-std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc);
 void check_engine_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines);
 
 // An engine's settings are a table of rows (engine_options.hpp: EngineOptions).

@@ -32,7 +32,6 @@ class HealthMonitor {
  public:
   // Reads the model once, here (it keeps none of it but the hopper's definition).
   HealthMonitor(const ModelPtr& model, const Observation& first);
-  HealthMonitor(const Scenario& sc, const Observation& first) : HealthMonitor(make_model(sc), first) {}
 
   // After each sample: the state after it, its contact report and the actuation applied
   // during it. Returns false (and keeps the first failure) once a check fails.

@@ -63,7 +63,6 @@ class MetricsAccumulator {
  public:
   // Holds the model (shared, read-only) for its whole life.
   MetricsAccumulator(ModelPtr model, const Observation& first);
-  MetricsAccumulator(const Scenario& sc, const Observation& first) : MetricsAccumulator(make_model(sc), first) {}
   // After each step: the state after it, the actuation that was applied during it.
   // Returns false once the robot has fallen (the run stops there).
   bool add(const Observation& obs, const ContactReport& contact, const Actuation& applied);

@@ -37,6 +37,17 @@ class Interrupted : public std::runtime_error {
 // Throws Interrupted if `stop` holds a signal number.
 void throw_if_stopped(const std::atomic<int>* stop);
 
+// The one way a file is published (a result folder's files, a sweep folder's manifest):
+// `contents` goes to a temporary .NAME.PID.tmp in the folder `dir_fd` (created
+// exclusively, never through a symbolic link), every byte is written and fsynced, the
+// temporary is renamed to NAME and the folder fsynced (best effort, as a folder on some
+// file systems cannot be). A reader, also after a crash, sees the old NAME or the new one
+// whole, never part of one. With `replace` false an existing NAME is refused (EEXIST)
+// instead of replaced. On failure the temporary is removed and OutputError says
+// "<prefix>cannot create|write '<shown_dir>/...': <why>".
+void write_file_atomic(int dir_fd, const std::string& shown_dir, const std::string& name, std::string_view contents,
+                       bool replace, const std::string& prefix = "");
+
 class ResultFolder {
  public:
   // Takes the lock and creates the temporary folder. Throws ParamError("--out", ...) for
@@ -50,8 +61,8 @@ class ResultFolder {
   ResultFolder(const ResultFolder&) = delete;
   ResultFolder& operator=(const ResultFolder&) = delete;
 
-  // Writes one file into the temporary folder (created exclusively, never through a
-  // symbolic link; every byte written and fsynced). Throws OutputError.
+  // Writes one file into the temporary folder (write_file_atomic, refusing a name written
+  // before). Throws OutputError.
   void write(const std::string& name, std::string_view contents);
   // The temporary folder's path, for a helper that writes files into it (the plots).
   const std::string& staging_path() const { return staging_path_; }

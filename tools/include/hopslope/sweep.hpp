@@ -69,6 +69,7 @@ struct Case {
   std::string id;                      // 16 hex digits: the hash of what determines the result
   std::string engine;
   Scenario scenario;
+  ModelPtr model;                      // the scenario compiled (validated) once, for every run of the case
   std::vector<std::string> coords;     // one value per plan axis (Plan::axis_keys)
 };
 

@@ -17,10 +17,13 @@
 
 namespace hopslope {
 
-// The part of a scenario that the core's CoreModel is built from: lanes can share one
-// batch when their keys are equal (everything but the initial state, the compensator, the
-// duration, the fall test and the trajectory decimation).
-std::string core_model_key(const Scenario& sc);
+// The batch key: the bytes of every field of the CoreModel a model compiles to. Lanes
+// share one batch exactly when their keys are equal: the batch kernel and the quiet
+// passes read nothing else of a lane that all lanes share (its start, compensator,
+// sensing, duration, fall test and metrics are its own). Throws ParamError for a model
+// the core cannot run (make_core_model).
+std::string core_model_key(const CoreModel& m);
+std::string core_model_key(const Model& m);
 
 // Whether a scenario can be a lane at all: not with friction that varies per touchdown
 // (mu_sigma > 0), which changes a lane's own CoreModel during the run, and not a run in
@@ -28,8 +31,9 @@ std::string core_model_key(const Scenario& sc);
 // through the core engine.
 inline bool core_lane_capable(const Scenario& sc) { return sc.ground.mu_sigma == 0.0 && !runs_in_3d(sc); }
 
-// Runs every scenario on the core model, one lane each, on the calling thread. All
-// scenarios must have the same core_model_key() (ParamError otherwise). `stop`: as in
+// Runs every model on the core, one lane each, on the calling thread. All models must
+// have the same core_model_key() (ParamError otherwise); each lane's engine, compensator,
+// metrics and health monitor are built from its model (nothing is validated again). `stop`: as in
 // RunOptions (the remaining lanes end with status interrupted).
 // `stats`, when given, counts the lane-samples and those of them whose command, and whose
 // checks and metrics, the quiet passes computed (sweep_core_lanes.cpp): the rest went
@@ -40,7 +44,7 @@ struct CoreLaneStats {
   long long quiet_commands = 0;
   long long quiet_samples = 0;
 };
-std::vector<RunResult> run_core_lanes(const std::vector<const Scenario*>& lanes, const std::atomic<int>* stop = nullptr,
+std::vector<RunResult> run_core_lanes(const std::vector<ModelPtr>& lanes, const std::atomic<int>* stop = nullptr,
                                       SimdIsa isa = SimdIsa::best, CoreLaneStats* stats = nullptr);
 
 }  // namespace hopslope

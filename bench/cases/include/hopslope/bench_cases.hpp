@@ -42,10 +42,10 @@ class EngineCaseRun {
   // robot fell, a health check failed or `stop` was raised).
   long long run(const std::atomic<int>* stop = nullptr);
   RunStatus status() const { return health_.status(); }
-  const Scenario& scenario() const { return sc_; }
+  const Scenario& scenario() const { return model_->scenario(); }
 
  private:
-  Scenario sc_;
+  ModelPtr model_;  // compiled once, for the engine, compensator, metrics and health monitor
   long long steps_;
   std::unique_ptr<Engine> engine_;
   Compensator comp_;
@@ -54,9 +54,10 @@ class EngineCaseRun {
 };
 
 // The core's fast paths on slope30 (control none; bitwise core_step()'s results).
-CoreState core_run_case(const CoreModel& m, const Scenario& sc, long long steps);
+// From `start` (make_core_state of the model `m` was made from).
+CoreState core_run_case(const CoreModel& m, const CoreState& start, long long steps);
 // `lanes` hoppers of an alpha0 sweep (0.001 deg apart), ready for CoreBatch::run().
-std::vector<CoreState> alpha0_sweep_states(const CoreModel& m, Scenario sc, std::size_t lanes);
+std::vector<CoreState> alpha0_sweep_states(Scenario sc, std::size_t lanes);
 void load_states(CoreBatch& batch, const std::vector<CoreState>& states);
 
 // A timing: samples taken and the wall time they took.
