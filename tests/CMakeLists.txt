@@ -24,7 +24,7 @@ add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET
 set_tests_properties(cli_tests PROPERTIES TIMEOUT 300)
 
 # The fast scalar path and the SIMD/threaded batch core give the same bits as core_step.
-add_executable(core_batch_test core_batch_test.cpp)
+add_executable(core_batch_test core_batch_test.cpp thread_pool_test.cpp)
 target_link_libraries(core_batch_test PRIVATE hopslope_core hopslope_scenarios GTest::gtest GTest::gtest_main
   hopslope_warnings)
 gtest_discover_tests(core_batch_test DISCOVERY_TIMEOUT 60)

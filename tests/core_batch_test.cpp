@@ -17,7 +17,7 @@
 #include "hopslope/core_batch.hpp"
 #include "hopslope/core_model.hpp"
 #include "hopslope/scenario_io.hpp"
-#include "scenario_helpers.hpp"
+#include "core_helpers.hpp"
 
 namespace hopslope {
 namespace {
@@ -294,8 +294,8 @@ TEST(CoreBatch, BatchWithCompensatorIsBitwiseSingleRuns) {
     for (const Scenario& sc : scs) {
       single.push_back(make_core_state(m, sc));
       batch.set_state(single.size() - 1, single.back());
-      comp_single.emplace_back(sc);
-      comp_batch.emplace_back(sc);
+      comp_single.emplace_back(make_model(sc));
+      comp_batch.emplace_back(make_model(sc));
     }
     long long stance_samples = 0;
     for (long long n = 0; n < kSteps; ++n) {

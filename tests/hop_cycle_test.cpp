@@ -286,7 +286,7 @@ TEST(CompensatorBounces, ABounceIsNotAFlight) {
   set_param(sc, "control", "both");
   std::vector<Observation> bouncy = rec.obs;
   bouncy[rec.touchdowns[1] - 400].phase = ContactPhase::stance;
-  Compensator a(make_model(sc)), b(sc);
+  Compensator a(make_model(sc)), b(make_model(sc));
   for (const Observation& o : rec.obs) a.update(o);
   for (const Observation& o : bouncy) b.update(o);
   EXPECT_EQ(b.telemetry().flights, a.telemetry().flights);

@@ -5,15 +5,10 @@
 #include <memory>
 #include <string_view>
 
-#include "hopslope/core_model.hpp"
+#include "core_helpers.hpp"
 #include "hopslope/engine.hpp"
-#include "hopslope/model.hpp"
 
 namespace hopslope {
-
-// make_model(sc) then make_core_model / make_core_state of it (validates `sc`).
-inline CoreModel make_core_model(const Scenario& sc) { return make_core_model(*make_model(sc)); }
-inline CoreState make_core_state(const CoreModel& /*core*/, const Scenario& sc) { return make_core_state(*make_model(sc)); }
 
 // A built-in engine for `sc`: an unknown engine is named before the scenario is checked.
 inline std::unique_ptr<Engine> create_engine(std::string_view name, const Scenario& sc) {

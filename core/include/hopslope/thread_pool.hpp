@@ -6,9 +6,9 @@
 //
 //  - jobs <= 1 or count <= 1: every task on the calling thread, in order; no thread is
 //    started and nothing is allocated.
-//  - The first exception a task throws stops the handing out (tasks already running
-//    finish; none is started after it) and is rethrown on the calling thread once every
-//    thread has joined. Later exceptions are dropped.
+//  - The first exception a task throws stops the handing out (the tasks other threads
+//    have already taken finish; no index is handed out after it) and is rethrown on the
+//    calling thread once every thread has joined. Later exceptions are dropped.
 //  - A thread that cannot be started (std::system_error) is not an error: the threads
 //    already running, the calling thread among them, take its share.
 //  - Anything else a caller needs (a stop flag, a lock around shared output) is the task's
