@@ -29,6 +29,10 @@ void parallel_for_impl(std::size_t count, int jobs, void (*call)(void* task, std
 // concurrently from several threads when jobs > 1.
 template <class Task>
 void parallel_for(std::size_t count, int jobs, Task&& task) {
+  if (jobs <= 1 || count <= 1) {  // inline, for callers on a hot path (CoreBatch::run per sample)
+    for (std::size_t i = 0; i < count; ++i) task(i);
+    return;
+  }
   using T = std::remove_reference_t<Task>;
   detail::parallel_for_impl(
       count, jobs, [](void* t, std::size_t i) { (*static_cast<T*>(t))(i); },
