@@ -24,7 +24,7 @@ add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET
 set_tests_properties(cli_tests PROPERTIES TIMEOUT 300)
 
 # The fast scalar path and the SIMD/threaded batch core give the same bits as core_step.
-add_executable(core_batch_test core_batch_test.cpp)
+add_executable(core_batch_test core_batch_test.cpp thread_pool_test.cpp)
 target_link_libraries(core_batch_test PRIVATE hopslope_core hopslope_scenarios GTest::gtest GTest::gtest_main
   hopslope_warnings)
 gtest_discover_tests(core_batch_test DISCOVERY_TIMEOUT 60)
@@ -85,7 +85,7 @@ gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
 # hopslope sweep: the core batch path (CoreBatch + a compensator per lane) equals single
 # runs bit for bit; bad specs; sharded (GNU parallel), killed and resumed sweeps merge to
 # the bytes of one uninterrupted run.
-add_executable(sweep_tests sweep_core_lanes_test.cpp)
+add_executable(sweep_tests sweep_core_lanes_test.cpp sweep_plumbing_test.cpp)
 target_link_libraries(sweep_tests PRIVATE hopslope_tools GTest::gtest GTest::gtest_main hopslope_warnings)
 gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:hopslope>)
