@@ -1,6 +1,7 @@
 # hopslope_run: the run library, between the engines and the tools. What one run is (the
 # runner's loop: engine, sensing layer, compensator, health checks, metrics) and the paths
-# that make many runs (run_many on a pool of threads). It knows the Engine interface and the
+# that make many runs (run_many on the thread pool; run_core_lanes, many core runs as lanes
+# of one CoreBatch). It knows the Engine interface and the
 # registry, never an engine SDK; tools/ (the command line, reports, sweeps) builds on it.
 add_library(hopslope_run
   src/runner.cpp
@@ -8,6 +9,7 @@ add_library(hopslope_run
   src/metrics.cpp
   src/sensing.cpp
   src/batch.cpp
+  src/sweep_core_lanes.cpp
 )
 target_include_directories(hopslope_run PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 find_package(Threads REQUIRED)

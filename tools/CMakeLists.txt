@@ -6,7 +6,6 @@ add_library(hopslope_tools
   src/cmd_bench.cpp
   src/sweep_spec.cpp
   src/sweep_run.cpp
-  src/sweep_core_lanes.cpp
   src/cmd_conformance.cpp
   src/plugins.cpp
   src/isolation.cpp
