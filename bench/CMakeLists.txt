@@ -5,7 +5,7 @@
 add_executable(hopslope_bench bench_main.cpp bench_core.cpp bench_engines.cpp bench_sweep.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/raw_registry.cpp)
 target_include_directories(hopslope_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hopslope_bench PRIVATE hopslope_engine_api hopslope_bench_cases hopslope_scenarios hopslope_tools benchmark::benchmark
+target_link_libraries(hopslope_bench PRIVATE hopslope_run hopslope_bench_cases hopslope_scenarios benchmark::benchmark
   hopslope_warnings)
 
 # Raw loops straight against each SDK live in their engine's folder

@@ -20,6 +20,8 @@ MetricsAccumulator::MetricsAccumulator(ModelPtr model, const Observation& first)
       prev_(first),
       body_start_(first.state.body_pos_m),
       com_start_(com_pos(hopper_, first.state)) {
+  acc_.gap_start_s = -1.0;        // not skipping
+  acc_.apex_candidate_m = -1e300;  // no flight yet
   acc_.body_start_x = x_of(body_start_);
   acc_.body_start_y = y_of(body_start_);
   cycle_.update(first);

@@ -247,7 +247,8 @@ inline constexpr ControlModeName kControlModes[] = {
 constexpr const ControlModeName& control_mode(ControlMode m) {
   for (const ControlModeName& r : kControlModes)
     if (r.mode == m) return r;
-  return kControlModes[0];
+  // An enumerator without its row is a programming error, found by the first run of it.
+  throw std::logic_error("control mode without a row in kControlModes");
 }
 // "none | step1 | damping | both".
 std::string control_mode_names();

@@ -119,10 +119,8 @@ class MetricsAccumulator {
   Vec3 body_start_ = Vec3::Zero();
   Vec3 com_start_ = Vec3::Zero();
   RunMetrics m_;  // the per-hop lists, the events' numbers; the accumulators are acc_'s until finish()
-  // in_real_flight, have_contact_foot, gap_start_s, steps, tan_max_tilt (see add()), the
-  // accumulators, the last contact foot, the body's start.
-  lanes::MetricsLane<lanes::ScalarOps> acc_{false, false, -1.0, 0.0, 0.0, 0.0, -1e300, 0.0, 0.0, 0.0, 0.0,
-                                            0.0,   0.0,   0.0,  0.0, 0.0, 0.0, 0.0,    0.0, 0.0};
+  // The accumulators (see add()): 0 / false but for the two the constructor sets.
+  lanes::MetricsLane<lanes::ScalarOps> acc_{};
   double gap_net_m_ = 0.0;          // the footprint's along-slope move since gap_start_s, kept if it lands in time
   Vec3 first_contact_foot_ = Vec3::Zero();
 };

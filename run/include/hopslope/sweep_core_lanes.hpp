@@ -6,8 +6,8 @@
 // not measure per lane (tests/sweep_core_lanes_test.cpp checks the equality). The samples
 // at which nothing happens (no hop-cycle event, no stance window opening, no failed
 // check; nearly all of them) are computed for all lanes at once on SIMD lanes, by two
-// passes that repeat those objects' arithmetic operation for operation; the others go to
-// the objects themselves (sweep_core_lanes.cpp).
+// passes that call the objects' own per-sample templates (hopslope/detail/*_lane.hpp) on
+// vectors; the others go to the objects themselves (sweep_core_lanes.cpp).
 #include <atomic>
 #include <string>
 #include <vector>
