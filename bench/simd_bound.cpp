@@ -2,7 +2,7 @@
 // per-sample pipeline on SIMD lanes beside the kernel? This is the question behind the
 // sweep target of 1e8 hopper-steps/s on 2 cores (bench/README.md, "The SIMD bound").
 //
-// The sweep's lanes (tools/src/sweep_core_lanes.cpp) now do that for real, with glibc's
+// The sweep's lanes (run/src/sweep_core_lanes.cpp) now do that for real, with glibc's
 // atan2 per lane; this sketch came first and stays as the bound to compare them with. Here
 // the real kernel (core/src/core_kernel.hpp, two interleaved vectors of 4 lanes with AVX2
 // or of 8 with AVX-512F, state in registers) runs beside a sketch of the per-sample work
