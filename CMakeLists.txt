@@ -45,6 +45,9 @@ add_subdirectory(tools)
 # folder build/<preset>/tools/hopslope searches by name, and are not installed.
 add_library(hopslope::core ALIAS hopslope_core)
 add_library(hopslope::engine_iface ALIAS hopslope_engine_iface)
+add_library(hopslope::engines ALIAS hopslope_engine_api)
+add_library(hopslope::run ALIAS hopslope_run)
+add_library(hopslope::scenarios ALIAS hopslope_scenarios)
 include(cmake/HopslopeEnginePlugin.cmake)
 set(HOPSLOPE_PLUGIN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/hopslope/plugins)
 set(HOPSLOPE_PLUGIN_NO_INSTALL ON)
@@ -60,7 +63,9 @@ if(HOPSLOPE_BUILD_BENCH)
 endif()
 
 # ---- cmake --install: the binary and its plot scripts (tools/), the public headers, the
-# libraries a plugin links and the CMake package (find_package(hopslope CONFIG)). ----
+# libraries a plugin links, the run library with the built-in engines (run_scenario()), the
+# sweep specs and cluster scripts (share/hopslope/) and the CMake package
+# (find_package(hopslope CONFIG); the targets are listed in cmake/hopslopeConfig.cmake.in). ----
 # Plugins link the static libraries into a shared object: position-independent code,
 # without semantic interposition so that nothing is lost to it in the binary itself.
 foreach(_lib hopslope_core hopslope_engine_iface)
@@ -69,19 +74,35 @@ foreach(_lib hopslope_core hopslope_engine_iface)
 endforeach()
 set_target_properties(hopslope_core PROPERTIES EXPORT_NAME core)
 set_target_properties(hopslope_engine_iface PROPERTIES EXPORT_NAME engine_iface)
-install(TARGETS hopslope_core hopslope_engine_iface hopslope_warnings EXPORT hopslopeTargets
+set_target_properties(hopslope_engine_api PROPERTIES EXPORT_NAME engines)
+set_target_properties(hopslope_run PROPERTIES EXPORT_NAME run)
+set_target_properties(hopslope_scenarios PROPERTIES EXPORT_NAME scenarios)
+# Every enabled engine adapter and the libraries it adds (engines/CMakeLists.txt).
+get_property(HOPSLOPE_EXPORTED_LIBRARIES GLOBAL PROPERTY HOPSLOPE_EXPORTED_LIBRARIES)
+install(TARGETS hopslope_core hopslope_engine_iface hopslope_warnings hopslope_engine_api hopslope_run
+  hopslope_scenarios ${HOPSLOPE_EXPORTED_LIBRARIES} EXPORT hopslopeTargets
   ARCHIVE DESTINATION lib INCLUDES DESTINATION include)
+# json_input.hpp is not installed: it is the scenario reader's own (nlohmann::json).
 install(DIRECTORY core/include/hopslope engines/include/hopslope conformance/include/hopslope
-  DESTINATION include FILES_MATCHING PATTERN "*.hpp")
+  run/include/hopslope scenarios/include/hopslope
+  DESTINATION include FILES_MATCHING PATTERN "*.hpp" PATTERN "json_input.hpp" EXCLUDE)
+# The sweep specs (hopslope sweep <prefix>/share/hopslope/sweeps/NAME.json) and the Slurm
+# scripts (<prefix>/share/hopslope/cluster/submit_sweep.sh; they find each other by their
+# own folder, and the binary as $HOPSLOPE or on PATH).
+install(DIRECTORY sweeps/ DESTINATION share/hopslope/sweeps FILES_MATCHING PATTERN "*.json")
+install(DIRECTORY tools/cluster/ DESTINATION share/hopslope/cluster USE_SOURCE_PERMISSIONS)
 install(FILES ${PROJECT_BINARY_DIR}/include/hopslope/version.hpp DESTINATION include/hopslope)
 install(EXPORT hopslopeTargets NAMESPACE hopslope:: DESTINATION lib/cmake/hopslope)
 include(CMakePackageConfigHelpers)
 set(CMAKE_INSTALL_BINDIR bin)
+set(HOPSLOPE_INSTALL_SHAREDIR share/hopslope)
 set(HOPSLOPE_PLUGIN_ABI_VERSION 1)
 file(STRINGS engines/include/hopslope/plugin.hpp _abi REGEX "^#define HOPSLOPE_PLUGIN_ABI_VERSION ")
 string(REGEX REPLACE ".* ([0-9]+)u$" "\\1" HOPSLOPE_PLUGIN_ABI_VERSION "${_abi}")
+# What the package config must find for the exported engine adapters' SDKs.
+get_property(HOPSLOPE_PACKAGE_DEPENDENCIES GLOBAL PROPERTY HOPSLOPE_PACKAGE_DEPENDENCIES)
 configure_package_config_file(cmake/hopslopeConfig.cmake.in ${PROJECT_BINARY_DIR}/hopslopeConfig.cmake
-  INSTALL_DESTINATION lib/cmake/hopslope PATH_VARS CMAKE_INSTALL_BINDIR)
+  INSTALL_DESTINATION lib/cmake/hopslope PATH_VARS CMAKE_INSTALL_BINDIR HOPSLOPE_INSTALL_SHAREDIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/hopslopeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/hopslopeConfig.cmake ${PROJECT_BINARY_DIR}/hopslopeConfigVersion.cmake
   cmake/HopslopeEnginePlugin.cmake DESTINATION lib/cmake/hopslope)

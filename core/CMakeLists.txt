@@ -17,3 +17,5 @@ target_include_directories(hopslope_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURREN
   $<INSTALL_INTERFACE:include>)
 find_package(Threads REQUIRED)
 target_link_libraries(hopslope_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE hopslope_warnings)
+# The public headers are C++20 (std::numbers, std::span): so is every dependant.
+target_compile_features(hopslope_core PUBLIC cxx_std_20)

@@ -22,6 +22,7 @@ configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/include/hopslope/version
 target_include_directories(hopslope_engine_iface PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hopslope_engine_iface PUBLIC hopslope_core PRIVATE hopslope_warnings)
+target_compile_features(hopslope_engine_iface PUBLIC cxx_std_20)
 
 # The registry and the plugin loader: links every enabled adapter. (The runner, the
 # metrics and the health checks are the run library's, run/.)
@@ -31,6 +32,24 @@ add_library(hopslope_engine_api
   src/plugin_loader.cpp
 )
 target_link_libraries(hopslope_engine_api PUBLIC hopslope_engine_iface PRIVATE ${CMAKE_DL_LIBS} hopslope_warnings)
+target_compile_features(hopslope_engine_api PUBLIC cxx_std_20)
+
+# The installed package (cmake --install, the top-level CMakeLists) exports the registry and
+# every enabled adapter: static libraries whose SDKs stay PRIVATE (only their libraries are
+# on a consumer's link line, never an SDK header or define). An adapter folder names what
+# else it needs installed and what the package config must find for its SDK:
+#   hopslope_engine_export(<target>...)        another static library of the adapter
+#   hopslope_engine_dependency(<cmake code>)   run by hopslopeConfig.cmake, in order; the
+#     config offers _hopslope_find_pkg_config(<PREFIX> <module>) (the imported target
+#     PkgConfig::<PREFIX>, as pkg_check_modules makes it here) and
+#     _hopslope_require_file(<what> <path>) (a library linked by its full path)
+# Each registered engine's hopslope_engine_<name> is exported as hopslope::engine_<name>.
+function(hopslope_engine_export)
+  set_property(GLOBAL APPEND PROPERTY HOPSLOPE_EXPORTED_LIBRARIES ${ARGN})
+endfunction()
+function(hopslope_engine_dependency code)
+  set_property(GLOBAL APPEND_STRING PROPERTY HOPSLOPE_PACKAGE_DEPENDENCIES "${code}\n")
+endfunction()
 
 set(HOPSLOPE_REGISTERED_ENGINES "")
 set(HOPSLOPE_ENGINE_DESCRIPTIONS "")
@@ -44,6 +63,8 @@ macro(hopslope_engine name default description)
       list(APPEND HOPSLOPE_REGISTERED_ENGINES ${name})
       list(APPEND HOPSLOPE_ENGINE_DESCRIPTIONS "${description}")
       target_link_libraries(hopslope_engine_api PUBLIC hopslope_engine_${name})
+      set_target_properties(hopslope_engine_${name} PROPERTIES EXPORT_NAME engine_${name})
+      hopslope_engine_export(hopslope_engine_${name})
       message(STATUS "hopslope: engine '${name}' enabled")
     else()
       message(WARNING "hopslope: engine '${name}' skipped: its SDK was not found")

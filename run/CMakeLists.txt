@@ -11,6 +11,8 @@ add_library(hopslope_run
   src/batch.cpp
   src/sweep_core_lanes.cpp
 )
-target_include_directories(hopslope_run PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(hopslope_run PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(hopslope_run PUBLIC cxx_std_20)
 find_package(Threads REQUIRED)
 target_link_libraries(hopslope_run PUBLIC hopslope_engine_api Threads::Threads PRIVATE hopslope_warnings)

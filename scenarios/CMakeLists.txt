@@ -14,5 +14,7 @@ add_library(hopslope_scenarios
   src/read_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cpp
 )
-target_include_directories(hopslope_scenarios PUBLIC include)
+target_include_directories(hopslope_scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(hopslope_scenarios PUBLIC cxx_std_20)
 target_link_libraries(hopslope_scenarios PUBLIC hopslope_core PRIVATE nlohmann_json::nlohmann_json hopslope_warnings)

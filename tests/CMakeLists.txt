@@ -131,6 +131,12 @@ set_tests_properties(records_cli PROPERTIES TIMEOUT 300)
 add_test(NAME install_sdk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
   ${CMAKE_CXX_COMPILER} "${CMAKE_BUILD_TYPE}" "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_sdk PROPERTIES TIMEOUT 300)
+# cmake --install, then examples/consumer built out of tree against the installed package
+# (hopslope::run, run_scenario()) and compared with the installed `hopslope run --json`
+# (tests/install_consumer_test.sh).
+add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} "${CMAKE_BUILD_TYPE}" "${CMAKE_CXX_FLAGS}")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
 # The DART plugin (examples/dart-plugin) built out of tree against the installed package and
 # DART, then conformance, compare, bench and sweep with it (tests/dart_plugin_test.sh). It

@@ -30,6 +30,8 @@ add_library(hopslope_engine_bullet STATIC bullet_engine.cpp bullet_tolerances.cp
 # The explicit define keeps the precision independent of how the .pc file spells it.
 target_link_libraries(hopslope_engine_bullet PRIVATE PkgConfig::BULLET hopslope_engine_iface hopslope_warnings)
 target_compile_definitions(hopslope_engine_bullet PRIVATE BT_USE_DOUBLE_PRECISION)
+# The installed package links a consumer with the same libraries, found the same way.
+hopslope_engine_dependency("_hopslope_find_pkg_config(BULLET bullet-float64)")
 
 hopslope_conformance_test(bullet bullet_conformance_test.cpp)
 hopslope_raw_bench(bullet bullet_raw_bench.cpp LIBS PkgConfig::BULLET DEFINES BT_USE_DOUBLE_PRECISION)

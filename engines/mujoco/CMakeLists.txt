@@ -13,5 +13,7 @@ add_library(hopslope_engine_mujoco STATIC mujoco_engine.cpp mujoco_tolerances.cp
 target_include_directories(hopslope_engine_mujoco SYSTEM PRIVATE ${HOPSLOPE_MUJOCO_INCLUDE_DIR})
 target_link_libraries(hopslope_engine_mujoco PRIVATE hopslope_engine_iface hopslope_warnings
   ${HOPSLOPE_MUJOCO_LIBRARY})
+# The installed package links a consumer with this library by its full path.
+hopslope_engine_dependency("_hopslope_require_file(MuJoCo \"${HOPSLOPE_MUJOCO_LIBRARY}\")")
 hopslope_conformance_test(mujoco mujoco_conformance_test.cpp)
 hopslope_raw_bench(mujoco mujoco_raw_bench.cpp LIBS ${HOPSLOPE_MUJOCO_LIBRARY} INCLUDES ${HOPSLOPE_MUJOCO_INCLUDE_DIR})

@@ -30,5 +30,7 @@ message(STATUS "hopslope: ODE ${ODE_VERSION} (dDOUBLE)")
 
 add_library(hopslope_engine_ode STATIC ode_engine.cpp ode_tolerances.cpp)
 target_link_libraries(hopslope_engine_ode PRIVATE hopslope_engine_iface hopslope_warnings PkgConfig::ODE)
+# The installed package links a consumer with the same library, found the same way.
+hopslope_engine_dependency("_hopslope_find_pkg_config(ODE ode)")
 hopslope_conformance_test(ode ode_conformance_test.cpp)
 hopslope_raw_bench(ode ode_raw_bench.cpp LIBS PkgConfig::ODE)
