@@ -6,7 +6,8 @@
 # cxx_std_20; no engine SDK header on its include path). It runs the paper's compensator on
 # slope30 on core and on ODE, and its status, drifts and hop count must equal, at full
 # precision (%.17g of both), what the installed `hopslope run --json` prints for the same
-# inputs. Also: the sweep specs and the cluster scripts are installed under share/hopslope.
+# inputs, and so must the installed compare's. A sweep spec installed under share/hopslope/sweeps
+# runs from there through the installed cluster/sweep.sbatch (the same bytes as in the tree).
 # Usage: install_consumer_test.sh BUILD_DIR SOURCE_DIR CXX_COMPILER BUILD_TYPE "CXX_FLAGS"
 set -u
 . "$(dirname "$0")/sdk_harness.sh"  # $build $src $cxx $type $flags, $prefix installed
@@ -60,6 +61,37 @@ PY
     diff "$tmp/cli_$engine.txt" "$tmp/lib_$engine.txt"
   echo "install_consumer: $engine: $(tr '\n' ' ' < "$tmp/lib_$engine.txt")"
 done
+
+# The installed binary's compare: its ODE run with the compensator (both) is the consumer's.
+"$hopslope" compare --engines ode --tilts 0 --set duration_s=1 --json --jobs 2 > "$tmp/cmp.json" 2> "$tmp/cmp.err"
+check "installed hopslope compare --json exits 0" test $? -eq 0 || cat "$tmp/cmp.err"
+"$py" - "$tmp/cmp.json" > "$tmp/cmp_ode.txt" <<'PY'
+import json, sys
+j = [r for r in json.load(open(sys.argv[1])) if r["engine"] == "ode" and r["label"] == "both"]
+for r in j:
+    print("engine %s\nstatus %s" % (r["engine"], r["status"]))
+    print("drift_m %.17g\ncom_drift_m %.17g" % (r["drift_m"], r["com_drift_m"]))
+    print("hops %d" % r["hops"])
+PY
+check "compare's ODE run with both = the consumer's (status, drifts at %.17g, hops)" diff "$tmp/cmp_ode.txt" "$tmp/lib_ode.txt"
+
+# A sweep spec from the installed share/hopslope/sweeps, run as a Slurm array task would run
+# it (the installed cluster/sweep.sbatch, task 1 of 700, $HOPSLOPE = the installed binary,
+# one core): two core cases of mc_pos_noise (1400 in the plan), the same bytes as the build
+# tree's binary on the source tree's spec.
+spec=mc_pos_noise.json
+(unset SLURM_CPUS_PER_TASK; SLURM_ARRAY_TASK_ID=1 HOPSLOPE="$hopslope" \
+  "$prefix/share/hopslope/cluster/sweep.sbatch" run "$prefix/share/hopslope/sweeps/$spec" "$tmp/sweep_inst" 700) \
+  > "$tmp/sweep_inst.log" 2>&1
+check "installed sweep.sbatch run (task 1/700) exits 0" test $? -eq 0 || cat "$tmp/sweep_inst.log"
+"$build/tools/hopslope" sweep "$src/sweeps/$spec" --shard 1/700 --jobs 1 --no-plots --out "$tmp/sweep_tree/shard-1" \
+  > "$tmp/sweep_tree.log" 2>&1
+check "the build tree's sweep of the same shard exits 0" test $? -eq 0 || cat "$tmp/sweep_tree.log"
+check "the installed sweep wrote its 2 records" test "$(wc -l < "$tmp/sweep_inst/shard-1/records-1-of-700.jsonl")" -eq 2
+for f in sweep.json records-1-of-700.jsonl; do
+  check "installed sweep: $f = the build tree's" cmp "$tmp/sweep_inst/shard-1/$f" "$tmp/sweep_tree/shard-1/$f"
+done
+
 # A bad engine reaches the consumer as the library's one-line ParamError.
 "$consumer" slope30 no_such_engine > /dev/null 2> "$tmp/bad.err"
 check "consumer: an unknown engine is the library's error (exit 2)" test $? -eq 2
