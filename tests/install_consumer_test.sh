@@ -4,7 +4,7 @@
 # against that prefix only (find_package(hopslope CONFIG), hopslope::run and
 # hopslope::scenarios, no C++ standard set by the consumer: the exported targets carry
 # cxx_std_20; no engine SDK header on its include path). It runs the paper's compensator on
-# slope30 on core and on ODE, and its status, drifts and hop count must equal, at full
+# slope30 on core and on a rigid engine (ODE where it is built), and its status, drifts and hop count must equal, at full
 # precision (%.17g of both), what the installed `hopslope run --json` prints for the same
 # inputs, and so must the installed compare's. A sweep spec installed under share/hopslope/sweeps
 # runs from there through the installed cluster/sweep.sbatch (the same bytes as in the tree).
@@ -14,7 +14,7 @@ set -u
 for f in include/hopslope/runner.hpp include/hopslope/batch.hpp include/hopslope/metrics.hpp \
          include/hopslope/health.hpp include/hopslope/sensing.hpp include/hopslope/scenario_io.hpp \
          lib/libhopslope_run.a lib/libhopslope_engine_api.a lib/libhopslope_scenarios.a \
-         lib/libhopslope_engine_ode.a lib/cmake/hopslope/hopslopeTargets.cmake \
+         lib/libhopslope_engine_core.a lib/cmake/hopslope/hopslopeTargets.cmake \
          share/hopslope/cluster/submit_sweep.sh share/hopslope/cluster/sweep.sbatch; do
   check "installed $f" test -e "$prefix/$f"
 done
@@ -41,7 +41,15 @@ check "no include path but the prefix's and Eigen's (got: $(echo $incs))" test -
 
 consumer="$tmp/consumer-build/hopslope_consumer"
 hopslope="$prefix/bin/hopslope"
-for engine in core ode; do
+# The rigid engine: ODE, else Bullet, else MuJoCo, whichever this build has.
+built=$("$hopslope" engines | awk '{print $1}')
+rigid=""
+for e in ode bullet mujoco; do
+  if printf '%s\n' "$built" | grep -qx "$e"; then rigid=$e; break; fi
+done
+check "a rigid engine is built (got '$rigid')" test -n "$rigid"
+check "installed lib/libhopslope_engine_$rigid.a" test -e "$prefix/lib/libhopslope_engine_$rigid.a"
+for engine in core $rigid; do
   sets=(control=both duration_s=1)
   "$consumer" slope30 "$engine" "${sets[@]}" > "$tmp/lib_$engine.txt" 2> "$tmp/lib_$engine.err"
   check "consumer: run_scenario(slope30, $engine) exits 0" test $? -eq 0 || cat "$tmp/lib_$engine.err"
@@ -62,18 +70,18 @@ PY
   echo "install_consumer: $engine: $(tr '\n' ' ' < "$tmp/lib_$engine.txt")"
 done
 
-# The installed binary's compare: its ODE run with the compensator (both) is the consumer's.
-"$hopslope" compare --engines ode --tilts 0 --set duration_s=1 --json --jobs 2 > "$tmp/cmp.json" 2> "$tmp/cmp.err"
+# The installed binary's compare: its rigid run with the compensator (both) is the consumer's.
+"$hopslope" compare --engines "$rigid" --tilts 0 --set duration_s=1 --json --jobs 2 > "$tmp/cmp.json" 2> "$tmp/cmp.err"
 check "installed hopslope compare --json exits 0" test $? -eq 0 || cat "$tmp/cmp.err"
-"$py" - "$tmp/cmp.json" > "$tmp/cmp_ode.txt" <<'PY'
+"$py" - "$tmp/cmp.json" "$rigid" > "$tmp/cmp_rigid.txt" <<'PY'
 import json, sys
-j = [r for r in json.load(open(sys.argv[1])) if r["engine"] == "ode" and r["label"] == "both"]
+j = [r for r in json.load(open(sys.argv[1])) if r["engine"] == sys.argv[2] and r["label"] == "both"]
 for r in j:
     print("engine %s\nstatus %s" % (r["engine"], r["status"]))
     print("drift_m %.17g\ncom_drift_m %.17g" % (r["drift_m"], r["com_drift_m"]))
     print("hops %d" % r["hops"])
 PY
-check "compare's ODE run with both = the consumer's (status, drifts at %.17g, hops)" diff "$tmp/cmp_ode.txt" "$tmp/lib_ode.txt"
+check "compare's $rigid run with both = the consumer's (status, drifts at %.17g, hops)" diff "$tmp/cmp_rigid.txt" "$tmp/lib_$rigid.txt"
 
 # A sweep spec from the installed share/hopslope/sweeps, run as a Slurm array task would run
 # it (the installed cluster/sweep.sbatch, task 1 of 700, $HOPSLOPE = the installed binary,
