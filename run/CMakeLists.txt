@@ -10,6 +10,7 @@ add_library(hopslope_run
   src/sensing.cpp
   src/batch.cpp
   src/sweep_core_lanes.cpp
+  src/controllers/raibert.cpp
 )
 target_include_directories(hopslope_run PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 find_package(Threads REQUIRED)

@@ -19,6 +19,13 @@ target_link_libraries(core_tests PRIVATE hopslope_run hopslope_scenarios GTest::
   hopslope_warnings)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
+# The Raibert-style baseline controller: its law against analytic values, its settings,
+# no allocation in command(), and a short hop on the core's slope30.
+add_executable(raibert_tests raibert_test.cpp alloc_counter.cpp)
+target_link_libraries(raibert_tests PRIVATE hopslope_run hopslope_scenarios GTest::gtest GTest::gtest_main
+  hopslope_warnings)
+gtest_discover_tests(raibert_tests DISCOVERY_TIMEOUT 60)
+
 # The command-line tool: bad input, output files, JSON.
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(cli_tests PROPERTIES TIMEOUT 300)
