@@ -108,29 +108,56 @@ TEST(Raibert, StanceTimeIsTheBodyOnThePinnedSpring) {
   }
 }
 
+TEST(Raibert, StanceMapTimesTheStanceAndHasRaibertsRigidLegLimit) {
+  for (const double v : {0.5, 3.43}) {
+    const StanceMap m = raibert_stance_map(v, kMb, kK, kD0, kG);
+    EXPECT_NEAR(m.stance_s, raibert_stance_time_s(v, kMb, kK, kG), 1e-7) << v;
+    // The stance is time-reversible about mid-stance: the map's diagonal is equal and its
+    // determinant 1 (a Hamiltonian flow).
+    EXPECT_NEAR(m.xx, m.uu, 1e-6 * m.uu) << v;
+    EXPECT_NEAR(m.xx * m.uu - m.xu * m.ux, 1.0, 1e-6) << v;
+    // A foot behind the body (x0 > 0) pushes it forward; a motion grows on the tilting leg.
+    EXPECT_GT(m.ux, 0.0);
+    EXPECT_GT(m.uu, 1.0);
+  }
+  // A stiff leg is Raibert's rigid one: without a foot mass the neutral point's coefficient
+  // is T_s/2 and the deadbeat gain d0/(2V), the impulse 2V·m_b turned through x0/d0.
+  const double v = 3.43;
+  const StanceMap stiff = raibert_stance_map(v, kMb, 1e7, kD0, kG);
+  const PlacementCoefficients pc = raibert_placement(stiff, kMb, 0.0);
+  EXPECT_NEAR(pc.neutral_s, stiff.stance_s / 2.0, 0.02 * stiff.stance_s / 2.0);
+  EXPECT_NEAR(pc.deadbeat_s, kD0 / (2.0 * v), 0.02 * kD0 / (2.0 * v));
+  // The paper's soft leg (compressed to about half its length): the leg's lever shortens
+  // as it loads and the motion grows on the tilted leg, so a foot offset acts several times
+  // more strongly than on a rigid leg, and the neutral point lies nearer the body.
+  const PlacementCoefficients soft = raibert_placement(raibert_stance_map(v, kMb, kK, kD0, kG), kMb, 0.005);
+  EXPECT_LT(soft.deadbeat_s, 0.5 * kD0 / (2.0 * v));
+  EXPECT_GT(soft.neutral_s, 0.0);
+  EXPECT_LT(soft.neutral_s, soft.stance_s / 2.0);
+}
+
 TEST(Raibert, NeutralPointIsVerticalAtRestAndMirrorsTheVelocity) {
-  const double ts = raibert_stance_time_s(3.43, kMb, kK, kG);
-  EXPECT_EQ(raibert_neutral_angle_rad(0.0, ts, kD0), 0.0);
+  const double ns = raibert_placement(raibert_stance_map(3.43, kMb, kK, kD0, kG), kMb, 0.005).neutral_s;
+  EXPECT_EQ(raibert_neutral_angle_rad(0.0, ns, kD0), 0.0);
   // Moving uphill (+), the foot lands ahead uphill: the body downhill of it, alpha < 0.
-  const double a = raibert_neutral_angle_rad(0.2, ts, kD0);
+  const double a = raibert_neutral_angle_rad(0.2, ns, kD0);
   EXPECT_LT(a, 0.0);
-  EXPECT_NEAR(std::sin(-a) * kD0, 0.2 * ts / 2.0, 1e-15);  // the foot v·T_s/2 ahead
-  EXPECT_EQ(raibert_neutral_angle_rad(-0.2, ts, kD0), -a);
+  EXPECT_NEAR(std::sin(-a) * kD0, 0.2 * ns, 1e-15);  // the foot neutral_s·v ahead
+  EXPECT_EQ(raibert_neutral_angle_rad(-0.2, ns, kD0), -a);
 }
 
 TEST(Raibert, PlacementCorrectsTowardTheTargetVelocity) {
-  const double ts = raibert_stance_time_s(3.43, kMb, kK, kG);
-  const double kv = raibert_deadbeat_gain_s(3.43, kD0);
-  EXPECT_NEAR(kv, kD0 / (2.0 * 3.43), 1e-15);
+  const PlacementCoefficients pc = raibert_placement(raibert_stance_map(3.43, kMb, kK, kD0, kG), kMb, 0.005);
+  const double ns = pc.neutral_s, kv = pc.deadbeat_s;
   const AngleBand wide{-1.0, 1.0};
   // At the target velocity the placement is the neutral point.
-  EXPECT_NEAR(raibert_touchdown_angle_rad(0.2, 0.2, ts, kv, kD0, wide), raibert_neutral_angle_rad(0.2, ts, kD0), 1e-15);
+  EXPECT_NEAR(raibert_touchdown_angle_rad(0.2, 0.2, ns, kv, kD0, wide), raibert_neutral_angle_rad(0.2, ns, kD0), 1e-15);
   // Faster than the target: the foot further ahead (alpha below neutral), which brakes.
-  EXPECT_LT(raibert_touchdown_angle_rad(0.2, 0.0, ts, kv, kD0, wide), raibert_neutral_angle_rad(0.2, ts, kD0));
-  EXPECT_GT(raibert_touchdown_angle_rad(-0.2, 0.0, ts, kv, kD0, wide), raibert_neutral_angle_rad(-0.2, ts, kD0));
+  EXPECT_LT(raibert_touchdown_angle_rad(0.2, 0.0, ns, kv, kD0, wide), raibert_neutral_angle_rad(0.2, ns, kD0));
+  EXPECT_GT(raibert_touchdown_angle_rad(-0.2, 0.0, ns, kv, kD0, wide), raibert_neutral_angle_rad(-0.2, ns, kD0));
   // Symmetric in the velocity on level ground; at rest with a target of 0, vertical.
-  EXPECT_EQ(raibert_touchdown_angle_rad(-0.1, 0.0, ts, kv, kD0, wide), -raibert_touchdown_angle_rad(0.1, 0.0, ts, kv, kD0, wide));
-  EXPECT_EQ(raibert_touchdown_angle_rad(0.0, 0.0, ts, kv, kD0, wide), 0.0);
+  EXPECT_EQ(raibert_touchdown_angle_rad(-0.1, 0.0, ns, kv, kD0, wide), -raibert_touchdown_angle_rad(0.1, 0.0, ns, kv, kD0, wide));
+  EXPECT_EQ(raibert_touchdown_angle_rad(0.0, 0.0, ns, kv, kD0, wide), 0.0);
 }
 
 TEST(Raibert, FrictionBandIsCentredOnTheSlopeNormal) {
@@ -147,7 +174,7 @@ TEST(Raibert, FrictionBandIsCentredOnTheSlopeNormal) {
   EXPECT_EQ(b.lo_rad, -deg_to_rad(20.0));
   // Moving downhill fast asks for the foot downhill (alpha > 0): outside the cone, clipped.
   bool clipped = false;
-  const double ts = raibert_stance_time_s(3.43, kMb, kK, kG);
+  const double ts = 0.01;  // a neutral coefficient, s
   EXPECT_EQ(raibert_touchdown_angle_rad(-0.3, 0.0, ts, 0.0146, kD0, b, &clipped), b.hi_rad);
   EXPECT_TRUE(clipped);
   raibert_touchdown_angle_rad(0.0, 0.0, ts, 0.0146, kD0, b, &clipped);

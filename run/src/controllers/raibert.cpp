@@ -27,7 +27,7 @@ constexpr std::array<OptionSpec, 9> kOptions{{
      "natural frequency of the flight leg-angle servo", true},
     {"servo_damping", 1.0, 0.0, 10.0, OptionType::number, "", "damping ratio of the flight leg-angle servo", true},
     {"velocity_gain", 1.0, 0.0, 2.0, OptionType::number, "",
-     "foot-placement gain as a fraction of the deadbeat gain d0/(2V); 0: neutral point only"},
+     "foot-placement gain as a fraction of the deadbeat gain of the stance map; 0: neutral point only"},
     {"target_velocity_m_s", 0.0, -10.0, 10.0, OptionType::number, "m/s",
      "desired horizontal velocity along the fall line (+ uphill)"},
     {"max_lean_deg", 20.0, 0.0, 80.0, OptionType::number, "deg",
@@ -89,7 +89,6 @@ class RaibertController final : public Controller {
     mu_kg_ = reduced_mass_kg(hopper_);
     mass_kg_ = hopper_.body_mass_kg + hopper_.foot_mass_kg;
     tan_phi_ = std::tan(slope_.phi_rad);
-    stance_time_s_ = raibert_stance_time_s(0.0, hopper_.body_mass_kg, hopper_.spring_k_N_per_m, gravity_m_s2_);
   }
 
   double rate_hz() const override { return rate_hz_; }
@@ -102,13 +101,9 @@ class RaibertController final : public Controller {
     if (event == HopEvent::touchdown) {
       max_compression_m_ = 0.0;
     } else if (event == HopEvent::liftoff) {
-      ++flights_;
-      apex_now_m_ = -kInf;
+      begin_flight(obs);
     }
-    if (first && !cycle_.in_contact()) {
-      ++flights_;
-      apex_now_m_ = -kInf;
-    }
+    if (first && !cycle_.in_contact()) begin_flight(obs);
     Vec3 force = Vec3::Zero();
     if (!cycle_.in_contact()) {
       // The body's height above the slope, for the hop height servo.
@@ -128,7 +123,10 @@ class RaibertController final : public Controller {
         {"touchdown_target_deg", rad_to_deg(target_rad_), false, "deg"},
         {"neutral_angle_deg", rad_to_deg(neutral_rad_), false, "deg"},
         {"placement_velocity_m_s", placement_v_m_s_, false, "m/s"},
-        {"predicted_stance_s", stance_time_s_, false, "s"},
+        {"predicted_touchdown_speed_m_s", touchdown_speed_m_s_, false, "m/s"},
+        {"predicted_stance_s", coeff_.stance_s, false, "s"},
+        {"neutral_coefficient_s", coeff_.neutral_s, false, "s"},
+        {"deadbeat_gain_s", coeff_.deadbeat_s, false, "s"},
         {"band_clipped_ticks", static_cast<double>(clipped_ticks_), true, "1"},
         {"force_limited_ticks", static_cast<double>(force_limited_ticks_), true, "1"},
         {"thrust_ticks", static_cast<double>(thrust_ticks_), true, "1"},
@@ -148,29 +146,42 @@ class RaibertController final : public Controller {
     return {force};
   }
 
-  // Flight: plan the touchdown angle from the centre of mass's velocity (constant in flight:
-  // the actuator pair is internal) and servo the leg to it.
-  Vec3 flight_force(const Observation& obs) {
+  // A flight begins (the start in flight, or a liftoff): predict the touchdown speed from
+  // the ballistic arc of the centre of mass to the slope (the slope decides how far the
+  // hopper falls), and from it the next stance's map and the placement's coefficients.
+  void begin_flight(const Observation& obs) {
+    ++flights_;
+    apex_now_m_ = -kInf;
     const HopperState& s = obs.state;
     const Vec3 v = com_vel(hopper_, s);
-    // The ballistic time to the slope of the foot (at the centre of mass's velocity) and the
-    // downward speed it lands with: the slope decides how far the hopper falls.
     const double c0 = slope_.height(s.foot_pos_m) - hopper_.foot_radius_m;
     const double vn = slope_.normal.dot(v);
     const double gn = gravity_m_s2_ * z_of(slope_.normal);
     const double disc = vn * vn + 2.0 * gn * c0;
     const double t_flight = disc > 0.0 ? std::max(0.0, (vn + std::sqrt(disc)) / gn) : 0.0;
-    const double v_down = std::max(gravity_m_s2_ * t_flight - z_of(v), kMinTouchdownSpeed_m_s);
-    stance_time_s_ = raibert_stance_time_s(v_down, hopper_.body_mass_kg, hopper_.spring_k_N_per_m, gravity_m_s2_);
-    const double gain = gain_fraction_ * raibert_deadbeat_gain_s(v_down, hopper_.rest_length_m);
+    touchdown_speed_m_s_ = std::max(gravity_m_s2_ * t_flight - z_of(v), kMinTouchdownSpeed_m_s);
+    const StanceMap map = raibert_stance_map(touchdown_speed_m_s_, hopper_.body_mass_kg, hopper_.spring_k_N_per_m,
+                                             hopper_.rest_length_m, gravity_m_s2_);
+    map_ = map;
+    coeff_ = raibert_placement(map, hopper_.body_mass_kg, hopper_.foot_mass_kg);
+  }
 
+  // Flight: the touchdown angle from the centre of mass's horizontal velocity (constant in
+  // flight: the actuator pair is internal), and the leg servoed to it.
+  Vec3 flight_force(const Observation& obs) {
+    const HopperState& s = obs.state;
+    const Vec3 v = com_vel(hopper_, s);
+    const double gain = gain_fraction_ * coeff_.deadbeat_s;
     const Vec3 d = s.body_pos_m - s.foot_pos_m;
     const Vec3 dd = s.body_vel_m_s - s.foot_vel_m_s;
     placement_v_m_s_ = slope_.along_h(v);
-    neutral_rad_ = raibert_neutral_angle_rad(placement_v_m_s_, stance_time_s_, hopper_.rest_length_m);
+    neutral_rad_ = raibert_neutral_angle_rad(placement_v_m_s_, coeff_.neutral_s, hopper_.rest_length_m);
+    // The placement law, then the friction band over the whole predicted stance.
     bool clipped = false;
-    target_rad_ = raibert_touchdown_angle_rad(placement_v_m_s_, v_desired_, stance_time_s_, gain,
-                                              hopper_.rest_length_m, band_along_, &clipped);
+    target_rad_ = raibert_stance_feasible_rad(
+        raibert_touchdown_angle_rad(placement_v_m_s_, v_desired_, coeff_.neutral_s, gain, hopper_.rest_length_m,
+                                    AngleBand{-kInf, kInf}),
+        placement_v_m_s_, map_, hopper_.rest_length_m, band_along_, &clipped);
     const Section along{Vec2{slope_.along_h(d), z_of(d)}, Vec2{slope_.along_h(dd), z_of(dd)}};
     const Vec2 f_along = servo_force(along, target_rad_, mu_kg_, wn_, zeta_);
     if (!three_d_) {
@@ -178,8 +189,10 @@ class RaibertController final : public Controller {
       return Vec3{x_of(f_along), 0.0, z_of(f_along)};
     }
     bool clipped_across = false;
-    const double target_across = raibert_touchdown_angle_rad(slope_.across_h(v), 0.0, stance_time_s_, gain,
-                                                             hopper_.rest_length_m, band_across_, &clipped_across);
+    const double v_across = slope_.across_h(v);
+    const double target_across = raibert_stance_feasible_rad(
+        raibert_touchdown_angle_rad(v_across, 0.0, coeff_.neutral_s, gain, hopper_.rest_length_m, AngleBand{-kInf, kInf}),
+        v_across, map_, hopper_.rest_length_m, band_across_, &clipped_across);
     if (clipped || clipped_across) ++clipped_ticks_;
     const Section across{Vec2{slope_.across_h(d), z_of(d)}, Vec2{slope_.across_h(dd), z_of(dd)}};
     const Vec2 f_across = servo_force(across, target_across, mu_kg_, wn_, zeta_);
@@ -206,7 +219,7 @@ class RaibertController final : public Controller {
     return (energy_J / max_compression_m_ / len) * d;
   }
 
-  static constexpr double kMinTouchdownSpeed_m_s = 0.1;  // keeps d0/(2V) finite for a grazing flight
+  static constexpr double kMinTouchdownSpeed_m_s = 0.1;  // a floor for a grazing flight's prediction
 
   ModelPtr model_;
   EngineOptions options_;
@@ -220,7 +233,9 @@ class RaibertController final : public Controller {
 
   HopCycle cycle_;
   bool started_ = false;
-  double stance_time_s_ = 0.0;
+  double touchdown_speed_m_s_ = 0.0;
+  StanceMap map_;
+  PlacementCoefficients coeff_;
   double max_compression_m_ = 0.0;
   double apex_now_m_ = -kInf;
   double last_apex_m_ = -kInf;
@@ -244,12 +259,51 @@ double raibert_stance_time_s(double touchdown_speed_m_s, double body_mass_kg, do
   return 2.0 / w * (std::numbers::pi - std::atan2(touchdown_speed_m_s * w, gravity_m_s2));
 }
 
-double raibert_deadbeat_gain_s(double touchdown_speed_m_s, double rest_length_m) {
-  return rest_length_m / (2.0 * touchdown_speed_m_s);
+StanceMap raibert_stance_map(double touchdown_speed_m_s, double body_mass_kg, double spring_k_N_per_m,
+                             double rest_length_m, double gravity_m_s2, int steps) {
+  // y = (r, r', x1, x1', x2, x2'): the vertical bounce and the two columns of the map.
+  using Y = std::array<double, 6>;
+  const double k_m = spring_k_N_per_m / body_mass_kg;
+  const double r_min = 0.05 * rest_length_m;  // keeps a stance that would crush the leg finite
+  const auto f = [&](const Y& y) {
+    const double r = std::max(y[0], r_min);
+    const double a = k_m * (rest_length_m - r) / r;
+    return Y{y[1], k_m * (rest_length_m - y[0]) - gravity_m_s2, y[3], a * y[2], y[5], a * y[4]};
+  };
+  const double t_est = raibert_stance_time_s(touchdown_speed_m_s, body_mass_kg, spring_k_N_per_m, gravity_m_s2);
+  const double h = t_est / steps;
+  Y y{rest_length_m, -touchdown_speed_m_s, 1.0, 0.0, 0.0, 1.0};
+  double t = 0.0;
+  for (int n = 0; n < 4 * steps; ++n) {
+    Y k1 = f(y), k2, k3, k4, mid;
+    for (int i = 0; i < 6; ++i) mid[i] = y[i] + 0.5 * h * k1[i];
+    k2 = f(mid);
+    for (int i = 0; i < 6; ++i) mid[i] = y[i] + 0.5 * h * k2[i];
+    k3 = f(mid);
+    for (int i = 0; i < 6; ++i) mid[i] = y[i] + h * k3[i];
+    k4 = f(mid);
+    Y next;
+    for (int i = 0; i < 6; ++i) next[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    if (t > 0.5 * t_est && next[0] >= rest_length_m) {
+      // Liftoff inside this step: interpolate every component linearly to r = d0.
+      const double s = (rest_length_m - y[0]) / (next[0] - y[0]);
+      for (int i = 0; i < 6; ++i) y[i] += s * (next[i] - y[i]);
+      t += s * h;
+      return {t, y[2], y[4], y[3], y[5]};
+    }
+    y = next;
+    t += h;
+  }
+  return {t, y[2], y[4], y[3], y[5]};
 }
 
-double raibert_neutral_angle_rad(double v_m_s, double stance_time_s, double rest_length_m) {
-  return -std::asin(std::clamp(v_m_s * stance_time_s / (2.0 * rest_length_m), -1.0, 1.0));
+PlacementCoefficients raibert_placement(const StanceMap& map, double body_mass_kg, double foot_mass_kg) {
+  const double ratio = (body_mass_kg + foot_mass_kg) / body_mass_kg;  // M/m_b
+  return {map.stance_s, (map.uu - ratio) / map.ux, ratio / map.ux};
+}
+
+double raibert_neutral_angle_rad(double v_m_s, double neutral_s, double rest_length_m) {
+  return -std::asin(std::clamp(v_m_s * neutral_s / rest_length_m, -1.0, 1.0));
 }
 
 AngleBand raibert_friction_band(double phi_rad, double friction_c, double max_lean_rad) {
@@ -259,13 +313,25 @@ AngleBand raibert_friction_band(double phi_rad, double friction_c, double max_le
   return b;
 }
 
-double raibert_touchdown_angle_rad(double v_m_s, double v_desired_m_s, double stance_time_s, double gain_s,
+double raibert_touchdown_angle_rad(double v_m_s, double v_desired_m_s, double neutral_s, double gain_s,
                                    double rest_length_m, AngleBand band, bool* clipped) {
-  const double x_f = v_m_s * stance_time_s / 2.0 + gain_s * (v_m_s - v_desired_m_s);
+  const double x_f = v_m_s * neutral_s + gain_s * (v_m_s - v_desired_m_s);
   const double a = -std::asin(std::clamp(x_f / rest_length_m, -1.0, 1.0));
   const double t = std::clamp(a, band.lo_rad, band.hi_rad);
   if (clipped != nullptr) *clipped = t != a;
   return t;
+}
+
+double raibert_stance_feasible_rad(double alpha_td, double v_m_s, const StanceMap& map, double rest_length_m,
+                                   AngleBand band, bool* clipped) {
+  const double lo_x = rest_length_m * std::sin(band.lo_rad), hi_x = rest_length_m * std::sin(band.hi_rad);
+  double x0 = rest_length_m * std::sin(std::clamp(alpha_td, band.lo_rad, band.hi_rad));
+  const double x_lo = map.xx * x0 + map.xu * v_m_s;
+  if (x_lo > hi_x) x0 = (hi_x - map.xu * v_m_s) / map.xx;
+  if (x_lo < lo_x) x0 = (lo_x - map.xu * v_m_s) / map.xx;
+  const double a = std::asin(std::clamp(x0, lo_x, hi_x) / rest_length_m);
+  if (clipped != nullptr) *clipped = a != alpha_td;
+  return a;
 }
 
 const ControllerInfo& raibert_controller_info() {
