@@ -283,5 +283,82 @@ TEST(Raibert, HopsOnSlope30WithoutFalling) {
   }
 }
 
+// The deadbeat gain of the stance map: on level ground, asked for 0.1 m/s from rest, the
+// first hop leaves at 0.1 m/s. The linearisation's error is of second order in the lean
+// (1.4 deg here), so 1 % is its bound, not a fit.
+TEST(Raibert, DeadbeatPlacementReachesTheTargetVelocityInOneHop) {
+  for (const char* v : {"0.1", "-0.1"}) {
+    Scenario sc = load_scenario("slope30");
+    set_param(sc, "slope_deg", "0");
+    set_param(sc, "duration_s", "0.7");  // the first stance ends at 0.39 s
+    set_param(sc, "raibert.target_velocity_m_s", v);
+    const ModelPtr model = make_model(sc);
+    auto ctrl = raibert_controller_info().create(model);
+    const LoopResult r = run_controller(*ctrl, model, "core", model->samples());
+    ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
+    ASSERT_EQ(telemetry(*ctrl, "flights"), 2.0);
+    EXPECT_NEAR(telemetry(*ctrl, "placement_velocity_m_s"), std::stod(v), 1e-3) << v;
+  }
+}
+
+// On slope30 the friction band stops a request the cone cannot carry: asked to hop uphill
+// at 0.1 m/s the placement is clipped (the stance would end with the body uphill of the
+// foot, outside the cone) and the hopper goes on hopping, slower than asked, without a fall.
+TEST(Raibert, OnSlope30AnUphillRequestIsLimitedByTheFrictionBand) {
+  Scenario sc = load_scenario("slope30");
+  set_param(sc, "duration_s", "2");
+  set_param(sc, "raibert.target_velocity_m_s", "0.1");
+  const ModelPtr model = make_model(sc);
+  auto ctrl = raibert_controller_info().create(model);
+  const LoopResult r = run_controller(*ctrl, model, "core", model->samples());
+  EXPECT_EQ(r.status, RunStatus::ok) << r.reason;
+  EXPECT_FALSE(r.metrics.fell) << r.metrics.fall_reason;
+  EXPECT_GT(telemetry(*ctrl, "band_clipped_ticks"), 0.0);
+  const double v = telemetry(*ctrl, "placement_velocity_m_s");
+  EXPECT_GT(v, 0.0);
+  EXPECT_LT(v, 0.08);
+  // With the request off, the same robot on the same slope is never clipped.
+  Scenario still = load_scenario("slope30");
+  set_param(still, "duration_s", "2");
+  const ModelPtr m2 = make_model(still);
+  auto c2 = raibert_controller_info().create(m2);
+  run_controller(*c2, m2, "core", m2->samples());
+  EXPECT_EQ(telemetry(*c2, "band_clipped_ticks"), 0.0);
+}
+
+// In space (the lean at 45 deg to the fall line; the lean across it), the law in its two
+// sections: the core's hopper hops for 2 s without falling and stays within a millimetre.
+TEST(Raibert, HopsInSpaceWithoutFalling) {
+  for (const char* name : {"slope30_3d", "cross_slope"}) {
+    Scenario sc = load_scenario(name);
+    set_param(sc, "duration_s", "2");
+    const ModelPtr model = make_model(sc);
+    ASSERT_TRUE(model->three_d()) << name;
+    auto ctrl = raibert_controller_info().create(model);
+    const LoopResult r = run_controller(*ctrl, model, "core", model->samples());
+    EXPECT_EQ(r.status, RunStatus::ok) << name << ": " << r.reason;
+    EXPECT_FALSE(r.metrics.fell) << name << ": " << r.metrics.fall_reason;
+    EXPECT_GE(r.metrics.hops, 2) << name;
+    EXPECT_LE(r.metrics.drift_xy_m, 1e-3) << name;
+  }
+}
+
+TEST(Raibert, StanceFeasibleKeepsTheLiftoffInTheBand) {
+  const StanceMap m = raibert_stance_map(3.43, kMb, kK, kD0, kG);
+  const AngleBand b = raibert_friction_band(deg_to_rad(30.0), 0.594, deg_to_rad(20.0));
+  // Moving uphill at 0.1 m/s with the foot 0.3 deg behind: the stance would end at
+  // x_lo = xx·x0 + xu·v, beyond the band's upper end; the touchdown is pulled back so it
+  // ends there.
+  const double v = 0.1;
+  bool clipped = false;
+  const double a = raibert_stance_feasible_rad(deg_to_rad(0.3), v, m, kD0, b, &clipped);
+  EXPECT_TRUE(clipped);
+  EXPECT_NEAR(m.xx * kD0 * std::sin(a) + m.xu * v, kD0 * std::sin(b.hi_rad), 1e-15);
+  // A touchdown whose stance stays inside is left alone.
+  const double ok = raibert_stance_feasible_rad(deg_to_rad(-0.1), 0.0, m, kD0, b, &clipped);
+  EXPECT_FALSE(clipped);
+  EXPECT_EQ(ok, deg_to_rad(-0.1));
+}
+
 }  // namespace
 }  // namespace hopslope
