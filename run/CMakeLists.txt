@@ -5,6 +5,7 @@
 # registry, never an engine SDK; tools/ (the command line, reports, sweeps) builds on it.
 add_library(hopslope_run
   src/runner.cpp
+  src/controller_registry.cpp
   src/health.cpp
   src/metrics.cpp
   src/sensing.cpp

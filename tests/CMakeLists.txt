@@ -12,6 +12,7 @@ add_executable(core_tests
   sensing_test.cpp
   touchdown_friction_test.cpp
   slope_estimator_test.cpp
+  controller_test.cpp
   allocation_test.cpp
   alloc_counter.cpp
 )

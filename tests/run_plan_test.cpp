@@ -85,6 +85,7 @@ TEST(RunPlan, FingerprintSeesEveryParameterAndEngineSetting) {
     if (std::string(p.key) == "control") other = "both";
     else if (std::string(p.key) == "integrator") other = "semi_implicit_euler";
     else if (std::string(p.key) == "impact_model") other = "normal";
+    else if (std::string(p.key) == "controller") other = "raibert";
     else if (std::string(p.key) == "decimation") other = "7";
     else other = format_double(std::stod(v) == 0.0 ? 0.001 : std::stod(v) * 0.5);
     set_param(b, p.key, other);

@@ -265,7 +265,8 @@ void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario 
         ->capture_default_str();
   app->add_option("--set", c.sets,
                   "override a parameter, key=value (repeatable; 'hopslope params' lists every key; "
-                  "engine settings are <engine>.<key>=value)");
+                  "engine settings are <engine>.<key>=value, controller settings <controller>.<key>=value: "
+                  "'hopslope controllers' lists them)");
   app->add_flag("--json", c.json, "print machine-readable JSON on stdout instead of the table");
   add_plugin_option(app, c);
   app->add_option("--out", c.out, "directory for JSON, CSV, Markdown and PNG output (created if missing)");
@@ -403,6 +404,9 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
   CLI::App* run_cmd = app.add_subcommand("run", "simulate one scenario on one engine and print its metrics");
   run_cmd->add_option("--engine", run.engine, "engine to run ('hopslope engines' lists them)")->capture_default_str();
   run_cmd->add_option("--control", run.control, "compensator mode: " + hopslope::control_mode_names() + " (default: the scenario's)");
+  run_cmd->add_option("--controller", run.controller,
+                      "the controller that runs the hopper ('hopslope controllers' lists them; default: the scenario's "
+                      "'controller', paper = the paper's compensator)");
   add_common(run_cmd, run.common, true, false);
   IsolationArgs run_iso, paper_iso, compare_iso;
   add_isolation(run_cmd, run_iso);
@@ -433,13 +437,22 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
   compare_cmd->add_option("--tilts", compare.tilts_deg, "alpha0 values (deg) for the no-control sweep")
       ->delimiter(',')
       ->capture_default_str();
+  compare_cmd->add_option("--controllers", compare.controllers,
+                          "comma-separated controllers ('hopslope controllers'): instead of the engine x mode table, the "
+                          "controller x engine x slope table, one run each (paper in mode both unless --set control=...)")
+      ->delimiter(',');
+  compare_cmd->add_option("--controller", compare.controller, "one controller: --controllers with one name");
+  compare_cmd->add_option("--slopes", compare.slopes_deg,
+                          "with --controllers: the slopes (deg) of the table (default: the scenario's slope_deg)")
+      ->delimiter(',');
   add_common(compare_cmd, compare.common);
   add_isolation(compare_cmd, compare_iso);
   compare_cmd->footer(
       "With --out DIR: runs.json, summary.csv, report.md, traj_<engine>_<mode>.csv, paths.png (x-z paths per engine "
       "and mode, like the paper's Figs. 2-4) and drift.png (drift against time, all engines); for a scenario in space "
       "(slope30_3d, cross_slope, or slope_heading_deg / tilt_azimuth_deg / scene_3d set) also top.png (x-y paths); "
-      "report.html (the tables, the plots and every run animated side by side, offline).");
+      "report.html (the tables, the plots and every run animated side by side, offline). With --controllers: "
+      "runs.json, summary.csv, compare.txt and traj_<controller>_<engine>_s<slope>.csv (and the plots for one slope).");
 
   cli::BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand(
@@ -494,6 +507,11 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
       "engines", "list the engines built into this binary (and those of --plugin): name, '3-D' or 'planar' (whether it "
                  "has a 3-D scene), description");
   add_plugin_option(engines_cmd, engines_args);
+  cli::CommonArgs controllers_args;
+  CLI::App* controllers_cmd = app.add_subcommand(
+      "controllers", "list the controllers built into this binary (and those of --plugin) with their settings "
+                     "(<controller>.<key>): default, bounds, unit and meaning");
+  add_plugin_option(controllers_cmd, controllers_args);
   const auto sweep_cli = hopslope::sweep::add_sweep_command(app);
   const auto tolerance_cli = hopslope::tolerance::add_tolerance_command(app);
 
@@ -535,6 +553,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
   // The engines of this command: the built-in ones and the plugins it names, owned here
   // and passed down (CommonArgs::engines); plugin libraries stay loaded until exit.
   hopslope::EngineSet engines = hopslope::EngineSet::builtin();
+  hopslope::ControllerSet controllers = hopslope::ControllerSet::builtin();
   hopslope::PluginSet plugins;
   plugins.set_install_plugin_dir(cli::install_plugin_dir());
   const auto dispatch = [&]() -> int {
@@ -549,6 +568,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
     }
     if (*conf_cmd) return cli::cmd_conformance(conf);
     if (*engines_cmd) return cli::cmd_engines(engines_args);
+    if (*controllers_cmd) return cli::cmd_controllers(controllers_args);
     if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc)) return rc;
     if (int rc = 0; hopslope::tolerance::run_tolerance_command(*tolerance_cli, stop, engines, plugins, rc)) return rc;
     return 1;
@@ -563,11 +583,13 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
     for (const Use& u : {Use{run_cmd, &run.common, {run.engine}}, Use{paper_cmd, &paper.common, {paper.engine}},
                          Use{compare_cmd, &compare.common, compare.engines}, Use{bench_cmd, &bench.common, bench.engines},
                          Use{conf_cmd, &conf.common, {conf.engine}}, Use{engines_cmd, &engines_args, {}},
-                         Use{params_cmd, &params_args, {}}}) {
+                         Use{params_cmd, &params_args, {}}, Use{controllers_cmd, &controllers_args, {}}}) {
       if (!*u.cmd) continue;
       const std::vector<std::string> loaded = cli::load_plugins(u.common->plugins, u.wanted, plugins, engines);
       any_plugin = any_plugin || !loaded.empty();
       u.common->engines = &engines;
+      controllers.check_disjoint(engines, "--plugin");
+      u.common->controllers = &controllers;
       if (u.cmd == conf_cmd && conf.engine.empty()) {
         if (conf.common.plugins.size() != 1)
           throw hopslope::ParamError("--engine", "name the engine to check (--engine E, or exactly one --plugin P)");
@@ -585,6 +607,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
       if (timeout < 0 && cmd == run_cmd) {
         hopslope::Scenario sc = hopslope::load_scenario(run.common.scenario);
         if (!run.control.empty()) hopslope::set_param(sc, "control", run.control);
+        if (!run.controller.empty()) hopslope::set_param(sc, "controller", run.controller);
         hopslope::apply_overrides(sc, run.common.sets);
         timeout = hopslope::default_case_timeout_s(hopslope::sample_count(sc));
       }

@@ -61,6 +61,7 @@ const std::vector<Row>& rows() {
       {{"integrator", "-", "core integrator: paper_eq1 | semi_implicit_euler"}, nullptr},
       {{"decimation", "samples", "trajectory CSV keeps every Nth sample (integer >= 1)", integer(1.0, 1e9)}, nullptr},
       {{"scene_3d", "0|1", "1: run in space (3-D core, rigid scenes without plane locks, cross-section control) even for a planar scenario", integer(0.0, 1.0)}, HOPSLOPE_FIELD(sim.scene_3d)},
+      {{"controller", "-", "the controller that runs the hopper: paper (the paper's compensator: control and the rows below) or another ('hopslope controllers')"}, nullptr},
       {{"control", "-", control_doc.c_str()}, nullptr},
       {{"gamma_kg_per_s", "kg/s", "eq. (14) reactivity gamma", in(0.0, 1e4)}, HOPSLOPE_FIELD(control.gamma_kg_per_s)},
       {{"stance_window_s", "s", "eq. (13) pre-takeoff window t_s", in(1e-6, 10.0)}, HOPSLOPE_FIELD(control.stance_window_s)},
@@ -156,6 +157,7 @@ std::string param_bounds_text(const ParamInfo& p) {
   if (!b.bounded) {
     const std::string k = p.key;
     if (k == "control") return control_mode_names();
+    if (k == "controller") return "a controller's name (see 'hopslope controllers')";
     if (k == "integrator") return std::string(to_string(Integrator::paper_eq1)) + " | " + to_string(Integrator::semi_implicit_euler);
     if (k == "impact_model") return std::string(to_string(ImpactModel::sticking)) + " | " + to_string(ImpactModel::normal);
     return "-";
@@ -236,6 +238,15 @@ void set_param(Scenario& s, const std::string& key, const std::string& value) {
     return;
   }
   if (key == "control") { s.control.mode = parse_control_mode(value); return; }
+  if (key == "controller") {
+    // Whether it names a controller is the run library's question (its registry); here only
+    // its spelling: 1 to 32 of a-z, 0-9, _, starting with a letter (as an engine's name).
+    bool ok = !value.empty() && value.size() <= 32 && value[0] >= 'a' && value[0] <= 'z';
+    for (const char c : value) ok = ok && ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_');
+    if (!ok) throw ParamError(key, "'" + value + "' is not a controller name (1 to 32 of a-z, 0-9, _, starting with a letter; see 'hopslope controllers')");
+    s.controller = value;
+    return;
+  }
   if (key == "impact_model") {
     if (value == "sticking") s.control.impact_model = ImpactModel::sticking;
     else if (value == "normal") s.control.impact_model = ImpactModel::normal;
@@ -285,6 +296,7 @@ bool set_number_param(Scenario& s, const std::string& key, double value) {
 std::string get_param(const Scenario& s, const std::string& key) {
   if (key == "integrator") return to_string(s.sim.integrator);
   if (key == "control") return to_string(s.control.mode);
+  if (key == "controller") return s.controller;
   if (key == "impact_model") return to_string(s.control.impact_model);
   if (key == "decimation") return std::to_string(s.sim.trajectory_decimation);
   for (const Row& r : rows())

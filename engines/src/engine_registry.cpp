@@ -65,8 +65,10 @@ std::unique_ptr<Engine> EngineSet::create(std::string_view name, ModelPtr model)
   if (info == nullptr) throw ParamError("engine", "unknown or not built: '" + std::string(name) + "' (built: " + name_list(engines_) + ")");
   // Every engine option must belong to an engine of this set (a typo in the prefix is an
   // error); the engine named here checks its own keys when it is created.
+  // A setting of the run's controller ("<controller>.<key>") is the controller's to check.
   for (const auto& [key, value] : model->scenario().engine_options) {
     const std::string prefix = key.substr(0, key.find('.'));
+    if (prefix == model->scenario().controller) continue;
     if (find(prefix) == nullptr) throw ParamError(key, "no engine '" + prefix + "' is built into this binary or loaded");
   }
   const EngineCapabilities& caps = info->capabilities;
@@ -103,6 +105,7 @@ std::unique_ptr<Engine> EngineSet::create(std::string_view name, ModelPtr model)
 void EngineSet::check_settings_in_run(const Scenario& sc, const std::vector<std::string>& engines) const {
   for (const auto& [key, value] : sc.engine_options) {
     const std::string prefix = key.substr(0, key.find('.'));
+    if (prefix == sc.controller) continue;  // the run's controller's
     if (find(prefix) == nullptr) throw ParamError(key, "no engine '" + prefix + "' is built into this binary or loaded");
     bool in_run = false;
     for (const std::string& e : engines) in_run = in_run || e == prefix;

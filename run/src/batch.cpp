@@ -10,7 +10,7 @@ namespace hopslope {
 int default_jobs() { return hardware_jobs(); }
 
 std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int jobs, bool progress,
-                                const std::atomic<int>* stop, const EngineSet* engines) {
+                                const std::atomic<int>* stop, const EngineSet* engines, const ControllerSet* controllers) {
   std::vector<RunResult> results(requests.size());
   std::size_t done = 0;
   std::mutex mu;  // the progress lines
@@ -21,6 +21,7 @@ std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int job
     opts.record_trajectory = requests[i].record_trajectory;
     opts.stop = stop;
     opts.engines = engines;
+    opts.controllers = controllers;
     results[i] = run_scenario(requests[i].scenario, requests[i].engine, opts);
     if (progress) {
       const std::lock_guard<std::mutex> lock(mu);

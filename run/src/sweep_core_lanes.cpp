@@ -455,8 +455,11 @@ std::vector<RunResult> run_core_lanes(const std::vector<ModelPtr>& lanes, const 
                                       CoreLaneStats* stats) {
   std::vector<RunResult> results(lanes.size());
   if (lanes.empty()) return results;
-  for (const ModelPtr& m : lanes)
+  for (const ModelPtr& m : lanes) {
+    if (m->scenario().controller != "paper")
+      throw ParamError("controller", "run_core_lanes: only the paper controller runs as a lane (got '" + m->scenario().controller + "')");
     if (!core_lane_capable(m->scenario())) throw ParamError("mu_sigma", "run_core_lanes: friction that varies per touchdown cannot run as a lane");
+  }
   // One batch runs one CoreModel: every lane's must equal the first's, bit for bit.
   const CoreModel model = make_core_model(*lanes.front());
   const std::string key = core_model_key(model);

@@ -58,13 +58,30 @@ void check_run_size(const Scenario& sc, const CommonArgs& c, bool records_trajec
 }
 
 // Everything a command checks before its first run, then its result folder, in this
-// order: every engine of the plan exists and accepts its scenario's engine settings;
+// order: every controller of the plan exists and accepts its settings, and every
+// "<prefix>.<key>" setting names an engine or a controller of the plan; every engine of the plan exists and accepts its scenario's engine settings;
 // no engine setting names an engine outside the run (it would be ignored); no run is too
 // long without --yes or records too long a trajectory; and --out is opened (its lock
 // taken, its temporary folder created), so that a folder that cannot be written, or one
 // another hopslope is writing, fails before the runs instead of after them.
 std::unique_ptr<ResultFolder> prepare_output(const CommonArgs& c, const RunPlan& plan) {
   const EngineSet& es = engines_of(c);
+  const ControllerSet& cs = controllers_of(c);
+  std::vector<std::string> controllers;
+  for (const RunRequest& r : plan.requests()) {
+    if (std::find(controllers.begin(), controllers.end(), r.scenario.controller) != controllers.end()) continue;
+    controllers.push_back(r.scenario.controller);
+    if (es.find(r.scenario.controller) != nullptr)
+      throw ParamError("controller", "'" + r.scenario.controller + "' is an engine, not a controller (controllers: " + cs.names() + ")");
+    if (cs.find(r.scenario.controller) == nullptr) cs.create(r.scenario.controller, ModelPtr());  // throws, listing them
+  }
+  for (const RunRequest& r : plan.requests()) cs.check_settings(r.scenario, es, controllers);
+  for (const std::string& name : controllers)
+    for (const RunRequest& r : plan.requests())
+      if (r.scenario.controller == name) {
+        cs.create(name, make_model(r.scenario));  // a bad "<controller>.<key>" setting
+        break;
+      }
   std::vector<std::string> engines;
   for (const RunRequest& r : plan.requests()) {
     if (std::find(engines.begin(), engines.end(), r.engine) != engines.end()) continue;
@@ -139,9 +156,10 @@ void run_plot_script(const CommonArgs& c, const std::string& script, const std::
 int cmd_run(const RunArgs& a) {
   Scenario sc = load_scenario(a.common.scenario);
   if (!a.control.empty()) set_param(sc, "control", a.control);
+  if (!a.controller.empty()) set_param(sc, "controller", a.controller);
   apply_overrides(sc, a.common.sets);
   RunPlan plan;
-  const RunKey key{a.engine, sc.control.mode, sc.initial.tilt_deg, ""};
+  const RunKey key{a.engine, sc.control.mode, sc.initial.tilt_deg, "", sc.controller};
   plan.add(key, sc, !a.common.out.empty());
   const std::unique_ptr<ResultFolder> out = prepare_output(a.common, plan);
 
@@ -149,6 +167,7 @@ int cmd_run(const RunArgs& a) {
   opts.record_trajectory = out != nullptr;
   opts.stop = a.common.stop;
   opts.engines = &engines_of(a.common);
+  opts.controllers = &controllers_of(a.common);
   if (isatty(STDERR_FILENO) != 0) {
     opts.progress = [&](double f) { std::fprintf(stderr, "\rhopslope: %s %3.0f %%", a.engine.c_str(), 100.0 * f); };
   }
@@ -203,7 +222,7 @@ int cmd_paper(const PaperArgs& a) {
       plan.add({a.engine, sc.control.mode, t, r.label}, sc);
     }
   const std::unique_ptr<ResultFolder> out = prepare_output(a.common, plan);
-  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop, &engines_of(a.common));
+  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop, &engines_of(a.common), &controllers_of(a.common));
   throw_if_interrupted(plan, a.common);
 
   const json j = paper_json(p, plan);
@@ -233,7 +252,149 @@ int cmd_paper(const PaperArgs& a) {
   return out && out->plots_failed() ? kExitPlotsFailed : 0;
 }
 
+// ---- hopslope compare --controllers A,B: the controller x engine x slope table (one run
+// each, the scenario as given otherwise), as text, JSON (runs.json) and summary.csv. ----
+
+namespace {
+
+struct ControllerRow {
+  std::string controller;
+  std::string engine;
+  double slope_deg;
+  RunKey key;
+  std::string label;  // "paper core 30deg"
+};
+
+std::string cell_length(const RunResult& r, double v) {
+  if (r.status != RunStatus::ok) return std::string(to_string(r.status)) + " @" + format_double(r.status_time_s) + "s";
+  return format_length(v);
+}
+
+}  // namespace
+
+// The table's runs: every controller on every engine at every slope. The paper controller
+// runs the scenario's control mode when --set control=... is given, else `both` (the whole
+// compensator); another controller's settings are its "<controller>.<key>" rows.
+int cmd_compare_controllers(const CompareArgs& a) {
+  std::vector<std::string> controllers = a.controllers;
+  if (!a.controller.empty()) {
+    if (!controllers.empty()) throw ParamError("--controller", "give --controller NAME or --controllers A,B, not both");
+    controllers.push_back(a.controller);
+  }
+  for (std::size_t i = 0; i < controllers.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (controllers[i] == controllers[k]) throw ParamError("--controllers", "'" + controllers[i] + "' is named twice");
+  const ControllerSet& cs = controllers_of(a.common);
+  const EngineSet& es = engines_of(a.common);
+  for (const std::string& c : controllers) {
+    if (cs.find(c) == nullptr) throw ParamError("--controllers", "unknown controller '" + c + "' (known: " + cs.names() + ")");
+  }
+  Scenario base = scenario_from(a.common);
+  // A setting of a controller that is not in the table would be ignored.
+  cs.check_settings(base, es, controllers);
+  bool mode_given = false;
+  for (const std::string& s : a.common.sets) mode_given = mode_given || s.rfind("control=", 0) == 0;
+  if (!mode_given) base.control.mode = ControlMode::both;
+
+  std::vector<std::string> engines = a.engines;
+  if (engines.empty())
+    for (const EngineInfo& e : es.engines())
+      if (e.capabilities.three_d || !runs_in_3d(base)) engines.emplace_back(e.name);
+  for (std::size_t i = 0; i < engines.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (engines[i] == engines[k]) throw ParamError("--engines", "'" + engines[i] + "' is named twice");
+  std::vector<double> slopes = a.slopes_deg;
+  if (slopes.empty()) slopes.push_back(base.ground.slope_deg);
+  for (std::size_t i = 0; i < slopes.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (slopes[i] == slopes[k]) throw ParamError("--slopes", "'" + format_double(slopes[i]) + "' is named twice");
+
+  RunPlan plan;
+  std::vector<ControllerRow> rows;
+  for (const std::string& c : controllers)
+    for (const std::string& e : engines)
+      for (const double slope : slopes) {
+        Scenario s = base;
+        s.controller = c;
+        s.ground.slope_deg = slope;
+        try {
+          validate(s);
+        } catch (const ParamError& err) {
+          throw ParamError("--slopes", format_double(slope) + ": " + err.what());
+        }
+        // Each run carries its own controller's settings only (the others' were checked above).
+        for (auto it = s.engine_options.begin(); it != s.engine_options.end();) {
+          const std::string prefix = it->first.substr(0, it->first.find('.'));
+          if (prefix != c && cs.find(prefix) != nullptr) it = s.engine_options.erase(it);
+          else ++it;
+        }
+        const RunKey key{e, s.control.mode, s.initial.tilt_deg, "slope=" + format_double(slope), c};
+        plan.add(key, s, !a.common.out.empty());
+        rows.push_back({c, e, slope, key, c + " " + e + " " + format_double(slope) + "deg"});
+      }
+  const std::unique_ptr<ResultFolder> out = prepare_output(a.common, plan);
+  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop, &es, &cs);
+  throw_if_stopped(a.common.stop);
+  for (const RunResult& r : plan.results())
+    if (r.status == RunStatus::interrupted) throw Interrupted(a.common.stop != nullptr ? a.common.stop->load() : 0);
+
+  std::ostringstream t;
+  t << "hopslope compare: controllers";
+  for (std::size_t i = 0; i < controllers.size(); ++i) t << (i ? ", " : " ") << controllers[i];
+  t << " x engines x slopes; scenario " << base.name << ", alpha0 = " << format_double(base.initial.tilt_deg) << " deg, "
+    << format_double(base.sim.duration_s) << " s, dt " << format_double(base.sim.dt_s) << " s; paper in mode "
+    << to_string(base.control.mode) << "\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "  %-12s %-8s %7s %-22s %-12s %5s %-12s %s\n", "controller", "engine", "slope", "drift",
+                "max |drift|", "hops", "fell", "status");
+  t << line;
+  json arr = json::array();
+  std::vector<RunResult> results;
+  std::vector<std::string> labels;
+  for (const ControllerRow& row : rows) {
+    const RunResult& r = plan.result(row.key);
+    const double drift = runs_in_3d(r.scenario) ? r.metrics.drift_xy_m : r.metrics.drift_m;
+    const std::string fell = r.metrics.fell ? "yes @" + format_double(std::round(r.metrics.fall_time_s * 1e3) / 1e3) + "s" : "no";
+    std::snprintf(line, sizeof line, "  %-12s %-8s %7s %-22s %-12s %5d %-12s %s\n", row.controller.c_str(), row.engine.c_str(),
+                  format_double(row.slope_deg).c_str(), cell_length(r, drift).c_str(),
+                  format_length(r.metrics.max_abs_drift_m).c_str(), r.metrics.hops, fell.c_str(), to_string(r.status));
+    t << line;
+    json j = run_json(r);
+    j["label"] = row.label;
+    arr.push_back(j);
+    results.push_back(r);
+    labels.push_back(row.label);
+  }
+  const std::string text = t.str();
+  if (out) {
+    json stamped = arr;
+    const json prov = provenance_json(a.common, "hopslope-runs-1");
+    for (json& r : stamped) r["provenance"] = prov;
+    out->write("runs.json", dump(stamped));
+    out->write("summary.csv", summary_csv(results, labels));
+    out->write("compare.txt", text);
+    std::vector<std::string> csvs;
+    for (const ControllerRow& row : rows) {
+      const std::string file = "traj_" + row.controller + "_" + row.engine + "_s" + format_double(row.slope_deg) + ".csv";
+      out->write(file, trajectory_csv(plan.result(row.key)));
+      csvs.push_back(file);
+    }
+    Scenario plotted = base;
+    plotted.ground.slope_deg = slopes.front();
+    if (slopes.size() == 1) plot_trajectories(*out, a.common, "compare", plotted, csvs);
+    out->publish();
+  }
+  if (a.common.json) std::cout << dump(arr);
+  else {
+    std::cout << text;
+    if (out) std::cout << "  wrote " << a.common.out << "/{runs.json,summary.csv,compare.txt,traj_*.csv}\n";
+  }
+  return out && out->plots_failed() ? kExitPlotsFailed : 0;
+}
+
+
 int cmd_compare(const CompareArgs& a) {
+  if (!a.controllers.empty() || !a.controller.empty()) return cmd_compare_controllers(a);
   CompareRuns c;
   c.scenario = scenario_from(a.common);
   const Scenario& sc = c.scenario;
@@ -282,7 +443,7 @@ int cmd_compare(const CompareArgs& a) {
       plan.add(c.mu_k_run(e, mode), s);
     }
   const std::unique_ptr<ResultFolder> out = prepare_output(a.common, plan);
-  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop, &engines_of(a.common));
+  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop, &engines_of(a.common), &controllers_of(a.common));
   throw_if_interrupted(plan, a.common);
 
   json arr = json::array();
@@ -440,6 +601,34 @@ int cmd_engines(const CommonArgs& c) {
     std::snprintf(line, sizeof line, "%-8s %-6s %s%s\n", e.name, e.capabilities.three_d ? "3-D" : "planar", e.description,
                   from.empty() ? "" : (" [plugin " + from + "]").c_str());
     std::cout << line;
+  }
+  return 0;
+}
+
+int cmd_controllers(const CommonArgs& c) {
+  const ControllerSet& cs = controllers_of(c);
+  char line[1024];
+  for (const ControllerInfo& ci : cs.controllers()) {
+    const std::string& from = cs.origin(ci.name);
+    std::snprintf(line, sizeof line, "%-10s %s%s\n", ci.name, ci.description, from.empty() ? "" : (" [plugin " + from + "]").c_str());
+    std::cout << line;
+  }
+  std::cout << "\nController settings, set as <controller>.<key>=value (--set, scenario files, sweep axes); a run "
+               "writes the values it used in its 'controller_settings' (paper's settings are the control parameters "
+               "of 'hopslope params'):\n";
+  std::snprintf(line, sizeof line, "%-31s %-12s %-11s %-40s %s\n", "key", "unit", "default", "bounds", "meaning");
+  std::cout << line;
+  for (const ControllerInfo& ci : cs.controllers()) {
+    if (ci.options.empty()) {
+      std::cout << ci.name << ": no " << ci.name << ".<key> settings\n";
+      continue;
+    }
+    for (const OptionSpec& o : ci.options) {
+      const std::string key = std::string(ci.name) + "." + o.key;
+      std::snprintf(line, sizeof line, "%-31s %-12s %-11s %-40s %s\n", key.c_str(), o.unit, option_default_text(o).c_str(),
+                    option_bounds_text(o).c_str(), o.note);
+      std::cout << line;
+    }
   }
   return 0;
 }

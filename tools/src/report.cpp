@@ -108,13 +108,14 @@ const std::vector<ResultField>& result_fields() {
         {"engine", "-", "engine that ran it", [](R r) { return json(r.engine); }, 2, 0},
         {"scenario", "-", "scenario name", [](R r) { return json(r.scenario.name); }, 3, 0},
         {"control", "-", "compensator mode", [](R r) { return json(to_string(r.scenario.control.mode)); }, 4, 0},
+        {"controller", "-", "the controller that ran it (paper: the compensator)", [](R r) { return json(r.controller); }, 0, 0},
         {"tilt_deg", "deg", "initial leg tilt alpha0", [](R r) { return json(r.scenario.initial.tilt_deg); }, 5, 0},
         {"three_d", "-", "whether the run was in space", [](R r) { return json(runs_in_3d(r.scenario)); }, 0, 0},
         {"wall_s", "s", "wall-clock time of the run", [](R r) { return json(r.wall_s); }, 19, 0},
         {"steps_per_s", "1/s", "samples per wall-clock second", [](R r) { return json(r.steps_per_s); }, 20, 0},
         // Run status (run/include/hopslope/health.hpp): a run that did not end healthy
         // says where and why, and reports no drift as a number.
-        {"status", "-", "ok | diverged | engine_error | interrupted", [](R r) { return json(to_string(r.status)); }, 21, 1},
+        {"status", "-", "ok | diverged | engine_error | interrupted | controller_error", [](R r) { return json(to_string(r.status)); }, 21, 1},
         {"status_sample", "1", "sample at which the run stopped being healthy (null: ok)",
          [](R r) { return r.status == RunStatus::ok ? json(nullptr) : json(r.status_sample); }, 0, 0},
         {"status_time_s", "s", "time at which the run stopped being healthy (null: ok)",
@@ -150,6 +151,19 @@ json run_json(const RunResult& r) {
   json j;
   for (const ResultField& f : result_fields())
     if (f.value != nullptr) j[f.key] = f.value(r);
+  if (r.controller != "paper") {
+    // Another controller: its settings (as an engine's) and its telemetry under its name;
+    // the compensator did not run, so there is no "compensator" object.
+    json settings = json::object();
+    for (const EngineSetting& s : r.controller_settings) settings[s.key] = {{"value", s.value}, {"note", s.note}};
+    j["controller_settings"] = settings;
+    json tele = json::object();
+    for (const ControllerValue& v : r.controller_telemetry) {
+      if (v.integer && std::isfinite(v.value)) tele[v.key] = static_cast<long long>(v.value);
+      else tele[v.key] = finite_or_null(v.value);
+    }
+    j["controller_telemetry"] = {{r.controller, tele}};
+  } else {
   const CompensatorTelemetry& c = r.control;
   const std::string blocked = compensator_blocked_reason(c, r.scenario.control, r.scenario.ground.slope_deg);
   j["compensator"] = {{"flights", c.flights},
@@ -171,6 +185,7 @@ json run_json(const RunResult& r) {
     j["compensator"]["slope_estimate_deg"] = finite_or_null(rad_to_deg(c.slope_rad));
     j["compensator"]["slope_estimate_sigma_deg"] = finite_or_null(rad_to_deg(c.slope_sigma_rad));
     j["compensator"]["footholds"] = c.footholds;
+  }
   }
   j["params"] = params_json(r.scenario);
   json settings = json::object();
@@ -257,7 +272,8 @@ std::string run_text(const RunResult& r, const std::string& written) {
   const RunMetrics& m = r.metrics;
   const bool ok = r.status == RunStatus::ok;
   std::ostringstream o;
-  o << "hopslope run: engine " << r.engine << ", scenario " << sc.name << ", control " << to_string(sc.control.mode)
+  o << "hopslope run: engine " << r.engine << ", scenario " << sc.name
+    << (r.controller != "paper" ? ", controller " + r.controller : ", control " + std::string(to_string(sc.control.mode)))
     << ", alpha0 " << format_double(sc.initial.tilt_deg) << " deg, " << sc.ground.slope_deg << " deg slope\n";
   if (!ok) {
     o << "  status                      " << to_string(r.status) << " at t = " << fixed(r.status_time_s, 6)
@@ -287,7 +303,13 @@ std::string run_text(const RunResult& r, const std::string& written) {
     << "  max leg tilt from normal    " << fixed(m.max_tilt_from_normal_deg, 3) << " deg\n"
     << "  steps, simulated time       " << m.steps << ", " << fixed(m.sim_time_s, 6) << " s\n"
     << "  wall time, steps/s          " << fixed(r.wall_s, 3) << " s, " << sci(r.steps_per_s) << "\n";
-  if (sc.control.mode != ControlMode::none) {
+  if (r.controller != "paper") {
+    o << "  controller                  " << r.controller << "\n";
+    for (const EngineSetting& s : r.controller_settings) o << "    " << s.key << " = " << s.value << "\n";
+    for (const ControllerValue& v : r.controller_telemetry)
+      o << "    " << v.key << "  " << (v.integer ? std::to_string(static_cast<long long>(v.value)) : sci(v.value))
+        << (v.unit.empty() || v.unit == "1" ? "" : " " + v.unit) << "\n";
+  } else if (sc.control.mode != ControlMode::none) {
     const CompensatorTelemetry& c = r.control;
     o << "  compensator                 " << c.flights << " flights planned, " << c.bounces
       << " bounces ignored; stance commands " << c.stance_ticks << " ticks, cone-scaled " << c.cone_scaled_ticks

@@ -9,6 +9,7 @@ namespace hopslope {
 std::string describe(const RunKey& key) {
   std::string s = key.engine + " " + to_string(key.mode) + " a0=" + format_double(key.tilt_deg);
   if (!key.variant.empty()) s += " " + key.variant;
+  if (key.controller != "paper") s += " controller=" + key.controller;
   return s;
 }
 
@@ -20,9 +21,10 @@ std::string scenario_fingerprint(const Scenario& sc) {
 }
 
 void RunPlan::add(const RunKey& key, const Scenario& sc, bool record_trajectory) {
-  if (key.mode != sc.control.mode || key.tilt_deg != sc.initial.tilt_deg)
+  if (key.mode != sc.control.mode || key.tilt_deg != sc.initial.tilt_deg || key.controller != sc.controller)
     throw std::logic_error("run plan: key " + describe(key) + " does not match its scenario (control " +
-                           to_string(sc.control.mode) + ", alpha0 " + format_double(sc.initial.tilt_deg) + ")");
+                           to_string(sc.control.mode) + ", alpha0 " + format_double(sc.initial.tilt_deg) + ", controller " +
+                           sc.controller + ")");
   if (!results_.empty()) throw std::logic_error("run plan: " + describe(key) + " added after the plan ran");
   std::string fp = scenario_fingerprint(sc);
   const auto it = index_.find(key);
@@ -38,8 +40,9 @@ void RunPlan::add(const RunKey& key, const Scenario& sc, bool record_trajectory)
   fingerprints_.push_back(std::move(fp));
 }
 
-void RunPlan::run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines) {
-  results_ = run_many(requests_, jobs, progress, stop, engines);
+void RunPlan::run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines,
+                  const ControllerSet* controllers) {
+  results_ = run_many(requests_, jobs, progress, stop, engines, controllers);
 }
 
 const RunResult& RunPlan::result(const RunKey& key) const {

@@ -155,8 +155,13 @@ struct Scenario {
   SimDef sim;
   ControlDef control;
   SensingDef sensing;
-  // Engine-specific settings, keyed "<engine>.<setting>" (for example "ode.erp").
-  // Each engine validates the keys with its own prefix when it is created.
+  // The controller that runs the hopper (the run library's controller registry): "paper",
+  // the paper's compensator, whose settings are the control rows above, or another one.
+  std::string controller = "paper";
+  // Engine and controller settings, keyed "<engine>.<setting>" (for example "ode.erp") or
+  // "<controller>.<setting>": the prefix says whose. Each engine validates the keys with its
+  // own prefix when it is created, and the run's controller likewise; the run library
+  // refuses a prefix that is neither an engine nor a controller, or a controller not in the run.
   std::map<std::string, double> engine_options;
 };
 

@@ -143,7 +143,8 @@ class EngineSet {
   // "" for a built-in engine, else the plugin file it came from.
   const std::string& origin(std::string_view name) const;
   // Throws ParamError("engine", ...) listing the engines if `name` is unknown, and
-  // ParamError(key, ...) for an engine setting of an engine not in the set. A plugin's
+  // ParamError(key, ...) for an engine setting of an engine not in the set (a setting of
+  // the scenario's controller, "<Scenario::controller>.<key>", is not an engine's). A plugin's
   // factory that throws anything else is reported as ParamError("--plugin", ...).
   std::unique_ptr<Engine> create(std::string_view name, ModelPtr model) const;
   // Throws ParamError(key, ...) for an engine setting ("<engine>.<key>") of an engine that

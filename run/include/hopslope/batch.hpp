@@ -21,7 +21,8 @@ struct RunRequest {
 // `stop` (SIGINT/SIGTERM) ends every run early with status interrupted. Rethrows the
 // first error (bad input, out of memory) after all threads stop.
 std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int jobs, bool progress,
-                                const std::atomic<int>* stop = nullptr, const EngineSet* engines = nullptr);
+                                const std::atomic<int>* stop = nullptr, const EngineSet* engines = nullptr,
+                                const ControllerSet* controllers = nullptr);
 
 int default_jobs();
 

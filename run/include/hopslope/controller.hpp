@@ -76,4 +76,51 @@ struct ControllerInfo {
   std::span<const OptionSpec> options = {};
 };
 
+// ---- Registry: the controllers built into this binary (controller_registry.cpp). ----
+// In registration order, "paper" first.
+const std::vector<ControllerInfo>& controller_registry();
+
+// A set of controllers: the built-in ones, then those loaded from plugins (plugin.hpp).
+// Immutable once built, like an EngineSet; a command gets the one main() made.
+class ControllerSet {
+ public:
+  // The controllers compiled into this binary.
+  static const ControllerSet& builtin();
+  ControllerSet() = default;
+  explicit ControllerSet(const std::vector<ControllerInfo>& controllers);
+
+  // Adds a controller; `origin` is where it came from (a plugin's path), shown in messages.
+  // Throws ParamError(origin_key, ...) if its name is taken or not a valid name (1 to 32
+  // of a-z, 0-9, _, starting with a letter), or if it has no factory.
+  void add(const ControllerInfo& info, const std::string& origin, const std::string& origin_key);
+
+  const std::vector<ControllerInfo>& controllers() const { return controllers_; }
+  // nullptr if not in the set.
+  const ControllerInfo* find(std::string_view name) const;
+  // "" for a built-in controller, else the plugin file it came from.
+  const std::string& origin(std::string_view name) const;
+  // "paper, raibert": the names, for messages.
+  std::string names() const;
+  // Throws ParamError("controller", ...) listing the controllers if `name` is unknown; a
+  // plugin's factory that throws anything but a ParamError is ParamError("--plugin", ...).
+  std::unique_ptr<Controller> create(std::string_view name, ModelPtr model) const;
+
+  // Every "<prefix>.<key>" setting of `sc` must belong to an engine of `engines` or to a
+  // controller of this set, and a controller's setting to one of `in_run`, the run's
+  // controllers (it would be ignored otherwise): ParamError(key, ...) naming the prefix.
+  // (Each engine and controller checks its own keys and values when it is created.)
+  void check_settings(const Scenario& sc, const EngineSet& engines, const std::vector<std::string>& in_run) const;
+  // Throws ParamError(key, ...) if a name is both an engine of `engines` and a controller
+  // of this set (its "<name>.<key>" settings would be ambiguous).
+  void check_disjoint(const EngineSet& engines, const std::string& key = "controller") const;
+
+ private:
+  std::vector<ControllerInfo> controllers_;
+  std::vector<std::string> origins_;
+};
+
+// A controller's settings: its option table read from the scenario's "<name>.<key>" rows
+// and validated (unknown key, value out of range: ParamError), as an engine's
+// (EngineOptions, engine_options.hpp).
+
 }  // namespace hopslope

@@ -27,9 +27,12 @@ std::string core_model_key(const Model& m);
 
 // Whether a scenario can be a lane at all: not with friction that varies per touchdown
 // (mu_sigma > 0), which changes a lane's own CoreModel during the run, and not a run in
-// space (runs_in_3d(): the batch kernel is the planar one); such cases run one at a time
-// through the core engine.
-inline bool core_lane_capable(const Scenario& sc) { return sc.ground.mu_sigma == 0.0 && !runs_in_3d(sc); }
+// space (runs_in_3d(): the batch kernel is the planar one), and not with a controller other
+// than the paper's compensator (the quiet passes are its arithmetic); such cases run one at
+// a time through the core engine (run_model).
+inline bool core_lane_capable(const Scenario& sc) {
+  return sc.ground.mu_sigma == 0.0 && !runs_in_3d(sc) && sc.controller == "paper";
+}
 
 // Runs every model on the core, one lane each, on the calling thread. All models must
 // have the same core_model_key() (ParamError otherwise); each lane's engine, compensator,

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hopslope/controller.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/plugin.hpp"
 
@@ -24,6 +25,8 @@ struct CommonArgs {
   const std::atomic<int>* stop = nullptr;  // set by SIGINT/SIGTERM (the signal number)
   // The built-in engines and those loaded with --plugin (main() owns them); nullptr = built-in.
   const EngineSet* engines = nullptr;
+  // The built-in controllers and those of --plugin (main() owns them); nullptr = built-in.
+  const ControllerSet* controllers = nullptr;
   std::vector<std::string> plugins;         // --plugin, as given (main() loads them)
   std::vector<std::string> argv;            // the command line (provenance of the files written)
 };
@@ -37,11 +40,15 @@ nlohmann::json provenance_json(const CommonArgs& c, const std::string& schema);
 inline const EngineSet& engines_of(const CommonArgs& c) {
   return c.engines != nullptr ? *c.engines : EngineSet::builtin();
 }
+inline const ControllerSet& controllers_of(const CommonArgs& c) {
+  return c.controllers != nullptr ? *c.controllers : ControllerSet::builtin();
+}
 
 struct RunArgs {
   CommonArgs common;
   std::string engine = "core";
   std::string control;            // empty = the scenario's
+  std::string controller;         // empty = the scenario's (Scenario::controller)
 };
 int cmd_run(const RunArgs& a);
 
@@ -56,6 +63,11 @@ struct CompareArgs {
   CommonArgs common;
   std::vector<std::string> engines;  // empty = all built
   std::vector<double> tilts_deg{0.0, 0.006, 0.1, 1.0};
+  // --controllers (or one --controller): the controller x engine x slope table instead of
+  // the engine x mode table; --slopes: its slopes (default: the scenario's).
+  std::vector<std::string> controllers;
+  std::string controller;
+  std::vector<double> slopes_deg;
 };
 int cmd_compare(const CompareArgs& a);
 
@@ -103,5 +115,7 @@ std::vector<std::string> load_plugins(const std::vector<std::string>& specs, con
 
 int cmd_params(const CommonArgs& c);
 int cmd_engines(const CommonArgs& c);
+// hopslope controllers: every controller (built in and --plugin) and its settings.
+int cmd_controllers(const CommonArgs& c);
 
 }  // namespace hopslope::cli

@@ -20,6 +20,7 @@ struct RunKey {
   ControlMode mode = ControlMode::none;
   double tilt_deg = 0.0;
   std::string variant;  // "" = the command's scenario as given; else what differs ("mu_k", "(a)", ...)
+  std::string controller = "paper";  // Scenario::controller
   friend auto operator<=>(const RunKey&, const RunKey&) = default;
   friend bool operator==(const RunKey&, const RunKey&) = default;
 };
@@ -47,7 +48,8 @@ class RunPlan {
 
   // Runs every planned run once (run_many: `jobs` threads, a progress line per run).
   // Engines from `engines` (nullptr: the built-in ones).
-  void run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines = nullptr);
+  void run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines = nullptr,
+           const ControllerSet* controllers = nullptr);
   bool done() const { return results_.size() == requests_.size() && !requests_.empty(); }
 
   // The result of a planned run, after run(). Throws std::logic_error naming the key if
