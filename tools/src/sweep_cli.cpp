@@ -27,6 +27,9 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
   s->add_option("spec", c->run.spec, "the sweep spec file (JSON with // comments; sweeps/ has examples)");
   s->add_option("--engines", c->run.engines, "comma-separated engines: replaces the spec's engine axis")
       ->delimiter(',');
+  s->add_option("--controller", c->run.controller,
+                "the controller every case runs ('hopslope controllers'; default: the spec's, paper; a spec may "
+                "instead sweep a \"controller\" axis)");
   s->add_option("--plugin", c->run.plugins,
                 "load an engine plugin (a path, which must contain a /, or a bare name looked up only as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, "
                 "then <prefix>/lib/hopslope/plugins; repeatable): its engine joins the default engine axis and may be "

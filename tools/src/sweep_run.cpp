@@ -812,7 +812,15 @@ int cmd_sweep(SweepArgs a) {
   if (!a.shard_text.empty()) parse_shard(a.shard_text, a.shard_k, a.shard_n);
   if (a.resume && a.out.empty()) throw ParamError("--resume", "needs --out DIR (the sweep folder to resume)");
   if (a.shard_n > 1 && a.out.empty()) throw ParamError("--shard", "needs --out DIR (merge the shards' folders)");
-  const Spec spec = load_spec(a.spec, a.engines, a.engine_set != nullptr ? *a.engine_set : EngineSet::builtin());
+  Spec spec = load_spec(a.spec, a.engines, a.engine_set != nullptr ? *a.engine_set : EngineSet::builtin());
+  if (!a.controller.empty()) {
+    // --controller NAME: every case runs it (after the spec's own "set").
+    for (const Axis& ax : spec.axes)
+      if (ax.key == "controller") throw ParamError("--controller", "the spec has a 'controller' axis; give one or the other");
+    if (spec.controller_set->find(a.controller) == nullptr)
+      throw ParamError("--controller", "unknown controller '" + a.controller + "' (known: " + spec.controller_set->names() + ")");
+    spec.sets.push_back("controller=" + a.controller);
+  }
   const Plan plan = make_plan(spec, a.yes);
   const Manifest man = manifest_of(plan);
   check_plot_axes(man, a.plot_x, a.plot_y);

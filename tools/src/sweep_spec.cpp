@@ -90,7 +90,8 @@ bool is_param_key(const std::string& key, const EngineSet& engines) {
     if (key == p.key) return true;
   const std::size_t dot = key.find('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == key.size()) return false;
-  return engines.find(key.substr(0, dot)) != nullptr;
+  // An engine's setting, or a built-in controller's ("<controller>.<key>").
+  return engines.find(key.substr(0, dot)) != nullptr || ControllerSet::builtin().find(key.substr(0, dot)) != nullptr;
 }
 
 void check_axis_key(const std::string& key, const SpecError& fail, const std::string& what) {
@@ -300,6 +301,7 @@ void check_consistency(const Spec& spec, const SpecError& fail) {
     if (dot == std::string::npos) continue;
     const std::string e = k.substr(0, dot);
     if (std::find(engines.begin(), engines.end(), e) != engines.end()) continue;
+    if (ControllerSet::builtin().find(e) != nullptr) continue;  // a controller's: checked when the cases are made
     std::string list;
     for (const std::string& x : engines) list += (list.empty() ? "" : ", ") + x;
     fail(where + ": '" + printable(k) + "' is a setting of engine '" + printable(e) +
@@ -450,6 +452,7 @@ Plan make_plan(const Spec& spec, bool yes) {
   const auto n_cases = static_cast<std::size_t>(total);
   plan.cases.reserve(n_cases);
   std::map<std::string, std::string> plugin_ids;  // plugin file -> its content hash
+  std::set<std::string> controller_keys, used_controllers;
   std::uint64_t plan_hash = fnv1a(std::string("hopslope sweep plan\n") + program_version() + "\n");
   for (const std::string& k : plan.axis_keys) plan_hash = fnv1a(k + "\t", plan_hash);
   for (std::size_t k = 0; k < n_cases; ++k) {
@@ -493,12 +496,22 @@ Plan make_plan(const Spec& spec, bool yes) {
         label += (label.empty() ? "" : ", ") + ax.key + "=" + v;
         set_param(c.scenario, ax.key, v);
       }
-      // An engine setting of another engine is not part of this case (it would be
-      // refused as ignored): the case is the same run for every value of that axis.
+      // An engine setting of another engine, or a setting of a controller this case does
+      // not run, is not part of this case (it would be refused as ignored): the case is
+      // the same run for every value of that axis.
+      for (const auto& [key, value] : c.scenario.engine_options) {
+        const std::string prefix = key.substr(0, key.find('.'));
+        if (spec.controller_set->find(prefix) != nullptr) controller_keys.insert(key);
+      }
+      used_controllers.insert(c.scenario.controller);
       for (auto it = c.scenario.engine_options.begin(); it != c.scenario.engine_options.end();) {
-        if (it->first.compare(0, c.engine.size() + 1, c.engine + ".") != 0) it = c.scenario.engine_options.erase(it);
+        const std::string prefix = it->first.substr(0, it->first.find('.'));
+        if (prefix != c.engine && prefix != c.scenario.controller) it = c.scenario.engine_options.erase(it);
         else ++it;
       }
+      if (spec.engine_set->find(c.scenario.controller) != nullptr)
+        throw ParamError("controller", "'" + c.scenario.controller + "' is an engine, not a controller (controllers: " +
+                                           spec.controller_set->names() + ")");
       c.model = make_model(c.scenario);  // the case's one validation
       if (c.scenario.sim.duration_s < c.scenario.sim.dt_s)
         throw ParamError("duration_s", "is shorter than one sample (dt_s = " + format_double(c.scenario.sim.dt_s) +
@@ -507,9 +520,14 @@ Plan make_plan(const Spec& spec, bool yes) {
         throw ParamError("duration_s", format_double(std::round(c.scenario.sim.duration_s / c.scenario.sim.dt_s)) +
                                            " samples per run is more than " + format_double(kMaxSamplesUnconfirmed) +
                                            "; add --yes to run it");
+      const std::unique_ptr<Controller> controller = spec.controller_set->create(c.scenario.controller, c.model);
       const std::unique_ptr<Engine> engine = spec.engine_set->create(c.engine, c.model);
+      // The paper controller's cases keep the ids they had before there were controllers:
+      // "controller" is left out of their key.
+      nlohmann::json case_params = params_json(c.scenario);
+      if (c.scenario.controller == "paper") case_params.erase("controller");
       std::string key = std::string("hopslope sweep case\nversion=") + program_version() + "\nengine=" + c.engine +
-                        "\nparams=" + params_json(c.scenario).dump() + "\nsettings=";
+                        "\nparams=" + case_params.dump() + "\nsettings=";
       // A plugin's engine: the case is also that build of the plugin (its file's content
       // hash), so that a rebuilt plugin of the same name never shares records with the old.
       if (const std::string& origin = spec.engine_set->origin(c.engine); !origin.empty()) {
@@ -518,6 +536,7 @@ Plan make_plan(const Spec& spec, bool yes) {
         key = "plugin=" + it->second + "\n" + key;
       }
       for (const EngineSetting& s : engine->settings()) key += s.key + "=" + s.value + "\n";
+      for (const EngineSetting& s : controller->settings()) key += s.key + "=" + s.value + "\n";
       c.id = hex16(fnv1a(key));
     } catch (const ParamError& e) {
       fail("case " + std::to_string(k) + " (" + printable(label, 300) + "): " + e.what());
@@ -526,6 +545,15 @@ Plan make_plan(const Spec& spec, bool yes) {
     for (const std::string& v : c.coords) row += "\t" + v;
     plan_hash = fnv1a(row + "\n", plan_hash);
     plan.cases.push_back(std::move(c));
+  }
+  // A controller's setting that no case runs would change nothing.
+  for (const std::string& key : controller_keys) {
+    const std::string prefix = key.substr(0, key.find('.'));
+    if (used_controllers.count(prefix) != 0) continue;
+    std::string list;
+    for (const std::string& u : used_controllers) list += (list.empty() ? "" : ", ") + u;
+    fail("'" + printable(key) + "' is a setting of controller '" + printable(prefix) +
+         "', which is not in this sweep (controllers: " + list + "): it would change nothing");
   }
   plan.plan_id = hex16(plan_hash);
   return plan;

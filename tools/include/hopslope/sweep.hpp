@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "hopslope/controller.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/params.hpp"
 
@@ -54,6 +55,8 @@ struct Spec {
   std::string plot_x, plot_y;     // default map axes ("" = the first two numeric axes)
   // The engines the spec may name (built in, and the plugins of --plugin); never null.
   const EngineSet* engine_set = &EngineSet::builtin();
+  // The controllers the spec may name (a "controller" axis or setting); never null.
+  const ControllerSet* controller_set = &ControllerSet::builtin();
 };
 
 // Throws ParamError("sweep SPEC", ...) naming what is wrong: a malformed file (line and

@@ -13,6 +13,7 @@ namespace hopslope::sweep {
 struct SweepArgs {
   std::string spec;
   std::vector<std::string> engines;  // replaces the spec's engine axis
+  std::string controller;            // --controller: every case runs it ("" = the spec's)
   std::vector<std::string> plugins;  // --plugin, as given (run_sweep_command loads them)
   // The built-in engines and those of --plugin (owned by main()); nullptr = built-in.
   const EngineSet* engine_set = nullptr;
