@@ -50,6 +50,7 @@ set(HOPSLOPE_PLUGIN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/hopslope/plugins)
 set(HOPSLOPE_PLUGIN_NO_INSTALL ON)
 # The example plugin, also built out of tree against the installed package (tests/install_test.sh).
 add_subdirectory(examples/core-plugin)
+add_subdirectory(examples/controller-plugin)
 unset(HOPSLOPE_PLUGIN_NO_INSTALL)
 
 if(HOPSLOPE_BUILD_TESTS)

@@ -115,6 +115,20 @@ foreach(_variant broken_abi broken_layout no_entry throwing clash frozen segv_st
   string(TOUPPER ${_variant} _define)
   target_compile_definitions(hopslope_plugin_${_variant} PRIVATE ${_define})
 endforeach()
+# Controllers on the command line: the listing, every refusal (unknown controller or setting,
+# out of range, a setting of a controller not in the run, bad controller plugins), a
+# controller that throws, compare --controllers, a sweep's controller axis; the example
+# controller plugin (examples/controller-plugin) and test controller plugins built here.
+foreach(_variant zero thrower ctl_layout ctl_clash ctl_neither ctl_both)
+  hopslope_add_engine_plugin(${_variant} SOURCES plugins/controller_plugins.cpp
+    OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins NO_INSTALL)
+  string(TOUPPER ${_variant} _define)
+  target_compile_definitions(hopslope_plugin_${_variant} PRIVATE ${_define})
+  target_include_directories(hopslope_plugin_${_variant} PRIVATE $<TARGET_PROPERTY:hopslope_run,INTERFACE_INCLUDE_DIRECTORIES>)
+endforeach()
+add_test(NAME controller_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_cli_test.sh $<TARGET_FILE:hopslope>
+  ${CMAKE_CURRENT_BINARY_DIR}/plugins $<TARGET_FILE:hopslope_plugin_leg_hold> ${PROJECT_SOURCE_DIR}/docs/schema)
+set_tests_properties(controller_cli PROPERTIES TIMEOUT 300)
 add_test(NAME plugin_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:hopslope>
   ${CMAKE_CURRENT_BINARY_DIR}/plugins $<TARGET_FILE:hopslope_plugin_core_plugin>)
 set_tests_properties(plugin_cli PROPERTIES TIMEOUT 300)

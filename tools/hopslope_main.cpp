@@ -569,7 +569,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
     if (*conf_cmd) return cli::cmd_conformance(conf);
     if (*engines_cmd) return cli::cmd_engines(engines_args);
     if (*controllers_cmd) return cli::cmd_controllers(controllers_args);
-    if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc)) return rc;
+    if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc, &controllers)) return rc;
     if (int rc = 0; hopslope::tolerance::run_tolerance_command(*tolerance_cli, stop, engines, plugins, rc)) return rc;
     return 1;
   };
@@ -585,7 +585,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
                          Use{conf_cmd, &conf.common, {conf.engine}}, Use{engines_cmd, &engines_args, {}},
                          Use{params_cmd, &params_args, {}}, Use{controllers_cmd, &controllers_args, {}}}) {
       if (!*u.cmd) continue;
-      const std::vector<std::string> loaded = cli::load_plugins(u.common->plugins, u.wanted, plugins, engines);
+      const std::vector<std::string> loaded = cli::load_plugins(u.common->plugins, u.wanted, plugins, engines, &controllers);
       any_plugin = any_plugin || !loaded.empty();
       u.common->engines = &engines;
       controllers.check_disjoint(engines, "--plugin");

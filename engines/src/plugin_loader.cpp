@@ -54,6 +54,14 @@ std::string PluginSet::find_in_search_path(const std::string& name) const {
 }
 
 std::string PluginSet::load(const std::string& spec, EngineSet& engines, const std::string& key) {
+  const Opened o = open(spec, key);
+  if (o.entry->engine == nullptr)
+    throw ParamError(key, "'" + o.path + "': its entry point gives no engine (a controller plugin: load it where controllers are loaded)");
+  engines.add(*o.entry->engine, o.path, key);
+  return o.entry->engine->name;
+}
+
+PluginSet::Opened PluginSet::open(const std::string& spec, const std::string& key) {
   if (spec.empty()) throw ParamError(key, "empty plugin path");
   std::string path;
   // A path must contain a '/' (./NAME for the current folder): a bare name is only ever
@@ -90,7 +98,7 @@ std::string PluginSet::load(const std::string& spec, EngineSet& engines, const s
   ::dlerror();
   void* sym = ::dlsym(handle, HOPSLOPE_PLUGIN_ENTRY_NAME);
   if (sym == nullptr)
-    throw ParamError(key, "'" + path + "' is not a hopslope engine plugin: it has no entry point '" +
+    throw ParamError(key, "'" + path + "' is not a hopslope plugin: it has no entry point '" +
                               HOPSLOPE_PLUGIN_ENTRY_NAME + "' (HOPSLOPE_ENGINE_PLUGIN() defines it)");
   using EntryFn = const PluginEntry* (*)();
   const auto entry_fn = reinterpret_cast<EntryFn>(sym);
@@ -105,10 +113,10 @@ std::string PluginSet::load(const std::string& spec, EngineSet& engines, const s
     throw ParamError(key, "'" + path + "' was built with hopslope headers whose types differ from this hopslope " +
                               HOPSLOPE_VERSION_STRING + "'s (ABI " + std::to_string(HOPSLOPE_PLUGIN_ABI_VERSION) +
                               ", layout fingerprint differs): rebuild the plugin against this hopslope's installed package");
-  if (entry->engine == nullptr) throw ParamError(key, "'" + path + "': its entry point gives no engine");
-  engines.add(*entry->engine, path, key);
+  if (entry->engine == nullptr && entry->controller == nullptr)
+    throw ParamError(key, "'" + path + "': its entry point gives neither an engine nor a controller");
   paths_.push_back(file);
-  return entry->engine->name;
+  return {entry, path};
 }
 
 }  // namespace hopslope

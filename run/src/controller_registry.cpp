@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hopslope/controller.hpp"
+#include "hopslope/controller_plugin.hpp"
 #include "hopslope/controllers/paper.hpp"
 
 namespace hopslope {
@@ -142,6 +143,31 @@ void ControllerSet::check_disjoint(const EngineSet& engines, const std::string& 
                               (from.empty() ? std::string() : " (the controller from " + from + ")") +
                               "; its settings '" + controllers_[i].name + ".<key>' would be ambiguous");
   }
+}
+
+}  // namespace hopslope
+
+// ---- Controllers from plugins (controller_plugin.hpp). ----
+namespace hopslope {
+
+LoadedPlugin load_plugin(PluginSet& plugins, const std::string& spec, EngineSet& engines, ControllerSet& controllers,
+                         const std::string& key) {
+  const PluginSet::Opened o = plugins.open(spec, key);
+  LoadedPlugin loaded;
+  if (o.entry->controller != nullptr && o.entry->controller_layout != controller_plugin_layout())
+    throw ParamError(key, "'" + o.path + "' was built with controller headers whose types differ from this hopslope " +
+                              HOPSLOPE_VERSION_STRING + "'s (ABI " + std::to_string(HOPSLOPE_PLUGIN_ABI_VERSION) +
+                              ", controller layout fingerprint differs): rebuild the plugin against this hopslope");
+  if (o.entry->engine != nullptr) {
+    engines.add(*o.entry->engine, o.path, key);
+    loaded.engine = o.entry->engine->name;
+  }
+  if (o.entry->controller != nullptr) {
+    controllers.add(*o.entry->controller, o.path, key);
+    loaded.controller = o.entry->controller->name;
+  }
+  controllers.check_disjoint(engines, key);
+  return loaded;
 }
 
 }  // namespace hopslope

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hopslope/commands.hpp"
+#include "hopslope/controller_plugin.hpp"
 #include "hopslope/plugin.hpp"
 
 namespace hopslope::cli {
@@ -18,9 +19,17 @@ std::string install_plugin_dir() {
 }
 
 std::vector<std::string> load_plugins(const std::vector<std::string>& specs, const std::vector<std::string>& wanted,
-                                      PluginSet& plugins, EngineSet& engines) {
+                                      PluginSet& plugins, EngineSet& engines, ControllerSet* controllers) {
   std::vector<std::string> loaded;
-  for (const std::string& p : specs) loaded.push_back(plugins.load(p, engines, "--plugin"));
+  for (const std::string& p : specs) {
+    if (controllers == nullptr) {
+      loaded.push_back(plugins.load(p, engines, "--plugin"));
+      continue;
+    }
+    // A plugin may provide an engine, a controller or both (controller_plugin.hpp).
+    const LoadedPlugin got = load_plugin(plugins, p, engines, *controllers, "--plugin");
+    if (!got.engine.empty()) loaded.push_back(got.engine);
+  }
   for (const std::string& name : wanted) {
     if (name.empty() || engines.find(name) != nullptr) continue;
     // Not built in and not loaded: a plugin of that name in the search path, if there is one

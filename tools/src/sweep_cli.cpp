@@ -84,7 +84,7 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
 }
 
 bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, EngineSet& engines, PluginSet& plugins,
-                       int& rc) {
+                       int& rc, ControllerSet* controllers) {
   if (!*cli.sweep) return false;
   if (*cli.merge) {
     MergeArgs a = cli.merge_args;
@@ -99,8 +99,9 @@ bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, Engine
     SweepArgs a = cli.run;
     a.stop = stop;
     if (!cli.case_timeout_text.empty()) a.case_timeout_s = parse_case_timeout(cli.case_timeout_text, "--case-timeout");
-    cli::load_plugins(a.plugins, a.engines, plugins, engines);
+    cli::load_plugins(a.plugins, a.engines, plugins, engines, controllers);
     a.engine_set = &engines;
+    a.controller_set = controllers;
     rc = cmd_sweep(a);
   }
   return true;

@@ -663,7 +663,7 @@ std::string worker_line(const std::string& id, const std::string& engine, const 
 }
 
 // One unit's runs, in this process: its record lines (interrupted runs left out) and steps.
-void run_unit(const Unit& unit, const std::atomic<int>* stop, const EngineSet& engines,
+void run_unit(const Unit& unit, const std::atomic<int>* stop, const EngineSet& engines, const ControllerSet& controllers,
               std::vector<std::pair<const Case*, std::string>>& lines, double& steps) {
   std::vector<RunResult> res;
   if (unit.cases.front()->engine == "core" && core_lane_capable(unit.cases.front()->scenario)) {
@@ -674,6 +674,7 @@ void run_unit(const Unit& unit, const std::atomic<int>* stop, const EngineSet& e
     RunOptions opts;
     opts.stop = stop;
     opts.engines = &engines;
+    opts.controllers = &controllers;
     res.push_back(run_model(unit.cases.front()->model, unit.cases.front()->engine, opts));
   }
   for (std::size_t i = 0; i < res.size(); ++i) {
@@ -683,18 +684,20 @@ void run_unit(const Unit& unit, const std::atomic<int>* stop, const EngineSet& e
   }
 }
 
-bool unit_isolated(const Unit& unit, IsolateMode mode, const EngineSet& engines) {
+bool unit_isolated(const Unit& unit, IsolateMode mode, const EngineSet& engines, const ControllerSet& controllers) {
   if (mode == IsolateMode::all) return true;
   if (mode == IsolateMode::none) return false;
-  return !engines.origin(unit.cases.front()->engine).empty();  // a plugin's engine
+  // A plugin's engine or controller.
+  return !engines.origin(unit.cases.front()->engine).empty() ||
+         !controllers.origin(unit.cases.front()->scenario.controller).empty();
 }
 
 // The same unit in a worker process: its lines come back through the pipe, a worker that
 // dies or hangs is a record of its own (crashed / exited / timed_out) for each case of the
 // unit; false when the stop flag killed it (nothing recorded).
 bool run_unit_isolated(const Unit& unit, double case_timeout_s, const std::atomic<int>* stop,
-                       const EngineSet& engines, std::vector<std::pair<const Case*, std::string>>& lines,
-                       double& steps) {
+                       const EngineSet& engines, const ControllerSet& controllers,
+                       std::vector<std::pair<const Case*, std::string>>& lines, double& steps) {
   double limit = 0;
   for (const Case* c : unit.cases)
     limit += case_timeout_s < 0 ? default_case_timeout_s(sample_count(c->scenario)) : case_timeout_s;
@@ -703,7 +706,7 @@ bool run_unit_isolated(const Unit& unit, double case_timeout_s, const std::atomi
       [&] {
         std::vector<std::pair<const Case*, std::string>> l;
         double s = 0;
-        run_unit(unit, nullptr, engines, l, s);  // the parent watches the stop flag
+        run_unit(unit, nullptr, engines, controllers, l, s);  // the parent watches the stop flag
         std::string out = format_double(s) + "\n";
         for (const auto& [c, line] : l) out += line;
         return out;
@@ -729,6 +732,7 @@ bool run_unit_isolated(const Unit& unit, double case_timeout_s, const std::atomi
 // Runs `todo`; each finished case goes to `sink` (a record line, its id, its samples).
 template <class Sink>
 void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic<int>* stop, const EngineSet& engines,
+               const ControllerSet& controllers,
                IsolateMode isolate, double case_timeout_s, Sink&& sink) {
   const std::vector<Unit> units = make_units(todo, jobs);
   std::mutex mu;  // the sink
@@ -741,8 +745,8 @@ void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic
     std::vector<std::pair<const Case*, std::string>> lines;
     double steps = 0;
     try {
-      if (!unit_isolated(unit, isolate, engines)) run_unit(unit, stop, engines, lines, steps);
-      else if (!run_unit_isolated(unit, case_timeout_s, stop, engines, lines, steps)) return;
+      if (!unit_isolated(unit, isolate, engines, controllers)) run_unit(unit, stop, engines, controllers, lines, steps);
+      else if (!run_unit_isolated(unit, case_timeout_s, stop, engines, controllers, lines, steps)) return;
     } catch (const std::bad_alloc&) {
       throw;
     } catch (const std::system_error&) {
@@ -812,7 +816,8 @@ int cmd_sweep(SweepArgs a) {
   if (!a.shard_text.empty()) parse_shard(a.shard_text, a.shard_k, a.shard_n);
   if (a.resume && a.out.empty()) throw ParamError("--resume", "needs --out DIR (the sweep folder to resume)");
   if (a.shard_n > 1 && a.out.empty()) throw ParamError("--shard", "needs --out DIR (merge the shards' folders)");
-  Spec spec = load_spec(a.spec, a.engines, a.engine_set != nullptr ? *a.engine_set : EngineSet::builtin());
+  Spec spec = load_spec(a.spec, a.engines, a.engine_set != nullptr ? *a.engine_set : EngineSet::builtin(),
+                        a.controller_set != nullptr ? *a.controller_set : ControllerSet::builtin());
   if (!a.controller.empty()) {
     // --controller NAME: every case runs it (after the spec's own "set").
     for (const Axis& ax : spec.axes)
@@ -930,7 +935,7 @@ int cmd_sweep(SweepArgs a) {
                  plan.name.c_str(), plan.cases.size(), mine.size(), a.shard_k, a.shard_n, todo.size(), jobs);
   Progress prog(static_cast<long long>(todo.size()), progress);
   RecordSet fresh;  // without --out: the results in memory
-  run_cases(todo, jobs, a.stop, *spec.engine_set, a.isolate, a.case_timeout_s, [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
+  run_cases(todo, jobs, a.stop, *spec.engine_set, *spec.controller_set, a.isolate, a.case_timeout_s, [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
     std::string block;
     for (const auto& [c, line] : lines) block += line;
     if (log) log->append(block);

@@ -46,6 +46,7 @@ constexpr std::size_t kMaxSpecBytes = 1 << 20;
 struct SpecError {
   std::string where;
   const EngineSet* engines = &EngineSet::builtin();  // the engines a key or the engine axis may name
+  const ControllerSet* controllers = &ControllerSet::builtin();  // the controllers a key may name
   [[noreturn]] void operator()(const std::string& why) const { throw ParamError(where, why); }
 };
 
@@ -85,22 +86,22 @@ void only_keys(const json& obj, const std::set<std::string>& allowed, const Spec
   }
 }
 
-bool is_param_key(const std::string& key, const EngineSet& engines) {
+bool is_param_key(const std::string& key, const EngineSet& engines, const ControllerSet& controllers) {
   for (const ParamInfo& p : param_table())
     if (key == p.key) return true;
   const std::size_t dot = key.find('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == key.size()) return false;
   // An engine's setting, or a built-in controller's ("<controller>.<key>").
-  return engines.find(key.substr(0, dot)) != nullptr || ControllerSet::builtin().find(key.substr(0, dot)) != nullptr;
+  return engines.find(key.substr(0, dot)) != nullptr || controllers.find(key.substr(0, dot)) != nullptr;
 }
 
 void check_axis_key(const std::string& key, const SpecError& fail, const std::string& what) {
   if (key == "engine") return;
-  if (is_param_key(key, *fail.engines)) return;
+  if (is_param_key(key, *fail.engines, *fail.controllers)) return;
   const std::size_t dot = key.find('.');
   if (dot != std::string::npos)
-    fail(what + "'" + printable(key) + "' is not a parameter: no engine '" + printable(key.substr(0, dot)) +
-         "' is built into this binary or loaded with --plugin ('hopslope engines')");
+    fail(what + "'" + printable(key) + "' is not a parameter: no engine or controller '" + printable(key.substr(0, dot)) +
+         "' is built into this binary or loaded with --plugin ('hopslope engines', 'hopslope controllers')");
   fail(what + "'" + printable(key) + "' is not a parameter ('hopslope params' lists them; engine settings are "
                                      "<engine>.<key>; \"engine\" is the engine axis)");
 }
@@ -301,7 +302,7 @@ void check_consistency(const Spec& spec, const SpecError& fail) {
     if (dot == std::string::npos) continue;
     const std::string e = k.substr(0, dot);
     if (std::find(engines.begin(), engines.end(), e) != engines.end()) continue;
-    if (ControllerSet::builtin().find(e) != nullptr) continue;  // a controller's: checked when the cases are made
+    if (fail.controllers->find(e) != nullptr) continue;  // a controller's: checked when the cases are made
     std::string list;
     for (const std::string& x : engines) list += (list.empty() ? "" : ", ") + x;
     fail(where + ": '" + printable(k) + "' is a setting of engine '" + printable(e) +
@@ -311,10 +312,12 @@ void check_consistency(const Spec& spec, const SpecError& fail) {
 
 }  // namespace
 
-Spec load_spec(const std::string& path, const std::vector<std::string>& engines, const EngineSet& set) {
-  const SpecError fail{"sweep spec '" + printable(path) + "'", &set};
+Spec load_spec(const std::string& path, const std::vector<std::string>& engines, const EngineSet& set,
+               const ControllerSet& controllers) {
+  const SpecError fail{"sweep spec '" + printable(path) + "'", &set, &controllers};
   Spec spec;
   spec.engine_set = &set;
+  spec.controller_set = &controllers;
   spec.source = path;
   spec.text = read_spec_file(path, fail);
   // The scenario files' parser: line and column, 1e400, duplicate keys, NUL bytes, trailing bytes.
@@ -418,7 +421,7 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& engines,
 }
 
 Plan make_plan(const Spec& spec, bool yes) {
-  const SpecError fail{"sweep spec '" + printable(spec.source) + "'", spec.engine_set};
+  const SpecError fail{"sweep spec '" + printable(spec.source) + "'", spec.engine_set, spec.controller_set};
   double total = 1.0;
   for (const Axis& a : spec.axes) total *= static_cast<double>(a.values.size());
   if (!spec.sampling.method.empty()) total *= static_cast<double>(spec.sampling.count);

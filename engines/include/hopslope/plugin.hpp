@@ -1,13 +1,17 @@
 #pragma once
-// The engine plugin ABI: a shared library built against an installed hopslope exports one
-// C entry point, `hopslope_engine_plugin`, that returns a PluginEntry: the ABI version it
-// was built for, a fingerprint of the layouts that cross the boundary, and its engine's
-// EngineInfo (name, description, factory, declared capabilities, conformance tolerances,
-// option table).
+// The plugin ABI: a shared library built against an installed hopslope exports one C entry
+// point, `hopslope_engine_plugin`, that returns a PluginEntry: the ABI version it was built
+// for, a fingerprint of the layouts that cross the boundary, and what it provides: an
+// engine's EngineInfo (name, description, factory, declared capabilities, conformance
+// tolerances, option table), a controller's ControllerInfo (controller.hpp, with its own
+// layout fingerprint), or both.
 //
 //   #include "hopslope/plugin.hpp"
 //   HOPSLOPE_ENGINE_PLUGIN((hopslope::EngineInfo{"myengine", "what it is", my_capabilities(),
 //                                               &make_my_engine, my_tolerances(), kMyOptions}))
+//
+// A controller plugin uses HOPSLOPE_CONTROLLER_PLUGIN, one that provides both
+// HOPSLOPE_PLUGIN (controller_plugin.hpp, in the run library's headers).
 //
 // The host (PluginSet, below) reads abi_version and layout before anything else and
 // refuses a plugin built for another ABI. Beyond that, the EngineInfo and the Engine it
@@ -23,10 +27,12 @@
 #include "hopslope/engine.hpp"
 #include "hopslope/version.hpp"  // HOPSLOPE_VERSION_STRING (generated)
 
-#define HOPSLOPE_PLUGIN_ABI_VERSION 6u
+#define HOPSLOPE_PLUGIN_ABI_VERSION 7u
 #define HOPSLOPE_PLUGIN_ENTRY_NAME "hopslope_engine_plugin"
 
 namespace hopslope {
+
+struct ControllerInfo;  // controller.hpp (the run library's headers)
 
 // A fingerprint of the sizes of the types a plugin and the host share: catches headers
 // that changed without the ABI version being raised (not a proof of compatibility).
@@ -44,7 +50,12 @@ struct PluginEntry {
   std::uint32_t reserved;         // 0
   std::uint64_t layout;           // plugin_layout() as the plugin was compiled
   const char* built_against;      // the hopslope version of the headers it was built with
-  const EngineInfo* engine;       // valid for the life of the process
+  const EngineInfo* engine;       // valid for the life of the process; nullptr: no engine
+  // From ABI 7: a controller (nullptr: none) and the fingerprint of the controller types'
+  // layouts as the plugin was compiled (controller_plugin_layout(), controller_plugin.hpp;
+  // 0 without a controller).
+  const ControllerInfo* controller;
+  std::uint64_t controller_layout;
 };
 
 // Plugins loaded into this process. Owned by main() (or a test); the libraries stay
@@ -63,6 +74,14 @@ class PluginSet {
   // line for: a missing file, a file that is not a loadable shared library, no entry point,
   // an ABI or layout mismatch, an invalid or clashing engine name. Returns the engine name.
   std::string load(const std::string& spec, EngineSet& engines, const std::string& key = "--plugin");
+  // The same checks, without adding anything: the plugin's entry (its engine, its
+  // controller, either may be nullptr) and the path it was loaded from. load_plugin()
+  // (controller_plugin.hpp) adds what it provides to an EngineSet and a ControllerSet.
+  struct Opened {
+    const PluginEntry* entry;
+    std::string path;
+  };
+  Opened open(const std::string& spec, const std::string& key = "--plugin");
 
   // The plugin folders searched for a name: $HOPSLOPE_PLUGIN_PATH (colon-separated), then
   // `install_plugin_dir` (the install's lib/hopslope/plugins, found from the binary).
@@ -87,6 +106,7 @@ class PluginSet {
     static const ::hopslope::EngineInfo hopslope_plugin_engine_ = info;                                   \
     static const ::hopslope::PluginEntry hopslope_plugin_entry_{HOPSLOPE_PLUGIN_ABI_VERSION, 0u,          \
                                                                 ::hopslope::plugin_layout(),              \
-                                                                HOPSLOPE_VERSION_STRING, &hopslope_plugin_engine_}; \
+                                                                HOPSLOPE_VERSION_STRING, &hopslope_plugin_engine_, \
+                                                                nullptr, 0u};                             \
     return &hopslope_plugin_entry_;                                                                       \
   }

@@ -107,11 +107,12 @@ int cmd_conformance(const ConformanceArgs& a);
 
 // The plugin folder of this binary's install: <bindir>/../lib/hopslope/plugins.
 std::string install_plugin_dir();
-// Loads each of `specs` (--plugin) into `plugins` and `engines`, then, for each engine
+// Loads each of `specs` (--plugin) into `plugins` and `engines` (and its controller into
+// `controllers`, when given; without, a plugin must provide an engine), then, for each engine
 // name in `wanted` that is neither built in nor loaded, libhopslope_<name>.so from the
 // search path if there is one. Returns the engines loaded, in order. Throws ParamError.
 std::vector<std::string> load_plugins(const std::vector<std::string>& specs, const std::vector<std::string>& wanted,
-                                      PluginSet& plugins, EngineSet& engines);
+                                      PluginSet& plugins, EngineSet& engines, ControllerSet* controllers = nullptr);
 
 int cmd_params(const CommonArgs& c);
 int cmd_engines(const CommonArgs& c);

@@ -65,7 +65,7 @@ struct Spec {
 // engines the spec may name (the built-in ones and those of --plugin); it must outlive the
 // Spec and every Plan made from it.
 Spec load_spec(const std::string& path, const std::vector<std::string>& engines,
-               const EngineSet& set = EngineSet::builtin());
+               const EngineSet& set = EngineSet::builtin(), const ControllerSet& controllers = ControllerSet::builtin());
 
 struct Case {
   long long index = 0;                 // position in the plan (the order of the results)

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <memory>
 
+#include "hopslope/controller.hpp"
 #include "hopslope/plugin.hpp"
 
 namespace hopslope::sweep {
@@ -14,9 +15,10 @@ struct SweepCli;
 std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app);
 // After parsing: true if `sweep` was given; then `rc` is its exit status. The plugins of
 // `sweep --plugin` (and the engines of --engines found in the plugin search path) are
-// loaded into `plugins` and `engines`, which main() owns.
+// loaded into `plugins` and `engines` (and their controllers into `controllers`, when
+// given), which main() owns.
 bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, EngineSet& engines, PluginSet& plugins,
-                       int& rc);
+                       int& rc, ControllerSet* controllers = nullptr);
 
 // A CLI11 check for a whole number from `min` to 10^6 (--jobs: 0 = all cores; --repeat):
 // its message names the bounds in a few digits.

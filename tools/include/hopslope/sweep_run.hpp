@@ -17,6 +17,8 @@ struct SweepArgs {
   std::vector<std::string> plugins;  // --plugin, as given (run_sweep_command loads them)
   // The built-in engines and those of --plugin (owned by main()); nullptr = built-in.
   const EngineSet* engine_set = nullptr;
+  // The built-in controllers and those of --plugin (owned by main()); nullptr = built-in.
+  const ControllerSet* controller_set = nullptr;
   int jobs = 0;                      // 0 = all cores
   int shard_k = 1, shard_n = 1;      // --shard K/N (1-based)
   std::string shard_text;
