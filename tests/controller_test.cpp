@@ -10,10 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "hopslope/controllers/paper.hpp"
 #include "hopslope/engine_options.hpp"
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "hopslope/sweep_core_lanes.hpp"
 #include "scenario_helpers.hpp"
 
 namespace hopslope {
@@ -209,6 +211,18 @@ TEST(PaperController, VirtualCommandEqualsTheCompensatorsUpdate) {
   EXPECT_EQ(paper.telemetry().front().value, static_cast<double>(comp.telemetry().flights));
 }
 
+// The sweep's SIMD lanes are the compensator's arithmetic: only the paper controller's
+// cases are lanes; another controller's are refused there (they run through run_model).
+TEST(ControllerLoop, OnlyThePaperControllerRunsAsALane) {
+  Scenario sc = short_slope30("both", 0.01);
+  EXPECT_TRUE(core_lane_capable(sc));
+  Scenario other = sc;
+  set_param(other, "controller", "const");
+  EXPECT_FALSE(core_lane_capable(other));
+  EXPECT_THROW(run_core_lanes({make_model(sc), make_model(other)}), ParamError);
+  EXPECT_EQ(run_core_lanes({make_model(sc)}).size(), 1u);
+}
+
 // ---- Another controller through the interface. ----
 
 // A zero actuation every sample through the generic path equals mode none (which
@@ -322,6 +336,24 @@ TEST(ControllerLoop, AThrowIsTheStatusControllerErrorNeverACrash) {
   const RunResult r = run_model(model, "core", opts);
   EXPECT_EQ(r.status, RunStatus::controller_error);
   EXPECT_NE(r.status_reason.find("rate_hz()"), std::string::npos) << r.status_reason;
+}
+
+// The loop through the interface allocates nothing either (a controller that does not,
+// at its own rate, with the health checks run_model makes).
+TEST(ControllerLoop, TheInterfacePathAllocatesNothing) {
+  if (!testing::allocation_counting_enabled()) GTEST_SKIP() << "sanitizer build";
+  Scenario sc = short_slope30("none", 0.45);  // through touchdown, stance and liftoff, as Allocation.*
+  set_param(sc, "controller", "const");
+  set_param(sc, "const.rate_hz", "1000");
+  const ModelPtr model = make_model(sc);
+  auto engine = create_engine("core", model);
+  ConstController c(model);
+  MetricsAccumulator metrics(model, engine->observe());
+  HealthMonitor health(model, engine->observe());
+  const long long before = testing::allocation_count();
+  const long long steps = run_loop(*engine, c, metrics, model->samples(), {}, nullptr, 1, &health);
+  EXPECT_EQ(testing::allocation_count() - before, 0);
+  EXPECT_EQ(steps, model->samples());
 }
 
 }  // namespace
