@@ -65,7 +65,7 @@ refused "a setting out of range" "leg_hold.bandwidth_hz: must be in (0, 1000\] H
   "$bin" run "${hold[@]}" --controller leg_hold --set leg_hold.bandwidth_hz=0 "${short[@]}" --out "$tmp/out"
 refused "a setting of a controller not in the run" "leg_hold.target_deg: is a setting of controller 'leg_hold', which is not in this run" \
   "$bin" run "${hold[@]}" --set leg_hold.target_deg=5 "${short[@]}" --out "$tmp/out"
-refused "a setting of neither an engine nor a controller" "nobody.x: no engine or controller 'nobody'" \
+refused "a setting of neither an engine nor a controller" "nobody.x: no engine 'nobody' or controller of that name" \
   "$bin" run --set nobody.x=1 "${short[@]}" --out "$tmp/out"
 refused "compare: an unknown controller" "--controllers: unknown controller 'nosuch' (known: paper" \
   "$bin" compare --controllers paper,nosuch --engines core "${short[@]}" --out "$tmp/out"

@@ -154,7 +154,7 @@ TEST(ControllerRegistry, SettingsAreCheckedAgainstTheRunsControllerAndItsTable) 
       << message_of(not_in_run);
   Scenario nobody = sc;
   set_param(nobody, "nobody.x", "1");
-  EXPECT_NE(message_of(nobody).find("nobody.x: no engine or controller 'nobody'"), std::string::npos) << message_of(nobody);
+  EXPECT_NE(message_of(nobody).find("nobody.x: no engine 'nobody' or controller of that name"), std::string::npos) << message_of(nobody);
   // An engine's setting still reaches its engine with a controller other than paper.
   Scenario engine_key = sc;
   set_param(engine_key, "ode.erp", "0.5");

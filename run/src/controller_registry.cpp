@@ -127,7 +127,7 @@ void ControllerSet::check_settings(const Scenario& sc, const EngineSet& engines,
     for (const std::string& c : in_run) run = run || c == prefix;
     if (run) continue;
     if (find(prefix) == nullptr)
-      throw ParamError(key, "no engine or controller '" + prefix + "' is built into this binary or loaded");
+      throw ParamError(key, "no engine '" + prefix + "' or controller of that name is built into this binary or loaded");
     std::string list;
     for (const std::string& c : in_run) list += (list.empty() ? "" : ", ") + c;
     throw ParamError(key, "is a setting of controller '" + prefix + "', which is not in this run (controllers: " + list +

@@ -119,6 +119,8 @@ int cmd_bench(const BenchArgs& a) {
   const EngineSet& es = engines_of(a.common);
   Scenario sc = load_scenario(a.common.scenario);
   apply_overrides(sc, a.common.sets);
+  if (sc.controller != "paper")  // its cases are the compensator off and on
+    throw ParamError("controller", "'hopslope bench' times the engines with the paper's compensator; got '" + sc.controller + "'");
   std::vector<std::string> engines = a.engines;
   if (engines.empty())
     for (const EngineInfo& e : es.engines()) engines.emplace_back(e.name);

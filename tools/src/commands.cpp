@@ -205,6 +205,10 @@ int cmd_run(const RunArgs& a) {
 
 int cmd_paper(const PaperArgs& a) {
   const ScenarioSet set = load_scenario_set("paper", a.common.sets);
+  for (const ScenarioRun& r : set.runs)
+    if (r.scenario.controller != "paper")
+      throw ParamError("controller", "'hopslope paper' runs the paper's compensator (its section V); got '" + r.scenario.controller +
+                                         "' (compare --controllers runs another)");
   PaperRuns p;
   p.engine = a.engine;
   p.tilts_deg = a.tilts_deg;
@@ -395,6 +399,12 @@ int cmd_compare_controllers(const CompareArgs& a) {
 
 int cmd_compare(const CompareArgs& a) {
   if (!a.controllers.empty() || !a.controller.empty()) return cmd_compare_controllers(a);
+  if (const Scenario s = scenario_from(a.common); s.controller != "paper") {
+    // The engine x mode table is the paper controller's modes: another controller gets its table.
+    CompareArgs with = a;
+    with.controller = s.controller;
+    return cmd_compare_controllers(with);
+  }
   CompareRuns c;
   c.scenario = scenario_from(a.common);
   const Scenario& sc = c.scenario;

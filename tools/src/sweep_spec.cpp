@@ -100,8 +100,9 @@ void check_axis_key(const std::string& key, const SpecError& fail, const std::st
   if (is_param_key(key, *fail.engines, *fail.controllers)) return;
   const std::size_t dot = key.find('.');
   if (dot != std::string::npos)
-    fail(what + "'" + printable(key) + "' is not a parameter: no engine or controller '" + printable(key.substr(0, dot)) +
-         "' is built into this binary or loaded with --plugin ('hopslope engines', 'hopslope controllers')");
+    fail(what + "'" + printable(key) + "' is not a parameter: no engine '" + printable(key.substr(0, dot)) +
+         "' or controller of that name is built into this binary or loaded with --plugin ('hopslope engines', "
+         "'hopslope controllers')");
   fail(what + "'" + printable(key) + "' is not a parameter ('hopslope params' lists them; engine settings are "
                                      "<engine>.<key>; \"engine\" is the engine axis)");
 }
