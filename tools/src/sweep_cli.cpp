@@ -27,6 +27,9 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
   s->add_option("spec", c->run.spec, "the sweep spec file (JSON with // comments; sweeps/ has examples)");
   s->add_option("--engines", c->run.engines, "comma-separated engines: replaces the spec's engine axis")
       ->delimiter(',');
+  s->add_option("--controller", c->run.controller,
+                "the controller every case runs ('hopslope controllers'; default: the spec's, paper; a spec may "
+                "instead sweep a \"controller\" axis)");
   s->add_option("--plugin", c->run.plugins,
                 "load an engine plugin (a path, which must contain a /, or a bare name looked up only as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, "
                 "then <prefix>/lib/hopslope/plugins; repeatable): its engine joins the default engine axis and may be "
@@ -81,7 +84,7 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
 }
 
 bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, EngineSet& engines, PluginSet& plugins,
-                       int& rc) {
+                       int& rc, ControllerSet* controllers) {
   if (!*cli.sweep) return false;
   if (*cli.merge) {
     MergeArgs a = cli.merge_args;
@@ -96,8 +99,9 @@ bool run_sweep_command(const SweepCli& cli, const std::atomic<int>* stop, Engine
     SweepArgs a = cli.run;
     a.stop = stop;
     if (!cli.case_timeout_text.empty()) a.case_timeout_s = parse_case_timeout(cli.case_timeout_text, "--case-timeout");
-    cli::load_plugins(a.plugins, a.engines, plugins, engines);
+    cli::load_plugins(a.plugins, a.engines, plugins, engines, controllers);
     a.engine_set = &engines;
+    a.controller_set = controllers;
     rc = cmd_sweep(a);
   }
   return true;

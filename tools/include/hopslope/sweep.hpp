@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "hopslope/controller.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/params.hpp"
 
@@ -54,6 +55,8 @@ struct Spec {
   std::string plot_x, plot_y;     // default map axes ("" = the first two numeric axes)
   // The engines the spec may name (built in, and the plugins of --plugin); never null.
   const EngineSet* engine_set = &EngineSet::builtin();
+  // The controllers the spec may name (a "controller" axis or setting); never null.
+  const ControllerSet* controller_set = &ControllerSet::builtin();
 };
 
 // Throws ParamError("sweep SPEC", ...) naming what is wrong: a malformed file (line and
@@ -62,7 +65,7 @@ struct Spec {
 // engines the spec may name (the built-in ones and those of --plugin); it must outlive the
 // Spec and every Plan made from it.
 Spec load_spec(const std::string& path, const std::vector<std::string>& engines,
-               const EngineSet& set = EngineSet::builtin());
+               const EngineSet& set = EngineSet::builtin(), const ControllerSet& controllers = ControllerSet::builtin());
 
 struct Case {
   long long index = 0;                 // position in the plan (the order of the results)
