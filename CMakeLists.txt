@@ -39,6 +39,7 @@ add_subdirectory(run)
 add_subdirectory(bench/cases)
 add_subdirectory(conformance)
 add_subdirectory(tools)
+add_subdirectory(python)  # the Python package hopslope (docs/python.md)
 
 # ---- Engine plugins (hopslope/plugin.hpp): the same function in the tree and in the
 # installed package. In the tree, plugins land in the build's lib/hopslope/plugins, the

@@ -31,6 +31,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev              # command line, JSON
   libeigen3-dev                                # fixed-size vector types (core)
   python3 python3-matplotlib                   # plots and report.html (tools/*.py run on /usr/bin/python3)
+  pybind11-dev python3-dev python3-numpy       # the Python package hopslope (python/, docs/python.md)
 )
 test_packages=(
   libdart-dev libdart-external-ikfast-dev      # DART, for the out-of-tree plugin examples/dart-plugin
@@ -40,6 +41,7 @@ test_packages=(
   chromium                                     # report.html opened headless (tests/report_html_test.sh)
   python3-pil                                  # the screenshot's pixels (tests/report_html_test.sh)
   python3-jsonschema                           # every output kind against docs/schema/ (tests/schema_test.sh)
+  python3-pytest                               # the Python package's tests (python/tests)
 )
 extra_engine_packages=(                        # ./setup.sh build-all: the opt-in engines
   libsiconos-kernel-dev libsiconos-numerics-dev libboost-dev  # Siconos 4.4 (engines/siconos)

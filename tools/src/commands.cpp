@@ -57,12 +57,15 @@ void check_run_size(const Scenario& sc, const CommonArgs& c, bool records_trajec
   }
 }
 
+}  // namespace
+
 // Everything a command checks before its first run, then its result folder, in this
 // order: every engine of the plan exists and accepts its scenario's engine settings;
 // no engine setting names an engine outside the run (it would be ignored); no run is too
 // long without --yes or records too long a trajectory; and --out is opened (its lock
 // taken, its temporary folder created), so that a folder that cannot be written, or one
 // another hopslope is writing, fails before the runs instead of after them.
+
 std::unique_ptr<ResultFolder> prepare_output(const CommonArgs& c, const RunPlan& plan) {
   const EngineSet& es = engines_of(c);
   std::vector<std::string> engines;
@@ -75,6 +78,8 @@ std::unique_ptr<ResultFolder> prepare_output(const CommonArgs& c, const RunPlan&
   for (const RunRequest& r : plan.requests()) check_run_size(r.scenario, c, r.record_trajectory);
   return c.out.empty() ? nullptr : std::make_unique<ResultFolder>(c.out, c.stop);
 }
+
+namespace {
 
 std::string dump(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n"; }
 

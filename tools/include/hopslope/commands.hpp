@@ -3,11 +3,14 @@
 // reported by throwing ParamError (exit 2, nothing written), a failure to publish by
 // OutputError (exit 1, nothing written), a signal by Interrupted (exit 128 + signal).
 #include <atomic>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "hopslope/engine.hpp"
+#include "hopslope/output.hpp"
+#include "hopslope/run_plan.hpp"
 #include "hopslope/plugin.hpp"
 
 namespace hopslope::cli {
@@ -44,6 +47,12 @@ struct RunArgs {
   std::string control;            // empty = the scenario's
 };
 int cmd_run(const RunArgs& a);
+
+// What every command checks before its first run (each engine of the plan exists and takes
+// its scenario's settings, no setting names an engine outside the run, no run too long
+// without --yes), then its result folder (--out; nullptr without). Throws ParamError.
+// The Python bindings check their runs with it too.
+std::unique_ptr<ResultFolder> prepare_output(const CommonArgs& c, const RunPlan& plan);
 
 struct PaperArgs {
   CommonArgs common;
