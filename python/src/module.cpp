@@ -331,6 +331,7 @@ PYBIND11_MODULE(_hopslope, m) {
   });
 
   m.def("load_plugin", [state](const std::string& spec) {
+    py::gil_scoped_release release;  // waits for running calls to finish, letting them end
     std::unique_lock lock(state->engines_mutex);
     const std::vector<std::string> loaded = hopslope::cli::load_plugins({spec}, {}, state->plugins, state->engines);
     return loaded.empty() ? std::string() : loaded.front();
