@@ -11,6 +11,7 @@ run ends it with status ``interrupted`` (``run``) or raises ``KeyboardInterrupt`
 commands, which publish nothing then, as the command line). docs/python.md has it all.
 """
 
+import collections as _collections
 import csv as _csv
 import json as _json
 import numbers as _numbers
@@ -27,7 +28,7 @@ ParamError = _ext.ParamError
 OutputError = _ext.OutputError
 
 __all__ = [
-    "ParamError", "OutputError", "Scenario", "Result", "SweepResult", "TRAJECTORY_UNITS",
+    "ParamError", "OutputError", "Scenario", "Result", "SweepResult", "TRAJECTORY_UNITS", "Controller", "HopEvent",
     "params", "engines", "scenarios", "load_plugin", "run", "compare", "sweep", "conformance",
 ]
 
@@ -245,6 +246,54 @@ class Result:
         return f"<hopslope.Result engine={self.engine!r} status={self.status!r} drift_m={self.drift_m!r}>"
 
 
+# A hop-cycle event as Controller.on_event() gets it: `kind` is "touchdown" (a contact began),
+# "loaded" (it has lasted the bounce time: a stance), "liftoff" (a stance ended), "bounce" (a
+# contact ended before the bounce time) or "fall"; `time_s` the time of the observation.
+HopEvent = _collections.namedtuple("HopEvent", ["kind", "time_s"])
+
+
+class Controller:
+    """A controller written in Python: subclass it and give it to run(..., controller=obj).
+
+    The run calls ``command(obs)`` at the controller's rate (``rate_hz``, Hz; 0, the
+    default: every sample; in between the last force is held) and applies what it returns:
+    3 numbers (fx, fy, fz), the force on the body in N (its opposite acts on the foot: the
+    actuator pair); a planar scenario moves in x-z, so return fy = 0 there. ``obs`` is a
+    hopslope.Observation: ``time_s`` (s), ``stance`` (the contact flag, bool), ``state`` (the
+    12-tuple body x, y, z, body vx, vy, vz, foot x, y, z, foot vx, vy, vz in m and m/s),
+    ``body_pos_m``, ``body_vel_m_s``, ``foot_pos_m``, ``foot_vel_m_s`` (3-tuples), the same
+    object at every call (read it in command(), do not keep it).
+
+    Optional: ``reset()``, called once before the first command() of each run;
+    ``on_event(event)``, called before command() with a HopEvent when the hop cycle (the
+    world's, as the metrics count hops) sees one at that tick; ``telemetry()`` -> dict of name
+    -> number and ``settings()`` -> dict of key -> value, read after the run and written into
+    its JSON under ``name`` (``controller_telemetry``, ``controller_settings``).
+
+    An exception raised in any of them, or a result that is not 3 finite numbers, ends the
+    run with status "controller_error" and the message (the metrics stop at the last
+    healthy sample); it never crashes the process. The GIL is taken only around each call.
+    """
+
+    rate_hz = 0.0
+    name = "python"
+
+    def reset(self):
+        pass
+
+    def on_event(self, event):
+        pass
+
+    def command(self, obs):
+        raise NotImplementedError(f"{type(self).__name__}.command(obs) is not written")
+
+    def telemetry(self):
+        return {}
+
+    def settings(self):
+        return {}
+
+
 def scenarios():
     """The names of the built-in scenarios."""
     return list(_ext.builtin_scenarios())
@@ -292,15 +341,16 @@ def _finish(rc, what):
         _warnings.warn(f"{what}: exit status {rc} (see the messages above)", RuntimeWarning, stacklevel=3)
 
 
-def compare(scenario="slope30", *, engines=None, tilts_deg=None, jobs=0, out=None, plots=False, yes=False):
+def compare(scenario="slope30", *, engines=None, tilts_deg=None, jobs=0, out=None, yes=False):
     """``hopslope compare --json``: every engine x {none, step1, both} on `scenario`, plus
     each engine's no-control drift over alpha0 (`tilts_deg`, deg). Returns the list the
     command prints (each run's JSON with its "label"). `out`: also publish the result
-    folder there (with the plots if `plots`); `jobs`: parallel runs (0 = every core)."""
+    folder there, without plots (`hopslope plot OUT` draws them); `jobs`: parallel runs
+    (0 = every core)."""
     sc = _scenario(scenario)
     rc, text = _ext.compare(sc.source, sc.overrides, _str_list("engines", engines),
                             _number_list("tilts_deg", tilts_deg), _int("jobs", jobs),
-                            "" if out is None else _path("out", out), bool(plots), bool(yes))
+                            "" if out is None else _path("out", out), False, bool(yes))
     _finish(rc, "compare")
     return _json.loads(text)
 
@@ -331,10 +381,11 @@ class SweepResult:
         return len(self.records)
 
 
-def sweep(spec, *, engines=None, jobs=0, out=None, resume=False, yes=False, shard=None, isolate=None, plots=False):
+def sweep(spec, *, engines=None, jobs=0, out=None, resume=False, yes=False, shard=None, isolate=None):
     """``hopslope sweep SPEC``: every case of the spec, run in parallel (`jobs`, 0 = every
     core). With `out`, the sweep folder is `out` (sweep.json, records, results/; the same
-    bytes as the command line's); without, a temporary folder, removed after reading. Returns
+    bytes as the command line's; no maps: `hopslope sweep plot OUT` draws them); without, a
+    temporary folder, removed after reading. Returns
     a SweepResult (for a shard, `shard` = "K/N", None: only its records are written)."""
     spec = _path("spec", spec)
     keep = out is not None
@@ -345,7 +396,7 @@ def sweep(spec, *, engines=None, jobs=0, out=None, resume=False, yes=False, shar
         target = folder if keep else _os.path.join(folder, "sweep")
         rc, _text = _ext.sweep(spec, _str_list("engines", engines), _int("jobs", jobs), target, bool(resume),
                                bool(yes), "" if shard is None else _check_str("shard", shard),
-                               "" if isolate is None else _check_str("isolate", isolate), bool(plots))
+                               "" if isolate is None else _check_str("isolate", isolate), False)
         _finish(rc, "sweep")
         if shard is not None or not _os.path.isdir(_os.path.join(target, "results")):
             return None

@@ -161,9 +161,11 @@ def test_sweep_records_are_the_clis_byte_for_byte(tmp_path):
     assert tmp.folder is None and tmp.records == res.records
 
 
-def test_compare_is_the_clis():
+def test_compare_is_the_clis(tmp_path):
     sets = {"duration_s": 0.4}
-    got = hopslope.compare(hopslope.Scenario("slope30", sets), engines=["core", "ode"], tilts_deg=[0.006, 1.0])
+    got = hopslope.compare(hopslope.Scenario("slope30", sets), engines=["core", "ode"], tilts_deg=[0.006, 1.0],
+                           out=tmp_path / "cmp")
+    assert (tmp_path / "cmp" / "runs.json").is_file() and (tmp_path / "cmp" / "summary.csv").is_file()
     ref = cli_json("compare", "--json", "--engines", "core,ode", "--tilts", "0.006,1", *cli_sets(sets))
     assert len(got) == len(ref)
     for g, r in zip(got, ref):
