@@ -26,10 +26,13 @@ from . import _hopslope as _ext
 
 ParamError = _ext.ParamError
 OutputError = _ext.OutputError
+Observation = _ext.Observation
+leg_atan2 = _ext.leg_atan2  # hopslope's atan2(y, x): the leg angle as every engine and controller computes it
 
 __all__ = [
     "ParamError", "OutputError", "Scenario", "Result", "SweepResult", "TRAJECTORY_UNITS", "Controller", "HopEvent",
-    "params", "engines", "scenarios", "load_plugin", "run", "compare", "sweep", "conformance",
+    "params", "engines", "controllers", "scenarios", "load_plugin", "run", "compare", "sweep", "conformance",
+    "leg_atan2", "Observation",
 ]
 
 # The trajectory's arrays (Result.trajectory), named and ordered like the columns of the
@@ -318,19 +321,37 @@ def load_plugin(path):
     return _ext.load_plugin(_path("load_plugin: path", path))
 
 
-def run(scenario="slope30", engine="core", *, control=None, trajectory=False, yes=False):
+def controllers():
+    """The controllers a scenario's ``controller`` key (or run(controller=NAME)) may name:
+    built in, then those of plugins (name, description, origin, settings: their option
+    table, "<controller>.<key>"), as ``hopslope controllers`` lists them."""
+    return _ext.controllers()
+
+
+def run(scenario="slope30", engine="core", *, control=None, controller=None, trajectory=False, yes=False):
     """Runs `scenario` (a Scenario, or a built-in name or file) on `engine`, as ``hopslope
     run --json --engine ENGINE [--control CONTROL]`` does, and returns a Result. `control`:
-    the compensator mode (none | step1 | damping | both; default the scenario's);
-    `trajectory`: also keep the trajectory; `yes`: allow more than 1e8 samples. The GIL is
-    released while it runs; Ctrl-C ends the run with status "interrupted"."""
+    the paper compensator's mode (none | step1 | damping | both; default the scenario's);
+    `controller`: a hopslope.Controller object (a controller written in Python, used instead
+    of the scenario's), or the name of a controller (hopslope.controllers(), as the
+    scenario key ``controller``); `trajectory`: also keep the trajectory; `yes`: allow more
+    than 1e8 samples. The GIL is released while it runs (a Python controller takes it only
+    for its calls); Ctrl-C ends the run with status "interrupted"."""
     sc = _scenario(scenario)
     _check_str("engine", engine)
     if control is not None:
         _check_str("control", control)
     if not isinstance(trajectory, bool):
         raise TypeError(f"trajectory: must be a bool (got {type(trajectory).__name__})")
-    raw = _ext.run(sc._sc, engine, control or "", trajectory, bool(yes))
+    obj = None
+    if isinstance(controller, str):
+        sc = sc.copy().set("controller", controller)
+    elif isinstance(controller, Controller):
+        obj = controller
+    elif controller is not None:
+        raise TypeError("controller: must be a hopslope.Controller (subclass it) or a controller's name "
+                        f"(got {type(controller).__name__})")
+    raw = _ext.run(sc._sc, engine, control or "", trajectory, bool(yes), obj)
     return Result(raw, engine, sc)
 
 

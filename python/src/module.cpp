@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <iostream>
@@ -26,7 +27,10 @@
 #include <system_error>
 #include <vector>
 
+#include "hopslope/atan2.hpp"
 #include "hopslope/commands.hpp"
+#include "hopslope/controller.hpp"
+#include "hopslope/hop_cycle.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/engine_options.hpp"
 #include "hopslope/output.hpp"
@@ -47,6 +51,7 @@ namespace {
 // of load_plugin()) and the plugins loaded (never unloaded, as in the command line).
 struct State {
   hopslope::EngineSet engines = hopslope::EngineSet::builtin();
+  hopslope::ControllerSet controllers = hopslope::ControllerSet::builtin();
   hopslope::PluginSet plugins;
   // Runs read `engines` (shared); load_plugin() changes it (exclusive).
   std::shared_mutex engines_mutex;
@@ -181,12 +186,250 @@ py::dict trajectory_arrays(const hopslope::RunResult& r) {
   return d;
 }
 
+// ---- Controllers written in Python (hopslope.Controller): the adapter the run loop calls. ----
+
+// The GIL while a run goes: released for the run, taken back by a Python controller only
+// around its Python calls (PyEval_RestoreThread / PyEval_SaveThread on this thread state).
+class ReleasedGil {
+ public:
+  ReleasedGil() : ts_(PyEval_SaveThread()) {}
+  ~ReleasedGil() { PyEval_RestoreThread(ts_); }
+  ReleasedGil(const ReleasedGil&) = delete;
+  ReleasedGil& operator=(const ReleasedGil&) = delete;
+  PyThreadState* take() { PyEval_RestoreThread(ts_); return ts_; }
+  void give() { ts_ = PyEval_SaveThread(); }
+
+ private:
+  PyThreadState* ts_;
+};
+
+// Holds the GIL for one scope on the run's thread (a no-op without a released GIL).
+class HeldGil {
+ public:
+  explicit HeldGil(ReleasedGil* g) : g_(g) { if (g_ != nullptr) g_->take(); }
+  ~HeldGil() { if (g_ != nullptr) g_->give(); }
+  HeldGil(const HeldGil&) = delete;
+  HeldGil& operator=(const HeldGil&) = delete;
+
+ private:
+  ReleasedGil* g_;
+};
+
+// The pending Python exception as one line: "TypeName: message"; clears it.
+std::string python_error_text() {
+  PyObject *type = nullptr, *value = nullptr, *tb = nullptr;
+  PyErr_Fetch(&type, &value, &tb);
+  PyErr_NormalizeException(&type, &value, &tb);
+  std::string text = type != nullptr ? reinterpret_cast<PyTypeObject*>(type)->tp_name : "error";
+  if (value != nullptr) {
+    if (PyObject* s = PyObject_Str(value)) {
+      if (const char* c = PyUnicode_AsUTF8(s)) {
+        if (*c != '\0') text += std::string(": ") + c;
+      }
+      Py_DECREF(s);
+    }
+  }
+  PyErr_Clear();
+  Py_XDECREF(type);
+  Py_XDECREF(value);
+  Py_XDECREF(tb);
+  return hopslope::printable(text, 400);
+}
+
+// The observation a Python controller's command() gets: one object per run, updated in
+// place before each call (no allocation per call but the values it reads).
+struct PyObservation {
+  hopslope::Observation obs;
+};
+
+py::tuple vec3(const hopslope::Vec3& v) { return py::make_tuple(hopslope::x_of(v), hopslope::y_of(v), hopslope::z_of(v)); }
+
+class PyController final : public hopslope::Controller {
+ public:
+  // `self`: the hopslope.Controller instance. Reads its rate, its methods and which of the
+  // optional ones it overrides (with the GIL held, before the run).
+  PyController(py::object self, std::string name, ReleasedGil** gil, const hopslope::Scenario& sc)
+      : self_(std::move(self)), name_(std::move(name)), gil_(gil), cycle_(hopslope::hop_cycle_def(sc)) {
+    const py::object rate = self_.attr("rate_hz");
+    if (!py::isinstance<py::float_>(rate) && !py::isinstance<py::int_>(rate))
+      throw py::type_error("controller.rate_hz: must be a number (Hz; 0 = every sample), got " +
+                           std::string(py::str(py::type::of(rate).attr("__name__"))));
+    rate_ = rate.cast<double>();
+    if (!(rate_ >= 0.0) || !std::isfinite(rate_))
+      throw hopslope::ParamError("controller.rate_hz", "must be a finite number >= 0 (0 = every sample), got " +
+                                                          hopslope::format_double(rate_));
+    command_ = self_.attr("command");
+    py::module_ hs = py::module_::import("hopslope");
+    const py::object base = hs.attr("Controller");
+    const auto overrides = [&](const char* method) {
+      return !py::type::of(self_).attr(method).is(base.attr(method));
+    };
+    if (overrides("reset")) reset_ = self_.attr("reset");
+    if (overrides("on_event")) {
+      on_event_ = self_.attr("on_event");
+      hop_event_ = hs.attr("HopEvent");
+    }
+    if (overrides("telemetry")) telemetry_ = self_.attr("telemetry");
+    if (overrides("settings")) settings_ = self_.attr("settings");
+    view_obj_ = py::cast(&view_, py::return_value_policy::reference);
+  }
+
+  double rate_hz() const override { return rate_; }
+
+  hopslope::Actuation command(const hopslope::Observation& obs) override {
+    const HeldGil held(*gil_);
+    view_.obs = obs;
+    if (!started_) {
+      started_ = true;
+      if (reset_) call0(reset_, "reset()");
+    }
+    if (on_event_) {
+      const hopslope::HopEvent ev = cycle_.update(obs);
+      if (ev != hopslope::HopEvent::none) {
+        py::object e;
+        try {
+          e = hop_event_(event_name(ev), obs.time_s);
+        } catch (py::error_already_set& x) {
+          throw hopslope::ControllerError("python controller '" + name_ + "': on_event(): " + one_line(x.what()));
+        }
+        PyObject* r = PyObject_CallOneArg(on_event_.ptr(), e.ptr());
+        if (r == nullptr) throw hopslope::ControllerError("python controller '" + name_ + "': on_event() raised " + python_error_text());
+        Py_DECREF(r);
+      }
+    }
+    PyObject* r = PyObject_CallOneArg(command_.ptr(), view_obj_.ptr());
+    if (r == nullptr) throw hopslope::ControllerError("python controller '" + name_ + "': command() raised " + python_error_text());
+    hopslope::Actuation a;
+    std::string why = actuation_of(r, a);
+    Py_DECREF(r);
+    if (!why.empty()) throw hopslope::ControllerError("python controller '" + name_ + "': command() " + why);
+    return a;
+  }
+
+  std::vector<hopslope::ControllerValue> telemetry() const override {
+    std::vector<hopslope::ControllerValue> out;
+    if (!telemetry_) return out;
+    const HeldGil held(*gil_);
+    try {
+      const py::object t = telemetry_();
+      if (!py::isinstance<py::dict>(t)) throw hopslope::ControllerError("telemetry() must return a dict of name -> number");
+      for (auto [k, v] : py::reinterpret_borrow<py::dict>(t)) {
+        const std::string key = py::str(k);
+        if (py::isinstance<py::bool_>(v) || py::isinstance<py::int_>(v)) {
+          out.push_back({key, static_cast<double>(v.cast<long long>()), true, ""});
+        } else if (py::isinstance<py::float_>(v)) {
+          out.push_back({key, v.cast<double>(), false, ""});
+        } else {
+          throw hopslope::ControllerError("telemetry() value of '" + key + "' is not a number");
+        }
+      }
+    } catch (py::error_already_set& e) {
+      throw hopslope::ControllerError("telemetry() raised " + one_line(e.what()));
+    }
+    return out;
+  }
+
+  std::vector<hopslope::EngineSetting> settings() const override {
+    std::vector<hopslope::EngineSetting> out;
+    if (!settings_) return out;
+    const HeldGil held(*gil_);
+    try {
+      const py::object s = settings_();
+      if (!py::isinstance<py::dict>(s)) throw hopslope::ControllerError("settings() must return a dict of key -> value");
+      for (auto [k, v] : py::reinterpret_borrow<py::dict>(s)) {
+        std::string value = py::isinstance<py::float_>(v) ? hopslope::format_double(v.cast<double>()) : std::string(py::str(v));
+        out.push_back({name_ + "." + std::string(py::str(k)), value, ""});
+      }
+    } catch (py::error_already_set& e) {
+      throw hopslope::ControllerError("settings() raised " + one_line(e.what()));
+    }
+    return out;
+  }
+
+ private:
+  static const char* event_name(hopslope::HopEvent e) {
+    switch (e) {
+      case hopslope::HopEvent::touchdown: return "touchdown";
+      case hopslope::HopEvent::loaded: return "loaded";
+      case hopslope::HopEvent::liftoff: return "liftoff";
+      case hopslope::HopEvent::bounce: return "bounce";
+      case hopslope::HopEvent::fall: return "fall";
+      default: return "none";
+    }
+  }
+  static std::string one_line(std::string s) {
+    const auto nl = s.find('\n');
+    if (nl != std::string::npos) s.resize(nl);
+    return hopslope::printable(s, 400);
+  }
+  void call0(const py::object& f, const char* what) {
+    PyObject* r = PyObject_CallNoArgs(f.ptr());
+    if (r == nullptr) throw hopslope::ControllerError("python controller '" + name_ + "': " + what + " raised " + python_error_text());
+    Py_DECREF(r);
+  }
+  // The actuation from command()'s result: 3 finite numbers (fx, fy, fz), N on the body.
+  static std::string actuation_of(PyObject* r, hopslope::Actuation& a) {
+    PyObject* seq = PySequence_Fast(r, "");
+    if (seq == nullptr) {
+      PyErr_Clear();
+      return std::string("returned a ") + Py_TYPE(r)->tp_name +
+             ": it must return 3 numbers (fx, fy, fz), the force on the body in N";
+    }
+    const Py_ssize_t n = PySequence_Fast_GET_SIZE(seq);
+    if (n != 3) {
+      Py_DECREF(seq);
+      return std::string("returned a ") + Py_TYPE(r)->tp_name + " of " + std::to_string(n) +
+             " items: it must return 3 numbers (fx, fy, fz), the force on the body in N";
+    }
+    PyObject** items = PySequence_Fast_ITEMS(seq);
+    double f[3];
+    static constexpr const char* kNames[3] = {"fx", "fy", "fz"};
+    for (int i = 0; i < 3; ++i) {
+      PyObject* x = items[i];
+      if (PyFloat_CheckExact(x)) {
+        f[i] = PyFloat_AS_DOUBLE(x);
+      } else if (PyBool_Check(x) || !PyNumber_Check(x)) {
+        const std::string type = Py_TYPE(x)->tp_name;
+        Py_DECREF(seq);
+        return std::string("returned a ") + type + " as " + kNames[i] + ": each of fx, fy, fz must be a number (N)";
+      } else {
+        f[i] = PyFloat_AsDouble(x);
+        if (f[i] == -1.0 && PyErr_Occurred()) {
+          const std::string type = Py_TYPE(x)->tp_name;
+          PyErr_Clear();
+          Py_DECREF(seq);
+          return std::string("returned a ") + type + " as " + kNames[i] + ": each of fx, fy, fz must be a number (N)";
+        }
+      }
+      if (!std::isfinite(f[i])) {
+        Py_DECREF(seq);
+        return std::string("returned ") + hopslope::format_double(f[i]) + " as " + kNames[i] +
+               ": each of fx, fy, fz must be a finite number (N)";
+      }
+    }
+    Py_DECREF(seq);
+    a.force_on_body_N = hopslope::Vec3{f[0], f[1], f[2]};
+    return "";
+  }
+
+  py::object self_;
+  std::string name_;
+  ReleasedGil** gil_;
+  double rate_ = 0.0;
+  py::object command_, reset_, on_event_, hop_event_, telemetry_, settings_;
+  PyObservation view_;
+  py::object view_obj_;
+  hopslope::HopCycle cycle_;
+  bool started_ = false;
+};
+
 // ---- The scenario. ----
 hopslope::Scenario load(const std::string& name_or_path) { return hopslope::load_scenario(name_or_path); }
 
-// ---- One run, as `hopslope run --json` makes it. ----
+// ---- One run, as `hopslope run --json` makes it; with `controller` (a hopslope.Controller)
+// the run uses it instead of the scenario's controller (RunOptions::controller). ----
 py::dict run(State& st, const hopslope::Scenario& scenario, const std::string& engine, const std::string& control,
-             bool trajectory, bool yes) {
+             bool trajectory, bool yes, const py::object& controller) {
   hopslope::Scenario sc = scenario;
   if (!control.empty()) {
     hopslope::set_param(sc, "control", control);
@@ -195,12 +438,24 @@ py::dict run(State& st, const hopslope::Scenario& scenario, const std::string& e
   std::atomic<int> stop{0};
   hopslope::RunResult r;
   json j;
+  ReleasedGil* gil = nullptr;
+  std::unique_ptr<PyController> py_controller;
+  std::string controller_name;
+  if (!controller.is_none()) {
+    const py::object name = controller.attr("name");
+    if (!py::isinstance<py::str>(name))
+      throw py::type_error("controller.name: must be a str (got " + std::string(py::str(py::type::of(name).attr("__name__"))) + ")");
+    controller_name = name.cast<std::string>();
+    py_controller = std::make_unique<PyController>(controller, controller_name, &gil, sc);
+  }
   {
     SigintGuard guard(&stop);
-    py::gil_scoped_release release;
+    ReleasedGil released;
+    gil = &released;
     std::shared_lock lock(st.engines_mutex);
     hopslope::cli::CommonArgs common;
     common.engines = &st.engines;
+    common.controllers = &st.controllers;
     common.yes = yes;
     common.stop = &stop;
     hopslope::RunPlan plan;
@@ -210,8 +465,14 @@ py::dict run(State& st, const hopslope::Scenario& scenario, const std::string& e
     opts.record_trajectory = trajectory;
     opts.stop = &stop;
     opts.engines = &st.engines;
+    opts.controllers = &st.controllers;
+    if (py_controller) {
+      opts.controller = py_controller.get();
+      opts.controller_name = controller_name;
+    }
     r = hopslope::run_scenario(sc, engine, opts);
     j = hopslope::run_json(r);
+    gil = nullptr;
   }
   py::dict out;
   out["metrics"] = to_python(j);
@@ -343,8 +604,60 @@ PYBIND11_MODULE(_hopslope, m) {
   });
 
   m.def("run", [state](const hopslope::Scenario& sc, const std::string& engine, const std::string& control, bool trajectory,
-                       bool yes) { return run(*state, sc, engine, control, trajectory, yes); },
-        py::arg("scenario"), py::arg("engine"), py::arg("control"), py::arg("trajectory"), py::arg("yes"));
+                       bool yes, const py::object& controller) {
+    return run(*state, sc, engine, control, trajectory, yes, controller);
+  }, py::arg("scenario"), py::arg("engine"), py::arg("control"), py::arg("trajectory"), py::arg("yes"), py::arg("controller"));
+
+  m.def("controllers", [state]() {
+    py::list rows;
+    std::shared_lock lock(state->engines_mutex);
+    for (const hopslope::ControllerInfo& c : state->controllers.controllers()) {
+      py::dict d;
+      d["name"] = c.name;
+      d["description"] = c.description;
+      const std::string& origin = state->controllers.origin(c.name);
+      d["origin"] = origin.empty() ? std::string("built-in") : origin;
+      py::list settings;
+      for (const hopslope::OptionSpec& o : c.options) {
+        py::dict row;
+        row["key"] = std::string(c.name) + "." + o.key;
+        row["unit"] = o.unit;
+        row["default"] = hopslope::option_default_text(o);
+        row["range"] = hopslope::option_bounds_text(o);
+        row["meaning"] = o.note;
+        settings.append(row);
+      }
+      d["settings"] = settings;
+      rows.append(d);
+    }
+    return rows;
+  });
+
+  // The project's atan2 (hopslope/atan2.hpp): the leg angle of every engine and controller.
+  m.def("leg_atan2", &hopslope::atan2_dd, py::arg("y"), py::arg("x"));
+
+  py::class_<PyObservation>(m, "Observation")
+      .def_property_readonly("time_s", [](const PyObservation& o) { return o.obs.time_s; })
+      .def_property_readonly("stance", [](const PyObservation& o) { return o.obs.phase == hopslope::ContactPhase::stance; })
+      .def_property_readonly("state", [](const PyObservation& o) {
+        const hopslope::HopperState& s = o.obs.state;
+        const double v[12] = {hopslope::x_of(s.body_pos_m), hopslope::y_of(s.body_pos_m), hopslope::z_of(s.body_pos_m),
+                              hopslope::x_of(s.body_vel_m_s), hopslope::y_of(s.body_vel_m_s), hopslope::z_of(s.body_vel_m_s),
+                              hopslope::x_of(s.foot_pos_m), hopslope::y_of(s.foot_pos_m), hopslope::z_of(s.foot_pos_m),
+                              hopslope::x_of(s.foot_vel_m_s), hopslope::y_of(s.foot_vel_m_s), hopslope::z_of(s.foot_vel_m_s)};
+        PyObject* t = PyTuple_New(12);
+        if (t == nullptr) throw py::error_already_set();
+        for (Py_ssize_t i = 0; i < 12; ++i) PyTuple_SET_ITEM(t, i, PyFloat_FromDouble(v[i]));
+        return py::reinterpret_steal<py::tuple>(t);
+      })
+      .def_property_readonly("body_pos_m", [](const PyObservation& o) { return vec3(o.obs.state.body_pos_m); })
+      .def_property_readonly("body_vel_m_s", [](const PyObservation& o) { return vec3(o.obs.state.body_vel_m_s); })
+      .def_property_readonly("foot_pos_m", [](const PyObservation& o) { return vec3(o.obs.state.foot_pos_m); })
+      .def_property_readonly("foot_vel_m_s", [](const PyObservation& o) { return vec3(o.obs.state.foot_vel_m_s); })
+      .def("__repr__", [](const PyObservation& o) {
+        return "<hopslope.Observation t=" + hopslope::format_double(o.obs.time_s) +
+               (o.obs.phase == hopslope::ContactPhase::stance ? " stance>" : " flight>");
+      });
 
   m.def("compare", [state](const std::string& scenario, const std::vector<std::string>& sets,
                            const std::vector<std::string>& engines, const std::vector<double>& tilts, int jobs,
@@ -360,6 +673,7 @@ PYBIND11_MODULE(_hopslope, m) {
       a.common.yes = yes;
       a.common.stop = stop;
       a.common.engines = &state->engines;
+      a.common.controllers = &state->controllers;
       a.common.argv = {"hopslope.compare"};
       a.engines = engines;
       if (!tilts.empty()) a.tilts_deg = tilts;
@@ -403,6 +717,7 @@ PYBIND11_MODULE(_hopslope, m) {
       a.common.json = true;
       a.common.stop = stop;
       a.common.engines = &state->engines;
+      a.common.controllers = &state->controllers;
       return hopslope::cli::cmd_conformance(a);
     });
   });
