@@ -113,6 +113,12 @@ if(HOPSLOPE_BUILD_TESTS)
                    --duration 0.5)
   add_test(NAME python_example_sweep_numpy
            COMMAND ${Python3_EXECUTABLE} ${_examples}/sweep_numpy.py --duration 0.4 --tilts 0.006,1 --engines core,ode)
-  set_tests_properties(python_example_paper_runs python_example_sweep_numpy PROPERTIES TIMEOUT 120
-                       ENVIRONMENT "${_example_env}")
+  # The paper's step 1 written in Python against the C++ step 1 on every engine (exit 1
+  # if a drift differs by more than 1e-12 m), and the environment with a random policy.
+  add_test(NAME python_example_step1_controller
+           COMMAND ${Python3_EXECUTABLE} ${_examples}/step1_controller.py --duration 0.6 --tilt 0.5)
+  add_test(NAME python_example_env_random
+           COMMAND ${Python3_EXECUTABLE} ${_examples}/env_random.py --episodes 2 --duration 0.5)
+  set_tests_properties(python_example_paper_runs python_example_sweep_numpy python_example_step1_controller
+                       python_example_env_random PROPERTIES TIMEOUT 120 ENVIRONMENT "${_example_env}")
 endif()

@@ -18,7 +18,7 @@ Decisions (``decision=``):
   pre-takeoff couple times the gain (1 = the paper's). This needs the compensator to take
   per-hop changes, which the run library does not offer yet: not available (ValueError).
 
-Observation (``obs``, a float64 NumPy array of 13, ``OBSERVATION_NAMES`` and
+Observation (``obs``, a float64 NumPy array of 14, ``OBSERVATION_NAMES`` and
 ``OBSERVATION_UNITS``): time (s), body position x, y, z (m), body velocity (m/s), foot
 position (m), foot velocity (m/s), the contact flag (1 in stance). Reward per step: minus the
 body's drift along the slope made during the step (its displacement along the fall line's
