@@ -459,7 +459,7 @@ py::dict run(State& st, const hopslope::Scenario& scenario, const std::string& e
     common.yes = yes;
     common.stop = &stop;
     hopslope::RunPlan plan;
-    plan.add({engine, sc.control.mode, sc.initial.tilt_deg, ""}, sc, trajectory);
+    plan.add({engine, sc.control.mode, sc.initial.tilt_deg, "", sc.controller}, sc, trajectory);
     hopslope::cli::prepare_output(common, plan);  // the command line's checks; no folder (no --out)
     hopslope::RunOptions opts;
     opts.record_trajectory = trajectory;

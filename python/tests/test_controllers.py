@@ -167,3 +167,16 @@ def test_ctrl_c_during_a_python_controller_run():
     assert r.status == "interrupted"
     assert r.metrics["sim_time_s"] < 100.0
     assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_a_controller_by_name_is_the_clis():
+    from conftest import assert_same_bits, cli, cli_json, without
+    sc = hopslope.Scenario("slope30").set("duration_s", 0.4)
+    for name in [c["name"] for c in hopslope.controllers()]:
+        r = hopslope.run(sc, "ode", controller=name, control="both")
+        ref = cli_json("run", "--json", "--engine", "ode", "--controller", name, "--control", "both", "--set", "duration_s=0.4")
+        assert_same_bits(without(r.metrics, hopslope.TIMING_KEYS), without(ref, hopslope.TIMING_KEYS))
+    with pytest.raises(ValueError, match="^controller: ") as e:
+        hopslope.run(sc, controller="no_such_controller")
+    p = cli("run", "--controller", "no_such_controller", check=False)
+    assert p.returncode == 2 and p.stderr.strip().endswith(str(e.value))
