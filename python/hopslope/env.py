@@ -12,11 +12,13 @@ Decisions (``decision=``):
   command, the force on the body (fx, fy, fz) in N, held until the next tick (its opposite
   acts on the foot); a planar scenario moves in x-z, so fy should be 0 there. Forces beyond
   the scenario's ``max_force_N`` are scaled down to it (as the compensator's are).
-- ``"hop"``: once per hop, at each liftoff (and at the start), the action is
-  ``(touchdown_offset_deg, couple_gain)`` on top of the paper's compensator in mode "both":
-  the flight's touchdown angle planned by eq. (11) plus the offset (deg), and step 2's
-  pre-takeoff couple times the gain (1 = the paper's). This needs the compensator to take
-  per-hop changes, which the run library does not offer yet: not available (ValueError).
+- ``"hop"``: once per hop, at each flight's start (the run's start and every liftoff), the
+  action is ``(touchdown_offset_deg, couple_gain)`` on top of the paper's compensator in
+  mode "both" (hopslope.paper.PaperCompensator, the built-in compensator's arithmetic in
+  Python, bit for bit): the flight's touchdown angle planned by eq. (11) plus the offset
+  (deg), and step 2's pre-takeoff couple of the stance that follows times the gain (1: the
+  paper's). Actions (0, 1) give the built-in compensator's run bit for bit. Planar
+  scenarios only.
 
 Observation (``obs``, a float64 NumPy array of 14, ``OBSERVATION_NAMES`` and
 ``OBSERVATION_UNITS``): time (s), body position x, y, z (m), body velocity (m/s), foot
@@ -40,6 +42,7 @@ import threading as _threading
 import numpy as _np
 
 import hopslope as _hs
+from hopslope.paper import PaperCompensator as _PaperCompensator
 
 OBSERVATION_NAMES = ("time_s", "body_x_m", "body_y_m", "body_z_m", "body_vx_m_s", "body_vy_m_s", "body_vz_m_s",
                      "foot_x_m", "foot_y_m", "foot_z_m", "foot_vx_m_s", "foot_vy_m_s", "foot_vz_m_s", "stance")
@@ -95,17 +98,32 @@ class _EnvController(_hs.Controller):
         return action
 
 
+class _HopController(_PaperCompensator):
+    name = "env_hop"
+
+    def __init__(self, env, scenario):
+        super().__init__(scenario, "both")
+        self.env = env
+
+    def on_flight_start(self, obs):
+        o = _np.array((obs.time_s, *obs.state, 1.0 if obs.stance else 0.0), dtype=_np.float64)
+        self.env._to_agent.put(("obs", o))
+        kind, action = self.env._to_run.get()
+        if kind == "close":
+            raise _Closed("the environment was closed")
+        self.touchdown_offset_deg, self.couple_gain = action
+
+
 class HopslopeEnv:
     """See the module's documentation. ``scenario``: a hopslope.Scenario or a name or file;
-    ``engine``: any engine; ``rate_hz``: decisions per second (decision "tick")."""
+    ``engine``: any engine; ``rate_hz``: decisions per second (decision "tick"; with
+    "hop" the compensator runs at the scenario's control_rate_hz)."""
 
     metadata = {"render_modes": []}
 
     def __init__(self, scenario="slope30", engine="core", *, decision="tick", rate_hz=1000.0, fall_penalty=-1.0):
         if decision not in ("tick", "hop"):
             raise ValueError(f"decision: must be 'tick' or 'hop' (got {decision!r})")
-        if decision == "hop":
-            raise ValueError("decision: 'hop' (per-hop changes to the paper's compensator) is not available yet; use 'tick'")
         if isinstance(rate_hz, bool) or not isinstance(rate_hz, (int, float)) or not (0.0 < rate_hz < _math.inf):
             raise ValueError(f"rate_hz: must be a finite number > 0 (got {rate_hz!r})")
         self.scenario = scenario if isinstance(scenario, _hs.Scenario) else _hs.Scenario(scenario)
@@ -116,7 +134,11 @@ class HopslopeEnv:
         p = self.scenario.params
         f = p["max_force_N"]
         self.max_force_N = f
-        self.action_space = Box([-f, -f, -f], [f, f, f], ("fx_N", "fy_N", "fz_N"), ("N", "N", "N"))
+        if decision == "tick":
+            self.action_space = Box([-f, -f, -f], [f, f, f], ("fx_N", "fy_N", "fz_N"), ("N", "N", "N"))
+        else:
+            # The sampling range; any finite action is taken.
+            self.action_space = Box([-1.0, 0.0], [1.0, 2.0], ("touchdown_offset_deg", "couple_gain"), ("deg", "1"))
         inf = _np.inf
         low = [0.0] + [-inf] * 12 + [0.0]
         high = [inf] * 13 + [1.0]
@@ -131,7 +153,7 @@ class HopslopeEnv:
     def _start(self, sc):
         self._to_agent = _queue.Queue()
         self._to_run = _queue.Queue()
-        ctl = _EnvController(self)
+        ctl = _EnvController(self) if self.decision == "tick" else _HopController(self, sc)
 
         def work():
             try:
@@ -180,15 +202,22 @@ class HopslopeEnv:
     def step(self, action):
         if self._thread is None:
             raise RuntimeError("step() before reset(), or after the episode ended: call reset()")
-        a = _np.asarray(action, dtype=_np.float64).reshape(-1)
-        if a.shape != (3,):
-            raise ValueError(f"action: must be 3 numbers (fx, fy, fz) in N (got shape {_np.shape(action)})")
+        try:
+            a = _np.asarray(action, dtype=_np.float64).reshape(-1)
+        except (TypeError, ValueError):
+            raise TypeError(f"action: must be numbers (got {type(action).__name__})") from None
+        if self.decision == "tick":
+            if a.shape != (3,):
+                raise ValueError(f"action: must be 3 numbers (fx, fy, fz) in N (got shape {_np.shape(action)})")
+        elif a.shape != (2,):
+            raise ValueError(f"action: must be 2 numbers (touchdown_offset_deg, couple_gain) (got shape {_np.shape(action)})")
         if not _np.all(_np.isfinite(a)):
             raise ValueError(f"action: must be finite (got {a.tolist()})")
-        mag = _math.sqrt((a[0] * a[0] + a[1] * a[1]) + a[2] * a[2])
-        if mag > self.max_force_N and mag > 0.0:
-            a = a * (self.max_force_N / mag)
-        self._to_run.put(("action", (float(a[0]), float(a[1]), float(a[2]))))
+        if self.decision == "tick":
+            mag = _math.sqrt((a[0] * a[0] + a[1] * a[1]) + a[2] * a[2])
+            if mag > self.max_force_N and mag > 0.0:
+                a = a * (self.max_force_N / mag)
+        self._to_run.put(("action", tuple(float(x) for x in a)))
         kind, value = self._next()
         if kind == "obs":
             drift = self._drift(value)

@@ -68,4 +68,43 @@ def test_bad_actions_and_options_close_mid_episode():
     with pytest.raises(ValueError, match="^tilt_deg: "):
         env.reset(options={"tilt_deg": 100.0})
     with pytest.raises(ValueError, match="^decision: "):
-        HopslopeEnv(flat(1.0), "core", decision="hop")
+        HopslopeEnv(flat(1.0), "core", decision="sometimes")
+
+
+@pytest.mark.parametrize("engine", [e["name"] for e in hopslope.engines()])
+@pytest.mark.parametrize("mode", ["step1", "damping", "both"])
+def test_the_python_compensator_is_the_builtin_one_bit_for_bit(engine, mode):
+    from hopslope.paper import PaperCompensator
+    sc = hopslope.Scenario("slope30").update({"tilt_deg": 0.5, "duration_s": 0.8})
+    c = hopslope.run(sc, engine, control=mode)
+    p = hopslope.run(sc, engine, controller=PaperCompensator(sc, mode))
+    assert c.status == p.status == "ok"
+    assert repr(p.drift_m) == repr(c.drift_m) and p.metrics["hops"] == c.metrics["hops"]
+    assert p.metrics["stances"] == c.metrics["stances"] >= 1  # through a stance (step 2 and damping act there)
+
+
+def test_per_hop_decisions_on_top_of_the_compensator():
+    sc = hopslope.Scenario("slope30").update({"tilt_deg": 0.5, "duration_s": 0.8})
+    env = HopslopeEnv(sc, "ode", decision="hop")
+    assert env.action_space.shape == (2,) and env.action_space.names == ("touchdown_offset_deg", "couple_gain")
+
+    def episode(action):
+        obs, _ = env.reset()
+        assert obs[0] == 0.0  # the first decision: the run's start, in flight
+        n = 0
+        while True:
+            obs, reward, terminated, truncated, info = env.step(action)
+            n += 1
+            if terminated or truncated:
+                return n, info
+
+    n, info = episode((0.0, 1.0))
+    ref = hopslope.run(sc, "ode", control="both")
+    assert info["status"] == "ok" and n == ref.metrics["hops"] + 1  # the start, then each liftoff
+    assert repr(info["result"].drift_m) == repr(ref.drift_m)  # (0, 1) is the paper's compensator
+    _, other = episode((0.2, 0.5))
+    assert other["result"].drift_m != ref.drift_m
+    with pytest.raises(ValueError, match="^action: "):
+        env.reset()
+        env.step((0.0, 1.0, 2.0))
+    env.close()
