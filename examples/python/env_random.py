@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """hopslope.env with a random policy: episodes of the 30-degree slope on an engine, a
 uniformly random force on the body (within max_force_N) at every 1 kHz tick, seeded, with
-each episode's return, length and how it ended. A random push makes the hopper fall: the
-point is the interface (reset, step, spaces), not the policy.
+each episode's return, length and how it ended (with these pushes the hopper tips over
+within the first second: the point is the interface, reset, step and the spaces, not the
+policy).
 
     PYTHONPATH=<prefix>/lib/python3/dist-packages python3 env_random.py [--engine E] [--episodes N] [--duration S]
 """
