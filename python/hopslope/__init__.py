@@ -265,7 +265,7 @@ class Controller:
     hopslope.Observation: ``time_s`` (s), ``stance`` (the contact flag, bool), ``state`` (the
     12-tuple body x, y, z, body vx, vy, vz, foot x, y, z, foot vx, vy, vz in m and m/s),
     ``body_pos_m``, ``body_vel_m_s``, ``foot_pos_m``, ``foot_vel_m_s`` (3-tuples), the same
-    object at every call (read it in command(), do not keep it).
+    object at every call, updated in place (copy what you keep: ``obs.state``).
 
     Optional: ``reset()``, called once before the first command() of each run;
     ``on_event(event)``, called before command() with a HopEvent when the hop cycle (the

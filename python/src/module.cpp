@@ -271,14 +271,16 @@ class PyController final : public hopslope::Controller {
     }
     if (overrides("telemetry")) telemetry_ = self_.attr("telemetry");
     if (overrides("settings")) settings_ = self_.attr("settings");
-    view_obj_ = py::cast(&view_, py::return_value_policy::reference);
+    // Owned by Python: a controller that keeps `obs` past the run keeps a valid object.
+    view_obj_ = py::cast(PyObservation{}, py::return_value_policy::move);
+    view_ = view_obj_.cast<PyObservation*>();
   }
 
   double rate_hz() const override { return rate_; }
 
   hopslope::Actuation command(const hopslope::Observation& obs) override {
     const HeldGil held(*gil_);
-    view_.obs = obs;
+    view_->obs = obs;
     if (!started_) {
       started_ = true;
       if (reset_) call0(reset_, "reset()");
@@ -417,8 +419,8 @@ class PyController final : public hopslope::Controller {
   ReleasedGil** gil_;
   double rate_ = 0.0;
   py::object command_, reset_, on_event_, hop_event_, telemetry_, settings_;
-  PyObservation view_;
   py::object view_obj_;
+  PyObservation* view_ = nullptr;  // view_obj_'s C++ object
   hopslope::HopCycle cycle_;
   bool started_ = false;
 };

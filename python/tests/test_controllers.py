@@ -134,6 +134,17 @@ def test_rate_reset_events_telemetry_and_settings():
     assert c.resets == 2
 
 
+def test_an_observation_kept_after_the_run_stays_valid():
+    class Keeps(hopslope.Controller):
+        def command(self, obs):
+            self.obs = obs
+            return (0.0, 0.0, 0.0)
+
+    k = Keeps()
+    hopslope.run(SHORT, "core", controller=k)
+    assert 0.099 < k.obs.time_s <= 0.1 and len(k.obs.state) == 12  # the last one seen
+
+
 def test_wrong_controller_types_are_typeerrors():
     with pytest.raises(TypeError, match="^controller: "):
         hopslope.run(SHORT, "core", controller=object())
