@@ -596,7 +596,7 @@ PYBIND11_MODULE(_hopslope, m) {
   m.def("load_plugin", [state](const std::string& spec) {
     py::gil_scoped_release release;  // waits for running calls to finish, letting them end
     std::unique_lock lock(state->engines_mutex);
-    const std::vector<std::string> loaded = hopslope::cli::load_plugins({spec}, {}, state->plugins, state->engines);
+    const std::vector<std::string> loaded = hopslope::cli::load_plugins({spec}, {}, state->plugins, state->engines, &state->controllers);
     return loaded.empty() ? std::string() : loaded.front();
   }, py::arg("spec"));
 
@@ -691,6 +691,7 @@ PYBIND11_MODULE(_hopslope, m) {
       a.spec = spec;
       a.engines = engines;
       a.engine_set = &state->engines;
+      a.controller_set = &state->controllers;
       a.jobs = jobs;
       a.out = out;
       a.resume = resume;

@@ -37,3 +37,22 @@ def test_a_plugin_engine_runs_as_on_the_cli():
     assert_same_bits(without(r.metrics, hopslope.TIMING_KEYS), without(ref, hopslope.TIMING_KEYS))
     with pytest.raises(ValueError, match="^--plugin: "):
         hopslope.load_plugin(PLUGIN)  # its engine name is taken now
+
+
+CONTROLLER_PLUGIN = os.environ.get("HOPSLOPE_TEST_CONTROLLER_PLUGIN", "")
+
+
+def test_a_plugin_controller_runs_as_on_the_cli():
+    if not CONTROLLER_PLUGIN:
+        pytest.skip("HOPSLOPE_TEST_CONTROLLER_PLUGIN is not set (ctest sets it)")
+    # A plugin that provides a controller only: it names no engine, and its controller is
+    # listed and runs, with the metrics the command line gives.
+    assert hopslope.load_plugin(CONTROLLER_PLUGIN) == ""
+    row = next(c for c in hopslope.controllers() if c["name"] == "leg_hold")
+    assert os.path.samefile(row["origin"], CONTROLLER_PLUGIN)
+    sc = hopslope.Scenario("slope30").set("duration_s", 0.4)
+    r = hopslope.run(sc, "core", controller="leg_hold")
+    ref = cli_json("run", "--json", "--plugin", CONTROLLER_PLUGIN, "--engine", "core", "--controller", "leg_hold",
+                   "--set", "duration_s=0.4")
+    assert r.metrics["controller"] == "leg_hold"
+    assert_same_bits(without(r.metrics, hopslope.TIMING_KEYS), without(ref, hopslope.TIMING_KEYS))
