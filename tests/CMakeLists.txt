@@ -20,6 +20,13 @@ target_link_libraries(core_tests PRIVATE hopslope_run hopslope_scenarios GTest::
   hopslope_warnings)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
+# The Raibert-style baseline controller: its law against analytic values, its settings,
+# no allocation in command(), and a short hop on the core's slope30.
+add_executable(raibert_tests raibert_test.cpp alloc_counter.cpp)
+target_link_libraries(raibert_tests PRIVATE hopslope_run hopslope_scenarios GTest::gtest GTest::gtest_main
+  hopslope_warnings)
+gtest_discover_tests(raibert_tests DISCOVERY_TIMEOUT 60)
+
 # The command-line tool: bad input, output files, JSON.
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(cli_tests PROPERTIES TIMEOUT 300)
@@ -146,6 +153,12 @@ set_tests_properties(records_cli PROPERTIES TIMEOUT 300)
 add_test(NAME install_sdk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
   ${CMAKE_CXX_COMPILER} "${CMAKE_BUILD_TYPE}" "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_sdk PROPERTIES TIMEOUT 300)
+# cmake --install, then examples/consumer built out of tree against the installed package
+# (hopslope::run, run_scenario()) and compared with the installed `hopslope run --json`
+# (tests/install_consumer_test.sh).
+add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} "${CMAKE_BUILD_TYPE}" "${CMAKE_CXX_FLAGS}")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
 # The DART plugin (examples/dart-plugin) built out of tree against the installed package and
 # DART, then conformance, compare, bench and sweep with it (tests/dart_plugin_test.sh). It

@@ -51,7 +51,7 @@ check "compare --help lists --controllers and --slopes" sh -c "grep -q -- '--con
 check "params lists the controller key" grep -q "^controller .*paper" "$tmp/params.txt"
 
 # ---- Refusals. ----
-refused "an unknown controller" "controller: unknown controller 'nosuch' (known: paper)" \
+refused "an unknown controller" "controller: unknown controller 'nosuch' (known: paper, raibert" \
   "$bin" run --controller nosuch "${short[@]}" --out "$tmp/out"
 refused "an unknown controller in a scenario setting" "controller: unknown controller 'nosuch'" \
   "$bin" run --set controller=nosuch "${short[@]}" --out "$tmp/out"

@@ -7,6 +7,7 @@
 #include "hopslope/controller.hpp"
 #include "hopslope/controller_plugin.hpp"
 #include "hopslope/controllers/paper.hpp"
+#include "hopslope/controllers/raibert.hpp"
 
 namespace hopslope {
 namespace {
@@ -47,7 +48,7 @@ const ControllerInfo& paper_controller_info() {
 }
 
 const std::vector<ControllerInfo>& controller_registry() {
-  static const std::vector<ControllerInfo> registry{paper_controller_info()};
+  static const std::vector<ControllerInfo> registry{paper_controller_info(), raibert_controller_info()};
   return registry;
 }
 
