@@ -3,8 +3,10 @@
 # the project and loaded by tests/controller_cli_test.sh:
 #   hopslope controllers --plugin build/ci/lib/hopslope/plugins/libhopslope_leg_hold.so
 #   hopslope run --plugin build/ci/lib/hopslope/plugins/libhopslope_leg_hold.so --controller leg_hold
-# Out of tree it is built like examples/core-plugin, against an installed hopslope whose
-# package carries the run library's headers (controller.hpp, controller_plugin.hpp).
+# Out of tree it is built like examples/core-plugin, against an installed hopslope (its
+# include/hopslope has the run library's controller.hpp and controller_plugin.hpp):
+#   cmake -S examples/controller-plugin -B build-ctl -DCMAKE_PREFIX_PATH=<hopslope prefix>
+#   cmake --build build-ctl
 cmake_minimum_required(VERSION 3.25)
 project(hopslope_controller_plugin LANGUAGES CXX)
 

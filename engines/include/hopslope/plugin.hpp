@@ -18,7 +18,8 @@
 // creates are C++ objects: the plugin must be built with the same compiler family and C++
 // standard library as hopslope (hopslope_add_engine_plugin() in the CMake package does so
 // with the installed package's flags). HOPSLOPE_PLUGIN_ABI_VERSION is raised whenever a
-// type in engine.hpp, model.hpp, params.hpp or hopper.hpp changes its layout or meaning.
+// type in engine.hpp, model.hpp, params.hpp, hopper.hpp or (for controller
+// plugins) controller.hpp changes its layout or meaning.
 #include <cstdint>
 #include <memory>
 #include <string>
