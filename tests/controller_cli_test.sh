@@ -171,5 +171,9 @@ assert by[('zero', '0')]['result']['controller_telemetry']['zero']['ticks'] == 6
 assert by[('paper', '0')]['result']['controller'] == 'paper'
 " "$tmp/sweep.json"
 
+"$bin" sweep "$tmp/ctl.json" "${zero[@]}" --no-plots --out "$tmp/sweepout" > /dev/null 2>&1
+check "sweep over controllers --out exits 0" test $? -eq 0
+check "its report.md lists the controller settings seen" grep -q '^| zero | `zero.rate_hz` | 0, 100 |$' "$tmp/sweepout/results/report.md"
+
 echo "controller_cli: $pass passed, $fail failed"
 test "$fail" -eq 0

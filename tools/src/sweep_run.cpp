@@ -483,6 +483,22 @@ std::string report_md(const Manifest& m, const std::vector<Row>& rows) {
     }
     o += "| " + k.first + " | `" + k.second + "` | " + vs + " |\n";
   }
+  // The settings of controllers other than paper (whose settings are the parameters above);
+  // a sweep of the paper controller only has no such section.
+  std::map<std::pair<std::string, std::string>, std::set<std::string>> csettings;
+  for (const Row& r : rows) {
+    if (r.result.is_null() || !r.result.contains("controller_settings")) continue;
+    const std::string c = r.result.value("controller", "?");
+    for (const auto& [k, v] : r.result["controller_settings"].items()) csettings[{c, k}].insert(v.value("value", ""));
+  }
+  if (!csettings.empty()) {
+    o += "\n### Controller settings (every value seen in the sweep)\n\n| controller | setting | value(s) |\n|---|---|---|\n";
+    for (const auto& [k, vals] : csettings) {
+      std::string vs;
+      for (const std::string& v : vals) vs += (vs.empty() ? "" : ", ") + v;
+      o += "| " + k.first + " | `" + k.second + "` | " + vs + " |\n";
+    }
+  }
   o += "\n## Runs that did not end healthy\n\n";
   int listed = 0;
   for (const Row& r : rows) {
