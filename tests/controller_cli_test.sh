@@ -51,7 +51,7 @@ check "compare --help lists --controllers and --slopes" sh -c "grep -q -- '--con
 check "params lists the controller key" grep -q "^controller .*paper" "$tmp/params.txt"
 
 # ---- Refusals. ----
-refused "an unknown controller" "controller: unknown controller 'nosuch' (known: paper)" \
+refused "an unknown controller" "controller: unknown controller 'nosuch' (known: paper, raibert" \
   "$bin" run --controller nosuch "${short[@]}" --out "$tmp/out"
 refused "an unknown controller in a scenario setting" "controller: unknown controller 'nosuch'" \
   "$bin" run --set controller=nosuch "${short[@]}" --out "$tmp/out"
@@ -170,6 +170,10 @@ assert by[('zero', '100')]['result']['controller_telemetry']['zero']['ticks'] ==
 assert by[('zero', '0')]['result']['controller_telemetry']['zero']['ticks'] == 60000
 assert by[('paper', '0')]['result']['controller'] == 'paper'
 " "$tmp/sweep.json"
+
+"$bin" sweep "$tmp/ctl.json" "${zero[@]}" --no-plots --out "$tmp/sweepout" > /dev/null 2>&1
+check "sweep over controllers --out exits 0" test $? -eq 0
+check "its report.md lists the controller settings seen" grep -q '^| zero | `zero.rate_hz` | 0, 100 |$' "$tmp/sweepout/results/report.md"
 
 echo "controller_cli: $pass passed, $fail failed"
 test "$fail" -eq 0

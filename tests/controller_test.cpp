@@ -106,7 +106,7 @@ ControllerSet with_const() {
 TEST(ControllerRegistry, AddRefusesBadNamesClashesAndMissingFactories) {
   ControllerSet set = with_const();
   EXPECT_NE(set.find("const"), nullptr);
-  EXPECT_EQ(set.names(), "paper, const");
+  EXPECT_EQ(set.names(), ControllerSet::builtin().names() + ", const");
   EXPECT_THROW(set.add(kConstInfo, "/x/libclash.so", "--plugin"), ParamError);  // taken
   EXPECT_THROW(set.add(ControllerInfo{"Const", "", &make_const, {}}, "", "--plugin"), ParamError);
   EXPECT_THROW(set.add(ControllerInfo{"nofactory", "", nullptr, {}}, "", "--plugin"), ParamError);
