@@ -125,6 +125,10 @@ set_tests_properties(isolation PROPERTIES TIMEOUT 300)
 add_test(NAME records_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/records_test.sh $<TARGET_FILE:hopslope>
   ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set_tests_properties(records_cli PROPERTIES TIMEOUT 300)
+# The exit-status contract per subcommand, from a table over every subcommand --help lists:
+# bad input 2 (one line, nothing written), a minimal good run 0, a read-only destination 1.
+add_test(NAME exit_status COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exit_status_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(exit_status PROPERTIES TIMEOUT 300)
 
 # cmake --install, then the example plugin built out of tree against the installed package
 # and loaded by the installed binary (tests/install_test.sh).
