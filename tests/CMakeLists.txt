@@ -129,6 +129,10 @@ set_tests_properties(records_cli PROPERTIES TIMEOUT 300)
 # bad input 2 (one line, nothing written), a minimal good run 0, a read-only destination 1.
 add_test(NAME exit_status COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exit_status_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(exit_status PROPERTIES TIMEOUT 300)
+# A standard output that does not take the output (/dev/full, a pipe with no reader, a file on
+# a full tmpfs): exit 1 naming the real errno, nothing published when it is known before.
+add_test(NAME stdout_failure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stdout_failure_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(stdout_failure PROPERTIES TIMEOUT 300)
 
 # cmake --install, then the example plugin built out of tree against the installed package
 # and loaded by the installed binary (tests/install_test.sh).
