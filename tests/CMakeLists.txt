@@ -133,6 +133,11 @@ set_tests_properties(exit_status PROPERTIES TIMEOUT 300)
 # a full tmpfs): exit 1 naming the real errno, nothing published when it is known before.
 add_test(NAME stdout_failure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stdout_failure_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(stdout_failure PROPERTIES TIMEOUT 300)
+# A destination that fills up (tmpfs mounts in unshare -rm; exit 77 = skipped where user
+# namespaces are refused): exit 1 naming ENOSPC, no half-written or empty result folder, and
+# --resume once there is room gives an uninterrupted sweep's bytes.
+add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(full_disk PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # cmake --install, then the example plugin built out of tree against the installed package
 # and loaded by the installed binary (tests/install_test.sh).

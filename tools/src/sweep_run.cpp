@@ -830,6 +830,16 @@ int cmd_sweep(SweepArgs a) {
 
   RecordSet have;
   std::unique_ptr<RecordLog> log;
+  std::vector<std::string> created;  // the folders of --out this command created
+  // A folder this command created and could not fill (a full disk) is removed again: no
+  // empty sweep folder is left behind.
+  const auto remove_created = [&] {
+    if (created.empty()) return;
+    log.reset();
+    ::unlink((a.out + "/sweep.json").c_str());
+    for (const std::string& f : record_files(a.out)) ::unlink((a.out + "/" + f).c_str());
+    for (auto it = created.rbegin(); it != created.rend(); ++it) ::rmdir(it->c_str());
+  };
   if (!a.out.empty()) {
     struct stat st {};
     if (::lstat(a.out.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
@@ -891,21 +901,13 @@ int cmd_sweep(SweepArgs a) {
                                         " records of this shard; add --resume to run only the missing cases");
       }
     }
-    std::vector<std::string> created;
     make_dirs(a.out, &created);
     try {
       std::string existing;
       if (!read_whole(a.out + "/sweep.json", existing)) write_atomic(a.out, "sweep.json", man.text);
       log = std::make_unique<RecordLog>(a.out, a.shard_k, a.shard_n);
     } catch (...) {
-      // A folder this command created and could not fill (a full disk) is removed again:
-      // no empty sweep folder is left behind.
-      if (!created.empty()) {
-        log.reset();
-        ::unlink((a.out + "/sweep.json").c_str());
-        for (const std::string& f : record_files(a.out)) ::unlink((a.out + "/" + f).c_str());
-        for (auto it = created.rbegin(); it != created.rend(); ++it) ::rmdir(it->c_str());
-      }
+      remove_created();
       throw;
     }
     collect_records(a.out, have);  // again, under the lock (another shard may have written)
@@ -922,13 +924,26 @@ int cmd_sweep(SweepArgs a) {
                  plan.name.c_str(), plan.cases.size(), mine.size(), a.shard_k, a.shard_n, todo.size(), jobs);
   Progress prog(static_cast<long long>(todo.size()), progress);
   RecordSet fresh;  // without --out: the results in memory
-  run_cases(todo, jobs, a.stop, *spec.engine_set, a.isolate, a.case_timeout_s, [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
-    std::string block;
-    for (const auto& [c, line] : lines) block += line;
-    if (log) log->append(block);
-    for (const auto& [c, line] : lines) fresh.by_id.emplace(c->id, line.substr(0, line.size() - 1));
-    prog.add(static_cast<long long>(lines.size()), steps);
-  });
+  std::size_t appended = 0;  // records this command wrote into the log
+  try {
+    run_cases(todo, jobs, a.stop, *spec.engine_set, a.isolate, a.case_timeout_s, [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
+      std::string block;
+      for (const auto& [c, line] : lines) block += line;
+      if (log) log->append(block);
+      appended += lines.size();
+      for (const auto& [c, line] : lines) fresh.by_id.emplace(c->id, line.substr(0, line.size() - 1));
+      prog.add(static_cast<long long>(lines.size()), steps);
+    });
+  } catch (const OutputError& e) {
+    // The record log could not be written (a full disk): a folder this command created that
+    // holds no record goes again; otherwise the records written stay, for --resume.
+    if (appended == 0 && have.by_id.empty() && !created.empty()) {
+      remove_created();
+      throw OutputError(std::string(e.what()) + "; nothing written");
+    }
+    throw OutputError(std::string(e.what()) + "; the records written before stay in '" + a.out +
+                      "' (--resume runs the rest); results not published");
+  }
   prog.end();
 
   RecordSet all;
@@ -938,8 +953,14 @@ int cmd_sweep(SweepArgs a) {
   long long missing = 0;
   for (const Row& r : rows) missing += r.result.is_null() ? 1 : 0;
   bool plots_failed = false;
-  if (!a.out.empty() && a.shard_n == 1 && missing == 0)
-    plots_failed = publish_results(a.out + "/results", man, rows, a.plots, a.plot_x, a.plot_y, a.stop);
+  if (!a.out.empty() && a.shard_n == 1 && missing == 0) {
+    try {
+      plots_failed = publish_results(a.out + "/results", man, rows, a.plots, a.plot_x, a.plot_y, a.stop);
+    } catch (const OutputError& e) {
+      throw OutputError(std::string(e.what()) + "; results/ not published, the records stay in '" + a.out +
+                        "' (--resume publishes them)");
+    }
+  }
   if (a.json) {
     json j = {{"name", plan.name}, {"plan_id", plan.plan_id}, {"cases", plan.cases.size()},
               {"shard", std::to_string(a.shard_k) + "/" + std::to_string(a.shard_n)},
