@@ -138,6 +138,10 @@ set_tests_properties(stdout_failure PROPERTIES TIMEOUT 300)
 # --resume once there is room gives an uninterrupted sweep's bytes.
 add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(full_disk PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# Two sweeps started together into one new folder: a complete winner; the loser says the
+# record log is being written (exit 1) or every record is done (exit 2), in one line.
+add_test(NAME concurrent_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/concurrent_sweep_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(concurrent_sweep PROPERTIES TIMEOUT 300)
 
 # cmake --install, then the example plugin built out of tree against the installed package
 # and loaded by the installed binary (tests/install_test.sh).

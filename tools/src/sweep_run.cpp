@@ -259,6 +259,18 @@ std::string rs_conflict_text(const RecordSet& rs) {
          (rs.conflicts.size() > 1 ? " (" + std::to_string(rs.conflicts.size()) + " such cases)" : std::string());
 }
 
+// Whether another process holds the lock of DIR's record log of shard K/N (a sweep writing it).
+bool record_log_held(const std::string& dir, int k, int n) {
+  const std::string path = dir + "/records-" + std::to_string(k) + "-of-" + std::to_string(n) + ".jsonl";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct stat st {};
+  const bool held = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ::flock(fd, LOCK_SH | LOCK_NB) != 0 &&
+                    errno == EWOULDBLOCK;
+  ::close(fd);
+  return held;
+}
+
 // An append-only log, flock()ed while this process writes it.
 class RecordLog {
  public:
@@ -832,21 +844,34 @@ int cmd_sweep(SweepArgs a) {
   std::unique_ptr<RecordLog> log;
   std::vector<std::string> created;  // the folders of --out this command created
   // A folder this command created and could not fill (a full disk) is removed again: no
-  // empty sweep folder is left behind.
+  // empty sweep folder is left behind. Only while it holds no record and no other sweep
+  // holds a record log's lock: a sweep started into the same new folder at the same moment
+  // may own it (the folder was this command's mkdir, the records are the other's).
   const auto remove_created = [&] {
     if (created.empty()) return;
     log.reset();
-    ::unlink((a.out + "/sweep.json").c_str());
-    for (const std::string& f : record_files(a.out)) ::unlink((a.out + "/" + f).c_str());
-    for (auto it = created.rbegin(); it != created.rend(); ++it) ::rmdir(it->c_str());
+    std::vector<int> held;
+    bool idle = true;
+    for (const std::string& f : record_files(a.out)) {
+      const int fd = ::open((a.out + "/" + f).c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+      struct stat st {};
+      if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size != 0 || ::flock(fd, LOCK_EX | LOCK_NB) != 0)
+        idle = false;
+      if (fd >= 0) held.push_back(fd);
+    }
+    if (idle) {
+      ::unlink((a.out + "/sweep.json").c_str());
+      for (const std::string& f : record_files(a.out)) ::unlink((a.out + "/" + f).c_str());
+      for (auto it = created.rbegin(); it != created.rend(); ++it) ::rmdir(it->c_str());
+    }
+    for (const int fd : held) ::close(fd);
   };
   if (!a.out.empty()) {
     struct stat st {};
     if (::lstat(a.out.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
       throw ParamError("--out", "'" + a.out + "' is not a folder");
     if (dir_exists(a.out)) {
-      struct stat mst {};
-      if (::lstat((a.out + "/sweep.json").c_str(), &mst) == 0) {  // read_manifest refuses a non-regular one
+      const auto check_manifest = [&] {
         const Manifest old = read_manifest(a.out);
         if (old.plan_id != plan.plan_id)
           throw ParamError("--out", "'" + a.out + "' holds another sweep (plan " + old.plan_id + ", this one " +
@@ -861,15 +886,23 @@ int cmd_sweep(SweepArgs a) {
                                                       " differs): the manifest was edited, or the spec was; give "
                                                       "another folder");
         }
+      };
+      struct stat mst {};
+      if (::lstat((a.out + "/sweep.json").c_str(), &mst) == 0) {  // read_manifest refuses a non-regular one
+        check_manifest();
       } else {
         // Empty, or only what a sweep killed before its manifest was in place leaves: the
         // manifest's temporary file (removed here) and empty record logs.
         DIR* d = ::opendir(a.out.c_str());
-        bool empty = true;
+        bool empty = true, manifest_appeared = false;
         std::vector<std::string> stale;
         while (const dirent* e = d != nullptr ? ::readdir(d) : nullptr) {
           const std::string n = e->d_name;
           if (n == "." || n == "..") continue;
+          // A manifest that appeared since the lstat above: a sweep starting into this folder
+          // right now put it there; the folder is a sweep folder after all.
+          if (n == "sweep.json") manifest_appeared = true;
+          if (n == "sweep.json") continue;
           if (n.rfind(".sweep.json.", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0) {
             // .sweep.json.<pid>.tmp: stale only if that process is gone. A live one is a
             // sweep starting into this folder right now; removing its file made it fail
@@ -886,14 +919,23 @@ int cmd_sweep(SweepArgs a) {
           empty = false;
         }
         if (d != nullptr) ::closedir(d);
-        if (empty)
-          for (const std::string& n : stale) ::unlink((a.out + "/" + n).c_str());
-        if (!empty) throw ParamError("--out", "'" + a.out + "' is neither empty nor a sweep folder");
+        if (manifest_appeared) {
+          check_manifest();
+        } else {
+          if (empty)
+            for (const std::string& n : stale) ::unlink((a.out + "/" + n).c_str());
+          if (!empty) throw ParamError("--out", "'" + a.out + "' is neither empty nor a sweep folder");
+        }
       }
       collect_records(a.out, have);
       if (!have.conflicts.empty())
         throw ParamError("--resume", rs_conflict_text(have) + ": the folder's records disagree; nothing run");
       if (!have.by_id.empty() && !a.resume) {
+        // Records of a sweep still writing them (two sweeps started together): its lock says
+        // so, as the record log's would, rather than asking for --resume.
+        if (record_log_held(a.out, a.shard_k, a.shard_n))
+          throw OutputError("'" + a.out + "/records-" + std::to_string(a.shard_k) + "-of-" + std::to_string(a.shard_n) +
+                            ".jsonl' is being written by another hopslope sweep (the same shard); nothing run");
         std::size_t in_shard = 0;
         for (const Case* c : mine) in_shard += have.by_id.count(c->id);
         if (in_shard > 0)
