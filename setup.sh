@@ -5,7 +5,8 @@
 #                         hopslope compare on the paper's scenario -> table + out/compare/
 #   ./setup.sh test       install what is missing, build with warnings as errors and run every
 #                         test; then the same under the address/UB sanitizers; then the
-#                         scenario parser under libFuzzer (clang, ASan/UBSan), 10 000 inputs;
+#                         scenario and sweep-spec parsers under libFuzzer (clang, ASan/UBSan),
+#                         10 000 inputs each;
 #                         then the one-node Slurm sweep test (test-cluster), skipped with a
 #                         message when Slurm is not installed or this is not root
 #   ./setup.sh test-cluster  a one-node Slurm cluster (munged, slurmctld, slurmd as root):
@@ -84,7 +85,8 @@ install_missing() {  # install_missing PACKAGE...
 }
 
 # The scenario parser under libFuzzer with ASan/UBSan (tests/fuzz/): 10 000 inputs from the
-# embedded scenarios, at most 5 s each (a hang is a failure), bounded to 2 minutes in all.
+# embedded scenarios, at most 5 s each (a hang is a failure), bounded to 2 minutes in all;
+# then the sweep-spec parser the same way.
 fuzz() {
   cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ > /dev/null
   cmake --build build/fuzz -j "$jobs"
@@ -97,6 +99,17 @@ fuzz() {
     exit 1
   fi
   echo "setup: fuzz: $(grep -m1 '^Done' build/fuzz/last_run.log)"
+  # Sweep specs (load_spec + make_plan, core engine only), the same way: 10 000 inputs from
+  # sweeps/ and tests/fuzz/spec_seeds/ (about 30 s on 2 cores, build included).
+  mkdir -p build/fuzz/spec_corpus
+  if ! build/fuzz/spec_libfuzzer -runs=10000 -max_total_time=120 -timeout=5 -seed=1 -print_final_stats=1 \
+      -artifact_prefix=build/fuzz/spec- \
+      build/fuzz/spec_corpus sweeps tests/fuzz/spec_seeds > build/fuzz/last_spec_run.log 2>&1; then
+    tail -40 build/fuzz/last_spec_run.log
+    echo "setup: the sweep-spec fuzz run failed (build/fuzz/last_spec_run.log)" >&2
+    exit 1
+  fi
+  echo "setup: fuzz (sweep specs): $(grep -m1 '^Done' build/fuzz/last_spec_run.log)"
 }
 
 # The Slurm integration test (tools/cluster/test_cluster.sh) on the release binary.
@@ -154,7 +167,7 @@ case "$mode" in
     cluster_test release
     ;;
   -h|--help|help)
-    sed -n '2,20p' "$0"
+    sed -n '2,21p' "$0"
     ;;
   *)
     echo "setup: unknown mode '$mode' (run | test | test-cluster | build | build-all | deps | help)" >&2

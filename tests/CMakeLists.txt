@@ -67,6 +67,11 @@ add_test(NAME spec_fuzz COMMAND spec_fuzz --cases 10000 --seconds 120 ${PROJECT_
   ${PROJECT_SOURCE_DIR}/sweeps/tilt_gamma.json ${PROJECT_SOURCE_DIR}/sweeps/dt.json
   ${PROJECT_SOURCE_DIR}/sweeps/core_throughput.json)
 set_tests_properties(spec_fuzz PROPERTIES TIMEOUT 300)
+# Mutated specs through the binary (spec_fuzz --write, then hopslope sweep SPEC): exits only
+# 0 or 2, every 2 one "hopslope: bad input" line (tests/spec_fuzz_cli.sh).
+add_test(NAME spec_fuzz_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spec_fuzz_cli.sh $<TARGET_FILE:hopslope>
+  $<TARGET_FILE:spec_fuzz>)
+set_tests_properties(spec_fuzz_cli PROPERTIES TIMEOUT 300)
 
 # The promises of the README, as a user meets them: no shell, output as a transaction
 # (SIGKILL at each step of publishing, SIGINT/SIGTERM, concurrent runs, planted links),

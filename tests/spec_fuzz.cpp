@@ -7,8 +7,12 @@
 // Deterministic: the same seed gives the same cases.
 //
 //   spec_fuzz [--cases N] [--seconds S] [--seed X] SPEC...
+//   spec_fuzz --write DIR N [--seed X] [SPEC...]   writes N mutated specs as DIR/spec_K.json
+//     (for tests/spec_fuzz_cli.sh, which feeds them to the binary) and exits: every other one
+//     mutated as above, the others with one number replaced (mutate_value)
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -63,6 +67,32 @@ std::string mutate(std::string s, std::mt19937_64& rng) {
   return s;
 }
 
+// A gentler mutation, for the files written for the binary: one number of the spec replaced
+// by another (out of range, negative, huge, a denormal, a string), so that most specs parse
+// and meet the value checks, and many run.
+std::string mutate_value(std::string s, std::mt19937_64& rng) {
+  static const char* const kValues[] = {"0", "-1", "1", "2", "3", "0.5", "64", "1e6", "1e9", "5e-324", "1e400",
+                                        "-0", "0.001", "1e-9", "\"x\"", "null", "[]", "{}", "true", "0.02"};
+  std::vector<std::pair<std::size_t, std::size_t>> numbers;  // [begin, end) of each number
+  for (std::size_t i = 0; i < s.size();) {
+    if ((s[i] >= '0' && s[i] <= '9') && (i == 0 || s[i - 1] == ' ' || s[i - 1] == ':' || s[i - 1] == '[' ||
+                                         s[i - 1] == ',' || s[i - 1] == '-')) {
+      std::size_t j = i;
+      while (j < s.size() && (std::isdigit(static_cast<unsigned char>(s[j])) != 0 || s[j] == '.' || s[j] == 'e' ||
+                              s[j] == '-'))
+        ++j;
+      numbers.emplace_back(i, j);
+      i = j;
+    } else {
+      ++i;
+    }
+  }
+  if (numbers.empty()) return s;
+  const auto [b, e] = numbers[static_cast<std::size_t>(rng() % numbers.size())];
+  s.replace(b, e - b, kValues[rng() % (sizeof kValues / sizeof kValues[0])]);
+  return s;
+}
+
 constexpr double kPlanCases = 64;  // expand only small plans (each case creates its engine once)
 
 }  // namespace
@@ -72,9 +102,14 @@ int main(int argc, char** argv) {
   double seconds = 60.0;
   std::uint64_t seed = 20261221;
   std::vector<std::string> seeds;
+  std::string write_dir;
+  long long write_count = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--cases" && i + 1 < argc) cases = std::atoll(argv[++i]);
+    if (a == "--write" && i + 2 < argc) {
+      write_dir = argv[++i];
+      write_count = std::atoll(argv[++i]);
+    } else if (a == "--cases" && i + 1 < argc) cases = std::atoll(argv[++i]);
     else if (a == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
     else if (a == "--seed" && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
     else {
@@ -95,6 +130,17 @@ int main(int argc, char** argv) {
     "sample": {"method": "lhs", "count": 3, "seed": 1, "axes": [{"key": "tilt_deg", "from": 0, "to": 1}]},
     "plot": {"x": "mu_static", "y": "tilt_deg"}})");
   if (seeds.empty()) return 2;
+  if (!write_dir.empty()) {
+    std::mt19937_64 wrng(seed);
+    for (long long k = 0; k < write_count; ++k) {
+      const std::string& from = seeds[static_cast<std::size_t>(wrng() % seeds.size())];
+      const std::string text = k % 2 == 0 ? mutate(from, wrng) : mutate_value(from, wrng);
+      std::ofstream f(write_dir + "/spec_" + std::to_string(k) + ".json", std::ios::binary | std::ios::trunc);
+      f << text;
+      if (!f) return 1;
+    }
+    return 0;
+  }
   char dir_template[] = "/tmp/spec_fuzz.XXXXXX";
   const char* dir = ::mkdtemp(dir_template);
   if (dir == nullptr) return 1;

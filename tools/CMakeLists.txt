@@ -1,5 +1,6 @@
 add_library(hopslope_tools
   src/report.cpp
+  src/params_json.cpp
   src/output.cpp
   src/run_plan.cpp
   src/commands.cpp

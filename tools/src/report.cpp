@@ -54,18 +54,7 @@ std::string pct_cell(const RunResult& r, const RunResult& base) {
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 }  // namespace
 
-json params_json(const Scenario& sc) {
-  json p = json::object();
-  for (const ParamInfo& info : param_table()) {
-    const std::string text = get_param(sc, info.key);
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (end != nullptr && *end == '\0' && !text.empty()) p[info.key] = v;
-    else p[info.key] = text;
-  }
-  for (const auto& [key, value] : sc.engine_options) p[key] = value;
-  return p;
-}
+// params_json(): tools/src/params_json.cpp (a sweep spec's case ids need it, nothing else of the report).
 
 namespace {
 
