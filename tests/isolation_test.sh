@@ -130,8 +130,48 @@ one_line_exit1 "run --out, segfault" "crashed" "$bin" run --plugin "$dir/libhops
 check "run --out, segfault: no folder" test ! -e "$tmp/run_out"
 one_line_exit1 "run, hang, --case-timeout 1" "timed_out" "$bin" run --plugin "$dir/libhopslope_hang_step.so" \
   --engine hang --set slope_deg=5 --case-timeout 1
-one_line_exit1 "compare, segfault" "crashed (signal 11" "$bin" compare --plugin "$dir/libhopslope_segv_step.so" \
-  --engines core,segv --set slope_deg=5 --set duration_s=0.02 --tilts 0 --jobs 1 --json
+# compare records a run whose worker crashed as a sweep records a case: that row's status
+# crashed, every other row made, exit 1, one line naming the runs (the segv engine crashes in
+# every run at slope 5 degrees; core's runs are healthy).
+for jobs in 1 2; do
+  "$bin" compare --plugin "$dir/libhopslope_segv_step.so" --engines core,segv --set slope_deg=5 --set duration_s=0.02 \
+    --tilts 0 --jobs $jobs --json > "$tmp/cmp.json" 2> "$tmp/cmp.err"
+  rc=$?
+  check "compare --jobs $jobs, segfault: exit 1 (got $rc)" test $rc -eq 1
+  check "compare --jobs $jobs, segfault: one line on stderr" test "$(wc -l < "$tmp/cmp.err")" -eq 1
+  check "compare --jobs $jobs, segfault: it names the runs and the signal" \
+    grep -q "^hopslope: compare: runs 'segv none a0=0.006' crashed (signal 11, Segmentation fault), .*'segv none a0=0' crashed (signal 11.*printed with status crashed for those rows" "$tmp/cmp.err" || cat "$tmp/cmp.err"
+  check "compare --jobs $jobs, segfault: core's rows ok and made, segv's rows crashed" "$py" -c "
+import json, sys
+rows = json.load(open(sys.argv[1]))
+core = [r for r in rows if r['engine'] == 'core']
+segv = [r for r in rows if r['engine'] == 'segv']
+assert len(core) == 4 and len(segv) == 4, (len(core), len(segv))
+assert all(r['status'] == 'ok' and r['steps'] == 4000 for r in core), core
+assert all(r['status'] == 'crashed' and r['drift_m'] is None and 'signal 11' in r['status_reason'] for r in segv), segv" "$tmp/cmp.json"
+done
+# The healthy rows equal those of a compare of core alone.
+"$bin" compare --engines core --set slope_deg=5 --set duration_s=0.02 --tilts 0 --json > "$tmp/cmp_core.json" 2> /dev/null
+check "compare, segfault: core's rows equal a compare of core alone" "$py" -c "
+import json, sys
+a = [r for r in json.load(open(sys.argv[1])) if r['engine'] == 'core']
+b = json.load(open(sys.argv[2]))
+for j in a + b:
+    j.pop('wall_s', None); j.pop('steps_per_s', None)
+assert a == b" "$tmp/cmp.json" "$tmp/cmp_core.json"
+"$bin" compare --plugin "$dir/libhopslope_segv_step.so" --engines core,segv --set slope_deg=5 --set duration_s=0.02 \
+  --tilts 0 --no-plots --out "$tmp/cmp_out" > /dev/null 2> "$tmp/cmp.err"
+check "compare --out, segfault: exit 1" test $? -eq 1
+check "compare --out, segfault: the line says it was published" grep -q "published with status crashed for those rows" "$tmp/cmp.err"
+check "compare --out, segfault: published whole, with the crashed rows" "$py" -c "
+import csv, json, os, sys
+d = sys.argv[1]
+assert os.path.exists(d + '/.hopslope-result')
+st = sorted((r['engine'], r['status']) for r in csv.DictReader(open(d + '/summary.csv')))
+assert st == [('core', 'ok')] * 4 + [('segv', 'crashed')] * 4, st" "$tmp/cmp_out"
+# paper keeps the whole-command report: one line, exit 1, nothing printed or written.
+one_line_exit1 "paper, segfault" "crashed (signal 11" "$bin" paper --plugin "$dir/libhopslope_segv_step.so" \
+  --engine segv --set slope_deg=5 --set duration_s=0.02 --tilts 0 --jobs 1 --json
 
 # A healthy plugin case gives the same bytes isolated and not.
 "$bin" run --plugin "$dir/libhopslope_segv_step.so" --engine segv --set duration_s=0.02 --json > "$tmp/iso.json" 2> /dev/null

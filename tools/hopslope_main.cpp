@@ -15,6 +15,7 @@
 #include <cstring>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <new>
 #include <string>
 #include <system_error>
@@ -361,18 +362,39 @@ int guarded(F&& f) {
 // The command in a worker process (isolation.hpp): the worker prints and publishes
 // everything itself and returns its exit status; a worker that dies, exits early or
 // hangs is reported here in one line with exit status 1.
+// With a supervisor (compare): a worker that crashed in one of its runs is started again
+// with that run recorded as crashed, until an attempt ends; that row's status is crashed.
 int run_isolated(const char* command, const std::function<int()>& body, double timeout_s,
-                 const std::atomic<int>* stop, const WorkerHooks& hooks) {
-  const hopslope::WorkerResult w = hopslope::run_in_worker(
-      [&] {
-        hooks.signals->start_in_worker();
-        int rc = guarded(body);
-        rc = finish(rc, *hooks.out, *hooks.out_given);
-        return std::to_string(rc);
-      },
-      timeout_s, stop, 0.5, [stop](int pid) { ::kill(pid, stop->load()); });
+                 const std::atomic<int>* stop, const WorkerHooks& hooks, hopslope::RunSupervisor* sup = nullptr) {
+  hopslope::WorkerResult w;
+  for (;;) {
+    w = hopslope::run_in_worker(
+        [&] {
+          hooks.signals->start_in_worker();
+          if (sup != nullptr) sup->arm();
+          int rc = guarded(body);
+          rc = finish(rc, *hooks.out, *hooks.out_given);
+          return std::to_string(rc);
+        },
+        timeout_s, stop, 0.5, [stop](int pid) { ::kill(pid, stop->load()); });
+    if (sup == nullptr || w.status != hopslope::WorkerStatus::crashed) break;
+    const long run = sup->crashed_run();
+    if (run < 0) break;  // not in a run: the whole command failed
+    sup->record_crash(static_cast<std::size_t>(run), w.describe());
+  }
   switch (w.status) {
-    case hopslope::WorkerStatus::ok: return std::stoi(w.bytes);
+    case hopslope::WorkerStatus::ok: {
+      const int rc = std::stoi(w.bytes);
+      if (sup == nullptr || sup->crashes().empty() || rc >= 2) return rc;
+      std::string runs;
+      for (const auto& c : sup->crashes())
+        runs += (runs.empty() ? "'" : ", '") + one_line(c.label) + "' " + c.why;
+      std::fprintf(stderr, "hopslope: %s: run%s %s in the %s worker process; every other run was made, and the "
+                   "result %s with status crashed for %s\n",
+                   command, sup->crashes().size() > 1 ? "s" : "", runs.c_str(), command,
+                   *hooks.out_given ? "published" : "printed", sup->crashes().size() > 1 ? "those rows" : "that row");
+      return 1;
+    }
     case hopslope::WorkerStatus::interrupted:
       std::fprintf(stderr, "hopslope: interrupted by signal %d (the %s worker was killed); nothing written\n",
                    stop->load(), command);
@@ -391,7 +413,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
       "(engine 'core') and rebuilt in rigid-body engines, with the paper's two-step slope compensator.\n"
       "Exit status (every subcommand): 0 done; 1 it ran but something failed, and the message says what was and was "
       "not published (nothing, for a failure before publishing: a read-only or full destination, an "
-      "isolated engine that crashed, exited or timed out; for 'run' also a run that did not end healthy, published "
+      "isolated engine that crashed, exited or timed out, except a compare run whose worker crashed, which is a row "
+      "with status crashed, the others published; for 'run' also a run that did not end healthy, published "
       "with its status; a plot or report.html that failed, the data published with PLOTS-FAILED.txt; 'conformance': a check failed; 'sweep merge': missing cases or conflicting records); 2 bad "
       "input, one line, nothing written (--out \"\" and other empty values, a run shorter than one sample, "
       "denormals, malformed scenario files and sweep specs, edited sweep records); 130/143 stopped by SIGINT/SIGTERM "
@@ -589,8 +612,14 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
         timeout = hopslope::default_case_timeout_s(hopslope::sample_count(sc));
       }
       const std::string name = cmd->get_name();
+      // compare records a run whose worker crashed and makes the others (RunSupervisor).
+      std::unique_ptr<hopslope::RunSupervisor> sup;
+      if (cmd == compare_cmd) {
+        sup = std::make_unique<hopslope::RunSupervisor>();
+        compare.common.run_hooks = sup.get();
+      }
       return run_isolated(name.c_str(), [&]() -> int { return dispatch(); }, timeout < 0 ? 0.0 : timeout, stop,
-                          hooks);
+                          hooks, sup.get());
     }
     return dispatch();
   });

@@ -292,7 +292,10 @@ def main():
             print(f"plot.py: no such file: {f}", file=sys.stderr)
             return 2
     infos = run_infos(a.csv)
-    runs = [Run(f, infos[f]) for f in a.csv]
+    # A run whose isolated worker crashed (status crashed) has no samples to draw.
+    runs = [Run(f, infos[f]) for f in a.csv if infos[f].get("status") != "crashed"]
+    if not runs:
+        return 0
     colors = {}
     for r in runs:
         engine_color(r.engine, colors)

@@ -198,8 +198,10 @@ def runs_for_player(d, kind, frames):
             parts = label.split("_", 1)
             engine, mode = parts[0], parts[1] if len(parts) > 1 else ""
         bounce_limit = rec.get("bounce_limit_s") if rec else None
-        t = trajectory(path, frames, bounce_limit)
         status = (rec or {}).get("status") or (srow or {}).get("status") or "ok"
+        if status == "crashed":
+            continue  # its isolated worker crashed: no samples to animate (the tables show the row)
+        t = trajectory(path, frames, bounce_limit)
         fell = bool((rec or {}).get("fell")) if rec is not None else truthy((srow or {}).get("fell", "0"))
         fall_t = (rec or {}).get("fall_time_s") if rec is not None else (srow or {}).get("fall_time_s") or None
         status_t = (rec or {}).get("status_time_s")

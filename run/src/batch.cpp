@@ -10,7 +10,7 @@ namespace hopslope {
 int default_jobs() { return hardware_jobs(); }
 
 std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int jobs, bool progress,
-                                const std::atomic<int>* stop, const EngineSet* engines) {
+                                const std::atomic<int>* stop, const EngineSet* engines, const RunHooks* hooks) {
   std::vector<RunResult> results(requests.size());
   std::size_t done = 0;
   std::mutex mu;  // the progress lines
@@ -21,7 +21,13 @@ std::vector<RunResult> run_many(const std::vector<RunRequest>& requests, int job
     opts.record_trajectory = requests[i].record_trajectory;
     opts.stop = stop;
     opts.engines = engines;
-    results[i] = run_scenario(requests[i].scenario, requests[i].engine, opts);
+    if (hooks != nullptr && hooks->skip(i, requests[i], results[i])) {
+      // given by the hooks (an isolated run that crashed its worker before)
+    } else {
+      if (hooks != nullptr) hooks->begin(i, requests[i]);
+      results[i] = run_scenario(requests[i].scenario, requests[i].engine, opts);
+      if (hooks != nullptr) hooks->end(i);
+    }
     if (progress) {
       const std::lock_guard<std::mutex> lock(mu);
       std::fprintf(stderr, "[%zu/%zu] %-8s %-24s %6.2f s wall%s%s\n", ++done, requests.size(),

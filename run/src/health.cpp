@@ -12,6 +12,7 @@ const char* to_string(RunStatus s) {
     case RunStatus::diverged: return "diverged";
     case RunStatus::engine_error: return "engine_error";
     case RunStatus::interrupted: return "interrupted";
+    case RunStatus::crashed: return "crashed";
   }
   return "?";
 }

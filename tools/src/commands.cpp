@@ -282,7 +282,7 @@ int cmd_compare(const CompareArgs& a) {
       plan.add(c.mu_k_run(e, mode), s);
     }
   const std::unique_ptr<ResultFolder> out = prepare_output(a.common, plan);
-  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop, &engines_of(a.common));
+  plan.run(jobs_of(a.common), progress_wanted(a.common.json), a.common.stop, &engines_of(a.common), a.common.run_hooks);
   throw_if_interrupted(plan, a.common);
 
   json arr = json::array();

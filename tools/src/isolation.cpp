@@ -5,10 +5,12 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -16,6 +18,7 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <new>
 #include <system_error>
 
 #include "hopslope/params.hpp"
@@ -217,6 +220,90 @@ WorkerResult run_in_worker(const std::function<std::string()>& work, double time
     r.exit_status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
   }
   return r;
+}
+
+// ---- RunSupervisor ----
+
+namespace {
+// What a crash-signal handler can reach: the slots of the armed supervisor and, per thread,
+// the run that thread is in. (A handler reaches no state but a static one.)
+std::atomic<RunSupervisor::Slot*> crash_slots{nullptr};
+thread_local long current_run = -1;
+
+extern "C" void mark_crashed_run(int sig) {
+  const long i = current_run;
+  RunSupervisor::Slot* slots = crash_slots.load();
+  if (slots != nullptr && i >= 0 && static_cast<std::size_t>(i) < RunSupervisor::kSlots) slots[i].state.store(3);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+}  // namespace
+
+RunSupervisor::RunSupervisor() {
+  void* p = ::mmap(nullptr, sizeof(Slot) * kSlots, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) throw std::system_error(errno, std::generic_category(), "shared memory of the run supervisor");
+  slots_ = static_cast<Slot*>(p);
+  for (std::size_t i = 0; i < kSlots; ++i) {
+    new (&slots_[i].state) std::atomic<int>(0);
+    slots_[i].label[0] = '\0';
+  }
+}
+
+RunSupervisor::~RunSupervisor() {
+  if (crash_slots.load() == slots_) crash_slots.store(nullptr);
+  ::munmap(slots_, sizeof(Slot) * kSlots);
+}
+
+void RunSupervisor::arm() const {
+  crash_slots.store(slots_);
+  struct sigaction sa {};
+  sa.sa_handler = mark_crashed_run;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+  for (const int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) ::sigaction(sig, &sa, nullptr);
+}
+
+long RunSupervisor::crashed_run() {
+  long found = -1;
+  for (std::size_t i = 0; i < kSlots; ++i) {
+    if (slots_[i].state.load() == 3 && found < 0) found = static_cast<long>(i);
+    slots_[i].state.store(0);
+  }
+  return found;
+}
+
+void RunSupervisor::record_crash(std::size_t i, const std::string& why) {
+  const std::string label(slots_[i].label, ::strnlen(slots_[i].label, sizeof slots_[i].label));
+  crashes_.push_back({i, why, label});
+}
+
+bool RunSupervisor::skip(std::size_t i, const RunRequest& r, RunResult& out) const {
+  for (const Crash& c : crashes_) {
+    if (c.run != i) continue;
+    out = RunResult{};
+    out.engine = r.engine;
+    out.scenario = r.scenario;
+    out.status = RunStatus::crashed;
+    out.status_sample = 0;
+    out.status_reason = "its worker process " + c.why + " in this run (an earlier attempt); no result";
+    return true;
+  }
+  return false;
+}
+
+void RunSupervisor::begin(std::size_t i, const RunRequest& r) const {
+  current_run = static_cast<long>(i);
+  if (i >= kSlots) return;
+  const std::string& label = r.label;  // the run's key: engine, mode, alpha0
+  const std::size_t n = std::min(label.size(), sizeof slots_[i].label - 1);
+  std::memcpy(slots_[i].label, label.data(), n);
+  slots_[i].label[n] = '\0';
+  slots_[i].state.store(1);
+}
+
+void RunSupervisor::end(std::size_t i) const {
+  if (i < kSlots) slots_[i].state.store(2);
+  current_run = -1;
 }
 
 }  // namespace hopslope

@@ -38,8 +38,9 @@ void RunPlan::add(const RunKey& key, const Scenario& sc, bool record_trajectory)
   fingerprints_.push_back(std::move(fp));
 }
 
-void RunPlan::run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines) {
-  results_ = run_many(requests_, jobs, progress, stop, engines);
+void RunPlan::run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines,
+                  const RunHooks* hooks) {
+  results_ = run_many(requests_, jobs, progress, stop, engines, hooks);
 }
 
 const RunResult& RunPlan::result(const RunKey& key) const {

@@ -20,6 +20,7 @@ enum class RunStatus {
   diverged,      // a check on the state failed: non-finite values, energy, penetration
   engine_error,  // the engine reported a warning or error of its own
   interrupted,   // stopped by SIGINT/SIGTERM before the end
+  crashed,       // an isolated run whose worker process died in it (a signal): no result
 };
 const char* to_string(RunStatus s);
 

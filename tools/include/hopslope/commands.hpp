@@ -10,6 +10,10 @@
 #include "hopslope/engine.hpp"
 #include "hopslope/plugin.hpp"
 
+namespace hopslope {
+struct RunHooks;  // hopslope/batch.hpp
+}  // namespace hopslope
+
 namespace hopslope::cli {
 
 struct CommonArgs {
@@ -26,6 +30,7 @@ struct CommonArgs {
   const EngineSet* engines = nullptr;
   std::vector<std::string> plugins;         // --plugin, as given (main() loads them)
   std::vector<std::string> argv;            // the command line (provenance of the files written)
+  const RunHooks* run_hooks = nullptr;      // compare in a worker process: its supervisor's (isolation.hpp)
 };
 
 // The provenance block of a file hopslope writes ("provenance" in its JSON): the schema id

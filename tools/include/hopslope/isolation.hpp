@@ -11,8 +11,12 @@
 // flag (SIGINT/SIGTERM) and the wall-time limit every 20 ms and kills the worker
 // (SIGKILL) when either fires; so a worker that hangs in step() is stopped within 0.1 s.
 #include <atomic>
+#include <cstddef>
 #include <functional>
 #include <string>
+#include <vector>
+
+#include "hopslope/batch.hpp"
 
 namespace hopslope {
 
@@ -55,5 +59,47 @@ double parse_case_timeout(const std::string& text, const std::string& key);
 // no worker can be started (pipe or fork fails).
 WorkerResult run_in_worker(const std::function<std::string()>& work, double timeout_s, const std::atomic<int>* stop,
                            double grace_s = 0.0, const std::function<void(int)>& on_stop = {});
+
+// The runs of a command that runs whole in one worker (an isolated compare): which run a
+// crashed worker was in, so that the command can be run again with that run recorded as
+// crashed (RunStatus::crashed) and the others made, as a sweep records a crashed case.
+// The run states live in memory shared with the worker (mapped before the fork); in the
+// worker, arm() installs handlers for the signals of a crash (SIGSEGV, SIGBUS, SIGILL,
+// SIGFPE, SIGABRT) that mark the run of the thread that raised it, then die of it.
+class RunSupervisor : public RunHooks {
+ public:
+  RunSupervisor();
+  ~RunSupervisor() override;
+  RunSupervisor(const RunSupervisor&) = delete;
+  RunSupervisor& operator=(const RunSupervisor&) = delete;
+
+  void arm() const;  // in the worker, before it runs anything
+  // After a worker crashed: the run it crashed in (marked by the handler), or -1. Clears
+  // the marks of this attempt.
+  long crashed_run();
+  // Run i is recorded as crashed (with the worker's phrase, e.g. "crashed (signal 11, ...)")
+  // in the next attempts, without running it.
+  void record_crash(std::size_t i, const std::string& why);
+  struct Crash {
+    std::size_t run;
+    std::string why;    // e.g. "crashed (signal 11, Segmentation fault)"
+    std::string label;  // the run's engine and label, as the worker named it
+  };
+  const std::vector<Crash>& crashes() const { return crashes_; }
+
+  bool skip(std::size_t i, const RunRequest& r, RunResult& out) const override;
+  void begin(std::size_t i, const RunRequest& r) const override;
+  void end(std::size_t i) const override;
+
+  struct Slot {
+    std::atomic<int> state;  // 0 idle, 1 running, 2 done, 3 crashed in it
+    char label[120];         // the run's engine and label (written by begin)
+  };
+  static constexpr std::size_t kSlots = 1024;  // runs beyond these are not supervised
+
+ private:
+  Slot* slots_ = nullptr;
+  std::vector<Crash> crashes_;
+};
 
 }  // namespace hopslope

@@ -47,7 +47,8 @@ class RunPlan {
 
   // Runs every planned run once (run_many: `jobs` threads, a progress line per run).
   // Engines from `engines` (nullptr: the built-in ones).
-  void run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines = nullptr);
+  void run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines = nullptr,
+           const RunHooks* hooks = nullptr);
   bool done() const { return results_.size() == requests_.size() && !requests_.empty(); }
 
   // The result of a planned run, after run(). Throws std::logic_error naming the key if
