@@ -75,6 +75,11 @@ add_test(NAME spec_fuzz COMMAND spec_fuzz --cases 10000 --seconds 120 ${PROJECT_
   ${PROJECT_SOURCE_DIR}/sweeps/tilt_gamma.json ${PROJECT_SOURCE_DIR}/sweeps/dt.json
   ${PROJECT_SOURCE_DIR}/sweeps/core_throughput.json)
 set_tests_properties(spec_fuzz PROPERTIES TIMEOUT 300)
+# Mutated specs through the binary (spec_fuzz --write, then hopslope sweep SPEC): exits only
+# 0 or 2, every 2 one "hopslope: bad input" line (tests/spec_fuzz_cli.sh).
+add_test(NAME spec_fuzz_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spec_fuzz_cli.sh $<TARGET_FILE:hopslope>
+  $<TARGET_FILE:spec_fuzz>)
+set_tests_properties(spec_fuzz_cli PROPERTIES TIMEOUT 300)
 
 # The promises of the README, as a user meets them: no shell, output as a transaction
 # (SIGKILL at each step of publishing, SIGINT/SIGTERM, concurrent runs, planted links),
@@ -147,6 +152,23 @@ set_tests_properties(isolation PROPERTIES TIMEOUT 300)
 add_test(NAME records_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/records_test.sh $<TARGET_FILE:hopslope>
   ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set_tests_properties(records_cli PROPERTIES TIMEOUT 300)
+# The exit-status contract per subcommand, from a table over every subcommand --help lists:
+# bad input 2 (one line, nothing written), a minimal good run 0, a read-only destination 1.
+add_test(NAME exit_status COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exit_status_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(exit_status PROPERTIES TIMEOUT 300)
+# A standard output that does not take the output (/dev/full, a pipe with no reader, a file on
+# a full tmpfs): exit 1 naming the real errno, nothing published when it is known before.
+add_test(NAME stdout_failure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stdout_failure_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(stdout_failure PROPERTIES TIMEOUT 300)
+# A destination that fills up (tmpfs mounts in unshare -rm; exit 77 = skipped where user
+# namespaces are refused): exit 1 naming ENOSPC, no half-written or empty result folder, and
+# --resume once there is room gives an uninterrupted sweep's bytes.
+add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(full_disk PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# Two sweeps started together into one new folder: a complete winner; the loser says the
+# record log is being written (exit 1) or every record is done (exit 2), in one line.
+add_test(NAME concurrent_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/concurrent_sweep_test.sh $<TARGET_FILE:hopslope>)
+set_tests_properties(concurrent_sweep PROPERTIES TIMEOUT 300)
 
 # cmake --install, then the example plugin built out of tree against the installed package
 # and loaded by the installed binary (tests/install_test.sh).

@@ -220,7 +220,7 @@ def _scenario(scenario):
 class Result:
     """One run. ``metrics``: the dict of ``hopslope run --json`` (the same keys, the same
     values bit for bit, "wall_s" and "steps_per_s" being the timings); ``status``: "ok",
-    "diverged", "engine_error" or "interrupted" (for a status other than "ok" the metrics
+    "diverged", "engine_error", "interrupted" or "controller_error" (for a status other than "ok" the metrics
     stop at the last healthy sample and no drift is reported; ``status_reason`` says why);
     ``settings``: every engine setting the run used, key -> value text (``setting_notes``:
     their notes); ``trajectory``: with ``run(..., trajectory=True)``, one NumPy array per

@@ -13,6 +13,7 @@ const char* to_string(RunStatus s) {
     case RunStatus::engine_error: return "engine_error";
     case RunStatus::interrupted: return "interrupted";
     case RunStatus::controller_error: return "controller_error";
+    case RunStatus::crashed: return "crashed";
   }
   return "?";
 }

@@ -41,8 +41,8 @@ void RunPlan::add(const RunKey& key, const Scenario& sc, bool record_trajectory)
 }
 
 void RunPlan::run(int jobs, bool progress, const std::atomic<int>* stop, const EngineSet* engines,
-                  const ControllerSet* controllers) {
-  results_ = run_many(requests_, jobs, progress, stop, engines, controllers);
+                  const ControllerSet* controllers, const RunHooks* hooks) {
+  results_ = run_many(requests_, jobs, progress, stop, engines, controllers, hooks);
 }
 
 const RunResult& RunPlan::result(const RunKey& key) const {

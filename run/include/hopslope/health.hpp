@@ -21,6 +21,7 @@ enum class RunStatus {
   engine_error,  // the engine reported a warning or error of its own
   interrupted,   // stopped by SIGINT/SIGTERM before the end
   controller_error,  // the controller threw (controller.hpp: ControllerError or anything else)
+  crashed,       // an isolated run whose worker process died in it (a signal): no result
 };
 const char* to_string(RunStatus s);
 

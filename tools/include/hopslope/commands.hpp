@@ -14,6 +14,10 @@
 #include "hopslope/run_plan.hpp"
 #include "hopslope/plugin.hpp"
 
+namespace hopslope {
+struct RunHooks;  // hopslope/batch.hpp
+}  // namespace hopslope
+
 namespace hopslope::cli {
 
 struct CommonArgs {
@@ -32,6 +36,7 @@ struct CommonArgs {
   const ControllerSet* controllers = nullptr;
   std::vector<std::string> plugins;         // --plugin, as given (main() loads them)
   std::vector<std::string> argv;            // the command line (provenance of the files written)
+  const RunHooks* run_hooks = nullptr;      // compare in a worker process: its supervisor's (isolation.hpp)
 };
 
 // The provenance block of a file hopslope writes ("provenance" in its JSON): the schema id
