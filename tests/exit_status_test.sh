@@ -56,6 +56,7 @@ rows=(
   "plot|plot $tmp/no_such_result|plot FIXRUN|plot ROBIND"
   "params|params --plugin nosuch|params|-"
   "engines|engines --plugin nosuch|engines|-"
+  "controllers|controllers --plugin nosuch|controllers|-"
   "sweep|sweep $tmp/badspec.json --out OUT|sweep $tmp/spec.json --no-plots --out OUT|sweep $tmp/spec.json --no-plots --out RO"
   "sweep merge|sweep merge $tmp/no_such_sweep --out OUT|sweep merge $tmp/fix/sw --no-plots --out OUT|sweep merge $tmp/fix/sw --no-plots --out RO"
   "sweep plot|sweep plot $tmp/no_such_sweep|sweep plot FIXSWEEP|sweep plot ROSWEEP"

@@ -248,7 +248,7 @@ bool standard_fds_open() {
 
 void add_plugin_option(CLI::App* app, hopslope::cli::CommonArgs& c) {
   app->add_option("--plugin", c.plugins,
-                  "load an engine plugin (a shared library built against an installed hopslope): a path, which must contain a /, e.g. ./x.so, "
+                  "load a plugin (a shared library built against an installed hopslope) that provides engines, controllers or both: a path, which must contain a /, e.g. ./x.so, "
                   "or a bare name "
                   "looked up as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, then <prefix>/lib/hopslope/plugins "
                   "(repeatable). An engine named with --engine(s) that is not built in is looked up there too.");

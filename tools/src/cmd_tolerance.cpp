@@ -567,7 +567,7 @@ std::shared_ptr<ToleranceCli> add_tolerance_command(CLI::App& app) {
                                   "default OUT.sweeps");
   s->add_option("--out", a.out, "the result folder, published whole: tolerance.txt, tolerance.json, tolerance.csv and "
                                 "the plot tolerance_KNOB.png");
-  s->add_option("--plugin", a.plugins, "load an engine plugin (as for sweep; repeatable)");
+  s->add_option("--plugin", a.plugins, "load a plugin of engines and/or controllers (as for sweep; repeatable)");
   s->add_option("--jobs", a.jobs, "parallel workers of each sweep (default: all cores)")->check(CLI::NonNegativeNumber);
   s->add_flag("--json", a.json, "print one JSON object on stdout");
   s->add_flag("!--no-plots", a.plots, "do not draw the plot");

@@ -31,7 +31,7 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
                 "the controller every case runs ('hopslope controllers'; default: the spec's, paper; a spec may "
                 "instead sweep a \"controller\" axis)");
   s->add_option("--plugin", c->run.plugins,
-                "load an engine plugin (a path, which must contain a /, or a bare name looked up only as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, "
+                "load a plugin, which provides engines, controllers or both (a path, which must contain a /, or a bare name looked up only as libhopslope_<name>.so in $HOPSLOPE_PLUGIN_PATH, "
                 "then <prefix>/lib/hopslope/plugins; repeatable): its engine joins the default engine axis and may be "
                 "named in the spec, in --engines and in <engine>.<key> settings. An engine named with --engines that is "
                 "not built in is looked up there too. --resume needs the same plugins again");
