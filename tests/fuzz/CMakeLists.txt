@@ -53,7 +53,12 @@ add_library(spec_fuzz_deps STATIC
   ${_s}/engines/src/engine_options.cpp ${_s}/engines/src/engine_registry.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp
   ${_s}/engines/core/core_engine.cpp ${_s}/engines/core/core_tolerances.cpp
-  ${_s}/tools/src/sweep_spec.cpp ${_s}/tools/src/params_json.cpp)
+  ${_s}/tools/src/sweep_spec.cpp ${_s}/tools/src/params_json.cpp
+  # The controllers a spec may name (a "controller" axis or setting): the registry and the
+  # built-in controllers, with what they are made of (the compensator, the plugin loader).
+  ${_s}/run/src/controller_registry.cpp ${_s}/run/src/controllers/raibert.cpp
+  ${_s}/core/src/compensator.cpp ${_s}/core/src/hop_cycle.cpp ${_s}/core/src/slope_estimator.cpp
+  ${_s}/core/src/leg_atan2.cpp ${_s}/engines/src/plugin_loader.cpp)
 target_include_directories(spec_fuzz_deps PUBLIC ${_s}/engines/include ${_s}/run/include ${_s}/tools/include
   ${_s}/conformance/include ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_compile_definitions(spec_fuzz_deps PRIVATE HOPSLOPE_VERSION="0.1.0")
