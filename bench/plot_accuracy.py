@@ -16,11 +16,21 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def csv_lines(f):
+    """The lines of a hopslope CSV after its leading '# key: value' provenance lines."""
+    lead = True
+    for line in f:
+        if lead and line.startswith("#"):
+            continue
+        lead = False
+        yield line
+
+
 def main(argv):
     if len(argv) != 3:
         print(__doc__, file=sys.stderr)
         return 2
-    rows = list(csv.DictReader(open(argv[1], newline="")))
+    rows = list(csv.DictReader(csv_lines(open(argv[1], newline=""))))
     engines = []
     for r in rows:
         if r["engine"] not in engines:

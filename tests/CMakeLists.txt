@@ -157,9 +157,12 @@ set_tests_properties(records_cli PROPERTIES TIMEOUT 300)
 add_test(NAME exit_status COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exit_status_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(exit_status PROPERTIES TIMEOUT 300)
 # A standard output that does not take the output (/dev/full, a pipe with no reader, a file on
-# a full tmpfs): exit 1 naming the real errno, nothing published when it is known before.
+# a full tmpfs): exit 1 naming the real errno, nothing published when it is known before;
+# a pipe whose reader went away without --out: exit 141, silent.
 add_test(NAME stdout_failure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stdout_failure_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(stdout_failure PROPERTIES TIMEOUT 300)
+# The small things a user hits: sweep --dry-run (the plan and an estimate, nothing written).
+add_test(NAME small_things COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/small_things_test.sh $<TARGET_FILE:hopslope>)
 # A destination that fills up (tmpfs mounts in unshare -rm; exit 77 = skipped where user
 # namespaces are refused): exit 1 naming ENOSPC, no half-written or empty result folder, and
 # --resume once there is room gives an uninterrupted sweep's bytes.

@@ -98,8 +98,12 @@ check "run --json has the keys" test $? -eq 0
 "$bin" run --set duration_s=0.5 --set decimation=50 --out "$tmp/o2" --no-plots > /dev/null
 check "trajectory.csv written" test -s "$tmp/o1/trajectory.csv"
 check "run.json written" test -s "$tmp/o1/run.json"
-check "trajectory rows = samples/decimation + 1 + header" test "$(wc -l < "$tmp/o1/trajectory.csv")" -eq 2002
-check "same inputs, same trajectory bytes" cmp -s "$tmp/o1/trajectory.csv" "$tmp/o2/trajectory.csv"
+check "trajectory rows = samples/decimation + 1 + header" test "$(grep -vc '^#' "$tmp/o1/trajectory.csv")" -eq 2002
+# The leading "# key: value" provenance lines differ by date and output folder; the data do not.
+check "same inputs, same trajectory bytes (past the provenance lines)" \
+  cmp -s <(grep -v '^#' "$tmp/o1/trajectory.csv") <(grep -v '^#' "$tmp/o2/trajectory.csv")
+check "trajectory.csv opens with its provenance: the schema first" test "$(head -1 "$tmp/o1/trajectory.csv")" = "# schema: hopslope-trajectory-1"
+check "trajectory.csv's provenance holds the command line" grep -q '^# command: \[.*"--out"' "$tmp/o1/trajectory.csv"
 
 # compare --json prints one array of run objects.
 "$bin" compare --engines core --tilts 0 --set duration_s=0.3 --json > "$tmp/cmp.json" 2> /dev/null

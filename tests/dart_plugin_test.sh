@@ -89,7 +89,7 @@ cat > "$tmp/sweep.json" <<'EOF'
 EOF
 "$hopslope" sweep "$tmp/sweep.json" --plugin "$plugin" --jobs 2 --out "$tmp/sweep" --no-plots > "$tmp/sweep.txt" 2>&1
 check "sweep --plugin exits 0" test $? -eq 0 || cat "$tmp/sweep.txt"
-check "sweep ran both dart cases" bash -c "[ \$(grep -c '^' '$tmp/sweep/results/results.csv') -eq 3 ]"
+check "sweep ran both dart cases" bash -c "[ \$(grep -vc '^#' '$tmp/sweep/results/results.csv') -eq 3 ]"
 "$hopslope" sweep "$tmp/sweep.json" --jobs 1 > "$tmp/sweep_noplugin.txt" 2> "$tmp/sweep_noplugin.err"
 check "sweep without --plugin refuses the spec's engine dart (exit 2)" test $? -eq 2
 check "... naming --plugin" grep -q "plugin" "$tmp/sweep_noplugin.err"

@@ -24,7 +24,7 @@ JSON
 statuses() {  # statuses RESULTS_CSV: "status count" lines
   "$py" -c "
 import csv, sys, collections
-c = collections.Counter(r['status'] for r in csv.DictReader(open(sys.argv[1])))
+c = collections.Counter(r['status'] for r in csv.DictReader(l for l in open(sys.argv[1]) if l[0] != '#'))
 print(' '.join(f'{k}={v}' for k, v in sorted(c.items())))" "$1"
 }
 
@@ -38,7 +38,7 @@ check "segfaulting plugin: 9 ok and 1 crashed records (got $got)" test "$got" = 
 check "the crashed record names the signal" grep -q '"signal":11,"status":"crashed"' "$tmp/s1/records-1-of-1.jsonl"
 check "the crashed case is slope 5" "$py" -c "
 import csv, sys
-r = [r for r in csv.DictReader(open(sys.argv[1])) if r['status'] == 'crashed']
+r = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if l[0] != '#') if r['status'] == 'crashed']
 assert len(r) == 1 and float(r[0]['slope_deg']) == 5, r" "$tmp/s1/results/results.csv"
 # Interrupted after 3 records (the log cut to them), then --resume: the same bytes.
 spec segv "$tmp/segv.json"
@@ -167,7 +167,7 @@ check "compare --out, segfault: published whole, with the crashed rows" "$py" -c
 import csv, json, os, sys
 d = sys.argv[1]
 assert os.path.exists(d + '/.hopslope-result')
-st = sorted((r['engine'], r['status']) for r in csv.DictReader(open(d + '/summary.csv')))
+st = sorted((r['engine'], r['status']) for r in csv.DictReader(l for l in open(d + '/summary.csv') if l[0] != '#'))
 assert st == [('core', 'ok')] * 4 + [('segv', 'crashed')] * 4, st" "$tmp/cmp_out"
 # paper keeps the whole-command report: one line, exit 1, nothing printed or written.
 one_line_exit1 "paper, segfault" "crashed (signal 11" "$bin" paper --plugin "$dir/libhopslope_segv_step.so" \

@@ -134,7 +134,7 @@ EOF
 check "sweep --plugin exits 0" test $? -eq 0 || cat "$tmp/sw.txt"
 check "sweep --plugin: core_plugin's drifts equal core's, case by case" "$py" - "$tmp/sw/results/results.csv" <<'EOF'
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if l[0] != '#'))
 by = {(r["engine"], r["slope_deg"]): r["drift_m"] for r in rows}
 ok = len(rows) == 4 and all(by[("core", s)] == by[("core_plugin", s)] for s in ("20", "30"))
 sys.exit(0 if ok else 1)

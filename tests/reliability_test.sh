@@ -50,7 +50,7 @@ names = set(os.listdir(d))
 assert names == want, names
 j = json.load(open(os.path.join(d, "run.json")))
 assert j["params"]["tilt_deg"] == tilt, j["params"]["tilt_deg"]
-rows = open(os.path.join(d, "trajectory.csv")).read().splitlines()
+rows = [l for l in open(os.path.join(d, "trajectory.csv")).read().splitlines() if l[0] != "#"]
 assert rows[0].startswith("t_s,") and len(rows) == j["steps"] // 100 + 2, (len(rows), j["steps"])
 PY
 }
@@ -284,7 +284,7 @@ printf '{"name": "a,b\\nc\\"d", "params": {"duration_s": 0.05}}' > "$tmp/csv_nam
 check "scenario name with comma, newline, quote: compare exit 0" test $? -eq 0
 $py - "$tmp/csv/summary.csv" <<'PY'
 import csv, sys
-rows = list(csv.reader(open(sys.argv[1], newline="")))
+rows = list(csv.reader(l for l in open(sys.argv[1], newline="") if l[0] != "#"))
 assert len(rows) == 5, len(rows)
 assert all(len(r) == len(rows[0]) for r in rows), [len(r) for r in rows]
 assert all(r[2] == 'a,b\nc"d' for r in rows[1:]), rows[1]

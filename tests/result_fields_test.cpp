@@ -62,6 +62,24 @@ TEST(ResultFields, SummaryCsvHeaderIsTheTablesColumns) {
   EXPECT_EQ(header, want);
 }
 
+TEST(ResultFields, CsvBooleansAreZeroOneAndProvenanceLinesLead) {
+  EXPECT_STREQ(csv_bool(true), "1");
+  EXPECT_STREQ(csv_bool(false), "0");
+  // The schema first, then the keys in order; a line break in a value never starts a new line.
+  const nlohmann::json p = {{"schema", "hopslope-x-1"}, {"command", {"hopslope", "a\nb"}}, {"host", "h\nx"}};
+  EXPECT_EQ(csv_provenance(p), "# schema: hopslope-x-1\n# command: [\"hopslope\",\"a\\nb\"]\n# host: h x\n");
+  // summary.csv spells a boolean as csv_bool does (fell of a default result: 0).
+  const std::string csv = summary_csv({RunResult{}}, {"x"});
+  const std::vector<const ResultField*> cols = summary_columns();
+  std::size_t fell = 0;
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (std::string(cols[i]->key) == "fell") fell = i + 1;
+  ASSERT_NE(fell, 0U);
+  std::string row = csv.substr(csv.find('\n') + 1);
+  for (std::size_t i = 0; i < fell; ++i) row = row.substr(row.find(',') + 1);
+  EXPECT_EQ(row.substr(0, row.find(',')), "0");
+}
+
 TEST(ResultFields, DocsModelDefinesEveryMetric) {
   const std::string doc = read_text(std::string(HOPSLOPE_SOURCE_DIR) + "/docs/model.md");
   ASSERT_FALSE(doc.empty());

@@ -27,6 +27,7 @@ printf '{"name": "s", "engines": ["core"], "controls": ["both"], "set": {"durati
 "$bin" sweep "$tmp/s.json" --jobs 1 --no-plots --out "$tmp/sweep" > /dev/null 2>&1
 check "sweep --out exits 0" test $? -eq 0
 check "sweep: sweep.json (the folder's and results/) validates" valid "$tmp/sweep/sweep.json" "$tmp/sweep/results/sweep.json"
+check "sweep: results.csv validates" valid "$tmp/sweep/results/results.csv"
 
 # The provenance: this binary, this command line, a date.
 $py - "$tmp/run/run.json" "$bin" <<'PY'
@@ -57,13 +58,34 @@ mutate "$tmp/sweep/sweep.json" "$tmp/bad/sweep.json" "del d['cases']"
 check "sweep.json without cases fails" invalid "$tmp/bad/sweep.json"
 cut -d, -f1-9,11- "$tmp/cmp/summary.csv" > "$tmp/bad/summary.csv"   # column 10 is fell
 check "summary.csv without its fell column fails" invalid "$tmp/bad/summary.csv"
-$py -c "
+spell() {  # spell IN OUT COLUMN: the CSV IN, provenance lines kept, with COLUMN's 0/1 of row 1 as true/false
+  $py -c "
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1], newline='')))
-rows[0]['fell'] = 'true' if rows[0]['fell'] == '1' else 'false'
-w = csv.DictWriter(open(sys.argv[2], 'w', newline=''), fieldnames=list(rows[0]), lineterminator='\n')
-w.writeheader(); w.writerows(rows)" "$tmp/cmp/summary.csv" "$tmp/bad/summary.csv"
+lines = open(sys.argv[1], newline='').readlines()
+head = [l for l in lines if l.startswith('#')]
+rows = list(csv.DictReader(lines[len(head):]))
+rows[0][sys.argv[3]] = 'true' if rows[0][sys.argv[3]] == '1' else 'false'
+out = open(sys.argv[2], 'w', newline='')
+out.write(''.join(head))
+w = csv.DictWriter(out, fieldnames=list(rows[0]), lineterminator='\n')
+w.writeheader(); w.writerows(rows)" "$@"
+}
+spell "$tmp/cmp/summary.csv" "$tmp/bad/summary.csv" fell
 check "summary.csv with fell spelled true/false fails" invalid "$tmp/bad/summary.csv"
+mkdir -p "$tmp/bad/sw"
+spell "$tmp/sweep/results/results.csv" "$tmp/bad/sw/results.csv" fell
+check "results.csv with fell spelled true/false fails" invalid "$tmp/bad/sw/results.csv"
+spell "$tmp/run/trajectory.csv" "$tmp/bad/trajectory.csv" stance
+check "trajectory.csv with stance spelled true/false fails" invalid "$tmp/bad/trajectory.csv"
+# Every CSV that these runs wrote: no field reads true or false (one encoding, 0/1).
+check "no CSV written here spells a boolean true/false" sh -c "! grep -v '^#' '$tmp/run'/*.csv '$tmp/cmp'/*.csv '$tmp/paper'/*.csv '$tmp/sweep/results'/*.csv | grep -Eiq '(^|:|,)(true|false)(,|\$)'"
+# Provenance: every CSV opens with it; one without it, or naming another schema, fails.
+grep -v '^# commit: ' "$tmp/run/trajectory.csv" > "$tmp/bad/trajectory.csv"
+check "trajectory.csv without its '# commit:' line fails" invalid "$tmp/bad/trajectory.csv"
+grep -v '^#' "$tmp/cmp/summary.csv" > "$tmp/bad/summary.csv"
+check "summary.csv without provenance lines fails" invalid "$tmp/bad/summary.csv"
+sed '1s/.*/# schema: hopslope-summary-1/' "$tmp/sweep/results/results.csv" > "$tmp/bad/sw/results.csv"
+check "results.csv naming another schema fails" invalid "$tmp/bad/sw/results.csv"
 cut -d, -f1-8,10- "$tmp/run/trajectory.csv" > "$tmp/bad/trajectory.csv"   # column 9 is stance
 check "trajectory.csv without its stance column fails" invalid "$tmp/bad/trajectory.csv"
 

@@ -4,7 +4,9 @@
 # overwritten it), and with --out the order the README gives: a stdout known not to take
 # the output (/dev/full, a pipe whose reader is gone) fails the command before it runs, so
 # nothing is published; one that fails only when written (a file on a full file system)
-# fails after the folder was published, and the message says so.
+# fails after the folder was published, and the message says so. Without --out, a pipe
+# whose reader went away (before the run or in the middle of the output) exits 141 in
+# silence, as `hopslope run --json | head -1` should.
 # The full file system is a small tmpfs in a private mount namespace (unshare -rm); where
 # user namespaces are not allowed, those checks are skipped with a line saying so.
 # Usage: stdout_failure_test.sh path/to/hopslope
@@ -58,6 +60,26 @@ check "run --out into a pipe with no reader: exit 1 (got $rc)" test "$rc" -eq 1
 check "... names EPIPE" grep -q "writing standard output failed: Broken pipe" "$tmp/stderr"
 check "... never 'Success'" no_success "$tmp/stderr"
 check "... nothing published" test ! -e "$tmp/epipe"
+
+# ---- Without --out the same pipe is the reader's choice, not an error: exit 141 (as a filter
+# killed by SIGPIPE), no message, nothing run. ----
+for cmd in "run $short --json" "run $short" "params" "engines" "controllers" \
+           "compare --engines core --tilts 0 $short --json"; do
+  ( exec 3< "$tmp/pipe"; exec 3<&- ) &
+  reader=$!
+  # shellcheck disable=SC2086
+  { wait $reader; "$bin" $cmd 2> "$tmp/stderr"; echo $? > "$tmp/rc"; } > "$tmp/pipe"
+  rc=$(cat "$tmp/rc")
+  check "$cmd into a pipe with no reader, no --out: exit 141 (got $rc)" test "$rc" -eq 141
+  check "... silent" test ! -s "$tmp/stderr"
+done
+# The reader leaves in the middle (head -c 1 of more than a pipe buffer's 64 KiB: 64 runs'
+# JSON, about 88 KB): the same.
+"$bin" compare --engines core --tilts 0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0,1.1,1.2,1.3,1.4,1.5 $short --json 2> "$tmp/stderr" |
+  head -c 1 > /dev/null
+rc=${PIPESTATUS[0]}
+check "compare --json | head -c 1 (reader leaves mid-output): exit 141 (got $rc)" test "$rc" -eq 141
+check "... silent" test ! -s "$tmp/stderr"
 
 # ---- A file on a full file system: the failure is met only when written, after the
 # folder was published; the message names ENOSPC and says the folder was published. ----

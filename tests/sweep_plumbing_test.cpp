@@ -114,7 +114,8 @@ TEST(SweepValidation, OneModelCompiledPerCase) {
     std::ifstream csv(a.out + "/results/results.csv");
     std::string line;
     long long rows = -1;  // the header
-    while (std::getline(csv, line)) ++rows;
+    while (std::getline(csv, line))
+      if (line.rfind("#", 0) != 0) ++rows;  // past the provenance lines
     EXPECT_EQ(rows, static_cast<long long>(cases)) << "every case ran, jobs " << jobs;
   }
   std::filesystem::remove_all(dir);

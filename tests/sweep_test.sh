@@ -72,7 +72,7 @@ check "reference sweep exits 0" test $? -eq 0
 check "reference has results.csv" test -s "$tmp/ref/results/results.csv"
 check "reference has results.jsonl" test -s "$tmp/ref/results/results.jsonl"
 check "progress line on stderr" grep -q 'cases/s' "$tmp/stderr"
-n_cases=$(($(wc -l < "$tmp/ref/results/results.csv") - 1))
+n_cases=$(($(grep -vc '^#' "$tmp/ref/results/results.csv") - 1))
 check "16 or 8 cases" test "$n_cases" -eq 16 -o "$n_cases" -eq 8
 same_results() {  # same_results NAME DIR: DIR's results equal the reference byte for byte
   check "$1: results.csv byte-identical" cmp -s "$tmp/ref/results/results.csv" "$2/results.csv"
@@ -184,7 +184,7 @@ check "monte carlo --jobs 2 exits 0" test $? -eq 0
 for k in 1 2 3; do "$bin" sweep "$tmp/mc.json" --shard "$k/3" --out "$tmp/mcs$k" --jobs 2 --no-plots > /dev/null 2>&1; done
 "$bin" sweep merge "$tmp"/mcs1 "$tmp"/mcs2 "$tmp"/mcs3 --out "$tmp/mcs_merged" --no-plots > /dev/null 2>&1
 check "monte carlo 3 shards merged: exit 0" test $? -eq 0
-check "monte carlo: 200 cases" test "$(($(wc -l < "$tmp/mc1/results/results.csv") - 1))" -eq 200
+check "monte carlo: 200 cases" test "$(($(grep -vc '^#' "$tmp/mc1/results/results.csv") - 1))" -eq 200
 for f in results.csv results.jsonl; do
   check "monte carlo $f: --jobs 1 = --jobs 2" cmp -s "$tmp/mc1/results/$f" "$tmp/mc2/results/$f"
   check "monte carlo $f: --jobs 1 = 3 shards merged" cmp -s "$tmp/mc1/results/$f" "$tmp/mcs_merged/$f"
@@ -194,7 +194,7 @@ check "monte carlo: the seeds differ (not one result 100 times)" \
 if /usr/bin/python3 -c 'import matplotlib' 2> /dev/null; then
   "$bin" sweep plot "$tmp/mc1" > /dev/null 2>&1
   check "monte carlo plot exits 0" test $? -eq 0
-  check "monte_carlo.csv: one row per level" test "$(wc -l < "$tmp/mc1/results/monte_carlo.csv")" -eq 3
+  check "monte_carlo.csv: one row per level" test "$(grep -vc '^#' "$tmp/mc1/results/monte_carlo.csv")" -eq 3
   check "monte_carlo.csv: n = 100 per level" test "$(cut -d, -f5 "$tmp/mc1/results/monte_carlo.csv" | grep -c '^100$')" -eq 2
   check "monte_carlo.png written" test -s "$tmp/mc1/results/monte_carlo.png"
 fi

@@ -6,7 +6,9 @@
 Which schema a file follows is decided by its name: run.json (hopslope-run-1), runs.json
 (hopslope-runs-1), paper.json (hopslope-paper-1), sweep.json (hopslope-sweep-1, the
 manifest), summary.csv (hopslope-summary-1), trajectory.csv and traj_*.csv
-(hopslope-trajectory-1). A JSON file that carries a provenance block must name that schema
+(hopslope-trajectory-1), a sweep's results.csv (hopslope-sweep-results-1). A CSV must open
+with its provenance lines ("# key: value", schema first and naming its schema) and spell
+every boolean 0/1. A JSON file that carries a provenance block must name that schema
 in it. A CSV row is validated as an object of the header's column names to its text fields.
 Prints one line per file: "ok FILE (SCHEMA)" or "INVALID FILE (SCHEMA): reason".
 """
@@ -18,12 +20,24 @@ import sys
 import jsonschema
 
 
+def csv_lines(f):
+    """The lines of a hopslope CSV after its leading '# key: value' provenance lines."""
+    lead = True
+    for line in f:
+        if lead and line.startswith("#"):
+            continue
+        lead = False
+        yield line
+
+
 def schema_of(name):
     if name in ("run.json", "runs.json", "paper.json", "sweep.json"):
         return {"run.json": "hopslope-run-1", "runs.json": "hopslope-runs-1", "paper.json": "hopslope-paper-1",
                 "sweep.json": "hopslope-sweep-1"}[name]
     if name == "summary.csv":
         return "hopslope-summary-1"
+    if name == "results.csv":
+        return "hopslope-sweep-results-1"
     if name == "trajectory.csv" or (name.startswith("traj_") and name.endswith(".csv")):
         return "hopslope-trajectory-1"
     return None
@@ -50,10 +64,33 @@ def main():
         try:
             if path.endswith(".csv"):
                 with open(path, newline="") as f:
-                    rows = list(csv.DictReader(f))
+                    prov = {}
+                    for line in f:
+                        if not line.startswith("#"):
+                            break
+                        k, sep, val = line[1:].rstrip("\r\n").lstrip(" ").partition(": ")
+                        if not sep:
+                            raise jsonschema.ValidationError(f"provenance line without 'key: value': {line!r}")
+                        prov[k] = val
+                    f.seek(0)
+                    rows = list(csv.DictReader(csv_lines(f)))
+                # Every CSV opens with its provenance: the schema id first, the version, the
+                # commit; all but a sweep's results.csv also the date, host and command line.
+                need = ["schema", "hopslope_version", "commit"]
+                if sid != "hopslope-sweep-results-1":
+                    need += ["date_utc", "host", "command"]
+                for k in need:
+                    if k not in prov:
+                        raise jsonschema.ValidationError(f"no provenance line '# {k}: ...'")
+                if next(iter(prov)) != "schema" or prov["schema"] != sid:
+                    raise jsonschema.ValidationError(f"provenance schema {prov.get('schema')!r} first, expected {sid!r}")
                 if not rows:
                     raise jsonschema.ValidationError("no rows")
                 for i, row in enumerate(rows):
+                    # One boolean encoding in every CSV: 0/1, never true/false.
+                    for k, val in row.items():
+                        if isinstance(val, str) and val.strip().lower() in ("true", "false"):
+                            raise jsonschema.ValidationError(f"row {i + 2}: {k} is {val!r} (booleans are 0/1)")
                     err = jsonschema.exceptions.best_match(v.iter_errors(row))
                     if err is not None:
                         raise jsonschema.ValidationError(f"row {i + 2}: {err.message}")

@@ -219,11 +219,19 @@ class PrivateStdout {
   std::streambuf* old_ = nullptr;
 };
 
+// The exit status when our stdout is a pipe whose reader went away and no --out was given
+// (`hopslope run --json | head -1`): 141, what a filter killed by SIGPIPE exits with, and no
+// message: the reader chose to stop reading. With --out it is an error like any other write
+// failure (exit 1, a message), since the folder's fate must be told.
+constexpr int kReaderGone = 128 + SIGPIPE;
+
 // Every byte for stdout and stderr is flushed and checked before exit: a full disk, a
-// closed or broken pipe, /dev/full all exit 1 with a message (on stderr, if it works).
+// closed or broken pipe, /dev/full all exit 1 with a message (on stderr, if it works); a
+// pipe whose reader left, without --out, exits kReaderGone in silence.
 int finish(int rc, PrivateStdout& out, bool published = false) {
   if (!out.close()) {
     const int err = errno != 0 ? errno : EIO;
+    if (err == EPIPE && !published) return rc == 0 ? kReaderGone : rc;
     std::fprintf(stderr, "hopslope: error: writing standard output failed: %s%s\n", std::strerror(err),
                  rc == 0 && published ? " (the --out folder was published whole before)" : "");
     rc = rc == 0 ? 1 : rc;
@@ -419,7 +427,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
       "with its status; a plot or report.html that failed, the data published with PLOTS-FAILED.txt; 'conformance': a check failed; 'sweep merge': missing cases or conflicting records); 2 bad "
       "input, one line, nothing written (--out \"\" and other empty values, a run shorter than one sample, "
       "denormals, malformed scenario files and sweep specs, edited sweep records); 130/143 stopped by SIGINT/SIGTERM "
-      "(worker processes too)."};
+      "(worker processes too); 141, no message, standard output a pipe whose reader went away (`| head`) and no "
+      "--out (with --out: 1 and a message)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hopslope 0.1.0");
 
@@ -485,7 +494,12 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
       ->delimiter(',');
   bench_cmd->add_flag("--accuracy", bench.accuracy, "also sweep dt: error against the finest dt and against core");
   bench_cmd->add_option("--dts", bench.dts_s, "dt values (s) for --accuracy")->delimiter(',')->capture_default_str();
-  bench_cmd->add_option("--repeat", bench.repeat, "time each case N times, keep the fastest")
+  bench_cmd->add_flag("--quick", bench.quick,
+                      "a first look in seconds: 0.5 s runs (a --set duration_s still wins) and a tenth of core's batch "
+                      "steps; numbers are noisier than the default's");
+  bench_cmd->add_option("--repeat", bench.repeat,
+                        "time each case N times, keep the fastest; with N > 1 also the spread (min / median / max "
+                        "steps/s; in throughput.csv and --json always)")
       ->check(hopslope::sweep::whole_number(1))
       ->capture_default_str();
   add_common(bench_cmd, bench.common, true, false);  // one case at a time: --jobs would change nothing
@@ -560,6 +574,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
   // Standard output that is known not to take the output fails the command before it runs
   // (and publishes) anything.
   if (const int err = hooks.out->known_unwritable(); err != 0) {
+    if (err == EPIPE && !*hooks.out_given) return kReaderGone;  // nobody reads: nothing to run, nothing to say
     std::fprintf(stderr, "hopslope: error: writing standard output failed: %s (known before the command ran); nothing run\n", std::strerror(err));
     return 1;
   }

@@ -39,10 +39,20 @@ MODE_TITLES = {"none": "no control", "step1": "step 1 (eqs. 6-11)", "both": "bot
 _cache = {}
 
 
+def csv_lines(f):
+    """The lines of a hopslope CSV after its leading '# key: value' provenance lines."""
+    lead = True
+    for line in f:
+        if lead and line.startswith("#"):
+            continue
+        lead = False
+        yield line
+
+
 def read(path):
     if path not in _cache:
         with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
+            rows = list(csv.DictReader(csv_lines(f)))
         if not rows:
             raise SystemExit(f"plot.py: {path} has no samples")
         _cache[path] = {k: [float(r[k]) for r in rows] for k in rows[0]}
@@ -112,7 +122,7 @@ def run_infos(files):
     if not os.path.isfile(sp):
         return out
     with open(sp, newline="") as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(csv_lines(f)))
     for path in files:
         name = os.path.splitext(os.path.basename(path))[0][5:]
         for r in rows:

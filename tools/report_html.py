@@ -63,12 +63,22 @@ def run_records(d, kind):
     return []
 
 
+def csv_lines(f):
+    """The lines of a hopslope CSV after its leading '# key: value' provenance lines."""
+    lead = True
+    for line in f:
+        if lead and line.startswith("#"):
+            continue
+        lead = False
+        yield line
+
+
 def summary_rows(d):
     p = os.path.join(d, "summary.csv")
     if not os.path.isfile(p):
         return []
     with open(p, newline="") as f:
-        return list(csv.DictReader(f))
+        return list(csv.DictReader(csv_lines(f)))
 
 
 def truthy(v):
@@ -83,7 +93,7 @@ def label_of(path):
 def trajectory(path, frames, bounce_limit_s):
     """Decimated frames and every contact of one trajectory CSV."""
     with open(path, newline="") as f:
-        r = csv.reader(f)
+        r = csv.reader(csv_lines(f))
         head = next(r)
         col = {k: i for i, k in enumerate(head)}
         need = ["t_s", "body_x_m", "body_z_m", "foot_x_m", "foot_z_m", "stance"]
@@ -510,7 +520,7 @@ def build(d, slope_deg, heading_deg, frames):
         p = os.path.join(d, "results.csv")
         if os.path.isfile(p):
             with open(p, newline="") as f:
-                rrows = list(csv.DictReader(f))
+                rrows = list(csv.DictReader(csv_lines(f)))
             parts.append("<h2>results.csv (%d rows)</h2>" % len(rrows) + table_html(rrows, 200))
     # Plots.
     pics = [p for p in sorted(glob.glob(os.path.join(d, "*"))) if os.path.splitext(p)[1].lower() in (".png", ".svg", ".pdf")]

@@ -303,7 +303,18 @@ def monte_carlo(folder, rows, levels):
                     "diverged_or_failed": g["bad"]})
         out.append(rec)
     cols = list(out[0].keys()) if out else []
+    # The provenance lines of results.csv, this file's schema id first (as every CSV of hopslope).
+    prov = ["# schema: hopslope-monte-carlo-1\n"]
+    rp = os.path.join(folder, "results.csv")
+    if os.path.isfile(rp):
+        with open(rp, newline="") as f:
+            for line in f:
+                if not line.startswith("#"):
+                    break
+                if not line.startswith("# schema:"):
+                    prov.append(line)
     with open(os.path.join(folder, "monte_carlo.csv"), "w") as f:
+        f.write("".join(prov))
         f.write(",".join(cols) + "\n")
         for rec in out:
             f.write(",".join(repr(rec[c]) if isinstance(rec[c], float) else str(rec[c]) for c in cols) + "\n")

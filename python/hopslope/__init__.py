@@ -387,7 +387,12 @@ class SweepResult:
         with open(_os.path.join(results, "results.jsonl"), "rb") as f:
             self.records = [_json.loads(line) for line in f if line.strip()]
         with open(_os.path.join(results, "results.csv"), newline="") as f:
-            rows = list(_csv.reader(f))
+            # past the leading "# key: value" provenance lines
+            lines = iter(f)
+            first = next(lines, "")
+            while first.startswith("#"):
+                first = next(lines, "")
+            rows = list(_csv.reader([first, *lines]))
         header, body = rows[0], rows[1:]
         self.columns = {}
         for i, name in enumerate(header):

@@ -59,7 +59,7 @@ def test_trajectory_is_the_csv_of_the_cli(tmp_path):
     r = hopslope.run(hopslope.Scenario("slope30", sets), "core", control="both", trajectory=True)
     out = tmp_path / "run"
     cli("run", "--engine", "core", "--control", "both", *cli_sets(sets), "--out", str(out), "--no-plots")
-    lines = (out / "trajectory.csv").read_text().splitlines()
+    lines = [l for l in (out / "trajectory.csv").read_text().splitlines() if not l.startswith("#")]
     header = lines[0].split(",")
     assert list(r.trajectory.keys()) == header == list(hopslope.TRAJECTORY_UNITS.keys())
     table = np.array([[float(x) for x in row.split(",")] for row in lines[1:]])

@@ -421,11 +421,15 @@ std::string result_text(const json& j) {
 
 std::string result_csv(const json& j) {
   std::ostringstream o;
+  o << csv_provenance(cli::build_provenance("hopslope-tolerance-1"));
   o << "knob,engine,control,status,limit,next,search_falls,search_runs,search_p,search_lo,search_hi,search_seed_from,"
        "search_seed_to,validation_falls,validation_runs,validation_p,validation_lo,validation_hi,validation_seed_from,"
        "validation_seed_to,confirmed,criterion,confidence\n";
   for (const json& r : j["results"]) {
-    const auto f = [](const json& x, const char* k) { return x.contains(k) && !x[k].is_null() ? x[k].dump() : std::string(); };
+    const auto f = [](const json& x, const char* k) {
+      if (!x.contains(k) || x[k].is_null()) return std::string();
+      return x[k].is_boolean() ? std::string(csv_bool(x[k].get<bool>())) : x[k].dump();
+    };
     const json s = r.contains("search_at_limit") ? r["search_at_limit"] : json::object();
     const json v = r.contains("validation") ? r["validation"] : json::object();
     o << csv_field(j["knob"].get<std::string>()) << ',' << csv_field(r["engine"].get<std::string>()) << ','

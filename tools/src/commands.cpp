@@ -187,7 +187,7 @@ int cmd_run(const RunArgs& a) {
     json stamped = j;
     stamped["provenance"] = provenance_json(a.common, "hopslope-run-1");
     out->write("run.json", dump(stamped));
-    out->write("trajectory.csv", trajectory_csv(r));
+    out->write("trajectory.csv", csv_provenance(provenance_json(a.common, "hopslope-trajectory-1")) + trajectory_csv(r));
     plot_trajectories(*out, a.common, "run", sc, {"trajectory.csv"});
     out->publish();
   }
@@ -249,10 +249,10 @@ int cmd_paper(const PaperArgs& a) {
       rows.push_back(r);
       labels.push_back(row.label);
       const std::string file = "traj_" + a.engine + "_" + file_part(row.label) + ".csv";
-      out->write(file, trajectory_csv(r));
+      out->write(file, csv_provenance(provenance_json(a.common, "hopslope-trajectory-1")) + trajectory_csv(r));
       csvs.push_back(file);
     }
-    out->write("summary.csv", summary_csv(rows, labels));
+    out->write("summary.csv", csv_provenance(provenance_json(a.common, "hopslope-summary-1")) + summary_csv(rows, labels));
     plot_trajectories(*out, a.common, "compare", set.runs.front().scenario, csvs);
     out->publish();
   }
@@ -380,12 +380,12 @@ int cmd_compare_controllers(const CompareArgs& a) {
     const json prov = provenance_json(a.common, "hopslope-runs-1");
     for (json& r : stamped) r["provenance"] = prov;
     out->write("runs.json", dump(stamped));
-    out->write("summary.csv", summary_csv(results, labels));
+    out->write("summary.csv", csv_provenance(provenance_json(a.common, "hopslope-summary-1")) + summary_csv(results, labels));
     out->write("compare.txt", text);
     std::vector<std::string> csvs;
     for (const ControllerRow& row : rows) {
       const std::string file = "traj_" + row.controller + "_" + row.engine + "_s" + format_double(row.slope_deg) + ".csv";
-      out->write(file, trajectory_csv(plan.result(row.key)));
+      out->write(file, csv_provenance(provenance_json(a.common, "hopslope-trajectory-1")) + trajectory_csv(plan.result(row.key)));
       csvs.push_back(file);
     }
     Scenario plotted = base;
@@ -479,7 +479,7 @@ int cmd_compare(const CompareArgs& a) {
     const json prov = provenance_json(a.common, "hopslope-runs-1");
     for (json& r : stamped) r["provenance"] = prov;
     out->write("runs.json", dump(stamped));
-    out->write("summary.csv", summary_csv(rows, labels));
+    out->write("summary.csv", csv_provenance(provenance_json(a.common, "hopslope-summary-1")) + summary_csv(rows, labels));
     std::string command = "hopslope compare";
     if (!a.engines.empty()) {
       command += " --engines ";
@@ -492,7 +492,8 @@ int cmd_compare(const CompareArgs& a) {
     for (const std::string& e : c.engines)
       for (ControlMode mode : CompareRuns::kModes) {
         const std::string file = "traj_" + e + "_" + to_string(mode) + ".csv";
-        out->write(file, trajectory_csv(plan.result(c.mode_run(e, mode))));
+        out->write(file, csv_provenance(provenance_json(a.common, "hopslope-trajectory-1")) +
+                             trajectory_csv(plan.result(c.mode_run(e, mode))));
         csvs.push_back(file);
       }
     plot_trajectories(*out, a.common, "compare", sc, csvs);

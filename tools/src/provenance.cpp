@@ -9,6 +9,10 @@
 
 namespace hopslope::cli {
 
+nlohmann::json build_provenance(const std::string& schema) {
+  return {{"schema", schema}, {"hopslope_version", HOPSLOPE_VERSION}, {"commit", HOPSLOPE_COMMIT}};
+}
+
 nlohmann::json provenance_json(const CommonArgs& c, const std::string& schema) {
   char date[32] = "unknown";
   const std::time_t now = std::time(nullptr);

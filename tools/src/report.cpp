@@ -199,7 +199,7 @@ std::string trajectory_csv(const RunResult& r) {
     const Vec3 drift = s.body_pos_m - b0;
     o << format_double(s.t_s) << ',' << format_double(x_of(s.body_pos_m)) << ',' << format_double(z_of(s.body_pos_m)) << ',' << format_double(x_of(s.foot_pos_m)) << ','
       << format_double(z_of(s.foot_pos_m)) << ',' << format_double(x_of(s.body_vel_m_s)) << ',' << format_double(z_of(s.body_vel_m_s)) << ','
-      << format_double(rad_to_deg(s.leg_angle_rad)) << ',' << s.stance << ',' << format_double(x_of(s.force_on_body_N)) << ','
+      << format_double(rad_to_deg(s.leg_angle_rad)) << ',' << csv_bool(s.stance != 0) << ',' << format_double(x_of(s.force_on_body_N)) << ','
       << format_double(z_of(s.force_on_body_N)) << ',' << format_double(s.normal_force_N) << ',' << format_double(sl.along_h(drift)) << ','
       << format_double(y_of(s.body_pos_m)) << ',' << format_double(y_of(s.foot_pos_m)) << ',' << format_double(y_of(s.body_vel_m_s)) << ','
       << format_double(y_of(s.force_on_body_N)) << ',' << format_double(sl.across_h(drift)) << '\n';
@@ -217,15 +217,33 @@ std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<st
     for (const ResultField* f : cols) {
       const json v = f->value(runs[i]);
       o.push_back(',');
-      // As run.json has it: empty for null, 0/1 for a boolean, the shortest round-trip text of a number.
+      // As run.json has it: empty for null, csv_bool for a boolean, the shortest round-trip text of a number.
       if (v.is_null()) continue;
-      if (v.is_boolean()) o.push_back(v.get<bool>() ? '1' : '0');
+      if (v.is_boolean()) o.append(csv_bool(v.get<bool>()));
       else if (v.is_number_integer()) o.append(std::to_string(v.get<long long>()));
       else if (v.is_number()) o.append(format_double(v.get<double>()));
       else if (v.is_string()) o.append(csv_field(v.get<std::string>()));
       else o.append(csv_field(v.dump()));
     }
     o.push_back('\n');
+  }
+  return o;
+}
+
+const char* csv_bool(bool value) { return value ? "1" : "0"; }
+
+std::string csv_provenance(const nlohmann::json& provenance) {
+  std::string o;
+  // "schema" first (a reader tells the kind from the first line), then the rest in key order.
+  std::vector<std::pair<std::string, nlohmann::json>> lines;
+  if (provenance.contains("schema")) lines.emplace_back("schema", provenance["schema"]);
+  for (const auto& [key, value] : provenance.items())
+    if (key != "schema") lines.emplace_back(key, value);
+  for (const auto& [key, value] : lines) {
+    std::string text = value.is_string() ? value.get<std::string>() : value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    for (char& c : text)
+      if (c == '\n' || c == '\r') c = ' ';
+    o.append("# ").append(key).append(": ").append(text).push_back('\n');
   }
   return o;
 }

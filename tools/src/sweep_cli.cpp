@@ -50,6 +50,9 @@ std::shared_ptr<SweepCli> add_sweep_command(CLI::App& app) {
                 "seconds: an isolated case with no result by then is recorded timed_out and its worker killed (default: "
                 "60 s + 1 ms per sample of the case; 0: no limit)");
   s->add_flag("--resume", c->run.resume, "with --out: run only the cases that have no record yet");
+  s->add_flag("--dry-run", c->run.dry_run,
+              "print the plan (cases, axes, engines, controllers, samples) and an estimated wall time, from the first "
+              "case of each engine run once here and timed; write nothing (--json: one JSON object)");
   s->add_flag("--json", c->run.json, "print one JSON object on stdout (the results themselves without --out)");
   s->add_flag("--yes", c->run.yes, "run more than 1e6 cases, or runs of more than 1e8 samples");
   s->add_flag("!--no-plots", c->run.plots, "do not draw the maps");

@@ -27,10 +27,12 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 
 #include "hopslope/batch.hpp"
+#include "hopslope/commands.hpp"
 #include "hopslope/engine.hpp"
 #include "hopslope/isolation.hpp"
 #include "hopslope/output.hpp"
@@ -366,7 +368,7 @@ std::string jsonl_text(const Manifest& m, const std::vector<Row>& rows) {
 
 std::string field(const json& j) {
   if (j.is_null()) return "";
-  if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
+  if (j.is_boolean()) return csv_bool(j.get<bool>());
   if (j.is_number_integer()) return std::to_string(j.get<long long>());
   if (j.is_number()) return format_double(j.get<double>());
   if (j.is_string()) return csv_field(j.get<std::string>());
@@ -379,7 +381,13 @@ std::string csv_text(const Manifest& m, const std::vector<Row>& rows) {
   // The columns after the axes are the result fields' (report.hpp, result_fields()) in
   // their results.csv order. Appended piece by piece (GCC 12 warns falsely about `"," + std::string`).
   const std::vector<const ResultField*> cols = sweep_columns();
-  std::string out = "case,id";
+  // Provenance without date, host or command line: the same file comes from one run, from
+  // shards merged and from a resume (each shard's invocation is its own; the plan is not).
+  json prov = cli::build_provenance("hopslope-sweep-results-1");
+  prov["sweep"] = m.name;
+  prov["plan_id"] = m.plan_id;
+  std::string out = csv_provenance(prov);
+  out.append("case,id");
   const auto put = [&out](const std::string& f) {
     out.push_back(',');
     out.append(f);
@@ -839,11 +847,94 @@ void parse_shard(const std::string& text, int& k, int& n) {
   if (k < 1 || n < 1 || k > n) throw ParamError("--shard", "must be K/N with 1 <= K <= N (got '" + text + "')");
 }
 
+namespace {
+
+// --dry-run: the plan (cases, engines, controllers, samples) and an estimated wall time,
+// from a calibration on this machine: the first case of each engine run once, as the sweep
+// would run it (isolated or not), timed. Nothing is written. The estimate assumes the cases
+// of one engine cost alike and `jobs` workers busy all along; core's cases run in SIMD
+// lanes in the sweep, faster than one alone, so for core it is an upper bound.
+int dry_run(const SweepArgs& a, const Plan& plan, const std::vector<const Case*>& mine, int jobs, const Spec& spec) {
+  struct PerEngine {
+    long long cases = 0;
+    double samples = 0;
+    const Case* first = nullptr;
+    double calib_steps = 0, calib_wall_s = 0;
+  };
+  std::map<std::string, PerEngine> eng;
+  std::set<std::string> controllers;
+  double samples = 0;
+  for (const Case* c : mine) {
+    PerEngine& e = eng[c->engine];
+    const double n = std::ceil(c->scenario.sim.duration_s / c->scenario.sim.dt_s);
+    ++e.cases;
+    e.samples += n;
+    samples += n;
+    if (e.first == nullptr) e.first = c;
+    controllers.insert(c->scenario.controller);
+  }
+  double est_s = 0;
+  bool estimated = true;
+  for (auto& [name, e] : eng) {
+    const auto t0 = std::chrono::steady_clock::now();
+    bool ok = true;
+    run_cases({e.first}, 1, a.stop, *spec.engine_set, *spec.controller_set, a.isolate, a.case_timeout_s,
+              [&](const std::vector<std::pair<const Case*, std::string>>& lines, double steps) {
+                e.calib_steps += steps;
+                for (const auto& l : lines) ok = ok && l.second.find("\"status\":\"ok\"") != std::string::npos;
+              });
+    e.calib_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!ok || e.calib_steps <= 0 || e.calib_wall_s <= 0) estimated = false;
+    else est_s += e.samples / (e.calib_steps / e.calib_wall_s);
+  }
+  est_s /= std::max(1, std::min<int>(jobs, static_cast<int>(mine.size())));
+  std::set<std::string> ids;
+  for (const Case& c : plan.cases) ids.insert(c.id);
+  if (a.json) {
+    json j = {{"name", plan.name}, {"plan_id", plan.plan_id}, {"cases", plan.cases.size()}, {"distinct_cases", ids.size()},
+              {"shard", std::to_string(a.shard_k) + "/" + std::to_string(a.shard_n)}, {"shard_cases", mine.size()},
+              {"axes", plan.axis_keys}, {"controllers", controllers}, {"samples", samples}, {"jobs", jobs},
+              {"estimated_wall_s", estimated ? json(est_s) : json(nullptr)},
+              {"estimate", "calibrated on this machine: the first case of each engine run once and timed"}};
+    json e = json::object();
+    for (const auto& [name, p] : eng)
+      e[name] = {{"cases", p.cases}, {"samples", p.samples}, {"calibration_case", p.first->index},
+                 {"calibration_steps_per_s", p.calib_wall_s > 0 ? json(p.calib_steps / p.calib_wall_s) : json(nullptr)}};
+    j["engines"] = e;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::ostringstream o;
+  o << "sweep " << plan.name << " (plan " << plan.plan_id << "), dry run: nothing run, nothing written\n"
+    << "  cases        " << plan.cases.size() << " (" << ids.size() << " distinct)";
+  if (a.shard_n > 1) o << ", this shard " << a.shard_k << "/" << a.shard_n << ": " << mine.size();
+  o << "\n  axes         ";
+  for (std::size_t i = 0; i < plan.axis_keys.size(); ++i) o << (i ? ", " : "") << plan.axis_keys[i];
+  o << "\n  controllers  ";
+  bool first = true;
+  for (const std::string& c : controllers) o << (first ? "" : ", ") << c, first = false;
+  o << "\n  samples      " << format_double(samples) << " in all\n  engines\n";
+  char line[256];
+  for (const auto& [name, p] : eng) {
+    std::snprintf(line, sizeof line, "    %-10s %8lld cases %14.0f samples  calibration %.3g steps/s (case %lld)\n",
+                  name.c_str(), p.cases, p.samples, p.calib_wall_s > 0 ? p.calib_steps / p.calib_wall_s : 0.0,
+                  p.first->index);
+    o << line;
+  }
+  if (estimated) std::snprintf(line, sizeof line, "  estimated    %.3g s wall with %d jobs", est_s, jobs);
+  else std::snprintf(line, sizeof line, "  estimated    none: a calibration run did not end ok");
+  o << line << " (the first case of each engine run once here and timed; core's lanes make it an upper bound)\n";
+  std::cout << o.str();
+  return 0;
+}
+
+}  // namespace
+
 int cmd_sweep(SweepArgs a) {
   if (!a.isolate_text.empty()) a.isolate = parse_isolate_mode(a.isolate_text, "--isolate");
   if (!a.shard_text.empty()) parse_shard(a.shard_text, a.shard_k, a.shard_n);
   if (a.resume && a.out.empty()) throw ParamError("--resume", "needs --out DIR (the sweep folder to resume)");
-  if (a.shard_n > 1 && a.out.empty()) throw ParamError("--shard", "needs --out DIR (merge the shards' folders)");
+  if (a.shard_n > 1 && a.out.empty() && !a.dry_run) throw ParamError("--shard", "needs --out DIR (merge the shards' folders)");
   Spec spec = load_spec(a.spec, a.engines, a.engine_set != nullptr ? *a.engine_set : EngineSet::builtin(),
                         a.controller_set != nullptr ? *a.controller_set : ControllerSet::builtin());
   if (!a.controller.empty()) {
@@ -868,6 +959,7 @@ int cmd_sweep(SweepArgs a) {
     if (!seen.insert(c.id).second) continue;
     if (c.index % a.shard_n == a.shard_k - 1) mine.push_back(&c);
   }
+  if (a.dry_run) return dry_run(a, plan, mine, jobs, spec);
 
   RecordSet have;
   std::unique_ptr<RecordLog> log;

@@ -44,6 +44,10 @@ struct CommonArgs {
 // built from (at configure time; "unknown" outside a git checkout), the UTC date, the host
 // and the command line. Two runs of the same command differ only here.
 nlohmann::json provenance_json(const CommonArgs& c, const std::string& schema);
+// The part of it that a file's content determines: the schema id, hopslope's version and the
+// build's commit, without the date, host and command line (a sweep's results.csv, which is
+// the same from one run, from shards merged or from a resume).
+nlohmann::json build_provenance(const std::string& schema);
 
 inline const EngineSet& engines_of(const CommonArgs& c) {
   return c.engines != nullptr ? *c.engines : EngineSet::builtin();
@@ -93,6 +97,7 @@ struct BenchArgs {
   bool accuracy = false;
   std::vector<double> dts_s{5e-6, 1e-5, 2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 1e-3};
   int repeat = 1;                    // best of N timings
+  bool quick = false;                // --quick: 0.5 s runs, a tenth of the batch steps (a first look)
 };
 int cmd_bench(const BenchArgs& a);
 

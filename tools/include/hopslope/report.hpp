@@ -115,4 +115,17 @@ nlohmann::json paper_json(const PaperRuns& p, const RunPlan& plan);
 // quote or a line break.
 std::string csv_field(std::string_view text);
 
+// A boolean in every CSV hopslope writes (summary.csv, a sweep's results.csv, the
+// trajectories' stance): "1" or "0". Numeric, so that numpy's loadtxt/genfromtxt, awk and a
+// spreadsheet read it as a number and a column's mean is a fraction (e.g. of runs that fell);
+// pandas reads it as an integer column. JSON keeps true/false.
+const char* csv_bool(bool value);
+
+// The leading comment lines of every CSV hopslope writes: one "# key: value" line per key of
+// PROVENANCE (an object: strings as they are, with line breaks as spaces; anything else as
+// compact JSON), in the object's key order. pandas (`comment='#'`) and numpy's genfromtxt /
+// loadtxt (comments='#', their default) skip them; Python's csv module needs the lines
+// filtered first (`csv.DictReader(l for l in f if not l.startswith('#'))`).
+std::string csv_provenance(const nlohmann::json& provenance);
+
 }  // namespace hopslope

@@ -24,6 +24,7 @@ struct SweepArgs {
   std::string shard_text;
   std::string out;                   // the sweep folder; empty = results on stdout only
   bool resume = false;
+  bool dry_run = false;              // --dry-run: print the plan and an estimated time, write nothing
   bool json = false;
   bool yes = false;
   bool plots = true;
