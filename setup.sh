@@ -33,6 +33,7 @@ packages=(
   libeigen3-dev                                # fixed-size vector types (core)
   python3 python3-matplotlib                   # plots and report.html (tools/*.py run on /usr/bin/python3)
   pybind11-dev python3-dev python3-numpy       # the Python package hopslope (python/, docs/python.md)
+  libhdf5-dev python3-h5py                     # --trajectory-format hdf5 (HOPSLOPE_HDF5=AUTO) and its plots
 )
 test_packages=(
   libdart-dev libdart-external-ikfast-dev      # DART, for the out-of-tree plugin examples/dart-plugin

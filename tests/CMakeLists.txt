@@ -118,6 +118,11 @@ set_tests_properties(report_html PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 add_test(NAME output_schemas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.sh $<TARGET_FILE:hopslope>
   ${PROJECT_SOURCE_DIR}/docs/schema)
 set_tests_properties(output_schemas PROPERTIES TIMEOUT 300)
+# --trajectory-format hdf5: the HDF5 trajectories equal the CSVs bit for bit, with units and
+# provenance, and validate; the refusals (tests/hdf5_trajectory_test.sh). Skips (77) without h5py.
+add_test(NAME hdf5_trajectory COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hdf5_trajectory_test.sh $<TARGET_FILE:hopslope>
+  ${PROJECT_SOURCE_DIR}/docs/schema)
+set_tests_properties(hdf5_trajectory PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # Engine plugins: the loader's refusals (each one message, exit 2, nothing written) with
 # deliberately broken plugins built here, and the example plugin through every command.

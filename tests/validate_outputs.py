@@ -6,7 +6,9 @@
 Which schema a file follows is decided by its name: run.json (hopslope-run-1), runs.json
 (hopslope-runs-1), paper.json (hopslope-paper-1), sweep.json (hopslope-sweep-1, the
 manifest), summary.csv (hopslope-summary-1), trajectory.csv and traj_*.csv
-(hopslope-trajectory-1). A JSON file that carries a provenance block must name that schema
+(hopslope-trajectory-1), trajectory.h5 and traj_*.h5 (hopslope-trajectory-hdf5-1: read with
+h5py into {attributes, datasets: {name: {dtype, unit, rows}}}, every dataset the same
+number of rows). A JSON file that carries a provenance block must name that schema
 in it. A CSV row is validated as an object of the header's column names to its text fields.
 Prints one line per file: "ok FILE (SCHEMA)" or "INVALID FILE (SCHEMA): reason".
 """
@@ -26,7 +28,30 @@ def schema_of(name):
         return "hopslope-summary-1"
     if name == "trajectory.csv" or (name.startswith("traj_") and name.endswith(".csv")):
         return "hopslope-trajectory-1"
+    if name == "trajectory.h5" or (name.startswith("traj_") and name.endswith(".h5")):
+        return "hopslope-trajectory-hdf5-1"
     return None
+
+
+def hdf5_document(path):
+    """An HDF5 trajectory as the object its schema describes (h5py, Debian python3-h5py)."""
+    import h5py
+
+    def text(v):
+        return v.decode() if isinstance(v, bytes) else v
+    with h5py.File(path, "r") as f:
+        attrs = {}
+        for k, v in f.attrs.items():
+            attrs[k] = [text(x) for x in v.tolist()] if hasattr(v, "tolist") and not isinstance(v, (str, bytes)) else text(v)
+        datasets = {}
+        for k, d in f.items():
+            if not isinstance(d, h5py.Dataset):
+                raise ValueError(f"{k} is not a dataset")
+            datasets[k] = {"dtype": str(d.dtype), "unit": text(d.attrs.get("unit", "")), "rows": int(d.shape[0]) if d.ndim == 1 else -1}
+    rows = {v["rows"] for v in datasets.values()}
+    if len(rows) > 1:
+        raise ValueError(f"datasets of different lengths: {sorted(rows)}")
+    return {"attributes": attrs, "datasets": datasets}
 
 
 def main():
@@ -58,8 +83,11 @@ def main():
                     if err is not None:
                         raise jsonschema.ValidationError(f"row {i + 2}: {err.message}")
             else:
-                with open(path) as f:
-                    doc = json.load(f)
+                if path.endswith(".h5"):
+                    doc = hdf5_document(path)
+                else:
+                    with open(path) as f:
+                        doc = json.load(f)
                 err = jsonschema.exceptions.best_match(v.iter_errors(doc))
                 if err is not None:
                     raise jsonschema.ValidationError(f"{'/'.join(map(str, err.absolute_path))}: {err.message}")

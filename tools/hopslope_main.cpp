@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "hopslope/commands.hpp"
+#include "hopslope/trajectory_file.hpp"
 #include "hopslope/isolation.hpp"
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
@@ -259,6 +260,18 @@ void add_plot_format(CLI::App* app, std::string& format, const std::string& help
   app->add_option("--plot-format", format, help)->check(CLI::IsMember({"png", "svg", "pdf"}))->capture_default_str();
 }
 
+// --trajectory-format of the commands that write trajectories (run, paper, compare).
+void add_trajectory_format(CLI::App* app, hopslope::cli::CommonArgs& c) {
+  app->add_option("--trajectory-format", c.trajectory_format,
+                  std::string("with --out: each run's trajectory as csv (traj_*.csv, text) or hdf5 (traj_*.h5: one "
+                              "dataset per CSV column, the same values as float64 (stance int8), the unit as its "
+                              "attribute 'unit', the run's provenance as file attributes; h5py reads it; the plots "
+                              "and report.html read it with python3-h5py)") +
+                      (hopslope::hdf5_available() ? "" : "; this build has no HDF5, so only csv"))
+      ->check(CLI::IsMember({"csv", "hdf5"}))
+      ->capture_default_str();
+}
+
 void add_common(CLI::App* app, hopslope::cli::CommonArgs& c, bool with_scenario = true, bool with_jobs = true) {
   app->add_flag("--yes", c.yes, "run even when a run has more than 1e8 samples (duration_s / dt_s)");
   if (with_scenario)
@@ -431,11 +444,12 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
                       "the controller that runs the hopper ('hopslope controllers' lists them; default: the scenario's "
                       "'controller', paper = the paper's compensator)");
   add_common(run_cmd, run.common, true, false);
+  add_trajectory_format(run_cmd, run.common);
   IsolationArgs run_iso, paper_iso, compare_iso;
   add_isolation(run_cmd, run_iso);
   run_cmd->footer(
       "With --out DIR: DIR/run.json (the JSON of --json), DIR/trajectory.csv (every <decimation>-th sample; "
-      "--set decimation=N), DIR/paths.png (x-z paths) and DIR/drift.png (drift against time); for a run in space "
+      "--set decimation=N; trajectory.h5 with --trajectory-format hdf5), DIR/paths.png (x-z paths) and DIR/drift.png (drift against time); for a run in space "
       "also DIR/top.png (x-y paths seen from above); DIR/report.html (the tables, the plots and the hops animated, "
       "offline).");
 
@@ -448,6 +462,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
       ->delimiter(',')
       ->capture_default_str();
   add_common(paper_cmd, paper.common, false);
+  add_trajectory_format(paper_cmd, paper.common);
   add_isolation(paper_cmd, paper_iso);
 
   cli::CompareArgs compare;
@@ -469,9 +484,10 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
                           "with --controllers: the slopes (deg) of the table (default: the scenario's slope_deg)")
       ->delimiter(',');
   add_common(compare_cmd, compare.common);
+  add_trajectory_format(compare_cmd, compare.common);
   add_isolation(compare_cmd, compare_iso);
   compare_cmd->footer(
-      "With --out DIR: runs.json, summary.csv, report.md, traj_<engine>_<mode>.csv, paths.png (x-z paths per engine "
+      "With --out DIR: runs.json, summary.csv, report.md, traj_<engine>_<mode>.csv (.h5 with --trajectory-format hdf5), paths.png (x-z paths per engine "
       "and mode, like the paper's Figs. 2-4) and drift.png (drift against time, all engines); for a scenario in space "
       "(slope30_3d, cross_slope, or slope_heading_deg / tilt_azimuth_deg / scene_3d set) also top.png (x-y paths); "
       "report.html (the tables, the plots and every run animated side by side, offline). With --controllers: "

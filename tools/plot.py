@@ -7,6 +7,8 @@
 Everywhere: one colour per engine, one line style per control mode, the engine and mode in
 every panel's title, lengths in the SI prefix the data call for (um where the data are um),
 falls and divergences marked (from run.json or summary.csv beside the CSV files).
+The trajectories may be CSV or HDF5 (traj_*.h5 of --trajectory-format hdf5; needs
+python3-h5py), the same columns either way (trajectory_io.py).
 
 paths.png: per run, two panels side by side: the x-z paths of body and foot with the slope
 line (the paper's Figs. 2-4), and the landing points: the foot's position along the fall
@@ -31,6 +33,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from engine_colors import engine_color  # noqa: E402  (beside this script)
+import trajectory_io  # noqa: E402  (beside this script)
 
 DPI = 150
 STYLES = {"none": "-", "step1": "--", "both": ":", "damping": "-."}
@@ -41,11 +44,10 @@ _cache = {}
 
 def read(path):
     if path not in _cache:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-        if not rows:
+        names, data = trajectory_io.columns(path)  # CSV or HDF5
+        if not names or not data[names[0]]:
             raise SystemExit(f"plot.py: {path} has no samples")
-        _cache[path] = {k: [float(r[k]) for r in rows] for k in rows[0]}
+        _cache[path] = data
     return _cache[path]
 
 
@@ -285,7 +287,7 @@ def main():
     p.add_argument("--slope-deg", type=float, default=30.0, help="slope angle (default 30)")
     p.add_argument("--heading-deg", type=float, default=0.0, help="heading of the fall line, for the top view (default 0)")
     p.add_argument("--format", choices=["png", "svg", "pdf"], default="png", help="the plot files' format (default png)")
-    p.add_argument("csv", nargs="+", help="trajectory CSV files written by hopslope")
+    p.add_argument("csv", nargs="+", help="trajectory files written by hopslope (.csv or .h5)")
     a = p.parse_args()
     for f in a.csv:
         if not os.path.isfile(f):

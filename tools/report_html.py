@@ -17,8 +17,8 @@ every sample of the CSV, so none is lost to decimation. After drawing every run 
 page sets data-rendered="N" and data-runs="M" on <body> (and, once loaded, data-images and
 data-images-loaded: the inlined plots that decoded) and writes "rendered N of M runs"
 into #render-status (tests/report_html_test.sh reads them in headless Chromium).
-Folder kinds: run (run.json + trajectory.csv), compare (runs.json + traj_*.csv), paper
-(paper.json + traj_*.csv), sweep (sweep.json + results.csv, no trajectories).
+Folder kinds: run (run.json + trajectory.csv or .h5), compare (runs.json + traj_*.csv or
+traj_*.h5), paper (paper.json + traj_*.csv or .h5), sweep (sweep.json + results.csv, no trajectories).
 """
 import argparse
 import base64
@@ -31,6 +31,7 @@ import os
 import sys
 
 from engine_colors import engine_color  # noqa: E402  (beside this script)
+import trajectory_io  # noqa: E402  (beside this script: CSV or HDF5 trajectories)
 
 
 def esc(s):
@@ -82,15 +83,12 @@ def label_of(path):
 
 def trajectory(path, frames, bounce_limit_s):
     """Decimated frames and every contact of one trajectory CSV."""
-    with open(path, newline="") as f:
-        r = csv.reader(f)
-        head = next(r)
-        col = {k: i for i, k in enumerate(head)}
-        need = ["t_s", "body_x_m", "body_z_m", "foot_x_m", "foot_z_m", "stance"]
-        for k in need:
-            if k not in col:
-                raise SystemExit(f"report_html.py: {path} has no column {k}")
-        rows = [row for row in r if row]
+    head, rows = trajectory_io.rows(path)  # CSV or HDF5
+    col = {k: i for i, k in enumerate(head)}
+    need = ["t_s", "body_x_m", "body_z_m", "foot_x_m", "foot_z_m", "stance"]
+    for k in need:
+        if k not in col:
+            raise SystemExit(f"report_html.py: {path} has no column {k}")
     if not rows:
         raise SystemExit(f"report_html.py: {path} has no samples")
     has_y = "body_y_m" in col and "foot_y_m" in col
@@ -167,9 +165,10 @@ def table_html(rows, limit=400):
 
 def runs_for_player(d, kind, frames):
     """The trajectories of the folder, each with engine, mode, status and fall."""
-    files = sorted(glob.glob(os.path.join(d, "traj_*.csv")))
-    if kind == "run" and os.path.isfile(os.path.join(d, "trajectory.csv")):
-        files = [os.path.join(d, "trajectory.csv")]
+    files = sorted(f for g in trajectory_io.TRAJECTORY_GLOBS for f in glob.glob(os.path.join(d, g)))
+    for name in ("trajectory.csv", "trajectory.h5"):
+        if kind == "run" and os.path.isfile(os.path.join(d, name)):
+            files = [os.path.join(d, name)]
     records = run_records(d, kind)
     summary = summary_rows(d)
     colors = {}

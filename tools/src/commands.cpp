@@ -21,6 +21,7 @@
 #include "hopslope/run_plan.hpp"
 #include "hopslope/scenario_io.hpp"
 #include "hopslope/sweep_run.hpp"
+#include "hopslope/trajectory_file.hpp"
 
 namespace hopslope::cli {
 
@@ -68,6 +69,9 @@ void check_run_size(const Scenario& sc, const CommonArgs& c, bool records_trajec
 // another hopslope is writing, fails before the runs instead of after them.
 
 std::unique_ptr<ResultFolder> prepare_output(const CommonArgs& c, const RunPlan& plan) {
+  if (c.trajectory_format == "hdf5" && !hdf5_available())
+    throw ParamError("--trajectory-format", "hdf5: this build of hopslope has no HDF5 (build it with libhdf5-dev installed "
+                                            "and HOPSLOPE_HDF5=AUTO or ON), use csv");
   const EngineSet& es = engines_of(c);
   const ControllerSet& cs = controllers_of(c);
   std::vector<std::string> controllers;
@@ -139,6 +143,27 @@ int jobs_of(const CommonArgs& c) { return c.jobs > 0 ? c.jobs : default_jobs(); 
 
 bool progress_wanted(bool json_mode) { return !json_mode || isatty(STDERR_FILENO) != 0; }
 
+// A run's trajectory file, STEM.csv or STEM.h5 (--trajectory-format), written into `out`;
+// returns its name. The HDF5 file carries the provenance of the run's JSON as attributes.
+std::string write_trajectory(ResultFolder& out, const CommonArgs& c, const std::string& stem, const RunResult& r,
+                             const std::string& label = "") {
+  if (c.trajectory_format != "hdf5") {
+    out.write(stem + ".csv", trajectory_csv(r));
+    return stem + ".csv";
+  }
+  const json prov = provenance_json(c, "hopslope-trajectory-hdf5-1");
+  std::vector<std::pair<std::string, std::string>> attrs;
+  for (const char* k : {"schema", "hopslope_version", "commit", "date_utc", "host"}) attrs.emplace_back(k, prov[k].get<std::string>());
+  attrs.emplace_back("scenario", r.scenario.name);
+  attrs.emplace_back("engine", r.engine);
+  attrs.emplace_back("controller", r.controller);
+  attrs.emplace_back("mode", to_string(r.scenario.control.mode));
+  attrs.emplace_back("status", to_string(r.status));
+  if (!label.empty()) attrs.emplace_back("label", label);
+  out.write(stem + ".h5", trajectory_hdf5(r, attrs, c.argv));
+  return stem + ".h5";
+}
+
 // A file name from a run label: "(a)" -> "_a_".
 std::string file_part(std::string label) {
   for (char& ch : label)
@@ -187,8 +212,8 @@ int cmd_run(const RunArgs& a) {
     json stamped = j;
     stamped["provenance"] = provenance_json(a.common, "hopslope-run-1");
     out->write("run.json", dump(stamped));
-    out->write("trajectory.csv", trajectory_csv(r));
-    plot_trajectories(*out, a.common, "run", sc, {"trajectory.csv"});
+    const std::string traj = write_trajectory(*out, a.common, "trajectory", r);
+    plot_trajectories(*out, a.common, "run", sc, {traj});
     out->publish();
   }
   // A run that did not end healthy is reported (with its status) and exits 1; else a
@@ -202,7 +227,7 @@ int cmd_run(const RunArgs& a) {
     std::cout << dump(j);
     return rc;
   }
-  std::cout << run_text(r, out ? a.common.out + "/{run.json,trajectory.csv" +
+  std::cout << run_text(r, out ? a.common.out + "/{run.json," + (a.common.trajectory_format == "hdf5" ? "trajectory.h5" : "trajectory.csv") +
                                      plot_files(a.common, sc) + "}"
                                : std::string());
   return rc;
@@ -248,9 +273,7 @@ int cmd_paper(const PaperArgs& a) {
       const RunResult& r = plan.result(row.key);
       rows.push_back(r);
       labels.push_back(row.label);
-      const std::string file = "traj_" + a.engine + "_" + file_part(row.label) + ".csv";
-      out->write(file, trajectory_csv(r));
-      csvs.push_back(file);
+      csvs.push_back(write_trajectory(*out, a.common, "traj_" + a.engine + "_" + file_part(row.label), r, row.label));
     }
     out->write("summary.csv", summary_csv(rows, labels));
     plot_trajectories(*out, a.common, "compare", set.runs.front().scenario, csvs);
@@ -384,9 +407,8 @@ int cmd_compare_controllers(const CompareArgs& a) {
     out->write("compare.txt", text);
     std::vector<std::string> csvs;
     for (const ControllerRow& row : rows) {
-      const std::string file = "traj_" + row.controller + "_" + row.engine + "_s" + format_double(row.slope_deg) + ".csv";
-      out->write(file, trajectory_csv(plan.result(row.key)));
-      csvs.push_back(file);
+      csvs.push_back(write_trajectory(*out, a.common, "traj_" + row.controller + "_" + row.engine + "_s" + format_double(row.slope_deg),
+                                      plan.result(row.key), row.label));
     }
     Scenario plotted = base;
     plotted.ground.slope_deg = slopes.front();
@@ -396,7 +418,9 @@ int cmd_compare_controllers(const CompareArgs& a) {
   if (a.common.json) std::cout << dump(arr);
   else {
     std::cout << text;
-    if (out) std::cout << "  wrote " << a.common.out << "/{runs.json,summary.csv,compare.txt,traj_*.csv}\n";
+    if (out)
+      std::cout << "  wrote " << a.common.out << "/{runs.json,summary.csv,compare.txt,traj_*"
+                << (a.common.trajectory_format == "hdf5" ? ".h5" : ".csv") << "}\n";
   }
   return out && out->plots_failed() ? kExitPlotsFailed : 0;
 }
@@ -491,9 +515,8 @@ int cmd_compare(const CompareArgs& a) {
     std::vector<std::string> csvs;
     for (const std::string& e : c.engines)
       for (ControlMode mode : CompareRuns::kModes) {
-        const std::string file = "traj_" + e + "_" + to_string(mode) + ".csv";
-        out->write(file, trajectory_csv(plan.result(c.mode_run(e, mode))));
-        csvs.push_back(file);
+        csvs.push_back(write_trajectory(*out, a.common, "traj_" + e + "_" + to_string(mode), plan.result(c.mode_run(e, mode)),
+                                        to_string(mode)));  // runs.json's label
       }
     plot_trajectories(*out, a.common, "compare", sc, csvs);
     out->publish();
@@ -502,7 +525,8 @@ int cmd_compare(const CompareArgs& a) {
   else {
     std::cout << text;
     if (out)
-      std::cout << "\n  wrote " << a.common.out << "/{runs.json,summary.csv,report.md,traj_*.csv"
+      std::cout << "\n  wrote " << a.common.out << "/{runs.json,summary.csv,report.md,traj_*"
+                << (a.common.trajectory_format == "hdf5" ? ".h5" : ".csv")
                 << plot_files(a.common, sc)
                 << "}\n";
   }
@@ -545,9 +569,11 @@ int cmd_plot(const PlotArgs& a) {
   if (ec) throw ParamError("DIR", "cannot list '" + a.dir + "': " + ec.message());
   std::sort(files.begin(), files.end());
   for (const auto& [n, text] : files)
-    if (n == "trajectory.csv" || (n.rfind("traj_", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, ".csv") == 0))
+    if (n == "trajectory.csv" || n == "trajectory.h5" ||
+        (n.rfind("traj_", 0) == 0 && ((n.size() > 4 && n.compare(n.size() - 4, 4, ".csv") == 0) ||
+                                      (n.size() > 3 && n.compare(n.size() - 3, 3, ".h5") == 0))))
       csvs.push_back(n);
-  if (csvs.empty()) throw ParamError("DIR", "'" + a.dir + "' holds no trajectory CSV to plot");
+  if (csvs.empty()) throw ParamError("DIR", "'" + a.dir + "' holds no trajectory CSV or HDF5 file to plot");
   // The slope and heading the runs had (every run of a folder shares them).
   Scenario sc = load_scenario("slope30");
   for (const char* f : {"run.json", "runs.json"}) {

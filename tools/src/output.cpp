@@ -44,14 +44,14 @@ bool is_hopslope_file(const std::string& n) {
   static const char* const names[] = {"run.json",   "trajectory.csv", "paths.png",  "drift.png",      "runs.json",
                                       "summary.csv", "report.md",     "paper.json", "paper.txt",      "throughput.csv",
                                       "machine.csv", "bench.txt",     "accuracy.csv", "accuracy.png", "top.png", "report.html",
-                                      "landing.png", "PLOTS-FAILED.txt", kMarker};
+                                      "landing.png", "PLOTS-FAILED.txt", "trajectory.h5", kMarker};
   for (const char* k : names)
     if (n == k) return true;
   const auto ends_with = [&](const char* s) {
     const std::size_t len = std::strlen(s);
     return n.size() >= len && n.compare(n.size() - len, len, s) == 0;
   };
-  if (n.rfind("traj_", 0) == 0 && ends_with(".csv")) return true;
+  if (n.rfind("traj_", 0) == 0 && (ends_with(".csv") || ends_with(".h5"))) return true;
   return n.size() > 1 && n[0] == '.' && ends_with(".tmp");  // the old file-by-file temporaries
 }
 

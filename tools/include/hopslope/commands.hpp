@@ -27,6 +27,7 @@ struct CommonArgs {
   std::string out;                // output directory, empty = none
   bool plots = true;              // with --out, also write PNG plots
   std::string plot_format = "png";  // --plot-format png | svg | pdf
+  std::string trajectory_format = "csv";  // --trajectory-format csv | hdf5 (run, compare, paper)
   int jobs = 0;                   // 0 = all cores
   bool yes = false;               // --yes: run more than kMaxSamplesUnconfirmed samples
   const std::atomic<int>* stop = nullptr;  // set by SIGINT/SIGTERM (the signal number)
