@@ -51,8 +51,8 @@ both() {  # both NAME ARGS...: NAME.csv/ and NAME.h5/
 both cmp compare --engines core,ode --tilts 0 --scenario slope30_3d "${short[@]}"
 both run run --engine core "${short[@]}"
 both paper paper --engine core --tilts 0 "${short[@]}"
-check "compare names the .h5 files it wrote" grep -q "traj_\*.h5" "$tmp/cmp.h5.stdout"
-check "run names trajectory.h5" grep -q "trajectory.h5" "$tmp/run.h5.stdout"
+check "compare names the .h5 files it wrote" grep -q "traj_\*.h5" "$tmp/cmp.stdout"
+check "run names trajectory.h5" grep -q "trajectory.h5" "$tmp/run.stdout"
 
 $py - "$tmp" <<'PY'
 import csv, glob, json, os, struct, sys
@@ -147,8 +147,9 @@ sys.exit(1 if bad or files < 8 else 0)
 PY
 check "every HDF5 trajectory equals its CSV bit for bit, with units and provenance" test $? -eq 0
 
+valid() { $py "$validate" "$schemas" "$@" > "$tmp/validate.txt" 2>&1 || { cat "$tmp/validate.txt"; return 1; }; }
 check "the HDF5 trajectories validate (hopslope-trajectory-hdf5-1)" \
-  $py "$validate" "$schemas" "$tmp"/cmp.h5/traj_*.h5 "$tmp/run.h5/trajectory.h5" "$tmp"/paper.h5/traj_*.h5
+  valid "$tmp"/cmp.h5/traj_*.h5 "$tmp/run.h5/trajectory.h5" "$tmp"/paper.h5/traj_*.h5
 mkdir -p "$tmp/bad"
 $py - "$tmp/run.h5/trajectory.h5" "$tmp/bad" <<'PY'
 import shutil, sys

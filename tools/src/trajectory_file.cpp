@@ -143,7 +143,8 @@ std::string trajectory_hdf5(const RunResult& r, const std::vector<std::pair<std:
                     H5Dclose, (std::string("dataset ") + c.name).c_str());
     if (rows > 0) {
       if (c.integer) {
-        flags.assign(c.values.begin(), c.values.end());
+        flags.clear();
+        for (const double v : c.values) flags.push_back(static_cast<std::int8_t>(v));
         check(H5Dwrite(ds, H5T_NATIVE_SCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, flags.data()),
               std::string("write ") + c.name);
       } else {
