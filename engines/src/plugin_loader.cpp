@@ -18,6 +18,7 @@ namespace {
 
 bool is_regular_file(const std::string& p) {
   struct stat st {};
+  errno = 0;  // a directory leaves errno as it was: the caller's message must not show a stale one
   return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
