@@ -154,6 +154,11 @@ add_test(NAME records_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/records_test.sh $<
 set_tests_properties(records_cli PROPERTIES TIMEOUT 300)
 # The exit-status contract per subcommand, from a table over every subcommand --help lists:
 # bad input 2 (one line, nothing written), a minimal good run 0, a read-only destination 1.
+# hopslope export: bad input, the file whole or not at all, what the MJCF holds.
+if("mujoco" IN_LIST HOPSLOPE_REGISTERED_ENGINES)
+  add_test(NAME export_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/export_test.sh $<TARGET_FILE:hopslope>)
+  set_tests_properties(export_cli PROPERTIES TIMEOUT 120)
+endif()
 add_test(NAME exit_status COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exit_status_test.sh $<TARGET_FILE:hopslope>)
 set_tests_properties(exit_status PROPERTIES TIMEOUT 300)
 # A standard output that does not take the output (/dev/full, a pipe with no reader, a file on

@@ -60,6 +60,7 @@ rows=(
   "sweep|sweep $tmp/badspec.json --out OUT|sweep $tmp/spec.json --no-plots --out OUT|sweep $tmp/spec.json --no-plots --out RO"
   "sweep merge|sweep merge $tmp/no_such_sweep --out OUT|sweep merge $tmp/fix/sw --no-plots --out OUT|sweep merge $tmp/fix/sw --no-plots --out RO"
   "sweep plot|sweep plot $tmp/no_such_sweep|sweep plot FIXSWEEP|sweep plot ROSWEEP"
+  "export|export --engine bullet --out OUT|export --engine mujoco --out $tmp/export_good.xml|export --engine mujoco --out RO"
   "tolerance|tolerance no_such_knob --lo 0 --hi 1 --out OUT|tolerance actuator_delay_s --lo 1e-4 --hi 1e-3 $short --rounds 1 --validation-seeds 1 --jobs 1 --no-plots --out OUT|tolerance actuator_delay_s --lo 1e-4 --hi 1e-3 $short --rounds 1 --validation-seeds 1 --jobs 1 --no-plots --out RO"
 )
 

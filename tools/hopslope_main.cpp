@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "hopslope/commands.hpp"
+#include "hopslope/export_cli.hpp"
 #include "hopslope/isolation.hpp"
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
@@ -537,6 +538,7 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
   add_plugin_option(controllers_cmd, controllers_args);
   const auto sweep_cli = hopslope::sweep::add_sweep_command(app);
   const auto tolerance_cli = hopslope::tolerance::add_tolerance_command(app);
+  const auto export_cli = hopslope::scene_export::add_export_command(app);
 
   try {
     app.parse(argc, argv);
@@ -594,6 +596,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
     if (*controllers_cmd) return cli::cmd_controllers(controllers_args);
     if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc, &controllers)) return rc;
     if (int rc = 0; hopslope::tolerance::run_tolerance_command(*tolerance_cli, stop, engines, plugins, rc)) return rc;
+    if (int rc = 0; hopslope::scene_export::run_export_command(*export_cli, std::vector<std::string>(argv, argv + argc), rc))
+      return rc;
     return 1;
   };
   bool any_plugin = false;

@@ -17,3 +17,12 @@ target_link_libraries(hopslope_engine_mujoco PRIVATE hopslope_engine_iface hopsl
 hopslope_engine_dependency("_hopslope_require_file(MuJoCo \"${HOPSLOPE_MUJOCO_LIBRARY}\")")
 hopslope_conformance_test(mujoco mujoco_conformance_test.cpp)
 hopslope_raw_bench(mujoco mujoco_raw_bench.cpp LIBS ${HOPSLOPE_MUJOCO_LIBRARY} INCLUDES ${HOPSLOPE_MUJOCO_INCLUDE_DIR})
+# hopslope export's conformance check: the exported MJCF loaded by mj_loadXML and run
+# natively against the adapter (docs/export.md).
+if(HOPSLOPE_BUILD_TESTS)
+  add_executable(mujoco_export_tests mujoco_export_test.cpp)
+  target_include_directories(mujoco_export_tests SYSTEM PRIVATE ${HOPSLOPE_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(mujoco_export_tests PRIVATE hopslope_engine_api hopslope_scenarios ${HOPSLOPE_MUJOCO_LIBRARY}
+    GTest::gtest GTest::gtest_main hopslope_warnings)
+  gtest_discover_tests(mujoco_export_tests DISCOVERY_TIMEOUT 60)
+endif()

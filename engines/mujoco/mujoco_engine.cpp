@@ -86,6 +86,17 @@ class MujocoEngine final : public RigidEngine {
     for (int w = 0; w < mjNWARNING; ++w) warnings_[w] = d->warning[w].number;
   }
 
+  // The standalone MJCF of this engine's scene (hopslope export): make_mjcf() with the
+  // adapter's own options and mu, loaded once here so that a file MuJoCo rejects is never
+  // written.
+  std::string standalone_mjcf(const std::string& comment) const {
+    const mujoco::Standalone sa{comment};
+    std::string xml = mujoco::make_mjcf(model(), options(), mu(), &sa);
+    const mujoco::MjModelPtr check = mujoco::load_model(xml, model().three_d());
+    if (check->ntendon != 1) throw std::runtime_error("mujoco: exported model has no leg tendon");
+    return xml;
+  }
+
  private:
   template <class Call>
   bool guarded(Call&& call) {
@@ -195,6 +206,14 @@ EngineCapabilities mujoco_engine_capabilities() {
 }
 
 std::span<const OptionSpec> mujoco_engine_options() { return mujoco::kOptions; }
+
+std::string mujoco_export_mjcf(ModelPtr model, const std::string& comment) {
+  if (model->ground().mu_sigma != 0.0)
+    throw ParamError("mu_sigma", "a friction drawn per touchdown cannot be written into an MJCF file (export needs mu_sigma = 0)");
+  if (comment.find("--") != std::string::npos) throw std::logic_error("mujoco export: '--' inside an XML comment");
+  const MujocoEngine engine(std::move(model));
+  return engine.standalone_mjcf(comment);
+}
 
 std::unique_ptr<Engine> make_mujoco_engine(ModelPtr model) { return std::make_unique<MujocoEngine>(std::move(model)); }
 

@@ -84,9 +84,29 @@ inline std::mutex& global_mutex() {
   return m;
 }
 
+// The slide joints: (x, z) per sphere, planar; (x, y, z) in space (nq = 6). qpos/qvel/
+// qfrc_applied hold the body's, then the foot's.
+inline void put(mjtNum* a, int nq, const Vec3& body, const Vec3& foot) {
+  if (nq == 4) {
+    a[0] = x_of(body), a[1] = z_of(body), a[2] = x_of(foot), a[3] = z_of(foot);
+  } else {
+    a[0] = x_of(body), a[1] = y_of(body), a[2] = z_of(body), a[3] = x_of(foot), a[4] = y_of(foot), a[5] = z_of(foot);
+  }
+}
+// What a standalone file (hopslope export) adds to the adapter's scene: the leg spring as
+// MuJoCo's own spatial tendon, the start state as qpos0 and as a keyframe, and a comment.
+struct Standalone {
+  std::string comment;  // the text of an XML comment (no "--" in it), written first
+};
+
 // The MJCF text. Bodies sit at the world origin: each slide joint's qpos is then the
 // centre's world coordinate itself (qpos0 = 0), so no offsets enter the state.
-inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu) {
+// With `standalone` (hopslope export): every setting above, plus the leg as a spatial
+// tendon between two sites at the sphere centres (stiffness k, springlength d0, damping 0),
+// each body placed at its start position with joint ref = that coordinate (so qpos0 is the
+// start state and qpos is still the world coordinate) and the keyframe "start". Without it
+// the text is the adapter's, unchanged.
+inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu, const Standalone* standalone = nullptr) {
   const auto fmt = [](double v) { return format_double(v); };
   const HopperDef& h = m.hopper();
   const double phi = deg_to_rad(m.ground().slope_deg);
@@ -110,8 +130,9 @@ inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu) 
   static constexpr const char* kIntegrator[] = {"Euler", "RK4", "implicit"};
   static constexpr const char* kSolver[] = {"PGS", "CG", "Newton"};
   std::ostringstream x;
-  x << "<mujoco model=\"hopslope\">\n"
-    << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n"
+  x << "<mujoco model=\"hopslope\">\n";
+  if (standalone != nullptr) x << "<!--\n" << standalone->comment << "\n-->\n";
+  x << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n"
     << "  <option timestep=\"" << fmt(m.dt_s()) << "\" gravity=\"0 0 " << fmt(-m.gravity_m_s2()) << "\""
     << " integrator=\"" << kIntegrator[o.integer("integrator")] << "\" cone=\""
     << (o.flag("elliptic_cone") ? "elliptic" : "pyramidal") << "\" impratio=\"" << fmt(o.number("impratio"))
@@ -130,20 +151,52 @@ inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu) 
     << "  </default>\n"
     << "  <worldbody>\n"
     << "    <geom name=\"slope\" type=\"plane\" size=\"0 0 1\" quat=\"" << plane_quat << "\"/>\n";
+  const HopperState& s0 = m.start();
   for (const char* b : {"body", "foot"}) {
     const bool body = b[0] == 'b';
-    x << "    <body name=\"" << b << "\" pos=\"0 0 0\">\n"
-      << "      <joint name=\"" << b << "_x\" axis=\"1 0 0\"/>\n"
-      << (three_d ? std::string("      <joint name=\"") + b + "_y\" axis=\"0 1 0\"/>\n" : std::string())
-      << "      <joint name=\"" << b << "_z\" axis=\"0 0 1\"/>\n"
+    const Vec3& p0 = body ? s0.body_pos_m : s0.foot_pos_m;
+    // ref="c": qpos0 = c, and the body's frame at pos + (qpos - c) along the axis.
+    const auto ref = [&](double c) { return standalone != nullptr ? " ref=\"" + fmt(c) + "\"" : std::string(); };
+    const std::string pos =
+        standalone != nullptr ? fmt(x_of(p0)) + " " + fmt(three_d ? y_of(p0) : 0.0) + " " + fmt(z_of(p0)) : "0 0 0";
+    x << "    <body name=\"" << b << "\" pos=\"" << pos << "\">\n"
+      << "      <joint name=\"" << b << "_x\" axis=\"1 0 0\"" << ref(x_of(p0)) << "/>\n"
+      << (three_d ? std::string("      <joint name=\"") + b + "_y\" axis=\"0 1 0\"" + ref(y_of(p0)) + "/>\n"
+                  : std::string())
+      << "      <joint name=\"" << b << "_z\" axis=\"0 0 1\"" << ref(z_of(p0)) << "/>\n"
       << "      <geom name=\"" << b << "\" type=\"sphere\" size=\"" << fmt(body ? h.body_radius_m : h.foot_radius_m)
       << "\" mass=\"" << fmt(body ? h.body_mass_kg : h.foot_mass_kg) << "\"/>\n"
+      << (standalone != nullptr ? std::string("      <site name=\"") + b + "_centre\" pos=\"0 0 0\" size=\"0.002\"/>\n"
+                                : std::string())
       << "    </body>\n";
   }
-  // The leg is a spring computed outside MuJoCo; the two spheres never collide.
+  // In the adapter the leg is a spring computed outside MuJoCo (qfrc_applied); the two
+  // spheres never collide.
   x << "  </worldbody>\n"
-    << "  <contact><exclude body1=\"body\" body2=\"foot\"/></contact>\n"
-    << "</mujoco>\n";
+    << "  <contact><exclude body1=\"body\" body2=\"foot\"/></contact>\n";
+  if (standalone != nullptr) {
+    // The leg: a spatial tendon of length |r_b - r_f|, passive force -k (length - d0)
+    // along it (mj_passive), the spring of internal_forces() with no actuator.
+    x << "  <tendon>\n"
+      << "    <spatial name=\"leg\" stiffness=\"" << fmt(h.spring_k_N_per_m) << "\" springlength=\""
+      << fmt(h.rest_length_m) << "\" damping=\"0\" limited=\"false\" width=\"0.001\">\n"
+      << "      <site site=\"body_centre\"/>\n"
+      << "      <site site=\"foot_centre\"/>\n"
+      << "    </spatial>\n"
+      << "  </tendon>\n";
+    const int nq = three_d ? 6 : 4;
+    std::array<double, 6> q{};
+    put(q.data(), nq, s0.body_pos_m, s0.foot_pos_m);
+    std::string qpos, qvel;
+    for (int i = 0; i < nq; ++i) {
+      qpos += (i ? " " : "") + fmt(q[static_cast<std::size_t>(i)]);
+      qvel += i ? " 0" : "0";
+    }
+    x << "  <keyframe>\n"
+      << "    <key name=\"start\" time=\"0\" qpos=\"" << qpos << "\" qvel=\"" << qvel << "\"/>\n"
+      << "  </keyframe>\n";
+  }
+  x << "</mujoco>\n";
   return x.str();
 }
 
@@ -175,15 +228,6 @@ inline MjModelPtr load_model(const std::string& xml, bool three_d) {
   return MjModelPtr(m);
 }
 
-// The slide joints: (x, z) per sphere, planar; (x, y, z) in space (nq = 6). qpos/qvel/
-// qfrc_applied hold the body's, then the foot's.
-inline void put(mjtNum* a, int nq, const Vec3& body, const Vec3& foot) {
-  if (nq == 4) {
-    a[0] = x_of(body), a[1] = z_of(body), a[2] = x_of(foot), a[3] = z_of(foot);
-  } else {
-    a[0] = x_of(body), a[1] = y_of(body), a[2] = z_of(body), a[3] = x_of(foot), a[4] = y_of(foot), a[5] = z_of(foot);
-  }
-}
 inline Vec3 get(const mjtNum* a, int nq, int sphere) {
   if (nq == 4) return Vec3{a[2 * sphere], 0.0, a[2 * sphere + 1]};
   return Vec3{a[3 * sphere], a[3 * sphere + 1], a[3 * sphere + 2]};
