@@ -28,10 +28,11 @@ namespace {
 // Declared in docs/export.md, "Conformance": the file's scene is the adapter's, except
 // that the leg force comes from MuJoCo's tendon (mj_passive, J^T f) instead of
 // internal_forces() in qfrc_applied, and the bodies' frames are pos + (qpos - ref): the
-// two differ by rounding only, so the events must fall on the same sample (dt) and the
-// apex agree to 1e-9 m.
-constexpr double kTimeTolSamples = 1.0;
-constexpr double kApexTol_m = 1e-9;
+// two differ by rounding only, so the events must fall on the same sample and the apex
+// agree to 1e-12 m (rounding of the leg force, one part in 1e16 per step, over ~110 000
+// steps; measured 4e-15 m).
+constexpr double kTimeTolSamples = 0.0;
+constexpr double kApexTol_m = 1e-12;
 
 struct FirstStance {
   double touchdown_s = -1.0, liftoff_s = -1.0, apex_m = -1.0;
@@ -103,7 +104,8 @@ FirstStance native_run(const std::string& path, const ModelPtr& model, long max_
       }
     }
     const Vec3 body = m->nq == 4 ? Vec3{d->qpos[0], 0.0, d->qpos[1]} : Vec3{d->qpos[0], d->qpos[1], d->qpos[body_z]};
-    if (tr.feed(d->time, normal > 0.0, n.dot(body))) break;
+    // Time as the adapter counts it, samples x dt (d->time sums dt: 1e-13 s off by 0.35 s).
+    if (tr.feed(static_cast<double>(i + 1) * model->dt_s(), normal > 0.0, n.dot(body))) break;
   }
   mj_deleteData(d);
   mj_deleteModel(m);
@@ -131,12 +133,14 @@ void check(const std::string& scenario, const std::vector<std::string>& sets) {
   ASSERT_GT(a.liftoff_s, a.touchdown_s);
   ASSERT_GT(a.apex_m, 0.0) << "the adapter's run has no apex after the first liftoff within 1.5 s";
   const double dt = model->dt_s();
+  std::string label = scenario;
+  for (const std::string& k : sets) label += " " + k;
   std::printf("[export %s] adapter: touchdown %.9f s liftoff %.9f s apex %.12f m; file: %.9f %.9f %.12f; "
               "diff %.3g s %.3g s %.3g m\n",
-              scenario.c_str(), a.touchdown_s, a.liftoff_s, a.apex_m, b.touchdown_s, b.liftoff_s, b.apex_m,
+              label.c_str(), a.touchdown_s, a.liftoff_s, a.apex_m, b.touchdown_s, b.liftoff_s, b.apex_m,
               b.touchdown_s - a.touchdown_s, b.liftoff_s - a.liftoff_s, b.apex_m - a.apex_m);
-  EXPECT_LE(std::abs(b.touchdown_s - a.touchdown_s), kTimeTolSamples * dt * (1 + 1e-9));
-  EXPECT_LE(std::abs(b.liftoff_s - a.liftoff_s), kTimeTolSamples * dt * (1 + 1e-9));
+  EXPECT_LE(std::abs(b.touchdown_s - a.touchdown_s), kTimeTolSamples * dt + 1e-9 * dt);
+  EXPECT_LE(std::abs(b.liftoff_s - a.liftoff_s), kTimeTolSamples * dt + 1e-9 * dt);
   EXPECT_LE(std::abs(b.apex_m - a.apex_m), kApexTol_m);
 }
 

@@ -156,19 +156,24 @@ inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu, 
     const bool body = b[0] == 'b';
     const Vec3& p0 = body ? s0.body_pos_m : s0.foot_pos_m;
     // ref="c": qpos0 = c, and the body's frame at pos + (qpos - c) along the axis.
-    const auto ref = [&](double c) { return standalone != nullptr ? " ref=\"" + fmt(c) + "\"" : std::string(); };
-    const std::string pos =
-        standalone != nullptr ? fmt(x_of(p0)) + " " + fmt(three_d ? y_of(p0) : 0.0) + " " + fmt(z_of(p0)) : "0 0 0";
-    x << "    <body name=\"" << b << "\" pos=\"" << pos << "\">\n"
-      << "      <joint name=\"" << b << "_x\" axis=\"1 0 0\"" << ref(x_of(p0)) << "/>\n"
-      << (three_d ? std::string("      <joint name=\"") + b + "_y\" axis=\"0 1 0\"" + ref(y_of(p0)) + "/>\n"
-                  : std::string())
-      << "      <joint name=\"" << b << "_z\" axis=\"0 0 1\"" << ref(z_of(p0)) << "/>\n"
+    std::ostringstream pos, rx, ry, rz;
+    if (standalone != nullptr) {
+      pos << fmt(x_of(p0)) << ' ' << fmt(three_d ? y_of(p0) : 0.0) << ' ' << fmt(z_of(p0));
+      rx << " ref=\"" << fmt(x_of(p0)) << '"';
+      ry << " ref=\"" << fmt(y_of(p0)) << '"';
+      rz << " ref=\"" << fmt(z_of(p0)) << '"';
+    } else {
+      pos << "0 0 0";
+    }
+    x << "    <body name=\"" << b << "\" pos=\"" << pos.str() << "\">\n"
+      << "      <joint name=\"" << b << "_x\" axis=\"1 0 0\"" << rx.str() << "/>\n";
+    if (three_d) x << "      <joint name=\"" << b << "_y\" axis=\"0 1 0\"" << ry.str() << "/>\n";
+    x << "      <joint name=\"" << b << "_z\" axis=\"0 0 1\"" << rz.str() << "/>\n"
       << "      <geom name=\"" << b << "\" type=\"sphere\" size=\"" << fmt(body ? h.body_radius_m : h.foot_radius_m)
       << "\" mass=\"" << fmt(body ? h.body_mass_kg : h.foot_mass_kg) << "\"/>\n"
-      << (standalone != nullptr ? std::string("      <site name=\"") + b + "_centre\" pos=\"0 0 0\" size=\"0.002\"/>\n"
-                                : std::string())
-      << "    </body>\n";
+      ;
+    if (standalone != nullptr) x << "      <site name=\"" << b << "_centre\" pos=\"0 0 0\" size=\"0.002\"/>\n";
+    x << "    </body>\n";
   }
   // In the adapter the leg is a spring computed outside MuJoCo (qfrc_applied); the two
   // spheres never collide.
@@ -187,13 +192,12 @@ inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu, 
     const int nq = three_d ? 6 : 4;
     std::array<double, 6> q{};
     put(q.data(), nq, s0.body_pos_m, s0.foot_pos_m);
-    std::string qpos, qvel;
-    for (int i = 0; i < nq; ++i) {
-      qpos += (i ? " " : "") + fmt(q[static_cast<std::size_t>(i)]);
-      qvel += i ? " 0" : "0";
-    }
     x << "  <keyframe>\n"
-      << "    <key name=\"start\" time=\"0\" qpos=\"" << qpos << "\" qvel=\"" << qvel << "\"/>\n"
+      << "    <key name=\"start\" time=\"0\" qpos=\"";
+    for (int i = 0; i < nq; ++i) x << (i != 0 ? " " : "") << fmt(q[static_cast<std::size_t>(i)]);
+    x << "\" qvel=\"";
+    for (int i = 0; i < nq; ++i) x << (i != 0 ? " 0" : "0");
+    x << "\"/>\n"
       << "  </keyframe>\n";
   }
   x << "</mujoco>\n";

@@ -86,8 +86,8 @@ std::string make_comment(const ExportCli& c, const Scenario& sc, const ModelPtr&
   t += "\n The scene of hopslope's MuJoCo adapter, built by the same code; the leg spring is the tendon 'leg' (in the "
        "adapter it is\n the same force applied through qfrc_applied). No controller: the hopper runs passively (hopslope "
        "mode none).\n Start: qpos0 (each joint's ref) = keyframe 'start', at rest.\n Scenario parameters:\n";
-  for (const auto& [key, value] : params_json(sc).items())
-    t += "   " + key + " = " + (value.is_string() ? value.get<std::string>() : value.dump()) + "\n";
+  for (const ParamInfo& info : param_table()) t += "   " + std::string(info.key) + " = " + get_param(sc, info.key) + "\n";
+  for (const auto& [key, value] : sc.engine_options) t += "   " + key + " = " + format_double(value) + "\n";
   t += " Engine settings (hopslope's MuJoCo adapter):\n";
   for (const EngineSetting& s : EngineSet::builtin().create("mujoco", model)->settings())
     t += "   " + s.key + " = " + s.value + (s.note.empty() ? "" : "  (" + s.note + ")") + "\n";
