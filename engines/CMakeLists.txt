@@ -29,6 +29,7 @@ target_compile_features(hopslope_engine_iface PUBLIC cxx_std_20)
 add_library(hopslope_engine_api
   src/engine_registry.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/scene_exporters_generated.cpp
   src/plugin_loader.cpp
 )
 target_link_libraries(hopslope_engine_api PUBLIC hopslope_engine_iface PRIVATE ${CMAKE_DL_LIBS} hopslope_warnings)
@@ -44,6 +45,12 @@ target_compile_features(hopslope_engine_api PUBLIC cxx_std_20)
 #     PkgConfig::<PREFIX>, as pkg_check_modules makes it here) and
 #     _hopslope_require_file(<what> <path>) (a library linked by its full path)
 # Each registered engine's hopslope_engine_<name> is exported as hopslope::engine_<name>.
+# hopslope_scene_exporter(<name> <format>): the adapter defines
+# `std::string hopslope::<name>_export_scene(hopslope::ModelPtr, const std::string&)`, the
+# scene as the engine's own <format> file (hopslope/scene_export.hpp, hopslope export).
+function(hopslope_scene_exporter name format)
+  set_property(GLOBAL APPEND PROPERTY HOPSLOPE_SCENE_EXPORTERS "${name}|${format}")
+endfunction()
 function(hopslope_engine_export)
   set_property(GLOBAL APPEND PROPERTY HOPSLOPE_EXPORTED_LIBRARIES ${ARGN})
 endfunction()
@@ -174,4 +181,18 @@ if(_n GREATER 0)
   endforeach()
 endif()
 configure_file(src/engine_registry_generated.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/engine_registry_generated.cpp @ONLY)
+# The scene exporters of the engines registered above.
+set(_export_decls "")
+set(_export_rows "")
+get_property(_exporters GLOBAL PROPERTY HOPSLOPE_SCENE_EXPORTERS)
+foreach(_e ${_exporters})
+  string(REPLACE "|" ";" _e "${_e}")
+  list(GET _e 0 _name)
+  list(GET _e 1 _format)
+  if(_name IN_LIST HOPSLOPE_REGISTERED_ENGINES)
+    string(APPEND _export_decls "std::string ${_name}_export_scene(ModelPtr model, const std::string& comment);\n")
+    string(APPEND _export_rows "      {\"${_name}\", \"${_format}\", &${_name}_export_scene},\n")
+  endif()
+endforeach()
+configure_file(src/scene_exporters_generated.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/scene_exporters_generated.cpp @ONLY)
 set(HOPSLOPE_REGISTERED_ENGINES ${HOPSLOPE_REGISTERED_ENGINES} PARENT_SCOPE)

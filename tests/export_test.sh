@@ -21,8 +21,8 @@ bad() {  # bad NAME EXPECTED-TEXT ARGS...: exit 2, one line naming EXPECTED-TEXT
 }
 
 f="$tmp/h.xml"
-bad "unknown engine" "unknown engine 'nosuch'; engines that can export: mujoco" --engine nosuch --out "$f"
-bad "an engine that cannot export" "engine 'bullet' cannot export a scene; engines that can export: mujoco" --engine bullet --out "$f"
+bad "unknown engine" "unknown engine 'nosuch'; engines that can export: mujoco (MJCF)" --engine nosuch --out "$f"
+bad "an engine that cannot export" "engine 'bullet' cannot export a scene; engines that can export: mujoco (MJCF)" --engine bullet --out "$f"
 bad "a bad --set" "bogus_key" --engine mujoco --set bogus_key=1 --out "$f"
 bad "a bad value" "slope_deg" --engine mujoco --set slope_deg=95 --out "$f"
 bad "a bad engine setting" "mujoco.solref_timeconst" --engine mujoco --set mujoco.solref_timeconst=1e-9 --out "$f"

@@ -35,10 +35,6 @@ set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS "H
 
 add_executable(hopslope hopslope_main.cpp src/sweep_cli.cpp src/cmd_tolerance.cpp src/cmd_export.cpp)
 target_link_libraries(hopslope PRIVATE hopslope_tools CLI11::CLI11 hopslope_warnings)
-# hopslope export: MJCF from the MuJoCo adapter's scene, when that adapter is built.
-if("mujoco" IN_LIST HOPSLOPE_REGISTERED_ENGINES)
-  set_source_files_properties(src/cmd_export.cpp PROPERTIES COMPILE_DEFINITIONS HOPSLOPE_EXPORT_MUJOCO=1)
-endif()
 
 # The plot scripts live at <bindir>/../share/hopslope/ both in the build tree (copied
 # here) and after `cmake --install`: the binary finds them relative to itself and runs

@@ -16,6 +16,7 @@ target_link_libraries(hopslope_engine_mujoco PRIVATE hopslope_engine_iface hopsl
 # The installed package links a consumer with this library by its full path.
 hopslope_engine_dependency("_hopslope_require_file(MuJoCo \"${HOPSLOPE_MUJOCO_LIBRARY}\")")
 hopslope_conformance_test(mujoco mujoco_conformance_test.cpp)
+hopslope_scene_exporter(mujoco MJCF)  # mujoco_export_scene(): hopslope export
 hopslope_raw_bench(mujoco mujoco_raw_bench.cpp LIBS ${HOPSLOPE_MUJOCO_LIBRARY} INCLUDES ${HOPSLOPE_MUJOCO_INCLUDE_DIR})
 # hopslope export's conformance check: the exported MJCF loaded by mj_loadXML and run
 # natively against the adapter (docs/export.md).

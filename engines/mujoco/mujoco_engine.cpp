@@ -207,12 +207,18 @@ EngineCapabilities mujoco_engine_capabilities() {
 
 std::span<const OptionSpec> mujoco_engine_options() { return mujoco::kOptions; }
 
-std::string mujoco_export_mjcf(ModelPtr model, const std::string& comment) {
+// hopslope export (hopslope/scene_export.hpp): the adapter's scene as standalone MJCF.
+std::string mujoco_export_scene(ModelPtr model, const std::string& comment) {
   if (model->ground().mu_sigma != 0.0)
     throw ParamError("mu_sigma", "a friction drawn per touchdown cannot be written into an MJCF file (export needs mu_sigma = 0)");
   if (comment.find("--") != std::string::npos) throw std::logic_error("mujoco export: '--' inside an XML comment");
   const MujocoEngine engine(std::move(model));
-  return engine.standalone_mjcf(comment);
+  return engine.standalone_mjcf(
+      " The scene of hopslope's MuJoCo adapter, written by the code that builds the adapter's model. The leg spring is\n"
+      " the tendon 'leg' (stiffness k, springlength d0; in the adapter the same force goes through qfrc_applied).\n"
+      " No controller: the hopper runs passively (hopslope's control mode none). The start state, at rest, is qpos0\n"
+      " (each slide joint's ref) and the keyframe 'start'.\n" +
+      comment);
 }
 
 std::unique_ptr<Engine> make_mujoco_engine(ModelPtr model) { return std::make_unique<MujocoEngine>(std::move(model)); }

@@ -17,10 +17,7 @@
 
 #include "hopslope/engine.hpp"
 #include "hopslope/scenario_io.hpp"
-
-namespace hopslope {
-std::string mujoco_export_mjcf(ModelPtr model, const std::string& comment);
-}
+#include "hopslope/scene_export.hpp"
 
 namespace hopslope::testing {
 namespace {
@@ -118,7 +115,12 @@ void check(const std::string& scenario, const std::vector<std::string>& sets) {
   all.push_back("control=none");
   apply_overrides(sc, all);
   const ModelPtr model = make_model(sc);
-  const std::string xml = mujoco_export_mjcf(model, " test ");
+  // The writer hopslope export calls, from the generated table.
+  const SceneExporter* ex = nullptr;
+  for (const SceneExporter& e : scene_exporters())
+    if (std::string(e.engine) == "mujoco") ex = &e;
+  ASSERT_NE(ex, nullptr) << "no MJCF exporter registered";
+  const std::string xml = ex->write(model, " test ");
   const std::string path = ::testing::TempDir() + "hopslope_export_" + std::to_string(::getpid()) + ".xml";
   {
     std::ofstream f(path);

@@ -16,7 +16,7 @@ std::shared_ptr<ExportCli> add_export_command(CLI::App& app);
 // ParamError for bad input (main()'s guarded() makes it one line, exit 2).
 bool run_export_command(const ExportCli& cli, const std::vector<std::string>& argv, int& rc);
 
-// The engines that can export, comma-separated ("" if none is built in).
+// The engines that can export, "name (format)" comma-separated ("" if none is built in).
 std::string exporting_engines();
 
 }  // namespace hopslope::scene_export
