@@ -83,7 +83,10 @@ for name in ("cmp", "run", "paper"):
         h = f"{hdir}/{os.path.basename(c)[:-4]}.h5"
         files += 1
         with open(c, newline="") as f:
-            r = csv.reader(f)
+            lines = list(f)
+        lines = lines[next(i for i, l in enumerate(lines) if not l.startswith("#")):]  # after the provenance lines
+        if True:
+            r = csv.reader(lines)
             head = next(r)
             rows = [row for row in r if row]
         with h5py.File(h, "r") as f:
