@@ -16,7 +16,9 @@
 // tangent, mu as a Coulomb coefficient (dContactApprox1).
 #include <ode/ode.h>
 
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <stdexcept>
 
 #include "hopslope/rigid_engine.hpp"
@@ -24,6 +26,22 @@
 static_assert(sizeof(dReal) == sizeof(double), "hopslope needs ODE built for double precision (dDOUBLE)");
 
 namespace hopslope::ode {
+
+// ODE's step memory arena through allocation functions that report a failure. ODE's own
+// (dAlloc) returns nullptr when the memory is exhausted and its island stepper then writes
+// through it: a segfault under an address-space limit. std::bad_alloc instead ends the
+// engine's construction (its first step) or the run as the out-of-memory error it is.
+inline void* ode_arena_alloc(dsizeint n) {
+  void* p = std::malloc(n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+inline void* ode_arena_shrink(void* p, dsizeint, dsizeint n) {
+  void* q = std::realloc(p, n);
+  return q != nullptr ? q : p;  // a shrink that fails keeps the larger block
+}
+inline void ode_arena_free(void* p, dsizeint) { std::free(p); }
+
 
 inline constexpr OptionSpec kOptions[] = {
     kUseKineticMu,
@@ -80,6 +98,9 @@ struct Scene {
     three_d = m.three_d();
     quickstep = o.flag("quickstep");
     world = dWorldCreate();
+    static constexpr dWorldStepMemoryFunctionsInfo kArena{sizeof(dWorldStepMemoryFunctionsInfo), &ode_arena_alloc,
+                                                          &ode_arena_shrink, &ode_arena_free};
+    if (dWorldSetStepMemoryManager(world, &kArena) == 0) throw std::runtime_error("ode: dWorldSetStepMemoryManager failed");
     // A threading object of its own (ODE's default one is shared by all worlds and "likely
     // to crash" when two worlds step in parallel). Self-threaded: runs in the caller.
     threading = dThreadingAllocateSelfThreadedImplementation();
