@@ -42,16 +42,6 @@ MODE_TITLES = {"none": "no control", "step1": "step 1 (eqs. 6-11)", "both": "bot
 _cache = {}
 
 
-def csv_lines(f):
-    """The lines of a hopslope CSV after its leading '# key: value' provenance lines."""
-    lead = True
-    for line in f:
-        if lead and line.startswith("#"):
-            continue
-        lead = False
-        yield line
-
-
 def read(path):
     if path not in _cache:
         names, data = trajectory_io.columns(path)  # CSV or HDF5
@@ -124,7 +114,7 @@ def run_infos(files):
     if not os.path.isfile(sp):
         return out
     with open(sp, newline="") as f:
-        rows = list(csv.DictReader(csv_lines(f)))
+        rows = list(csv.DictReader(trajectory_io.csv_lines(f)))
     for path in files:
         name = os.path.splitext(os.path.basename(path))[0][5:]
         for r in rows:

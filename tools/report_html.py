@@ -64,22 +64,12 @@ def run_records(d, kind):
     return []
 
 
-def csv_lines(f):
-    """The lines of a hopslope CSV after its leading '# key: value' provenance lines."""
-    lead = True
-    for line in f:
-        if lead and line.startswith("#"):
-            continue
-        lead = False
-        yield line
-
-
 def summary_rows(d):
     p = os.path.join(d, "summary.csv")
     if not os.path.isfile(p):
         return []
     with open(p, newline="") as f:
-        return list(csv.DictReader(csv_lines(f)))
+        return list(csv.DictReader(trajectory_io.csv_lines(f)))
 
 
 def truthy(v):
@@ -519,7 +509,7 @@ def build(d, slope_deg, heading_deg, frames):
         p = os.path.join(d, "results.csv")
         if os.path.isfile(p):
             with open(p, newline="") as f:
-                rrows = list(csv.DictReader(csv_lines(f)))
+                rrows = list(csv.DictReader(trajectory_io.csv_lines(f)))
             parts.append("<h2>results.csv (%d rows)</h2>" % len(rrows) + table_html(rrows, 200))
     # Plots.
     pics = [p for p in sorted(glob.glob(os.path.join(d, "*"))) if os.path.splitext(p)[1].lower() in (".png", ".svg", ".pdf")]
