@@ -259,7 +259,12 @@ void RunSupervisor::arm() const {
   struct sigaction sa {};
   sa.sa_handler = mark_crashed_run;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+  // Not SA_RESETHAND: with it, a second thread that crashes while the first is in the
+  // handler meets the default action and can end the process before the first has marked its
+  // run (then no run is found and the whole command is reported failed). Without it, every
+  // crashing thread marks its run first, and only then resets the action and re-raises, so a
+  // mark always precedes the process's end.
+  sa.sa_flags = SA_NODEFER;
   for (const int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) ::sigaction(sig, &sa, nullptr);
 }
 
