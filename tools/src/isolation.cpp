@@ -20,6 +20,7 @@
 #include <exception>
 #include <new>
 #include <system_error>
+#include <utility>
 
 #include "hopslope/params.hpp"
 
@@ -111,8 +112,26 @@ double parse_case_timeout(const std::string& text, const std::string& key) {
   return v;
 }
 
-WorkerResult run_in_worker(const std::function<std::string()>& work, double timeout_s, const std::atomic<int>* stop,
-                           double grace_s, const std::function<void(int)>& on_stop) {
+namespace {
+
+// One worker between its fork and its end, as the calling thread watches it.
+struct Running {
+  std::size_t index = 0;
+  pid_t pid = -1;
+  int fd = -1;
+  double timeout_s = 0;
+  std::string got;  // head and bytes as read
+  bool complete = false;
+  bool stopping = false;
+  bool reaped = false;
+  int wstatus = 0;
+  Clock::time_point t0{};
+  Clock::time_point stop_at{};
+  WorkerResult r;
+};
+
+// Forks the worker of work(index); throws std::system_error when pipe or fork fails.
+Running start_worker(std::size_t index, double timeout_s, const std::function<std::string(std::size_t)>& work) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw std::system_error(errno, std::generic_category(), "worker pipe");
   const pid_t pid = ::fork();
@@ -124,102 +143,168 @@ WorkerResult run_in_worker(const std::function<std::string()>& work, double time
   }
   if (pid == 0) {
     ::close(fds[0]);
-    worker_main(fds[1], work);
+    worker_main(fds[1], [&] { return work(index); });
   }
   ::close(fds[1]);
   ::fcntl(fds[0], F_SETFL, ::fcntl(fds[0], F_GETFL) | O_NONBLOCK);
+  Running w;
+  w.index = index;
+  w.pid = pid;
+  w.fd = fds[0];
+  w.timeout_s = timeout_s;
+  w.t0 = Clock::now();
+  return w;
+}
 
-  WorkerResult r;
-  std::string got;  // head and bytes as read
-  bool complete = false;
-  const Clock::time_point t0 = Clock::now();
-  Clock::time_point stop_at{};
-  bool stopping = false;
-  int wstatus = 0;
-  bool reaped = false;
-  // A worker of another thread may hold this pipe's write end too (fork copies every
-  // descriptor), so EOF cannot mark the end: the length prefix does, and waitpid the death.
-  const auto parse = [&] {
-    if (got.size() < 9) return false;
-    std::uint64_t n = 0;
-    std::memcpy(&n, got.data() + 1, sizeof n);
-    return got.size() - 9 >= n;
-  };
-  const auto drain = [&] {
-    char buf[1 << 16];
-    for (;;) {
-      const ssize_t n = ::read(fds[0], buf, sizeof buf);
-      if (n > 0) {
-        got.append(buf, static_cast<std::size_t>(n));
-        continue;
-      }
-      if (n < 0 && errno == EINTR) continue;
-      return;
-    }
-  };
+// A later worker inherits the read ends of the pipes of those before it (fork copies every
+// descriptor), never a write end; still EOF does not mark the end: the length prefix does,
+// and waitpid the death.
+bool parsed(const Running& w) {
+  if (w.got.size() < 9) return false;
+  std::uint64_t n = 0;
+  std::memcpy(&n, w.got.data() + 1, sizeof n);
+  return w.got.size() - 9 >= n;
+}
+
+void drain(Running& w) {
+  char buf[1 << 16];
   for (;;) {
-    pollfd p{fds[0], POLLIN, 0};
-    ::poll(&p, 1, 20);
-    drain();
-    if (!complete && parse()) complete = true;
-    if (!reaped) {
-      const pid_t w = ::waitpid(pid, &wstatus, WNOHANG);
-      if (w == pid) reaped = true;
+    const ssize_t n = ::read(w.fd, buf, sizeof buf);
+    if (n > 0) {
+      w.got.append(buf, static_cast<std::size_t>(n));
+      continue;
     }
-    if (reaped) {
-      drain();
-      complete = complete || parse();
-      break;
-    }
-    if (complete) {
-      // The bytes are in; the worker is between its write and _exit.
-      while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
-      }
-      reaped = true;
-      break;
-    }
-    const Clock::time_point now = Clock::now();
-    if (stop != nullptr && stop->load() != 0 && r.status != WorkerStatus::interrupted) {
-      r.status = WorkerStatus::interrupted;
-      stopping = true;
-      if (on_stop && grace_s > 0) on_stop(static_cast<int>(pid));
-      stop_at = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s));
-    }
-    if (!stopping && timeout_s > 0 && std::chrono::duration<double>(now - t0).count() > timeout_s) {
-      r.status = WorkerStatus::timed_out;
-      r.timeout_s = timeout_s;
-      stopping = true;
-      stop_at = now;
-    }
-    if (stopping && now >= stop_at) {
-      ::kill(pid, SIGKILL);
-      while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
-      }
-      reaped = true;
-      drain();
-      complete = parse();
-      break;
-    }
+    if (n < 0 && errno == EINTR) continue;
+    return;
   }
-  ::close(fds[0]);
+}
+
+void reap(Running& w) {
+  while (::waitpid(w.pid, &w.wstatus, 0) < 0 && errno == EINTR) {
+  }
+  w.reaped = true;
+}
+
+// One look at a worker after a poll: true once it has ended (reaped, its bytes read).
+bool service(Running& w, const std::atomic<int>* stop, double grace_s, const std::function<void(int)>& on_stop) {
+  drain(w);
+  if (!w.complete && parsed(w)) w.complete = true;
+  if (::waitpid(w.pid, &w.wstatus, WNOHANG) == w.pid) {
+    w.reaped = true;
+    drain(w);
+    w.complete = w.complete || parsed(w);
+    return true;
+  }
+  if (w.complete) {  // the bytes are in; the worker is between its write and _exit
+    reap(w);
+    return true;
+  }
+  const Clock::time_point now = Clock::now();
+  if (stop != nullptr && stop->load() != 0 && w.r.status != WorkerStatus::interrupted) {
+    w.r.status = WorkerStatus::interrupted;
+    w.stopping = true;
+    if (on_stop && grace_s > 0) on_stop(static_cast<int>(w.pid));
+    w.stop_at = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s));
+  }
+  if (!w.stopping && w.timeout_s > 0 && std::chrono::duration<double>(now - w.t0).count() > w.timeout_s) {
+    w.r.status = WorkerStatus::timed_out;
+    w.r.timeout_s = w.timeout_s;
+    w.stopping = true;
+    w.stop_at = now;
+  }
+  if (w.stopping && now >= w.stop_at) {
+    ::kill(w.pid, SIGKILL);
+    reap(w);
+    drain(w);
+    w.complete = parsed(w);
+    return true;
+  }
+  return false;
+}
+
+// What an ended worker gives.
+WorkerResult finish(Running& w) {
+  ::close(w.fd);
+  w.fd = -1;
+  WorkerResult r = std::move(w.r);
+  const int ws = w.wstatus;
   if (r.status == WorkerStatus::interrupted || r.status == WorkerStatus::timed_out) {
     // A worker that finished in its grace time still counts: its bytes are whole.
-    if (!(complete && WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0)) return r;
+    if (!(w.complete && WIFEXITED(ws) && WEXITSTATUS(ws) == 0)) return r;
     r.status = WorkerStatus::ok;
   }
-  if (complete && WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) {
-    r.status = got[0] == 'E' ? WorkerStatus::failed : WorkerStatus::ok;
-    r.bytes = got.substr(9);
+  if (w.complete && WIFEXITED(ws) && WEXITSTATUS(ws) == 0) {
+    r.status = w.got[0] == 'E' ? WorkerStatus::failed : WorkerStatus::ok;
+    r.bytes = w.got.substr(9);
     return r;
   }
-  if (WIFSIGNALED(wstatus)) {
+  if (WIFSIGNALED(ws)) {
     r.status = WorkerStatus::crashed;
-    r.signal = WTERMSIG(wstatus);
+    r.signal = WTERMSIG(ws);
   } else {
     r.status = WorkerStatus::exited;
-    r.exit_status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+    r.exit_status = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
   }
   return r;
+}
+
+// Kills and reaps what is still running (a failed fork, a `done` that threw).
+void kill_all(std::vector<Running>& running) {
+  for (Running& w : running) {
+    ::kill(w.pid, SIGKILL);
+    reap(w);
+    ::close(w.fd);
+  }
+  running.clear();
+}
+
+}  // namespace
+
+void run_in_workers(std::size_t count, int jobs, const std::function<std::string(std::size_t)>& work,
+                    const std::function<double(std::size_t)>& timeout_of, const std::atomic<int>* stop,
+                    const std::function<void(std::size_t, WorkerResult&&)>& done, double grace_s,
+                    const std::function<void(int)>& on_stop) {
+  const std::size_t most = static_cast<std::size_t>(std::max(1, jobs));
+  std::vector<Running> running;
+  running.reserve(most);
+  std::vector<pollfd> fds;
+  fds.reserve(most);
+  std::size_t next = 0;
+  try {
+    for (;;) {
+      while (next < count && running.size() < most && (stop == nullptr || stop->load() == 0)) {
+        running.push_back(start_worker(next, timeout_of ? timeout_of(next) : 0.0, work));
+        ++next;
+      }
+      if (running.empty()) return;  // all done, or stopped before the rest were started
+      fds.clear();
+      for (const Running& w : running) fds.push_back(pollfd{w.fd, POLLIN, 0});
+      ::poll(fds.data(), fds.size(), 20);
+      for (std::size_t k = 0; k < running.size();) {
+        if (!service(running[k], stop, grace_s, on_stop)) {
+          ++k;
+          continue;
+        }
+        Running w = std::move(running[k]);
+        running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+        WorkerResult r = finish(w);
+        done(w.index, std::move(r));
+      }
+    }
+  } catch (...) {
+    kill_all(running);
+    throw;
+  }
+}
+
+WorkerResult run_in_worker(const std::function<std::string()>& work, double timeout_s, const std::atomic<int>* stop,
+                           double grace_s, const std::function<void(int)>& on_stop) {
+  WorkerResult out;
+  out.status = WorkerStatus::interrupted;  // stopped before the worker was started
+  run_in_workers(
+      1, 1, [&](std::size_t) { return work(); }, [&](std::size_t) { return timeout_s; }, stop,
+      [&](std::size_t, WorkerResult&& r) { out = std::move(r); }, grace_s, on_stop);
+  return out;
 }
 
 // ---- RunSupervisor ----

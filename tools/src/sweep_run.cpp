@@ -728,61 +728,78 @@ bool unit_isolated(const Unit& unit, IsolateMode mode, const EngineSet& engines,
          !controllers.origin(unit.cases.front()->scenario.controller).empty();
 }
 
-// The same unit in a worker process: its lines come back through the pipe, a worker that
-// dies or hangs is a record of its own (crashed / exited / timed_out) for each case of the
-// unit; false when the stop flag killed it (nothing recorded).
-bool run_unit_isolated(const Unit& unit, double case_timeout_s, const std::atomic<int>* stop,
-                       const EngineSet& engines, const ControllerSet& controllers,
-                       std::vector<std::pair<const Case*, std::string>>& lines, double& steps) {
+// A unit's wall-time limit in a worker: the sum of its cases' (0: none).
+double unit_timeout_s(const Unit& unit, double case_timeout_s) {
+  if (case_timeout_s == 0) return 0;
   double limit = 0;
   for (const Case* c : unit.cases)
     limit += case_timeout_s < 0 ? default_case_timeout_s(sample_count(c->scenario)) : case_timeout_s;
-  if (case_timeout_s == 0) limit = 0;
-  const WorkerResult w = run_in_worker(
-      [&] {
-        std::vector<std::pair<const Case*, std::string>> l;
-        double s = 0;
-        run_unit(unit, nullptr, engines, controllers, l, s);  // the parent watches the stop flag
-        std::string out = format_double(s) + "\n";
-        for (const auto& [c, line] : l) out += line;
-        return out;
-      },
-      limit, stop);
-  if (w.status == WorkerStatus::interrupted) return false;
-  if (w.status == WorkerStatus::failed) throw std::runtime_error(w.bytes);
+  return limit;
+}
+
+// What a unit's worker process sends back: its steps, then one record line per case.
+std::string unit_in_worker(const Unit& unit, const EngineSet& engines, const ControllerSet& controllers) {
+  std::vector<std::pair<const Case*, std::string>> l;
+  double s = 0;
+  run_unit(unit, nullptr, engines, controllers, l, s);  // the parent watches the stop flag
+  std::string out = format_double(s) + "\n";
+  for (const auto& [c, line] : l) out += line;
+  return out;
+}
+
+// A unit's lines from what its worker gave: a worker that died or hung is a record of its
+// own (crashed / exited / timed_out) for each case of the unit; one whose work threw, a
+// failed record with the reason.
+void unit_lines_from_worker(const Unit& unit, const WorkerResult& w,
+                            std::vector<std::pair<const Case*, std::string>>& lines, double& steps) {
+  if (w.status == WorkerStatus::failed) {
+    for (const Case* c : unit.cases) lines.emplace_back(c, failed_line(c->id, c->engine, w.bytes));
+    return;
+  }
   if (w.status != WorkerStatus::ok) {
     for (const Case* c : unit.cases) lines.emplace_back(c, worker_line(c->id, c->engine, w));
-    return true;
+    return;
   }
   std::size_t p = w.bytes.find('\n');
   steps = std::strtod(w.bytes.substr(0, p).c_str(), nullptr);
+  std::vector<std::pair<const Case*, std::string>> got;
   for (const Case* c : unit.cases) {
     const std::size_t q = p == std::string::npos ? p : w.bytes.find('\n', p + 1);
-    if (q == std::string::npos) throw std::runtime_error("its worker process returned a short result");
-    lines.emplace_back(c, w.bytes.substr(p + 1, q - p));
+    if (q == std::string::npos) {
+      for (const Case* d : unit.cases)
+        lines.emplace_back(d, failed_line(d->id, d->engine, "its worker process returned a short result"));
+      steps = 0;
+      return;
+    }
+    got.emplace_back(c, w.bytes.substr(p + 1, q - p));
     p = q;
   }
-  return true;
+  for (auto& g : got) lines.push_back(std::move(g));
 }
 
 // Runs `todo`; each finished case goes to `sink` (a record line, its id, its samples).
+// The units that run in this process go first, on the thread pool; then the isolated ones,
+// each in a worker process, all forked from this thread once the pool has joined (a fork
+// while other threads run can leave the worker a lock that no thread will release:
+// isolation.hpp).
 template <class Sink>
 void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic<int>* stop, const EngineSet& engines,
                const ControllerSet& controllers,
                IsolateMode isolate, double case_timeout_s, Sink&& sink) {
-  const std::vector<Unit> units = make_units(todo, jobs);
+  const std::vector<Unit> all = make_units(todo, jobs);
+  std::vector<const Unit*> here, apart;
+  for (const Unit& u : all) (unit_isolated(u, isolate, engines, controllers) ? apart : here).push_back(&u);
   std::mutex mu;  // the sink
-  // A unit at a time to whichever job is free (thread_pool.hpp). Out of memory, no worker
-  // process (fork or pipe failed: not the case's fault) or a sink that fails is rethrown
-  // and stops the pool; the stop flag makes the remaining units return at once.
-  parallel_for(units.size(), jobs, [&](std::size_t u) {
+  // A unit at a time to whichever job is free (thread_pool.hpp). Out of memory or a sink
+  // that fails is rethrown and stops the pool; the stop flag makes the remaining units
+  // return at once.
+  parallel_for(here.size(), jobs, [&](std::size_t u) {
     if (stop != nullptr && stop->load() != 0) return;
-    const Unit& unit = units[u];
+    const Unit& unit = *here[u];
     std::vector<std::pair<const Case*, std::string>> lines;
     double steps = 0;
     try {
-      if (!unit_isolated(unit, isolate, engines, controllers)) run_unit(unit, stop, engines, controllers, lines, steps);
-      else if (!run_unit_isolated(unit, case_timeout_s, stop, engines, controllers, lines, steps)) return;
+      run_unit(unit, stop, engines, controllers, lines, steps);
     } catch (const std::bad_alloc&) {
       throw;
     } catch (const std::system_error&) {
@@ -795,6 +812,19 @@ void run_cases(const std::vector<const Case*>& todo, int jobs, const std::atomic
     const std::lock_guard<std::mutex> lock(mu);
     sink(lines, steps);
   });
+  throw_if_stopped(stop);
+  // No worker process (fork or pipe failed: not the case's fault) or a sink that fails is
+  // rethrown, after the running workers are killed; a stopped worker records nothing.
+  run_in_workers(
+      apart.size(), jobs, [&](std::size_t u) { return unit_in_worker(*apart[u], engines, controllers); },
+      [&](std::size_t u) { return unit_timeout_s(*apart[u], case_timeout_s); }, stop,
+      [&](std::size_t u, WorkerResult&& w) {
+        if (w.status == WorkerStatus::interrupted) return;
+        std::vector<std::pair<const Case*, std::string>> lines;
+        double steps = 0;
+        unit_lines_from_worker(*apart[u], w, lines, steps);
+        sink(lines, steps);
+      });
   throw_if_stopped(stop);
 }
 

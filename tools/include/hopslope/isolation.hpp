@@ -53,10 +53,25 @@ double default_case_timeout_s(long long samples);
 // --case-timeout SECONDS: a finite number >= 0 (0: no limit); throws ParamError(key, ...).
 double parse_case_timeout(const std::string& text, const std::string& key);
 
-// Runs `work` in a forked worker and waits for it. `timeout_s` <= 0: no limit. `grace_s`:
-// on a stop, how long the worker is given to exit by itself after `on_stop(pid)` (which may
-// forward the signal) before it is killed; 0 kills it at once. Throws std::system_error when
-// no worker can be started (pipe or fork fails).
+// Runs work(i) for every i in [0, count), each in a forked worker of its own, at most `jobs`
+// at a time, and calls done(i, result) on the calling thread as each one ends (in the order
+// they end). Every worker is forked from the calling thread, and no other thread of the
+// process may be running anything meanwhile: fork copies the locks that other threads hold
+// at that moment, and one held by an allocator without fork handlers (AddressSanitizer's)
+// is never released in the worker, which then hangs at its first allocation. timeout_of(i)
+// <= 0 (or no timeout_of): no limit. `grace_s`: on a stop, how long each running worker is
+// given to exit by itself after `on_stop(pid)` (which may forward the signal) before it is
+// killed; 0 kills it at once; its result is `interrupted`, and no worker is started after a
+// stop (those are never passed to `done`). Throws std::system_error when a worker cannot be
+// started (pipe or fork fails), and rethrows what `done` throws, after killing the workers
+// still running.
+void run_in_workers(std::size_t count, int jobs, const std::function<std::string(std::size_t)>& work,
+                    const std::function<double(std::size_t)>& timeout_of, const std::atomic<int>* stop,
+                    const std::function<void(std::size_t, WorkerResult&&)>& done, double grace_s = 0.0,
+                    const std::function<void(int)>& on_stop = {});
+
+// One piece of work in one worker (run_in_workers with count 1); `interrupted` if the stop
+// flag was up before it could start.
 WorkerResult run_in_worker(const std::function<std::string()>& work, double timeout_s, const std::atomic<int>* stop,
                            double grace_s = 0.0, const std::function<void(int)>& on_stop = {});
 
