@@ -116,7 +116,11 @@ grep FAIL "$tmp/py.out"
 "$bin" tolerance "${tol_args[@]}" --work "$tmp/pos.sweeps" --out "$tmp/pos2" --no-plots > /dev/null 2> "$tmp/pos2.err"
 check "tolerance rerun exits 0" test $? -eq 0
 check "tolerance rerun runs no case again" bash -c "! grep -q '[1-9][0-9]* to run' '$tmp/pos2.err'"
-check "tolerance rerun gives the same JSON" cmp -s "$tmp/pos/tolerance.json" "$tmp/pos2/tolerance.json"
+# (all but the provenance block, which names each command line and time)
+check "tolerance rerun gives the same JSON" $py -c "
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert a.pop('provenance')['command'][-2:] != b.pop('provenance')['command'][-2:] and a == b" "$tmp/pos/tolerance.json" "$tmp/pos2/tolerance.json"
 # Bad input: one line, exit 2, nothing written.
 "$bin" tolerance "${tol_base[@]}" --criterion 'fall<=2' --out "$tmp/bad1" > /dev/null 2> "$tmp/bad.err"
 check "criterion out of range exits 2" test $? -eq 2

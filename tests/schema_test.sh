@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every output kind against its JSON Schema (docs/schema/, python3-jsonschema): run.json,
-# runs.json, paper.json, sweep.json, summary.csv and the trajectory CSVs of short runs; the
+# runs.json, paper.json, sweep.json, summary.csv, the trajectory CSVs of short runs, bench's
+# CSVs, tolerance.json and tolerance.csv, and a Monte Carlo sweep's monte_carlo.csv; the
 # provenance block of each JSON (schema id, version, commit, date, host, command line); and
 # the schemas bite: a file with one required key (or CSV column) removed, or a boolean in
 # another encoding, fails.
@@ -28,6 +29,28 @@ printf '{"name": "s", "engines": ["core"], "controls": ["both"], "set": {"durati
 check "sweep --out exits 0" test $? -eq 0
 check "sweep: sweep.json (the folder's and results/) validates" valid "$tmp/sweep/sweep.json" "$tmp/sweep/results/sweep.json"
 check "sweep: results.csv validates" valid "$tmp/sweep/results/results.csv"
+
+"$bin" bench --quick --engines core --set duration_s=0.05 --accuracy --dts 1e-5,2e-5 --out "$tmp/bench" > /dev/null 2>&1
+check "bench --out exits 0" test $? -eq 0
+check "bench: throughput.csv, machine.csv, accuracy.csv validate" valid "$tmp/bench/throughput.csv" "$tmp/bench/machine.csv" "$tmp/bench/accuracy.csv"
+# A random knob (levels, search and held-out blocks filled in), on seeds few enough for a test.
+"$bin" tolerance sense_pos_noise_m --engines core --controls both --lo 1e-4 --hi 0.05 --seeds 4 --max-seeds 4 \
+  --validation-seeds 4 --criterion 'fall<=0.6' --confidence 0.6 --set duration_s=0.5 --set dt_s=2e-5 \
+  --out "$tmp/tol" --no-plots > /dev/null 2>&1
+check "tolerance --out exits 0" test $? -eq 0
+check "tolerance: tolerance.json and tolerance.csv validate" valid "$tmp/tol/tolerance.json" "$tmp/tol/tolerance.csv"
+check "tolerance.csv has a held-out block (confirmed is 0 or 1)" $py -c "
+import csv, sys
+r = list(csv.DictReader(l for l in open(sys.argv[1]) if l[0] != '#'))
+assert len(r) == 1 and r[0]['confirmed'] in ('0', '1') and r[0]['validation_runs'] == '4', r" "$tmp/tol/tolerance.csv"
+printf '{"name": "mc", "engines": ["core"], "controls": ["both"], "set": {"duration_s": 0.1, "sense_pos_noise_m": 1e-4},\n "axes": [{"key": "seed", "values": [1, 2, 3]}]}\n' > "$tmp/mc.json"
+"$bin" sweep "$tmp/mc.json" --jobs 1 --no-plots --out "$tmp/mc" > /dev/null 2>&1
+check "Monte Carlo sweep --out exits 0" test $? -eq 0
+if /usr/bin/python3 -c 'import matplotlib' 2> /dev/null; then
+  "$bin" sweep plot "$tmp/mc" > /dev/null 2>&1
+  check "sweep plot exits 0" test $? -eq 0
+  check "sweep plot: monte_carlo.csv validates" valid "$tmp/mc/results/monte_carlo.csv"
+fi
 
 # The provenance: this binary, this command line, a date.
 $py - "$tmp/run/run.json" "$bin" <<'PY'
@@ -88,6 +111,29 @@ sed '1s/.*/# schema: hopslope-summary-1/' "$tmp/sweep/results/results.csv" > "$t
 check "results.csv naming another schema fails" invalid "$tmp/bad/sw/results.csv"
 cut -d, -f1-8,10- "$tmp/run/trajectory.csv" > "$tmp/bad/trajectory.csv"   # column 9 is stance
 check "trajectory.csv without its stance column fails" invalid "$tmp/bad/trajectory.csv"
+
+# The new kinds bite too.
+cut -d, -f1-5,7- "$tmp/bench/throughput.csv" > "$tmp/bad/throughput.csv"   # column 6 is steps_per_s
+check "throughput.csv without its steps_per_s column fails" invalid "$tmp/bad/throughput.csv"
+spell "$tmp/bench/accuracy.csv" "$tmp/bad/accuracy.csv" fell
+check "accuracy.csv with fell spelled true/false fails" invalid "$tmp/bad/accuracy.csv"
+mutate "$tmp/tol/tolerance.json" "$tmp/bad/tolerance.json" "del d['provenance']"
+check "tolerance.json without provenance fails" invalid "$tmp/bad/tolerance.json"
+mutate "$tmp/tol/tolerance.json" "$tmp/bad/tolerance.json" "del d['results'][0]['levels']"
+check "tolerance.json without a result's levels fails" invalid "$tmp/bad/tolerance.json"
+spell "$tmp/tol/tolerance.csv" "$tmp/bad/tolerance.csv" confirmed
+check "tolerance.csv with confirmed spelled true/false fails" invalid "$tmp/bad/tolerance.csv"
+if test -f "$tmp/mc/results/monte_carlo.csv"; then
+  mkdir -p "$tmp/bad/mc"
+  $py -c "
+import sys
+lines = open(sys.argv[1]).readlines()
+k = next(i for i, l in enumerate(lines) if not l.startswith('#'))
+col = lines[k].rstrip('\\n').split(',').index('p_fall')
+out = lines[:k] + [','.join(x for j, x in enumerate(l.rstrip('\\n').split(',')) if j != col) + '\\n' for l in lines[k:]]
+open(sys.argv[2], 'w').write(''.join(out))" "$tmp/mc/results/monte_carlo.csv" "$tmp/bad/mc/monte_carlo.csv"
+  check "monte_carlo.csv without its p_fall column fails" invalid "$tmp/bad/mc/monte_carlo.csv"
+fi
 
 echo "schema: $pass passed, $fail failed"
 test "$fail" -eq 0

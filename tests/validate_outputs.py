@@ -8,7 +8,10 @@ Which schema a file follows is decided by its name: run.json (hopslope-run-1), r
 manifest), summary.csv (hopslope-summary-1), trajectory.csv and traj_*.csv
 (hopslope-trajectory-1), a sweep's results.csv (hopslope-sweep-results-1), trajectory.h5 and
 traj_*.h5 (hopslope-trajectory-hdf5-1: read with h5py into {attributes, datasets: {name:
-{dtype, unit, rows}}}, every dataset the same number of rows). A CSV must open with its
+{dtype, unit, rows}}}, every dataset the same number of rows), bench's throughput.csv, machine.csv and accuracy.csv
+(hopslope-bench-*-1), tolerance.json (hopslope-tolerance-1) and tolerance.csv
+(hopslope-tolerance-results-1), a Monte Carlo sweep's monte_carlo.csv (hopslope-monte-carlo-1).
+A CSV must open with its
 provenance lines ("# key: value", schema first and naming its schema) and spell every
 boolean 0/1. A JSON file that carries a provenance block must name that schema
 in it. A CSV row is validated as an object of the header's column names to its text fields.
@@ -38,6 +41,14 @@ def schema_of(name):
                 "sweep.json": "hopslope-sweep-1"}[name]
     if name == "summary.csv":
         return "hopslope-summary-1"
+    if name in ("throughput.csv", "machine.csv", "accuracy.csv"):
+        return "hopslope-bench-" + name[:-4] + "-1"
+    if name == "monte_carlo.csv":
+        return "hopslope-monte-carlo-1"
+    if name == "tolerance.json":
+        return "hopslope-tolerance-1"
+    if name == "tolerance.csv":
+        return "hopslope-tolerance-results-1"
     if name == "results.csv":
         return "hopslope-sweep-results-1"
     if name == "trajectory.csv" or (name.startswith("traj_") and name.endswith(".csv")):
@@ -102,7 +113,7 @@ def main():
                 # Every CSV opens with its provenance: the schema id first, the version, the
                 # commit; all but a sweep's results.csv also the date, host and command line.
                 need = ["schema", "hopslope_version", "commit"]
-                if sid != "hopslope-sweep-results-1":
+                if sid not in ("hopslope-sweep-results-1", "hopslope-monte-carlo-1"):
                     need += ["date_utc", "host", "command"]
                 for k in need:
                     if k not in prov:

@@ -626,7 +626,8 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
     if (*engines_cmd) return cli::cmd_engines(engines_args);
     if (*controllers_cmd) return cli::cmd_controllers(controllers_args);
     if (int rc = 0; hopslope::sweep::run_sweep_command(*sweep_cli, stop, engines, plugins, rc, &controllers)) return rc;
-    if (int rc = 0; hopslope::tolerance::run_tolerance_command(*tolerance_cli, stop, engines, plugins, rc)) return rc;
+    if (int rc = 0; hopslope::tolerance::run_tolerance_command(*tolerance_cli, stop, engines, plugins,
+                                                                     std::vector<std::string>(argv, argv + argc), rc)) return rc;
     if (int rc = 0; hopslope::scene_export::run_export_command(*export_cli, std::vector<std::string>(argv, argv + argc), rc))
       return rc;
     return 1;

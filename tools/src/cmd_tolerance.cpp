@@ -97,6 +97,7 @@ struct Args {
   std::vector<std::string> plugins;
   int jobs = 0;
   bool json = false, plots = true;
+  std::vector<std::string> argv;  // the command line (provenance of the files written)
   const EngineSet* engine_set = nullptr;
   const std::atomic<int>* stop = nullptr;
 };
@@ -419,9 +420,9 @@ std::string result_text(const json& j) {
   return t.str();
 }
 
-std::string result_csv(const json& j) {
+std::string result_csv(const json& j, const json& provenance) {
   std::ostringstream o;
-  o << csv_provenance(cli::build_provenance("hopslope-tolerance-1"));
+  o << csv_provenance(provenance);
   o << "knob,engine,control,status,limit,next,search_falls,search_runs,search_p,search_lo,search_hi,search_seed_from,"
        "search_seed_to,validation_falls,validation_runs,validation_p,validation_lo,validation_hi,validation_seed_from,"
        "validation_seed_to,confirmed,criterion,confidence\n";
@@ -512,9 +513,13 @@ int cmd_tolerance(Args a) {
   const json j = result_json(a, random, all);
   const std::string text = result_text(j);
   if (out) {
-    out->write("tolerance.json", j.dump(2) + "\n");
+    cli::CommonArgs who;
+    who.argv = a.argv;
+    json stamped = j;  // the file carries its provenance; --json on stdout prints the result without it
+    stamped["provenance"] = cli::provenance_json(who, "hopslope-tolerance-1");
+    out->write("tolerance.json", stamped.dump(2) + "\n");
     out->write("tolerance.txt", text);
-    out->write("tolerance.csv", result_csv(j));
+    out->write("tolerance.csv", result_csv(j, cli::provenance_json(who, "hopslope-tolerance-results-1")));
     if (a.plots)
       run_helper({python_interpreter(), helper_script("tolerance_plot.py"), out->staging_path() + "/tolerance.json",
                   out->staging_path() + "/tolerance_" + file_safe(a.knob) + ".png"},
@@ -585,10 +590,11 @@ std::shared_ptr<ToleranceCli> add_tolerance_command(CLI::App& app) {
 }
 
 bool run_tolerance_command(const ToleranceCli& cli, const std::atomic<int>* stop, EngineSet& engines, PluginSet& plugins,
-                           int& rc) {
+                           const std::vector<std::string>& argv, int& rc) {
   if (!*cli.cmd) return false;
   Args a = cli.args;
   a.stop = stop;
+  a.argv = argv;
   cli::load_plugins(a.plugins, a.engines, plugins, engines);
   a.engine_set = &engines;
   for (const std::string& e : a.engines)

@@ -38,8 +38,9 @@ bool converged(double a, double b, bool log_scale, double resolution);
 
 struct ToleranceCli;
 std::shared_ptr<ToleranceCli> add_tolerance_command(CLI::App& app);
-// After parsing: true if `tolerance` was given; then `rc` is its exit status.
+// After parsing: true if `tolerance` was given; then `rc` is its exit status. `argv`: the
+// command line, for the provenance of the files written.
 bool run_tolerance_command(const ToleranceCli& cli, const std::atomic<int>* stop, EngineSet& engines,
-                           PluginSet& plugins, int& rc);
+                           PluginSet& plugins, const std::vector<std::string>& argv, int& rc);
 
 }  // namespace hopslope::tolerance
