@@ -10,6 +10,7 @@
 #include "hopslope/engine.hpp"
 #include "hopslope/model.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "hopslope/text.hpp"
 #include "scenario_helpers.hpp"
 
 namespace hopslope {
@@ -211,6 +212,19 @@ TEST(Params, EngineOptionsAreCheckedByTheirEngine) {
   apply_overrides(sc, {"core.anything=1"});
   EXPECT_THROW(create_engine("core", sc), ParamError);
   EXPECT_THROW(create_engine("no_such_engine", load_scenario("slope30")), ParamError);
+}
+
+// A stream whose buffer failed to grow (libstdc++ swallows the bad_alloc and sets badbit,
+// the state setstate() puts it in here) must not hand out the prefix it holds as a text.
+TEST(Text, AStreamThatFailedIsAnOutOfMemoryErrorNotACutShortText) {
+  std::ostringstream whole;
+  whole << "t_s," << 1.5 << '\n';
+  EXPECT_EQ(text_of(whole), "t_s,1.5\n");
+  std::ostringstream cut;
+  cut << "t_s,";
+  cut.setstate(std::ios::badbit);
+  cut << "rows that never arrive";
+  EXPECT_THROW(text_of(cut), std::bad_alloc);
 }
 
 }  // namespace

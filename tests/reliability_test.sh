@@ -339,8 +339,13 @@ if [ $asan -eq 0 ]; then
   floor=15000
   until (ulimit -v $floor; "$bin" --version > /dev/null 2>&1) || [ $floor -ge 400000 ]; do floor=$((floor + 5000)); done
   check "the binary loads under some limit up to 400 MB (from $floor kB)" test $floor -lt 400000
+  # core in 500 kB steps: a stream that ran out of memory cut a trajectory.csv short (92 of
+  # 102 rows, exit 0) under one limit only, with 500 kB either side complete.
+  core_extras=$(seq 0 500 20000)
   for e in $engines; do
-    for extra in 0 2500 5000 7500 10000 12500 15000 25000; do
+    extras="0 2500 5000 7500 10000 12500 15000 25000"
+    [ "$e" = core ] && extras=$core_extras
+    for extra in $extras; do
       limit=$((floor + extra))
       o="$tmp/oom_${e}_$limit"
       (ulimit -v $limit; "$bin" run --engine "$e" "${short[@]}" --no-plots --out "$o" > /dev/null 2> "$tmp/stderr")

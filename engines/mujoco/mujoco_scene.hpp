@@ -22,6 +22,7 @@
 #include <string>
 
 #include "hopslope/rigid_engine.hpp"
+#include "hopslope/text.hpp"
 
 namespace hopslope::mujoco {
 
@@ -165,10 +166,10 @@ inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu, 
     } else {
       pos << "0 0 0";
     }
-    x << "    <body name=\"" << b << "\" pos=\"" << pos.str() << "\">\n"
-      << "      <joint name=\"" << b << "_x\" axis=\"1 0 0\"" << rx.str() << "/>\n";
-    if (three_d) x << "      <joint name=\"" << b << "_y\" axis=\"0 1 0\"" << ry.str() << "/>\n";
-    x << "      <joint name=\"" << b << "_z\" axis=\"0 0 1\"" << rz.str() << "/>\n"
+    x << "    <body name=\"" << b << "\" pos=\"" << text_of(pos) << "\">\n"
+      << "      <joint name=\"" << b << "_x\" axis=\"1 0 0\"" << text_of(rx) << "/>\n";
+    if (three_d) x << "      <joint name=\"" << b << "_y\" axis=\"0 1 0\"" << text_of(ry) << "/>\n";
+    x << "      <joint name=\"" << b << "_z\" axis=\"0 0 1\"" << text_of(rz) << "/>\n"
       << "      <geom name=\"" << b << "\" type=\"sphere\" size=\"" << fmt(body ? h.body_radius_m : h.foot_radius_m)
       << "\" mass=\"" << fmt(body ? h.body_mass_kg : h.foot_mass_kg) << "\"/>\n"
       ;
@@ -201,7 +202,7 @@ inline std::string make_mjcf(const Model& m, const EngineOptions& o, double mu, 
       << "  </keyframe>\n";
   }
   x << "</mujoco>\n";
-  return x.str();
+  return text_of(x);
 }
 
 // mj_loadXML reads files only, so the MJCF goes through a one-file virtual file system.

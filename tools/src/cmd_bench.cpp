@@ -25,6 +25,7 @@
 #include "hopslope/report.hpp"
 #include "hopslope/runner.hpp"
 #include "hopslope/scenario_io.hpp"
+#include "hopslope/text.hpp"
 
 namespace hopslope::cli {
 
@@ -231,18 +232,18 @@ int cmd_bench(const BenchArgs& a) {
   }
 
   if (out) {
-    out->write("throughput.csv", csv_provenance(provenance_json(a.common, "hopslope-bench-throughput-1")) + csv.str());
+    out->write("throughput.csv", csv_provenance(provenance_json(a.common, "hopslope-bench-throughput-1")) + text_of(csv));
     out->write("machine.csv", csv_provenance(provenance_json(a.common, "hopslope-bench-machine-1")) + "key,value\n" + machine_text());
-    out->write("bench.txt", t.str());
+    out->write("bench.txt", text_of(t));
     if (!acc.empty()) {
-      out->write("accuracy.csv", csv_provenance(provenance_json(a.common, "hopslope-bench-accuracy-1")) + acsv.str());
+      out->write("accuracy.csv", csv_provenance(provenance_json(a.common, "hopslope-bench-accuracy-1")) + text_of(acsv));
       run_plot_script(a.common, "plot_accuracy.py",
                       {out->staging_path() + "/accuracy.csv", out->staging_path() + "/accuracy.png"});
     }
     out->publish();
   }
   if (a.common.json) std::cout << arr.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
-  else std::cout << t.str();
+  else std::cout << text_of(t);
   return 0;
 }
 

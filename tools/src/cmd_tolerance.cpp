@@ -19,6 +19,7 @@
 #include "hopslope/report.hpp"
 #include "hopslope/scenario_io.hpp"
 #include "hopslope/sweep_run.hpp"
+#include "hopslope/text.hpp"
 
 namespace hopslope::tolerance {
 
@@ -417,7 +418,7 @@ std::string result_text(const json& j) {
         << " " << l["verdict"].get<std::string>() << ";";
     t << "\n";
   }
-  return t.str();
+  return text_of(t);
 }
 
 std::string result_csv(const json& j, const json& provenance) {
@@ -442,7 +443,7 @@ std::string result_csv(const json& j, const json& provenance) {
       << ',' << (v.contains("seeds") ? v["seeds"][1].dump() : "") << ',' << f(v, "confirmed") << ','
       << csv_field(j["criterion"].get<std::string>()) << ',' << j["confidence"].dump() << '\n';
   }
-  return o.str();
+  return text_of(o);
 }
 
 void parse_criterion(Args& a) {

@@ -22,6 +22,7 @@
 #include "hopslope/scenario_io.hpp"
 #include "hopslope/sweep_run.hpp"
 #include "hopslope/trajectory_file.hpp"
+#include "hopslope/text.hpp"
 
 namespace hopslope::cli {
 
@@ -397,7 +398,7 @@ int cmd_compare_controllers(const CompareArgs& a) {
     results.push_back(r);
     labels.push_back(row.label);
   }
-  const std::string text = t.str();
+  const std::string text = text_of(t);
   if (out) {
     json stamped = arr;
     const json prov = provenance_json(a.common, "hopslope-runs-1");
@@ -564,7 +565,7 @@ int cmd_plot(const PlotArgs& a) {
     std::ostringstream text;
     text << in.rdbuf();
     if (!in.good() && !in.eof()) throw OutputError("plot: cannot read '" + e.path().string() + "'");
-    files.emplace_back(n, text.str());
+    files.emplace_back(n, text_of(text));
   }
   if (ec) throw ParamError("DIR", "cannot list '" + a.dir + "': " + ec.message());
   std::sort(files.begin(), files.end());

@@ -1,4 +1,5 @@
 #include "hopslope/report.hpp"
+#include "hopslope/text.hpp"
 
 #include <unistd.h>
 
@@ -204,7 +205,7 @@ std::string trajectory_csv(const RunResult& r) {
       << format_double(y_of(s.body_pos_m)) << ',' << format_double(y_of(s.foot_pos_m)) << ',' << format_double(y_of(s.body_vel_m_s)) << ','
       << format_double(y_of(s.force_on_body_N)) << ',' << format_double(sl.across_h(drift)) << '\n';
   }
-  return o.str();
+  return text_of(o);
 }
 
 std::string summary_csv(const std::vector<RunResult>& runs, const std::vector<std::string>& labels) {
@@ -329,7 +330,7 @@ std::string run_text(const RunResult& r, const std::string& written) {
         << fixed(sc.ground.slope_deg, 3) << " deg\n";
   }
   if (!written.empty()) o << "  wrote                       " << written << "\n";
-  return o.str();
+  return text_of(o);
 }
 
 // ---- hopslope compare ----
@@ -441,7 +442,7 @@ std::string compare_text(const CompareRuns& c, const RunPlan& plan) {
         << " s (sample " << r.status_sample << "): " << r.status_reason << "\n";
     }
   }
-  return t.str();
+  return text_of(t);
 }
 
 std::string compare_markdown(const CompareRuns& c, const RunPlan& plan, const std::string& command_line,
@@ -462,7 +463,7 @@ std::string compare_markdown(const CompareRuns& c, const RunPlan& plan, const st
   for (const auto& [k, v] : params.items()) md << "| `" << k << "` | " << v.dump() << " |\n";
   md << "\nEvery number above comes from the runs in `runs.json` (one object per run, the keys of "
         "`hopslope run --json`). Trajectories are in `traj_<engine>_<mode>.csv`.\n";
-  return md.str();
+  return text_of(md);
 }
 
 // ---- hopslope paper ----
@@ -597,7 +598,7 @@ std::string paper_text(const PaperRuns& p, const RunPlan& plan) {
     }
     t << "\n";
   }
-  return t.str();
+  return text_of(t);
 }
 
 }  // namespace hopslope

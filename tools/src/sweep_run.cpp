@@ -41,6 +41,7 @@
 #include "hopslope/report.hpp"
 #include "hopslope/sweep_core_lanes.hpp"
 #include "hopslope/thread_pool.hpp"
+#include "hopslope/text.hpp"
 
 namespace hopslope::sweep {
 
@@ -954,7 +955,7 @@ int dry_run(const SweepArgs& a, const Plan& plan, const std::vector<const Case*>
   if (estimated) std::snprintf(line, sizeof line, "  estimated    %.3g s wall with %d jobs", est_s, jobs);
   else std::snprintf(line, sizeof line, "  estimated    none: a calibration run did not end ok");
   o << line << " (the first case of each engine run once here and timed; core's lanes make it an upper bound)\n";
-  std::cout << o.str();
+  std::cout << text_of(o);
   return 0;
 }
 
