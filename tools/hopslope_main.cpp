@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -410,7 +411,11 @@ int run_isolated(const char* command, const std::function<int()>& body, double t
       const int rc = std::stoi(w.bytes);
       if (sup == nullptr || sup->crashes().empty() || rc >= 2) return rc;
       std::string runs;
-      for (const auto& c : sup->crashes())
+      // In run order, not in the order the attempts met them (with --jobs > 1 two runs may
+      // crash in either order): the same line for the same command.
+      std::vector<hopslope::RunSupervisor::Crash> crashed = sup->crashes();
+      std::sort(crashed.begin(), crashed.end(), [](const auto& a, const auto& b) { return a.run < b.run; });
+      for (const auto& c : crashed)
         runs += (runs.empty() ? "'" : ", '") + one_line(c.label) + "' " + c.why;
       std::fprintf(stderr, "hopslope: %s: run%s %s in the %s worker process; every other run was made, and the "
                    "result %s with status crashed for %s\n",
