@@ -32,6 +32,10 @@ if(HOPSLOPE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+# hopslope_add_engine_plugin(): the same function in the tree and in the installed package
+# (engines built as plugins, engines/CMakeLists.txt, and the example plugins below).
+include(cmake/HopslopeEnginePlugin.cmake)
+
 add_subdirectory(core)
 add_subdirectory(scenarios)
 add_subdirectory(engines)
@@ -45,11 +49,9 @@ add_subdirectory(python)  # the Python package hopslope (docs/python.md)
 # installed package. In the tree, plugins land in the build's lib/hopslope/plugins, the
 # folder build/<preset>/tools/hopslope searches by name, and are not installed.
 add_library(hopslope::core ALIAS hopslope_core)
-add_library(hopslope::engine_iface ALIAS hopslope_engine_iface)
 add_library(hopslope::engines ALIAS hopslope_engine_api)
 add_library(hopslope::run ALIAS hopslope_run)
 add_library(hopslope::scenarios ALIAS hopslope_scenarios)
-include(cmake/HopslopeEnginePlugin.cmake)
 set(HOPSLOPE_PLUGIN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/hopslope/plugins)
 set(HOPSLOPE_PLUGIN_NO_INSTALL ON)
 # The example plugin, also built out of tree against the installed package (tests/install_test.sh).

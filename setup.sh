@@ -13,9 +13,6 @@
 #                         a sharded sweep as a job array + a merge job; stops its daemons
 #   ./setup.sh build      install what is missing and build (Release) only
 #   ./setup.sh deps       install what is missing only (the main job's packages)
-#   ./setup.sh build-all  also the opt-in engines' SDKs (Siconos, Simbody), and build (Release)
-#                         with them into build/all: build/all/tools/hopslope compare
-#                         --engines core,bullet,ode,mujoco,siconos,simbody
 #
 # Idempotent: packages already installed are not touched, builds are incremental.
 # Needs root or sudo for apt-get (only when something is missing).
@@ -34,6 +31,10 @@ packages=(
   python3 python3-matplotlib                   # plots and report.html (tools/*.py run on /usr/bin/python3)
   pybind11-dev python3-dev python3-numpy       # the Python package hopslope (python/, docs/python.md)
   libhdf5-dev python3-h5py                     # --trajectory-format hdf5 (HOPSLOPE_HDF5=AUTO) and its plots
+  libsiconos-kernel-dev libsiconos-numerics-dev libboost-dev  # Siconos 4.4, built as the plugin
+                                               # libhopslope_siconos.so (engines/siconos)
+  libsimbody-dev                               # Simbody 3.7, built as the plugin libhopslope_simbody.so
+                                               # (engines/simbody); `compare --engines ...,siconos,simbody`
 )
 test_packages=(
   libdart-dev libdart-external-ikfast-dev      # DART, for the out-of-tree plugin examples/dart-plugin
@@ -44,10 +45,6 @@ test_packages=(
   python3-pil                                  # the screenshot's pixels (tests/report_html_test.sh)
   python3-jsonschema                           # every output kind against docs/schema/ (tests/schema_test.sh)
   python3-pytest                               # the Python package's tests (python/tests)
-)
-extra_engine_packages=(                        # ./setup.sh build-all: the opt-in engines
-  libsiconos-kernel-dev libsiconos-numerics-dev libboost-dev  # Siconos 4.4 (engines/siconos)
-  libsimbody-dev                               # Simbody 3.7 (engines/simbody)
 )
 cluster_packages=(
   slurm-wlm munge                              # ./setup.sh test-cluster: a one-node Slurm cluster
@@ -145,10 +142,6 @@ case "$mode" in
     install_missing "${packages[@]}"
     build release
     ;;
-  build-all)
-    install_missing "${packages[@]}" "${extra_engine_packages[@]}"
-    build all
-    ;;
   run)
     install_missing "${packages[@]}"
     build release
@@ -170,10 +163,10 @@ case "$mode" in
     cluster_test release
     ;;
   -h|--help|help)
-    sed -n '2,21p' "$0"
+    sed -n '2,18p' "$0"
     ;;
   *)
-    echo "setup: unknown mode '$mode' (run | test | test-cluster | build | build-all | deps | help)" >&2
+    echo "setup: unknown mode '$mode' (run | test | test-cluster | build | deps | help)" >&2
     exit 2
     ;;
 esac

@@ -19,7 +19,14 @@ foreach(_name ${_raw})
   string(APPEND HOPSLOPE_RAW_DECLS "RawLoop raw_loop_${_name}();\n")
   string(APPEND HOPSLOPE_RAW_CALLS "  register_raw_loop(raw_loop_${_name}());\n")
 endforeach()
-configure_file(raw_registry.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/raw_registry.cpp @ONLY)
+# The engines built as plugins (engines/CMakeLists.txt), loaded by bench_engines().
+set(HOPSLOPE_BENCH_PLUGINS "")
+foreach(_name ${HOPSLOPE_PLUGIN_ENGINES})
+  string(APPEND HOPSLOPE_BENCH_PLUGINS "\"$<TARGET_FILE:hopslope_plugin_${_name}>\", ")
+  add_dependencies(hopslope_bench hopslope_plugin_${_name})
+endforeach()
+configure_file(raw_registry.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/raw_registry.cpp.gen @ONLY)
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/raw_registry.cpp INPUT ${CMAKE_CURRENT_BINARY_DIR}/raw_registry.cpp.gen)
 
 # The plugin ABI's cost: built-in core against the same physics loaded as a plugin
 # (examples/core-plugin), interleaved in one run (bench_plugin.cpp).

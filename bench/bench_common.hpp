@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hopslope/bench_cases.hpp"
+#include "hopslope/engine.hpp"
 #include "hopslope/hopper.hpp"
 #include "hopslope/params.hpp"
 #include "hopslope/raw_loop.hpp"
@@ -29,6 +30,11 @@ inline void set_rate_counters(benchmark::State& state, double steps, double dt_s
   state.counters["samples_per_run"] = state.iterations() > 0 ? steps / static_cast<double>(state.iterations()) : 0.0;
   state.counters["same_state_as_adapter"] = -1.0;  // -1: not a raw-loop benchmark
 }
+
+// The engines measured: those built in, and the engines built as plugins
+// (HOPSLOPE_ENGINE_<NAME>=PLUGIN), loaded from the build's libhopslope_<name>.so as
+// hopslope loads them (generated, bench/raw_registry.cpp.in).
+const EngineSet& bench_engines();
 
 void register_core_benchmarks();
 void register_engine_benchmarks();

@@ -1,4 +1,4 @@
-// Every engine in engine_registry(), through the Engine interface and the same loop
+// Every engine of bench_engines() (built in or built as a plugin), through the Engine interface and the same loop
 // as `hopslope run` (run_loop: compensator, engine step, observe, contact, metrics), on
 // slope30 at 5 us. Cases: the first flight only (0.3 s, no contact) and the whole 3 s
 // run (it stops early if the robot falls; the counters use the samples actually taken),
@@ -18,7 +18,7 @@ void case_run(benchmark::State& state, const Scenario& sc, const EngineCase& c) 
   double taken = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
-    EngineCaseRun run(sc, c);
+    EngineCaseRun run(sc, c, &bench_engines());
     state.ResumeTiming();
     taken += static_cast<double>(run.run());
   }
@@ -40,7 +40,7 @@ void scene_run(benchmark::State& state, const Scenario& sc, const std::string& e
 }  // namespace
 
 void register_engine_benchmarks() {
-  for (const EngineInfo& info : engine_registry()) {
+  for (const EngineInfo& info : bench_engines().engines()) {
     Scenario planar = slope30();
     Scenario space = planar;
     space.sim.scene_3d = 1.0;
@@ -56,7 +56,7 @@ void register_engine_benchmarks() {
     }
   }
   std::vector<std::string> engines;
-  for (const EngineInfo& info : engine_registry()) engines.emplace_back(info.name);
+  for (const EngineInfo& info : bench_engines().engines()) engines.emplace_back(info.name);
   for (const EngineCase& c : engine_cases(engines)) {
     const std::string name = "engine/" + c.engine + "/" + c.name();
     benchmark::RegisterBenchmark(name.c_str(), engine_run, c)->Unit(benchmark::kMillisecond)->MinTime(0.2);
@@ -75,7 +75,7 @@ Scenario overhead_scenario(bool scene_3d) {
 
 HopperState interface_run(const std::string& engine, long long steps, bool full, bool scene_3d) {
   const Scenario sc = overhead_scenario(scene_3d);
-  std::unique_ptr<Engine> e = create_engine(engine, make_model(sc));
+  std::unique_ptr<Engine> e = bench_engines().create(engine, make_model(sc));
   const Actuation zero{};
   double sink = 0.0;
   for (long long n = 0; n < steps; ++n) {

@@ -1,5 +1,6 @@
 // hopslope_bench: Google Benchmark main. Benchmarks are registered at run time so that
-// every engine in engine_registry() is measured without naming it here.
+// every engine built (in the binary or as a plugin, bench_engines()) is measured without
+// naming it here.
 #include "bench_common.hpp"
 
 int main(int argc, char** argv) {

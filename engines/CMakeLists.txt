@@ -2,8 +2,11 @@
 # registry is generated from the hopslope_engine() lines below, so adding an engine
 # is: a new folder, one hopslope_engine() line here.
 #
-# hopslope_engine(<name> <option-default> <description>)
-#   - option HOPSLOPE_ENGINE_<NAME> (ON/OFF, default as given)
+# hopslope_engine(<name> <default> <description>)
+#   - cache variable HOPSLOPE_ENGINE_<NAME>, default as given: ON (linked into hopslope and
+#     the run library), PLUGIN (built as libhopslope_<name>.so in the build's
+#     lib/hopslope/plugins and installed into <prefix>/lib/hopslope/plugins: `hopslope`
+#     loads it only when a command names the engine; its SDK is not in the binary), OFF
 #   - add_subdirectory(<name>), which must define target hopslope_engine_<name>, a factory
 #     `std::unique_ptr<hopslope::Engine> hopslope::make_<name>_engine(hopslope::ModelPtr)` and
 #     its declaration `hopslope::EngineCapabilities hopslope::<name>_engine_capabilities()`,
@@ -23,6 +26,8 @@ target_include_directories(hopslope_engine_iface PUBLIC $<BUILD_INTERFACE:${CMAK
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hopslope_engine_iface PUBLIC hopslope_core PRIVATE hopslope_warnings)
 target_compile_features(hopslope_engine_iface PUBLIC cxx_std_20)
+# The name plugins link it by, in the tree as in the installed package (HopslopeEnginePlugin.cmake).
+add_library(hopslope::engine_iface ALIAS hopslope_engine_iface)
 
 # The registry and the plugin loader: links every enabled adapter. (The runner, the
 # metrics and the health checks are the run library's, run/.)
@@ -60,10 +65,26 @@ endfunction()
 
 set(HOPSLOPE_REGISTERED_ENGINES "")
 set(HOPSLOPE_ENGINE_DESCRIPTIONS "")
+set(HOPSLOPE_PLUGIN_ENGINES "")
 macro(hopslope_engine name default description)
   string(TOUPPER ${name} _upper)
-  option(HOPSLOPE_ENGINE_${_upper} "Build the ${name} engine adapter" ${default})
-  if(HOPSLOPE_ENGINE_${_upper})
+  set(HOPSLOPE_ENGINE_${_upper} ${default} CACHE STRING "The ${name} engine adapter: ON (linked in), PLUGIN (libhopslope_${name}.so, loaded when named) or OFF")
+  set_property(CACHE HOPSLOPE_ENGINE_${_upper} PROPERTY STRINGS ON PLUGIN OFF)
+  if(HOPSLOPE_ENGINE_${_upper} STREQUAL "PLUGIN")
+    # Built as its own shared object: the adapter's static library (position-independent)
+    # wrapped by a generated entry point; nothing of it or its SDK is linked into hopslope.
+    set(HOPSLOPE_ENGINE_${_upper}_AVAILABLE TRUE)
+    set(HOPSLOPE_ENGINE_AS_PLUGIN TRUE)
+    add_subdirectory(${name})
+    unset(HOPSLOPE_ENGINE_AS_PLUGIN)
+    if(HOPSLOPE_ENGINE_${_upper}_AVAILABLE)
+      hopslope_engine_as_plugin(${name} "${description}")
+      list(APPEND HOPSLOPE_PLUGIN_ENGINES ${name})
+      message(STATUS "hopslope: engine '${name}' enabled as a plugin (lib/hopslope/plugins/libhopslope_${name}.so)")
+    else()
+      message(WARNING "hopslope: engine '${name}' skipped: its SDK was not found")
+    endif()
+  elseif(HOPSLOPE_ENGINE_${_upper})
     set(HOPSLOPE_ENGINE_${_upper}_AVAILABLE TRUE)
     add_subdirectory(${name})
     if(HOPSLOPE_ENGINE_${_upper}_AVAILABLE)
@@ -78,6 +99,19 @@ macro(hopslope_engine name default description)
     endif()
   endif()
 endmacro()
+
+# hopslope_engine_as_plugin(<name> <description>): the engine's adapter (hopslope_engine_<name>
+# and the libraries it links, all position-independent) as libhopslope_<name>.so, with an
+# entry point generated from the same four functions the registry table uses.
+function(hopslope_engine_as_plugin name description)
+  set(_entry ${CMAKE_CURRENT_BINARY_DIR}/plugin_entry_${name}.cpp)
+  set(HOPSLOPE_PLUGIN_NAME ${name})
+  set(HOPSLOPE_PLUGIN_DESCRIPTION "${description}")
+  configure_file(src/plugin_entry_generated.cpp.in ${_entry} @ONLY)
+  hopslope_add_engine_plugin(${name} SOURCES ${_entry} LIBRARIES hopslope_engine_${name}
+    OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/hopslope/plugins)
+  target_link_libraries(hopslope_plugin_${name} PRIVATE hopslope_warnings)
+endfunction()
 
 # hopslope_engine_unavailable(<name> <why>): in an engine folder whose SDK is missing or
 # unusable: says why, marks the engine skipped and leaves the folder's CMakeLists.
@@ -109,12 +143,19 @@ endfunction()
 # The conformance suite's GoogleTest front end (the checks are the hopslope_conformance
 # library, conformance/), one binary per engine: the cases and the engine's instantiation.
 set(HOPSLOPE_CONFORMANCE_SUITE ${PROJECT_SOURCE_DIR}/tests/conformance/conformance_gtest.cpp)
+# An engine built as a plugin is tested as hopslope runs it: its conformance binary links
+# none of it and loads libhopslope_<name>.so (HOPSLOPE_CONFORMANCE_PLUGIN, conformance_gtest.hpp).
 function(hopslope_conformance_test name source)
   if(HOPSLOPE_BUILD_TESTS)
     add_executable(conformance_${name} ${HOPSLOPE_CONFORMANCE_SUITE} ${source})
     target_include_directories(conformance_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/conformance)
     target_link_libraries(conformance_${name} PRIVATE hopslope_conformance hopslope_run hopslope_scenarios
       GTest::gtest GTest::gtest_main hopslope_warnings)
+    if(HOPSLOPE_ENGINE_AS_PLUGIN)
+      target_compile_definitions(conformance_${name} PRIVATE
+        HOPSLOPE_CONFORMANCE_PLUGIN="$<TARGET_FILE:hopslope_plugin_${name}>")
+      add_dependencies(conformance_${name} hopslope_plugin_${name})
+    endif()
     gtest_discover_tests(conformance_${name} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
@@ -151,17 +192,14 @@ hopslope_engine(core   ON "the paper's discrete-time two-mass model (docs/defini
 hopslope_engine(bullet ON "Bullet Physics 3, double precision (rigid spheres on a static plane)")
 hopslope_engine(ode    ON "Open Dynamics Engine 0.16, double precision")
 hopslope_engine(mujoco ON "MuJoCo 2.2.2 (Debian libmujoco-dev)")
-# siconos is OFF by default: Siconos links OpenBLAS, whose
-# constructor starts a thread pool before main() and maps ~60 MB of libraries; under an
-# address-space limit that pool's threads loop on a failed allocation and hopslope hangs at
-# exit (the out-of-memory checks of reliability_cli). Build it with
-# -DHOPSLOPE_ENGINE_SICONOS=ON (engines/siconos/ENGINE.md); loading both SDKs as plugins,
-# only when named, is the way to have them in every build.
-hopslope_engine(siconos OFF "Siconos 4.4: Moreau-Jean time stepping, Newton impact, exact Coulomb friction contact (Debian libsiconos-kernel-dev)")
-# simbody is OFF by default: linked in, Simbody pulls LAPACK/OpenBLAS into hopslope, whose
-# load then fails under the address-space limits of reliability_cli (exit 127 below ~60 MB).
-# Build it with -DHOPSLOPE_ENGINE_SIMBODY=ON (engines/simbody/ENGINE.md).
-hopslope_engine(simbody OFF "Simbody 3.7 (Debian libsimbody-dev): compliant Hunt-Crossley contact, Stribeck friction")
+# siconos and simbody are plugins by default: both SDKs link LAPACK and OpenBLAS, whose
+# constructor starts a thread pool before main() and maps ~60 MB of libraries. Linked into
+# hopslope, every command pays that at start, and under an address-space limit hopslope
+# fails to load or hangs at exit (reliability_cli's out-of-memory checks). As plugins they
+# are loaded only by a command that names them (engines/siconos/ENGINE.md,
+# engines/simbody/ENGINE.md); -DHOPSLOPE_ENGINE_SICONOS=ON links one in as before.
+hopslope_engine(siconos PLUGIN "Siconos 4.4: Moreau-Jean time stepping, Newton impact, exact Coulomb friction contact (Debian libsiconos-kernel-dev)")
+hopslope_engine(simbody PLUGIN "Simbody 3.7 (Debian libsimbody-dev): compliant Hunt-Crossley contact, Stribeck friction")
 
 # Generate the registry table from the list above.
 set(_decls "")
@@ -196,3 +234,4 @@ foreach(_e ${_exporters})
 endforeach()
 configure_file(src/scene_exporters_generated.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/scene_exporters_generated.cpp @ONLY)
 set(HOPSLOPE_REGISTERED_ENGINES ${HOPSLOPE_REGISTERED_ENGINES} PARENT_SCOPE)
+set(HOPSLOPE_PLUGIN_ENGINES ${HOPSLOPE_PLUGIN_ENGINES} PARENT_SCOPE)

@@ -149,6 +149,11 @@ set_tests_properties(controller_cli PROPERTIES TIMEOUT 300)
 add_test(NAME plugin_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:hopslope>
   ${CMAKE_CURRENT_BINARY_DIR}/plugins $<TARGET_FILE:hopslope_plugin_core_plugin>)
 set_tests_properties(plugin_cli PROPERTIES TIMEOUT 300)
+# The engines built as plugins (siconos, simbody): not linked in, listed by engines --all,
+# run by compare when named (tests/plugin_engines_test.sh; skips, 77, when none was built).
+add_test(NAME plugin_engines COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_engines_test.sh $<TARGET_FILE:hopslope>
+  ${HOPSLOPE_PLUGIN_ENGINES})
+set_tests_properties(plugin_engines PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 # Case isolation: plugins that segfault, abort, exit(0) or hang in step() (tests/plugins).
 add_test(NAME isolation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isolation_test.sh $<TARGET_FILE:hopslope>
   ${CMAKE_CURRENT_BINARY_DIR}/plugins)

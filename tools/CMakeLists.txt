@@ -60,6 +60,11 @@ set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS "H
 
 add_executable(hopslope hopslope_main.cpp src/sweep_cli.cpp src/cmd_tolerance.cpp src/cmd_export.cpp)
 target_link_libraries(hopslope PRIVATE hopslope_tools CLI11::CLI11 hopslope_warnings)
+# The engines built as plugins come with it (build/<preset>/lib/hopslope/plugins, where it
+# finds them by name), also for `cmake --build --target hopslope`.
+foreach(_name ${HOPSLOPE_PLUGIN_ENGINES})
+  add_dependencies(hopslope hopslope_plugin_${_name})
+endforeach()
 
 # The plot scripts live at <bindir>/../share/hopslope/ both in the build tree (copied
 # here) and after `cmake --install`: the binary finds them relative to itself and runs

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -23,6 +24,7 @@
 #include <thread>
 
 #include "hopslope/commands.hpp"
+#include "hopslope/controller_plugin.hpp"
 #include "hopslope/export_cli.hpp"
 #include "hopslope/trajectory_file.hpp"
 #include "hopslope/isolation.hpp"
@@ -566,6 +568,11 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
       "engines", "list the engines built into this binary (and those of --plugin): name, '3-D' or 'planar' (whether it "
                  "has a 3-D scene), description");
   add_plugin_option(engines_cmd, engines_args);
+  bool engines_all = false;
+  engines_cmd->add_flag("--all", engines_all,
+                        "also every plugin in the plugin search path ($HOPSLOPE_PLUGIN_PATH, then the install's "
+                        "lib/hopslope/plugins), loaded to read its name: among them the engines built as plugins, "
+                        "which a command loads when it names them");
   cli::CommonArgs controllers_args;
   CLI::App* controllers_cmd = app.add_subcommand(
       "controllers", "list the controllers built into this binary (and those of --plugin) with their settings "
@@ -650,6 +657,13 @@ int run_main(int argc, char** argv, const std::atomic<int>* stop, const WorkerHo
                          Use{params_cmd, &params_args, {}}, Use{controllers_cmd, &controllers_args, {}}}) {
       if (!*u.cmd) continue;
       const std::vector<std::string> loaded = cli::load_plugins(u.common->plugins, u.wanted, plugins, engines, &controllers);
+      if (u.cmd == engines_cmd && engines_all)
+        for (const std::string& name : plugins.names_in_search_path()) {
+          // A plugin may give an engine, a controller or both (listed by `hopslope controllers --plugin`).
+          const std::string file = std::filesystem::absolute(plugins.find_in_search_path(name)).lexically_normal().string();
+          if (std::find(plugins.loaded().begin(), plugins.loaded().end(), file) == plugins.loaded().end())
+            hopslope::load_plugin(plugins, name, engines, controllers, "--all");
+        }
       any_plugin = any_plugin || !loaded.empty();
       u.common->engines = &engines;
       controllers.check_disjoint(engines, "--plugin");

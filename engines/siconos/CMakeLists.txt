@@ -41,9 +41,14 @@ target_link_libraries(hopslope_siconos_scene PRIVATE hopslope_warnings ${HOPSLOP
 add_library(hopslope_engine_siconos STATIC siconos_engine.cpp siconos_tolerances.cpp)
 target_compile_definitions(hopslope_engine_siconos PRIVATE HOPSLOPE_SICONOS_VERSION="${HOPSLOPE_SICONOS_VERSION}")
 target_link_libraries(hopslope_engine_siconos PRIVATE hopslope_engine_iface hopslope_warnings hopslope_siconos_scene)
-# Installed too (the adapter links it); a consumer links the two libraries by their full paths.
-hopslope_engine_export(hopslope_siconos_scene)
-hopslope_engine_dependency("_hopslope_require_file(Siconos \"${HOPSLOPE_SICONOS_KERNEL_LIBRARY}\")")
-hopslope_engine_dependency("_hopslope_require_file(Siconos \"${HOPSLOPE_SICONOS_NUMERICS_LIBRARY}\")")
+if(HOPSLOPE_ENGINE_AS_PLUGIN)
+  # Linked into libhopslope_siconos.so (engines/CMakeLists.txt): position-independent.
+  set_target_properties(hopslope_engine_siconos PROPERTIES POSITION_INDEPENDENT_CODE ON)
+else()
+  # Linked in and installed (the adapter links it); a consumer links the two libraries by their full paths.
+  hopslope_engine_export(hopslope_siconos_scene)
+  hopslope_engine_dependency("_hopslope_require_file(Siconos \"${HOPSLOPE_SICONOS_KERNEL_LIBRARY}\")")
+  hopslope_engine_dependency("_hopslope_require_file(Siconos \"${HOPSLOPE_SICONOS_NUMERICS_LIBRARY}\")")
+endif()
 hopslope_conformance_test(siconos siconos_conformance_test.cpp)
 hopslope_raw_bench(siconos siconos_raw_bench.cpp LIBS hopslope_siconos_scene)

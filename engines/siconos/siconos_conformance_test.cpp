@@ -61,8 +61,8 @@ FirstStance first_stance(Engine& e) {
 TEST(SiconosFirstStance, MatchesCoreWithTheSameIntegrator) {
   const Scenario sc = load_scenario("slope30");
   const ModelPtr model = make_model(sc);
-  const auto siconos = create_engine("siconos", model);
-  const auto core = create_engine("core", model);  // paper_eq1, the default
+  const auto siconos = conformance_engines().create("siconos", model);
+  const auto core = conformance_engines().create("core", model);  // paper_eq1, the default
   const FirstStance s = first_stance(*siconos);
   const FirstStance c = first_stance(*core);
   ASSERT_GT(c.touchdown, 60000);

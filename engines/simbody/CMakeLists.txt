@@ -21,8 +21,13 @@ target_link_libraries(hopslope_simbody_world PRIVATE hopslope_warnings SimTKsimb
 
 add_library(hopslope_engine_simbody STATIC simbody_engine.cpp simbody_tolerances.cpp)
 target_link_libraries(hopslope_engine_simbody PRIVATE hopslope_engine_iface hopslope_warnings hopslope_simbody_world)
-# Installed too (the adapter links it); the package config finds Simbody's imported targets.
-hopslope_engine_export(hopslope_simbody_world)
-hopslope_engine_dependency("find_dependency(Simbody 3.7 CONFIG)")
+if(HOPSLOPE_ENGINE_AS_PLUGIN)
+  # Linked into libhopslope_simbody.so (engines/CMakeLists.txt): position-independent.
+  set_target_properties(hopslope_engine_simbody hopslope_simbody_world PROPERTIES POSITION_INDEPENDENT_CODE ON)
+else()
+  # Linked in and installed (the adapter links it); the package config finds Simbody's imported targets.
+  hopslope_engine_export(hopslope_simbody_world)
+  hopslope_engine_dependency("find_dependency(Simbody 3.7 CONFIG)")
+endif()
 hopslope_conformance_test(simbody simbody_conformance_test.cpp)
 hopslope_raw_bench(simbody simbody_raw_bench.cpp LIBS hopslope_simbody_world)

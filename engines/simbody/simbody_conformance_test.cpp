@@ -14,7 +14,9 @@ namespace {
 
 RunResult run(Scenario sc, const char* control, const char* engine) {
   set_param(sc, "control", control);
-  return run_scenario(sc, engine);
+  RunOptions opts;
+  opts.engines = &conformance_engines();  // built in, and simbody's plugin when built as one
+  return run_scenario(sc, engine, opts);
 }
 
 // The target: with mu_static 0.6 and mu_kinetic 0.42 as given (no use_kinetic_mu),

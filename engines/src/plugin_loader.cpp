@@ -4,6 +4,7 @@
 #include <dlfcn.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -52,6 +53,23 @@ std::string PluginSet::find_in_search_path(const std::string& name) const {
     for (const std::string& f : {"libhopslope_" + name + ".so", name})
       if (is_regular_file(d + "/" + f)) return d + "/" + f;
   return "";
+}
+
+std::vector<std::string> PluginSet::names_in_search_path() const {
+  std::vector<std::string> names;
+  for (const std::string& d : search_path(install_dir_)) {
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string f = it->path().filename().string();
+      const std::string pre = "libhopslope_", suf = ".so";
+      if (f.size() <= pre.size() + suf.size() || f.rfind(pre, 0) != 0 || f.compare(f.size() - suf.size(), suf.size(), suf) != 0)
+        continue;
+      const std::string name = f.substr(pre.size(), f.size() - pre.size() - suf.size());
+      if (is_regular_file(d + "/" + f) && std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 std::string PluginSet::load(const std::string& spec, EngineSet& engines, const std::string& key) {

@@ -10,7 +10,7 @@ namespace {
 void run(const char* name, const std::string& engine) {
   const conformance::Check* check = conformance::find_check(name);
   ASSERT_NE(check, nullptr) << "no conformance check " << name;
-  const conformance::Target t = conformance::target_for(EngineSet::builtin(), engine);
+  const conformance::Target t = conformance::target_for(conformance_engines(), engine);
   const conformance::CheckResult r = conformance::run_check(*check, t);
   if (!r.skipped.empty()) GTEST_SKIP() << r.skipped;
   for (const conformance::Measure& m : r.measures) ::testing::Test::RecordProperty(m.quantity, format_double(m.value));

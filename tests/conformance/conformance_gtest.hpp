@@ -17,15 +17,32 @@
 #include <vector>
 
 #include "hopslope/conformance.hpp"
+#include "hopslope/plugin.hpp"
 
 namespace hopslope::testing {
 
 using conformance::FootLanding;
 
-// The built-in engine's landing (conformance::land_foot_on_slope), for engines' own tests.
+// The engines the suite runs against: those built in and, for an engine built as a plugin
+// (HOPSLOPE_ENGINE_<NAME>=PLUGIN), that engine loaded from its libhopslope_<name>.so by the
+// loader hopslope uses (HOPSLOPE_CONFORMANCE_PLUGIN, the file's path, set by
+// hopslope_conformance_test()): the shared object that ships is the one tested.
+inline const EngineSet& conformance_engines() {
+  static PluginSet plugins;
+  static const EngineSet set = [] {
+    EngineSet s = EngineSet::builtin();
+#ifdef HOPSLOPE_CONFORMANCE_PLUGIN
+    plugins.load(HOPSLOPE_CONFORMANCE_PLUGIN, s, "plugin");
+#endif
+    return s;
+  }();
+  return set;
+}
+
+// An engine's landing (conformance::land_foot_on_slope), for engines' own tests.
 inline FootLanding land_foot_on_slope(const std::string& engine, double mu,
                                       const std::vector<std::pair<std::string, std::string>>& set = {}) {
-  return conformance::land_foot_on_slope(EngineSet::builtin(), engine, mu, set);
+  return conformance::land_foot_on_slope(conformance_engines(), engine, mu, set);
 }
 
 struct ConformanceCase {

@@ -90,6 +90,9 @@ class PluginSet {
   void set_install_plugin_dir(std::string dir) { install_dir_ = std::move(dir); }
   // The file `name` resolves to in the search path ("" if none): libhopslope_<name>.so.
   std::string find_in_search_path(const std::string& name) const;
+  // Every <name> of a libhopslope_<name>.so in the search path, each once (the first
+  // folder that has it wins, as for find_in_search_path), sorted: what a bare name can load.
+  std::vector<std::string> names_in_search_path() const;
 
   const std::vector<std::string>& loaded() const { return paths_; }
 
