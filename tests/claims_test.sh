@@ -73,6 +73,30 @@ check "latency: a plain run at the limit holds" held "$lat_limit"
 not_held() { ! held "$1"; }
 check "latency: a plain run at the next level falls" not_held "$lat_next"
 
+# A knob harsher at low levels (the actuator's bandwidth). Both bounds hold: "not reached",
+# and the limit is the bound --harsher names (the upper one unless told). One bound fails:
+# the measurement says which side is the harsh one, whatever --harsher says.
+bw_short=(--set duration_s=3 --set dt_s=2e-5)  # a slow lag fells the hopper only after 1.5 s
+tol_bw=(actuator_bandwidth_Hz --engines core --controls both "${bw_short[@]}" --no-plots)
+limit_of() { $py -c 'import json, sys; r = json.load(open(sys.argv[1]))["results"][0]; print(r["status"], r["limit"], r["harsher"])' "$1"; }
+"$bin" tolerance "${tol_bw[@]}" --lo 5 --hi 50 --harsher low --out "$tmp/bw_low" > /dev/null 2> "$tmp/bw.err"
+check "bandwidth [5, 50] --harsher low exits 0" test $? -eq 0
+check "bandwidth [5, 50] --harsher low: not reached, limit 5, harsher lower (got $(limit_of "$tmp/bw_low/tolerance.json"))" \
+  test "$(limit_of "$tmp/bw_low/tolerance.json")" = "not reached 5.0 lower levels"
+"$bin" tolerance "${tol_bw[@]}" --lo 5 --hi 50 --out "$tmp/bw_high" > /dev/null 2> "$tmp/bw.err"
+check "bandwidth [5, 50] by default: not reached, limit 50 (got $(limit_of "$tmp/bw_high/tolerance.json"))" \
+  test "$(limit_of "$tmp/bw_high/tolerance.json")" = "not reached 50.0 higher levels"
+"$bin" tolerance "${tol_bw[@]}" --lo 0.3 --hi 50 --out "$tmp/bw_found" > /dev/null 2> "$tmp/bw.err"
+read -r bw_status bw_limit bw_harsher < <(limit_of "$tmp/bw_found/tolerance.json")
+check "bandwidth [0.3, 50]: found, the lower levels harsher (got $bw_status $bw_limit $bw_harsher)" \
+  test "$bw_status $bw_harsher" = "found lower levels"
+check "bandwidth [0.3, 50] with --harsher high: the finder says the measurement disagrees" grep -q "said otherwise" "$tmp/bw.err"
+bw_held() { "$bin" run --engine core --control both "${bw_short[@]}" --set actuator_bandwidth_Hz="$1" --json 2>/dev/null |
+  $py -c 'import json, sys; j = json.load(sys.stdin); sys.exit(0 if j["status"] == "ok" and not j["fell"] else 1)'; }
+check "bandwidth: a plain run at the limit ($bw_limit Hz) holds" bw_held "$bw_limit"
+"$bin" tolerance "${tol_bw[@]}" --lo 5 --hi 50 --harsher sideways --out "$tmp/bw_bad" > /dev/null 2> "$tmp/bad.err"
+check "--harsher sideways exits 2 and names --harsher" bash -c "test $? -eq 2 && grep -q -- --harsher '$tmp/bad.err'"
+
 # A random knob: seed blocks at each level, more seeds near the boundary, a held-out block.
 tol_base=(sense_pos_noise_m --engines core --controls both --lo 1e-5 --hi 5e-3 --seeds 20 --max-seeds 40
   --validation-seeds 20 --rounds 4 "${short[@]}")

@@ -22,13 +22,14 @@ modes=${MODES:-step1 both}
 one() {  # engine slope mu dt rate -> CSV row
   local e=$1 sl=$2 mu=$3 dt=$4 rate=$5 row="$1,$2,$3,$4,$5"
   for m in step1 both; do
-    case " $modes " in *" $m "*) ;; *) row+=",,,,,"; continue ;; esac
+    case " $modes " in *" $m "*) ;; *) row+=",,,,,,"; continue ;; esac
     row+=,$("$bin" run --engine "$e" --control "$m" --set slope_deg="$sl" --set mu_static="$mu" --set dt_s="$dt" \
       --set control_rate_hz="$rate" --set duration_s="$duration" --json 2>/dev/null | $py -c '
 import json, sys
 j = json.load(sys.stdin)
 d = j["drift_m"] if j["status"] == "ok" else j["status"]
-print("%s,%d,%d,%d,%r" % (d if isinstance(d, str) else repr(d), j["fell"], j["hops"], j["bounces"], j["longest_bounce_s"]))')
+print("%s,%d,%d,%d,%r,%r" % (d if isinstance(d, str) else repr(d), j["fell"], j["hops"], j["bounces"], j["longest_bounce_s"],
+                             j["foot_slip_path_m"]))')
   done
   echo "$row"
 }
@@ -36,14 +37,14 @@ export -f one
 export bin py duration modes
 if [ "${CORNERS:-0}" = 1 ]; then slopes="10 30" mus="0.6 1.0" dts="5e-6 2e-5" rates="0"
 else slopes="10 20 30" mus="0.6 0.8 1.0" dts="5e-6 2e-5 5e-5" rates="0 10000 1000"; fi
-echo "engine,slope_deg,mu_static,dt_s,rate_hz,step1_drift_m,step1_fell,step1_hops,step1_bounces,step1_longest_bounce_s,both_drift_m,both_fell,both_hops,both_bounces,both_longest_bounce_s"
+echo "engine,slope_deg,mu_static,dt_s,rate_hz,step1_drift_m,step1_fell,step1_hops,step1_bounces,step1_longest_bounce_s,step1_foot_slip_path_m,both_drift_m,both_fell,both_hops,both_bounces,both_longest_bounce_s,both_foot_slip_path_m"
 for e in "${engines[@]}"; do for sl in $slopes; do for mu in $mus; do for dt in $dts; do
   for rate in $rates; do echo "$e $sl $mu $dt $rate"; done; done; done; done; done |
   xargs -P "$(nproc)" -L 1 bash -c 'one "$@"' _ | sort -t, -k1,1 -k2,2n -k3,3n -k4,4g -k5,5n > "${TMPDIR:-/tmp}/grid.$$"
 cat "${TMPDIR:-/tmp}/grid.$$"
 $py - "${TMPDIR:-/tmp}/grid.$$" >&2 <<'PY'
 import csv, sys
-cols = "engine,slope_deg,mu_static,dt_s,rate_hz,s_d,s_f,s_h,s_b,s_lb,b_d,b_f,b_h,b_b,b_lb".split(",")
+cols = "engine,slope_deg,mu_static,dt_s,rate_hz,s_d,s_f,s_h,s_b,s_lb,s_slip,b_d,b_f,b_h,b_b,b_lb,b_slip".split(",")
 rows = [dict(zip(cols, r)) for r in csv.reader(open(sys.argv[1]))]
 for e in sorted({r["engine"] for r in rows}):
     rs = [r for r in rows if r["engine"] == e]

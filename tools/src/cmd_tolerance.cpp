@@ -87,6 +87,7 @@ struct Args {
   double confidence = 0.95;
   double lo = std::numeric_limits<double>::quiet_NaN(), hi = std::numeric_limits<double>::quiet_NaN();
   std::string scale = "log";
+  std::string harsher = "high";  // --harsher: which bound is the harsh one when both bounds hold
   double resolution = 0.0;  // 0: 0.25 (log) or (hi - lo)/16 (linear)
   int seeds = 100;
   int max_seeds = 400;
@@ -164,12 +165,19 @@ class Finder {
     const Level at_lo = level(s, dir, a_.lo), at_hi = level(s, dir, a_.hi);
     const bool lo_ok = at_lo.verdict == Verdict::pass, hi_ok = at_hi.verdict == Verdict::pass;
     if (lo_ok && hi_ok) {
+      // Both bounds held: the limit is beyond the harsh bound, which only --harsher can name.
       s.status = "not reached";
-      s.limit = a_.hi;
+      s.reversed = a_.harsher == "low";
+      s.limit = s.reversed ? a_.lo : a_.hi;
     } else if (!lo_ok && !hi_ok) {
       s.status = "none in range";
     } else {
       s.reversed = !lo_ok;
+      if (s.reversed != (a_.harsher == "low"))
+        std::fprintf(stderr, "tolerance: %s %s: the %s bound fails and the other holds, so %s levels are the harsher "
+                             "(--harsher %s said otherwise; the search follows the measurement)\n",
+                     engine.c_str(), control.c_str(), s.reversed ? "lower" : "upper", s.reversed ? "lower" : "higher",
+                     a_.harsher.c_str());
       double good = lo_ok ? a_.lo : a_.hi, bad = lo_ok ? a_.hi : a_.lo;
       for (int round = 0; round < a_.max_rounds && !converged(good, bad, log_, a_.resolution); ++round) {
         const double m = midpoint(good, bad, log_);
@@ -326,6 +334,7 @@ json result_json(const Args& a, bool random, const std::vector<Search>& all) {
   j["z"] = normal_quantile(1.0 - 0.5 * (1.0 - a.confidence));
   j["bounds"] = {a.lo, a.hi};
   j["scale"] = a.scale;
+  j["harsher_declared"] = a.harsher == "low" ? "lower levels" : "higher levels";
   j["resolution"] = a.resolution;
   j["deterministic"] = !random;
   if (random) {
@@ -376,7 +385,8 @@ std::string result_text(const json& j) {
   const bool det = j["deterministic"].get<bool>();
   t << "hopslope tolerance " << j["knob"].get<std::string>() << ": scenario " << j["scenario"].get<std::string>()
     << ", bounds [" << num(j["bounds"][0].get<double>()) << ", " << num(j["bounds"][1].get<double>()) << "] ("
-    << j["scale"].get<std::string>() << ", resolution " << num(j["resolution"].get<double>()) << ")\n";
+    << j["scale"].get<std::string>() << ", resolution " << num(j["resolution"].get<double>()) << "; harsher: "
+    << j["harsher_declared"].get<std::string>() << ", unless a bound fails)\n";
   if (det)
     t << "  deterministic (no noise source is on): one run per level; tolerated = held (no fall, healthy)\n";
   else
@@ -462,6 +472,7 @@ int cmd_tolerance(Args a) {
   parse_criterion(a);
   if (!(a.confidence > 0.0 && a.confidence < 1.0)) throw ParamError("--confidence", "must be in (0, 1)");
   if (a.scale != "log" && a.scale != "linear") throw ParamError("--scale", "must be log or linear (got '" + a.scale + "')");
+  if (a.harsher != "high" && a.harsher != "low") throw ParamError("--harsher", "must be high or low (got '" + a.harsher + "')");
   if (!std::isfinite(a.lo) || !std::isfinite(a.hi)) throw ParamError("--lo", "--lo and --hi are both needed (finite numbers)");
   if (!(a.lo < a.hi)) throw ParamError("--lo", "must be below --hi");
   if (a.scale == "log" && !(a.lo > 0.0)) throw ParamError("--lo", "must be > 0 on a log scale");
@@ -560,6 +571,11 @@ std::shared_ptr<ToleranceCli> add_tolerance_command(CLI::App& app) {
   s->add_option("--lo", a.lo, "the lower bound of the knob (both bounds are evaluated first)")->required();
   s->add_option("--hi", a.hi, "the upper bound of the knob")->required();
   s->add_option("--scale", a.scale, "log | linear: where the bisection puts its midpoints")->capture_default_str();
+  s->add_option("--harsher", a.harsher,
+                "high | low: which bound is the harsh one, the limit reported when both bounds hold ('not reached'); "
+                "low for a knob such as actuator_bandwidth_Hz, or for the negative side of a two-sided knob "
+                "(--lo -20 --hi 0 on assumed_slope_error_deg). When one bound fails, the measurement decides")
+      ->capture_default_str();
   s->add_option("--resolution", a.resolution,
                 "stop when the bracket is this narrow: max/min <= 1 + R (log) or max - min <= R (linear); default 0.25 "
                 "(log), (hi - lo)/16 (linear)");
