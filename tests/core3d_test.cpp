@@ -322,12 +322,8 @@ TEST(Core3d, SpatialScenariosThroughTheEngineAreBitwiseTheFirstThreeDSample) {
 
 TEST(Core3d, EveryBuiltInEngineHasAThreeDScene) {
   for (const EngineInfo& info : engine_registry()) {
-    // The one exception, by name: Siconos is planar only (engines/siconos/ENGINE.md); the
-    // next test checks how an engine without a 3-D scene refuses one.
-    if (std::string_view(info.name) == "siconos") {
-      EXPECT_FALSE(info.capabilities.three_d);
-      continue;
-    }
+    // Siconos too (its 3-D scene: engines/siconos/ENGINE.md); the next test checks how an
+    // engine without a 3-D scene (a plugin may declare one) refuses one.
     EXPECT_TRUE(info.capabilities.three_d) << info.name;
     Scenario sc = load_scenario("slope30");
     set_param(sc, "slope_heading_deg", "45");

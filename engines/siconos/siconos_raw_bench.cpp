@@ -1,7 +1,7 @@
 // Adapter overhead, Siconos: the slope30 scene stepped straight against the scene of
 // siconos_scene.hpp (the same Siconos simulation the adapter builds, every siconos.* option
 // at its default), so the final state must equal the adapter's bit for bit (counter
-// same_state_as_adapter). Planar only: the adapter has no 3-D scene.
+// same_state_as_adapter). Planar only (loop.three_d false): no raw loop of the 3-D scene.
 // The raw loop does what any user of Siconos must do for this hopper each sample: read the
 // two states, compute the leg spring (hopslope::internal_forces), write the two external
 // force vectors, TimeStepping::computeOneStep and nextStep. What the adapter adds: the

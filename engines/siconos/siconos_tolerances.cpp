@@ -1,7 +1,8 @@
 // The tolerances this adapter declares for the conformance suite (docs/definition.md §7),
 // held by the ctest tests and by `hopslope conformance --engine siconos` alike. Siconos
 // integrates with Moreau-Jean theta = 0.5, which for the constant forces of a sample is the
-// paper's eq. (1): the suite's defaults (the eq. (1) tolerances) apply. Measured values
+// paper's eq. (1): the suite's defaults (the eq. (1) tolerances) apply, but for the four
+// below, each with its reason. Measured values
 // are in engines/siconos/ENGINE.md ("Conformance").
 #include "hopslope/conformance_tolerances.hpp"
 
@@ -23,6 +24,19 @@ ConformanceTolerances siconos_conformance_tolerances() {
   // (DeterministicAcrossInstances, 0). Measured 2.5e-16 m (body) and 1.0e-23 m (foot) after
   // 5000 samples: ~|v| x 5000 dt x 1e-11. Bound: 1e-12 m (ENGINE.md, "save and restore").
   t.restore_repeat_m = 1e-12;
+  // In space (the 3-D scene: FrictionContact(3), NSGS to 1e-12) the free flight and the cone
+  // hold keep the suite's defaults (measured 6.3e-15 m and 1.1e-22 m). Sliding: the
+  // friction-contact problem is solved at the step's end velocity (Moreau-Jean's impulse
+  // makes the friction -mu N v_hat of v+), half a sample's turn of v_hat after the check's
+  // mid-sample reference: gravity across the slip turns it by at most
+  // g sin(phi) dt / (2 |v|) = 3.07e-5 rad = 0.0018 deg at the 0.4 m/s the check accepts
+  // (measured 0.0014 deg at 90 deg, as core's and Bullet's, whose friction lags or leads by
+  // the same half sample). The deceleration differs by mu g cos(phi) times that angle, over
+  // the smallest |a| = g (sin phi - mu cos phi): 3.3e-5 (measured 1.3e-5, at 60 deg). The
+  // friction's magnitude is mu N to 9e-10 rel (the cone is circular and solved exactly).
+  // Core and Bullet declare the same bounds for the same reason.
+  t.slide_direction_deg = 0.002;
+  t.slide_decel_rel = 5e-5;
   return t;
 }
 
