@@ -44,6 +44,7 @@ check "compare: every mode of each plugin engine ran, ok, with its <engine>.* se
 for e in "$@"; do
   check "$e: a row of the printed table" grep -q "^  $e  *both " "$tmp/cmp.txt"
 done
+check "compare --no-plots: report.md links no plot" bash -c "! grep -q '^!\[' '$tmp/cmp/report.md'"
 
 echo "plugin_engines: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

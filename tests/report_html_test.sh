@@ -90,6 +90,10 @@ n_engines=$(echo "$engines" | tr ',' '\n' | wc -l)
 "$bin" compare --engines "$engines" --tilts 0 --set duration_s=0.4 --set decimation=20 --out "$tmp/compare" > /dev/null 2> "$tmp/stderr"
 check "compare --out exits 0" test $? -eq 0
 page_checks compare "$tmp/compare" $((3 * n_engines))
+# report.md links the plots that were drawn, and each one it links is in the folder.
+links=$(sed -n 's/^!\[[^]]*\](\([^)]*\))$/\1/p' "$tmp/compare/report.md")
+check "compare: report.md links paths.png and drift.png (got: $links)" test "$(echo $links)" = "paths.png drift.png"
+for l in $links; do check "compare: report.md's $l is in the folder" test -s "$tmp/compare/$l"; done
 
 "$bin" run --engine core --scenario slope30_3d --control both --set duration_s=0.4 --set decimation=20 --out "$tmp/run3d" > /dev/null 2> "$tmp/stderr"
 check "run slope30_3d --out exits 0" test $? -eq 0

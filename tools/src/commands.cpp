@@ -512,7 +512,8 @@ int cmd_compare(const CompareArgs& a) {
     }
     command += " --scenario " + a.common.scenario;
     for (const std::string& s : a.common.sets) command += " --set " + s;  // each one parsed and validated
-    out->write("report.md", compare_markdown(c, plan, command, text));
+    out->write("report.md", compare_markdown(c, plan, command, text, a.common.plots ? "." + a.common.plot_format : "",
+                                             a.common.trajectory_format == "hdf5" ? ".h5" : ".csv"));
     std::vector<std::string> csvs;
     for (const std::string& e : c.engines)
       for (ControlMode mode : CompareRuns::kModes) {

@@ -446,11 +446,14 @@ std::string compare_text(const CompareRuns& c, const RunPlan& plan) {
 }
 
 std::string compare_markdown(const CompareRuns& c, const RunPlan& plan, const std::string& command_line,
-                             const std::string& text) {
+                             const std::string& text, const std::string& plot_ext, const std::string& trajectory_ext) {
   std::ostringstream md;
   md << "# hopslope compare\n\nCommand: `" << command_line << "`\n\n```\n" << text << "```\n\n";
-  md << "![x-z paths](paths.png)\n\n![drift against time](drift.png)\n\n";
-  if (runs_in_3d(c.scenario)) md << "![top view: x-y paths](top.png)\n\n";
+  // Only the plots that were drawn (none with --no-plots), in the format they were drawn in.
+  if (!plot_ext.empty()) {
+    md << "![x-z paths](paths" << plot_ext << ")\n\n![drift against time](drift" << plot_ext << ")\n\n";
+    if (runs_in_3d(c.scenario)) md << "![top view: x-y paths](top" << plot_ext << ")\n\n";
+  }
   md << "## Engine settings\n\n";
   for (const std::string& e : c.engines) {
     md << "### " << e << "\n\n| setting | value | note |\n|---|---|---|\n";
@@ -462,7 +465,7 @@ std::string compare_markdown(const CompareRuns& c, const RunPlan& plan, const st
   const json params = params_json(c.scenario);
   for (const auto& [k, v] : params.items()) md << "| `" << k << "` | " << v.dump() << " |\n";
   md << "\nEvery number above comes from the runs in `runs.json` (one object per run, the keys of "
-        "`hopslope run --json`). Trajectories are in `traj_<engine>_<mode>.csv`.\n";
+        "`hopslope run --json`). Trajectories are in `traj_<engine>_<mode>" << trajectory_ext << "`.\n";
   return text_of(md);
 }
 

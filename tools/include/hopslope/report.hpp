@@ -70,8 +70,10 @@ struct CompareRuns {
 };
 std::string compare_text(const CompareRuns& c, const RunPlan& plan);
 // report.md: the command line, the text, the plots, every engine setting and parameter.
+// plot_ext: ".png", ".svg" or ".pdf" for the plots drawn, "" with --no-plots (no image links);
+// trajectory_ext: ".csv" or ".h5".
 std::string compare_markdown(const CompareRuns& c, const RunPlan& plan, const std::string& command_line,
-                             const std::string& text);
+                             const std::string& text, const std::string& plot_ext, const std::string& trajectory_ext);
 
 // The runs of `hopslope paper`: the scenario set's rows (each with the paper's drift) and
 // the alpha0 sweep of each row.
